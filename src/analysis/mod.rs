@@ -1,0 +1,60 @@
+//! Measurements of a configuration: what `summary.csv` records.
+
+use crate::forces::ContactStats;
+
+/// One row of `summary.csv`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Summary {
+    pub time: f64,
+    pub step: u64,
+    /// Last accepted step (s).
+    pub dt: f64,
+    /// Rejected steps so far.
+    pub rejected: u64,
+    /// Mean position of the centres.
+    pub centroid: [f64; 3],
+    /// The front: the most downslope centre (smallest y).
+    pub front_y: f64,
+    pub max_overlap_ratio: f64,
+    pub elastic_energy: f64,
+    /// Right-hand side evaluations so far.
+    pub evaluations: u64,
+}
+
+/// Centroid and front (smallest y) of full 3D positions.
+pub fn centroid_and_front(position: &[[f64; 3]]) -> ([f64; 3], f64) {
+    let n = position.len() as f64;
+    let mut c = [0.0; 3];
+    let mut front = f64::INFINITY;
+    for p in position {
+        for d in 0..3 {
+            c[d] += p[d] / n;
+        }
+        front = front.min(p[1]);
+    }
+    (c, front)
+}
+
+impl Summary {
+    pub fn new(
+        time: f64,
+        step: u64,
+        dt: f64,
+        stats: crate::integrators::Stats,
+        position: &[[f64; 3]],
+        contacts: &ContactStats,
+    ) -> Self {
+        let (centroid, front_y) = centroid_and_front(position);
+        Summary {
+            time,
+            step,
+            dt,
+            rejected: stats.rejected,
+            centroid,
+            front_y,
+            max_overlap_ratio: contacts.max_overlap_ratio,
+            elastic_energy: contacts.elastic_energy,
+            evaluations: stats.evaluations,
+        }
+    }
+}

@@ -1,0 +1,114 @@
+//! Forces on the spheres: buoyant gravity, sphere-sphere contact springs and
+//! the slope's contact spring. Reads positions, writes forces; knows nothing
+//! of the fluid.
+
+pub mod cells;
+
+use crate::physics::Physics;
+use crate::state::Plane;
+use cells::{CellList, Pair};
+
+/// Contact measures of one configuration, found while computing forces.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ContactStats {
+    /// Elastic energy sum k d^2 / 2 over sphere pairs and slope contacts (J).
+    pub elastic_energy: f64,
+    /// Largest overlap over the smaller radius of the pair (or the sphere's
+    /// own radius for the slope): 0 when nothing touches.
+    pub max_overlap_ratio: f64,
+    /// Number of touching sphere pairs.
+    pub pair_contacts: usize,
+    /// Number of spheres touching the slope.
+    pub wall_contacts: usize,
+}
+
+/// Everything needed to turn positions into forces, with reusable buffers.
+#[derive(Debug, Clone)]
+pub struct ForceField {
+    dims: usize,
+    stiffness: f64,
+    /// Storage slot of z, when the slope is present and z is free.
+    wall_slot: Option<usize>,
+    /// Constant gravity, packed like the coordinates.
+    gravity: Vec<f64>,
+    cells: CellList,
+    pairs: Vec<Pair>,
+}
+
+impl ForceField {
+    /// `wall` is honoured only when z is free (`side`, `3d`); the scene
+    /// reader refuses a wall in `top`.
+    pub fn new(physics: &Physics, plane: Plane, wall: bool, radius: &[f64]) -> Self {
+        let n = radius.len();
+        let dims = plane.dims();
+        let dir = physics.gravity_direction(plane);
+        let mut gravity = vec![0.0; dims * n];
+        for (i, &a) in radius.iter().enumerate() {
+            let w = physics.buoyant_weight(a);
+            for d in 0..dims {
+                gravity[d * n + i] = w * dir[d];
+            }
+        }
+        ForceField {
+            dims,
+            stiffness: physics.stiffness,
+            wall_slot: if wall { plane.slot(2) } else { None },
+            gravity,
+            cells: CellList::default(),
+            pairs: Vec::new(),
+        }
+    }
+
+    /// The contacts found by the last call to `evaluate`.
+    pub fn pairs(&self) -> &[Pair] {
+        &self.pairs
+    }
+
+    /// Total force on every sphere at `coords`, written to `out` (packed).
+    pub fn evaluate(&mut self, radius: &[f64], coords: &[f64], out: &mut [f64]) -> ContactStats {
+        let n = radius.len();
+        let dims = self.dims;
+        out.copy_from_slice(&self.gravity);
+        let mut stats = ContactStats::default();
+        let k = self.stiffness;
+
+        self.cells.contacts(dims, coords, radius, &mut self.pairs);
+        stats.pair_contacts = self.pairs.len();
+        for p in &self.pairs {
+            let (i, j) = (p.i as usize, p.j as usize);
+            let mut dx = [0.0; 3];
+            let mut r2 = 0.0;
+            for d in 0..dims {
+                dx[d] = coords[d * n + i] - coords[d * n + j];
+                r2 += dx[d] * dx[d];
+            }
+            let r = r2.sqrt();
+            let overlap = radius[i] + radius[j] - r;
+            stats.elastic_energy += 0.5 * k * overlap * overlap;
+            stats.max_overlap_ratio = stats
+                .max_overlap_ratio
+                .max(overlap / radius[i].min(radius[j]));
+            // Coincident centres have no contact normal: no force, rather than NaN.
+            if r > 0.0 {
+                let s = k * overlap / r;
+                for d in 0..dims {
+                    out[d * n + i] += s * dx[d];
+                    out[d * n + j] -= s * dx[d];
+                }
+            }
+        }
+
+        if let Some(zs) = self.wall_slot {
+            for i in 0..n {
+                let overlap = radius[i] - coords[zs * n + i];
+                if overlap > 0.0 {
+                    out[zs * n + i] += k * overlap;
+                    stats.elastic_energy += 0.5 * k * overlap * overlap;
+                    stats.max_overlap_ratio = stats.max_overlap_ratio.max(overlap / radius[i]);
+                    stats.wall_contacts += 1;
+                }
+            }
+        }
+        stats
+    }
+}

@@ -1,0 +1,140 @@
+//! Adaptive Bogacki-Shampine 3(2) with step rejection and a PI step-size
+//! controller. The local error estimate is the largest per-sphere
+//! displacement error in units of the sphere's radius, compared against
+//! `tolerance`. The third-order solution is propagated (local extrapolation)
+//! and its last stage is reused as the next step's first (FSAL).
+
+use super::{combine, Integrator, Problem, Settings, Spec, Stats};
+use crate::error::{Error, Result};
+
+pub const SPEC: Spec = Spec {
+    name: "adaptive",
+    summary: "Bogacki-Shampine 3(2), error per step in sphere radii, PI step control",
+    order: 3,
+    adaptive: true,
+    build: |s: &Settings| Box::new(Adaptive::new(s)),
+};
+
+const SAFETY: f64 = 0.9;
+const FAC_MIN: f64 = 0.2;
+const FAC_MAX: f64 = 5.0;
+/// PI gains for an error estimate of order 3 (Hairer & Wanner, IV.2).
+const BETA1: f64 = 0.7 / 3.0;
+const BETA2: f64 = 0.4 / 3.0;
+const MAX_REJECTIONS_IN_A_ROW: u32 = 60;
+
+pub struct Adaptive {
+    tolerance: f64,
+    h: f64,
+    err_prev: f64,
+    rejected_last: bool,
+    k: [Vec<f64>; 4],
+    stage: Vec<f64>,
+    err: Vec<f64>,
+    /// State whose velocity is in k[0], when that is still valid (FSAL).
+    fsal_state: Option<Vec<f64>>,
+    stats: Stats,
+}
+
+impl Adaptive {
+    pub fn new(s: &Settings) -> Self {
+        Adaptive {
+            tolerance: s.tolerance,
+            h: s.dt,
+            err_prev: 1.0,
+            rejected_last: false,
+            k: Default::default(),
+            stage: Vec::new(),
+            err: Vec::new(),
+            fsal_state: None,
+            stats: Stats::default(),
+        }
+    }
+}
+
+impl Integrator for Adaptive {
+    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64> {
+        let n = y.len();
+        for b in self.k.iter_mut().chain([&mut self.stage, &mut self.err]) {
+            b.resize(n, 0.0);
+        }
+        if self.fsal_state.as_deref() != Some(&*y) {
+            p.velocity(y, &mut self.k[0]);
+            self.stats.evaluations += 1;
+        }
+        let mut rejections = 0;
+        loop {
+            let truncated = self.h > h_max;
+            let h = self.h.min(h_max);
+            let [k1, k2, k3, k4] = &mut self.k;
+            combine(&mut self.stage, Some(y), h, &[(0.5, k1)]);
+            p.velocity(&self.stage, k2);
+            combine(&mut self.stage, Some(y), h, &[(0.75, k2)]);
+            p.velocity(&self.stage, k3);
+            combine(
+                &mut self.stage,
+                Some(y),
+                h,
+                &[(2.0 / 9.0, k1), (1.0 / 3.0, k2), (4.0 / 9.0, k3)],
+            );
+            p.velocity(&self.stage, k4);
+            self.stats.evaluations += 3;
+            // Difference of the 3rd- and 2nd-order solutions.
+            combine(
+                &mut self.err,
+                None,
+                h,
+                &[
+                    (2.0 / 9.0 - 7.0 / 24.0, k1),
+                    (1.0 / 3.0 - 0.25, k2),
+                    (4.0 / 9.0 - 1.0 / 3.0, k3),
+                    (-0.125, k4),
+                ],
+            );
+            let err = p.error_norm(&self.err) / self.tolerance;
+            let finite = err.is_finite() && self.stage.iter().all(|v| v.is_finite());
+            if finite && err <= 1.0 {
+                y.copy_from_slice(&self.stage);
+                self.k.swap(0, 3);
+                match &mut self.fsal_state {
+                    Some(s) => s.copy_from_slice(y),
+                    None => self.fsal_state = Some(y.to_vec()),
+                }
+                let e = err.max(1e-10);
+                let cap = if self.rejected_last { 1.0 } else { FAC_MAX };
+                let fac = (SAFETY * e.powf(-BETA1) * self.err_prev.powf(BETA2)).clamp(FAC_MIN, cap);
+                let proposal = h * fac;
+                // A step cut short to land on an output time says nothing
+                // against the longer step the controller wanted.
+                self.h = if truncated {
+                    proposal.max(self.h)
+                } else {
+                    proposal
+                };
+                self.err_prev = e.max(1e-4);
+                self.rejected_last = false;
+                self.stats.steps += 1;
+                return Ok(h);
+            }
+            self.stats.rejected += 1;
+            rejections += 1;
+            self.rejected_last = true;
+            let fac = if finite {
+                (SAFETY * err.powf(-1.0 / 3.0)).clamp(FAC_MIN, 1.0)
+            } else {
+                FAC_MIN
+            };
+            self.h = h * fac;
+            if rejections >= MAX_REJECTIONS_IN_A_ROW || self.h < 1e-300 {
+                return Err(Error::Runtime(format!(
+                    "adaptive step rejected {rejections} times in a row, down to dt = {:e} s: the state is not recoverable",
+                    self.h
+                )));
+            }
+        }
+    }
+
+    fn stats(&self) -> Stats {
+        self.stats
+    }
+}

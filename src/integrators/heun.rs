@@ -1,0 +1,58 @@
+//! Heun's method (explicit trapezoid): second order, two evaluations per step.
+
+use super::{combine, non_finite, Integrator, Problem, Settings, Spec, Stats};
+use crate::error::Result;
+
+pub const SPEC: Spec = Spec {
+    name: "heun",
+    summary: "Heun (explicit trapezoid), fixed step dt, second order",
+    order: 2,
+    adaptive: false,
+    build: |s: &Settings| {
+        Box::new(Heun {
+            dt: s.dt,
+            k1: Vec::new(),
+            k2: Vec::new(),
+            stage: Vec::new(),
+            stats: Stats::default(),
+        })
+    },
+};
+
+pub struct Heun {
+    dt: f64,
+    k1: Vec<f64>,
+    k2: Vec<f64>,
+    stage: Vec<f64>,
+    stats: Stats,
+}
+
+impl Integrator for Heun {
+    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64> {
+        let h = self.dt.min(h_max);
+        let n = y.len();
+        for b in [&mut self.k1, &mut self.k2, &mut self.stage] {
+            b.resize(n, 0.0);
+        }
+        p.velocity(y, &mut self.k1);
+        combine(&mut self.stage, Some(y), h, &[(1.0, &self.k1)]);
+        p.velocity(&self.stage, &mut self.k2);
+        self.stats.evaluations += 2;
+        combine(
+            &mut self.stage,
+            Some(y),
+            h,
+            &[(0.5, &self.k1), (0.5, &self.k2)],
+        );
+        if self.stage.iter().any(|v| !v.is_finite()) {
+            return Err(non_finite(h));
+        }
+        y.copy_from_slice(&self.stage);
+        self.stats.steps += 1;
+        Ok(h)
+    }
+
+    fn stats(&self) -> Stats {
+        self.stats
+    }
+}

@@ -1,0 +1,103 @@
+//! Time integrators for the overdamped equations dy/dt = f(y).
+//!
+//! Adding one: write a file beside this one with a type implementing
+//! [`Integrator`] and a `pub const SPEC: Spec`, then add the spec to
+//! [`REGISTRY`] and one `#[case]` line to `tests/conformance.rs`. The command
+//! line only offers what is in the registry, and the conformance suite fails
+//! for any registered integrator it does not cover, so nothing reaches `run`
+//! without passing the suite.
+
+pub mod adaptive;
+pub mod euler;
+pub mod heun;
+
+use crate::error::{Error, Result};
+
+/// An autonomous ODE system, as integrators see it.
+pub trait Problem {
+    /// Length of the state vector.
+    fn dim(&self) -> usize;
+    /// v = f(y).
+    fn velocity(&mut self, y: &[f64], v: &mut [f64]);
+    /// Size of an error vector (a displacement), in the problem's natural
+    /// unit: for spheres, the largest per-sphere error over its radius.
+    fn error_norm(&self, e: &[f64]) -> f64;
+}
+
+/// Counts an integrator keeps; pinned by the golden tests.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Stats {
+    pub steps: u64,
+    pub rejected: u64,
+    pub evaluations: u64,
+}
+
+/// Settings from the scene's `[integrator]` table.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// Fixed step (s); the first trial step of an adaptive integrator.
+    pub dt: f64,
+    /// Local error tolerance in units of the sphere radius (adaptive only).
+    pub tolerance: f64,
+}
+
+/// A time stepper. `advance` takes one accepted step of at most `h_max`
+/// and returns its length; `y` is left unchanged on error.
+pub trait Integrator: Send {
+    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64>;
+    fn stats(&self) -> Stats;
+}
+
+/// What the registry knows of an integrator.
+pub struct Spec {
+    pub name: &'static str,
+    pub summary: &'static str,
+    /// Convergence order that the conformance suite verifies.
+    pub order: u32,
+    /// Whether it chooses its own steps (then `tolerance` applies).
+    pub adaptive: bool,
+    pub build: fn(&Settings) -> Box<dyn Integrator>,
+}
+
+impl std::fmt::Debug for Spec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name)
+    }
+}
+
+/// Every integrator `run` may use.
+pub static REGISTRY: &[Spec] = &[euler::SPEC, heun::SPEC, adaptive::SPEC];
+
+/// Looks an integrator up by name; the error lists the valid names.
+pub fn find(name: &str) -> Result<&'static Spec> {
+    REGISTRY
+        .iter()
+        .find(|s| s.name == name)
+        .ok_or_else(|| Error::Unknown {
+            what: "integrator",
+            name: name.to_string(),
+            valid: REGISTRY
+                .iter()
+                .map(|s| s.name)
+                .collect::<Vec<_>>()
+                .join(", "),
+        })
+}
+
+/// out = y + h * sum_k c_k v_k (y = 0 when `None`).
+fn combine(out: &mut [f64], y: Option<&[f64]>, h: f64, terms: &[(f64, &[f64])]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        let mut s = 0.0;
+        for (c, v) in terms {
+            s += c * v[i];
+        }
+        *o = y.map_or(0.0, |y| y[i]) + h * s;
+    }
+}
+
+/// The error a fixed-step integrator returns for a non-finite state.
+fn non_finite(h: f64) -> Error {
+    Error::Runtime(format!(
+        "the state became non-finite in a step of dt = {h:e} s: the step is above the stability limit; try a smaller dt or the adaptive integrator"
+    ))
+}

@@ -1,0 +1,21 @@
+//! nadare (雪崩, "avalanche"): overdamped avalanches of light spheres in a
+//! viscous fluid, touching through linear springs and interacting through
+//! the Rotne-Prager-Yamakawa mobility.
+//!
+//! Data flow: [`scenes`] -> [`state`] -> [`forces`] -> [`mobility`] ->
+//! [`integrators`] -> [`io`]; [`system`] joins forces and mobility into the
+//! right-hand side, [`driver`] runs it.
+
+pub mod analysis;
+pub mod driver;
+pub mod error;
+pub mod forces;
+pub mod integrators;
+pub mod io;
+pub mod mobility;
+pub mod physics;
+pub mod scenes;
+pub mod state;
+pub mod system;
+
+pub use error::{Error, Result};

@@ -1,0 +1,158 @@
+//! Mobilities: forces in, velocities out, v = M F.
+//!
+//! The self term F_i / (6 pi mu a_i) is common to all; the pair terms are
+//! one of the kernels in [`kernels`]. `stokes-drag` does no pair work at all.
+//! The pair sum runs over rows in parallel; each row is summed by one thread
+//! in a fixed order, so the result is bitwise the same for any thread count.
+
+pub mod dense;
+pub mod kernels;
+
+use crate::error::{Error, Result};
+use rayon::prelude::*;
+use std::f64::consts::PI;
+
+/// Which hydrodynamic interaction to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MobilityKind {
+    /// Self term only: no hydrodynamic interaction.
+    StokesDrag,
+    /// The paper's far-field Rotne-Prager tensor at every distance.
+    RpPaper,
+    /// Rotne-Prager-Yamakawa with the overlap branches (default).
+    Rpy,
+}
+
+impl MobilityKind {
+    pub const ALL: [MobilityKind; 3] = [
+        MobilityKind::Rpy,
+        MobilityKind::RpPaper,
+        MobilityKind::StokesDrag,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            MobilityKind::StokesDrag => "stokes-drag",
+            MobilityKind::RpPaper => "rp-paper",
+            MobilityKind::Rpy => "rpy",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Result<Self> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name() == name)
+            .ok_or_else(|| Error::Unknown {
+                what: "mobility",
+                name: name.to_string(),
+                valid: Self::ALL.map(|k| k.name()).join(", "),
+            })
+    }
+
+    /// Pair coefficients (A, B) of M_ij = A I + B r r, in units of 1/mu;
+    /// `None` for a mobility without pair terms.
+    #[inline(always)]
+    pub fn pair(self, ai: f64, aj: f64, r2: f64) -> Option<(f64, f64)> {
+        match self {
+            MobilityKind::StokesDrag => None,
+            MobilityKind::RpPaper => Some(kernels::rp_paper(ai, aj, r2)),
+            MobilityKind::Rpy => Some(kernels::rpy(ai, aj, r2)),
+        }
+    }
+}
+
+/// Rows per parallel task: large enough to amortise scheduling.
+const ROWS_PER_TASK: usize = 32;
+
+/// A mobility with its scratch space.
+#[derive(Debug, Clone)]
+pub struct Mobility {
+    pub kind: MobilityKind,
+    pub viscosity: f64,
+    rows: Vec<[f64; 3]>,
+}
+
+impl Mobility {
+    pub fn new(kind: MobilityKind, viscosity: f64) -> Self {
+        Mobility {
+            kind,
+            viscosity,
+            rows: Vec::new(),
+        }
+    }
+
+    /// v = M F for `dims` packed coordinates per sphere.
+    pub fn apply(
+        &mut self,
+        dims: usize,
+        radius: &[f64],
+        coords: &[f64],
+        forces: &[f64],
+        v: &mut [f64],
+    ) {
+        let n = radius.len();
+        let inv_mu = 1.0 / self.viscosity;
+        let kind = self.kind;
+        if kind == MobilityKind::StokesDrag {
+            for d in 0..dims {
+                for i in 0..n {
+                    v[d * n + i] = forces[d * n + i] * inv_mu / (6.0 * PI * radius[i]);
+                }
+            }
+            return;
+        }
+        self.rows.resize(n, [0.0; 3]);
+        match dims {
+            2 => pair_sum::<2>(kind, radius, coords, forces, &mut self.rows),
+            3 => pair_sum::<3>(kind, radius, coords, forces, &mut self.rows),
+            _ => unreachable!("planes have 2 or 3 free coordinates"),
+        }
+        for (i, row) in self.rows.iter().enumerate() {
+            let self_mob = 1.0 / (6.0 * PI * radius[i]);
+            for d in 0..dims {
+                v[d * n + i] = inv_mu * (row[d] + self_mob * forces[d * n + i]);
+            }
+        }
+    }
+}
+
+/// rows[i] = sum_{j != i} mu M_ij F_j.
+fn pair_sum<const D: usize>(
+    kind: MobilityKind,
+    radius: &[f64],
+    coords: &[f64],
+    forces: &[f64],
+    rows: &mut [[f64; 3]],
+) {
+    let n = radius.len();
+    let x: [&[f64]; D] = std::array::from_fn(|d| &coords[d * n..(d + 1) * n]);
+    let f: [&[f64]; D] = std::array::from_fn(|d| &forces[d * n..(d + 1) * n]);
+    rows.par_chunks_mut(ROWS_PER_TASK)
+        .enumerate()
+        .for_each(|(chunk, out)| {
+            for (k, row) in out.iter_mut().enumerate() {
+                let i = chunk * ROWS_PER_TASK + k;
+                let xi: [f64; D] = std::array::from_fn(|d| x[d][i]);
+                let ai = radius[i];
+                let mut acc = [0.0; D];
+                let mut add = |j: usize| {
+                    let mut dx = [0.0; D];
+                    let mut r2 = 0.0;
+                    let mut rf = 0.0;
+                    for d in 0..D {
+                        dx[d] = xi[d] - x[d][j];
+                        r2 += dx[d] * dx[d];
+                        rf += dx[d] * f[d][j];
+                    }
+                    let (a, b) = kind.pair(ai, radius[j], r2).unwrap_or((0.0, 0.0));
+                    for d in 0..D {
+                        acc[d] += a * f[d][j] + b * rf * dx[d];
+                    }
+                };
+                (0..i).for_each(&mut add);
+                (i + 1..n).for_each(&mut add);
+                *row = [0.0; 3];
+                row[..D].copy_from_slice(&acc);
+            }
+        });
+}

@@ -1,0 +1,430 @@
+//! Scene files (TOML): parsing, defaults (the paper's values), validation,
+//! and the initial state they describe.
+//!
+//! Every key has a default, so a scene can be a few lines; unknown keys are
+//! errors. Errors name the file and the key (or the row of a particle file).
+
+pub mod starters;
+
+use crate::error::{Error, Result};
+use crate::integrators::{self, Settings, Spec};
+use crate::io::particles;
+use crate::mobility::MobilityKind;
+use crate::physics::Physics;
+use crate::state::{Plane, State};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The embedded default: a few hundred spheres sliding in the top view.
+pub const DEMO: &str = include_str!("demo.toml");
+/// What errors and headers call the embedded default.
+pub const DEMO_NAME: &str = "<embedded demo scene>";
+
+/// A scene file as written, with every default filled in.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SceneConfig {
+    pub fluid: FluidConfig,
+    pub particles: ParticlesConfig,
+    pub contact: ContactConfig,
+    pub gravity: GravityConfig,
+    pub scene: PlaneConfig,
+    pub hydrodynamics: HydrodynamicsConfig,
+    pub initial: InitialConfig,
+    pub integrator: IntegratorConfig,
+    pub run: RunConfig,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FluidConfig {
+    pub density: f64,
+    pub viscosity: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ParticlesConfig {
+    pub density: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContactConfig {
+    pub stiffness: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GravityConfig {
+    pub g: f64,
+    pub slope_deg: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlaneConfig {
+    pub plane: Plane,
+    /// Slope contact at z = 0; defaults to true in `side` and `3d`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall: Option<bool>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HydrodynamicsConfig {
+    pub mobility: String,
+}
+
+/// `kind = "file"` reads `path`; `kind = "circle"` places `count` spheres
+/// at random, without contact, in a disk of radius `disk_radius` (top view).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitialConfig {
+    pub kind: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub path: Option<String>,
+    pub count: usize,
+    pub radius: f64,
+    pub polydispersity: f64,
+    pub seed: u64,
+    pub disk_radius: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IntegratorConfig {
+    pub kind: String,
+    /// Fixed step (s); the adaptive integrator's first trial step. Default:
+    /// a tenth of the contact time 6 pi mu a_min / k.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dt: Option<f64>,
+    /// Adaptive local error tolerance, in sphere radii.
+    pub tolerance: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunConfig {
+    pub t_end: f64,
+    /// Time between output frames (s); default t_end / 100.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub output_interval: Option<f64>,
+}
+
+impl Default for FluidConfig {
+    fn default() -> Self {
+        let p = Physics::default();
+        FluidConfig {
+            density: p.fluid_density,
+            viscosity: p.viscosity,
+        }
+    }
+}
+impl Default for ParticlesConfig {
+    fn default() -> Self {
+        ParticlesConfig {
+            density: Physics::default().particle_density,
+        }
+    }
+}
+impl Default for ContactConfig {
+    fn default() -> Self {
+        ContactConfig {
+            stiffness: Physics::default().stiffness,
+        }
+    }
+}
+impl Default for GravityConfig {
+    fn default() -> Self {
+        let p = Physics::default();
+        GravityConfig {
+            g: p.g,
+            slope_deg: p.slope_deg,
+        }
+    }
+}
+impl Default for PlaneConfig {
+    fn default() -> Self {
+        PlaneConfig {
+            plane: Plane::Top,
+            wall: None,
+        }
+    }
+}
+impl Default for HydrodynamicsConfig {
+    fn default() -> Self {
+        HydrodynamicsConfig {
+            mobility: MobilityKind::Rpy.name().into(),
+        }
+    }
+}
+impl Default for InitialConfig {
+    /// The paper's small circular starter.
+    fn default() -> Self {
+        InitialConfig {
+            kind: "circle".into(),
+            path: None,
+            count: 2000,
+            radius: 1e-3,
+            polydispersity: 0.05,
+            seed: 1,
+            disk_radius: 0.065,
+        }
+    }
+}
+impl Default for IntegratorConfig {
+    fn default() -> Self {
+        IntegratorConfig {
+            kind: "adaptive".into(),
+            dt: None,
+            tolerance: 1e-3,
+        }
+    }
+}
+impl Default for RunConfig {
+    fn default() -> Self {
+        RunConfig {
+            t_end: 1e-3,
+            output_interval: None,
+        }
+    }
+}
+
+/// A validated scene, ready to run.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// Where it came from (for messages and output headers).
+    pub source: PathBuf,
+    pub config: SceneConfig,
+    pub physics: Physics,
+    pub plane: Plane,
+    pub wall: bool,
+    pub mobility: MobilityKind,
+    pub initial: State,
+    pub integrator: &'static Spec,
+    pub settings: Settings,
+    pub t_end: f64,
+    pub output_interval: f64,
+}
+
+impl Scene {
+    /// Reads and validates a scene file; a particle file is found relative
+    /// to the scene file's folder.
+    pub fn from_file(path: &Path) -> Result<Scene> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Scene::from_toml(&text, path, base)
+    }
+
+    /// The embedded default scene.
+    pub fn demo() -> Scene {
+        Scene::from_toml(DEMO, Path::new(DEMO_NAME), Path::new("."))
+            .expect("the embedded demo scene is valid")
+    }
+
+    /// Parses `text` as a scene; `source` names it in errors, `base` is the
+    /// folder relative paths start from.
+    pub fn from_toml(text: &str, source: &Path, base: &Path) -> Result<Scene> {
+        let config: SceneConfig = toml::from_str(text).map_err(|e| Error::Parse {
+            path: source.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        Scene::from_config(config, source, base)
+    }
+
+    /// Validates a parsed configuration and builds the initial state.
+    pub fn from_config(config: SceneConfig, source: &Path, base: &Path) -> Result<Scene> {
+        let v = Validator { path: source };
+        let c = &config;
+        v.positive("fluid.viscosity", c.fluid.viscosity)?;
+        v.non_negative("fluid.density", c.fluid.density)?;
+        v.positive("particles.density", c.particles.density)?;
+        v.positive("contact.stiffness", c.contact.stiffness)?;
+        v.non_negative("gravity.g", c.gravity.g)?;
+        v.finite("gravity.slope_deg", c.gravity.slope_deg)?;
+        if !(0.0..90.0).contains(&c.gravity.slope_deg) {
+            return Err(v.invalid(
+                "gravity.slope_deg",
+                format!("must lie in [0, 90) degrees, got {}", c.gravity.slope_deg),
+            ));
+        }
+        let physics = Physics {
+            fluid_density: c.fluid.density,
+            viscosity: c.fluid.viscosity,
+            particle_density: c.particles.density,
+            stiffness: c.contact.stiffness,
+            g: c.gravity.g,
+            slope_deg: c.gravity.slope_deg,
+        };
+        let plane = c.scene.plane;
+        let wall = c.scene.wall.unwrap_or(plane != Plane::Top);
+        if wall && plane == Plane::Top {
+            return Err(v.invalid(
+                "scene.wall",
+                "the top view holds z = 0 and has no slope contact; use plane = \"side\" or \"3d\""
+                    .into(),
+            ));
+        }
+        let mobility = MobilityKind::from_name(&c.hydrodynamics.mobility)
+            .map_err(|e| v.invalid("hydrodynamics.mobility", e.to_string()))?;
+        let integrator = integrators::find(&c.integrator.kind)
+            .map_err(|e| v.invalid("integrator.kind", e.to_string()))?;
+        if let Some(dt) = c.integrator.dt {
+            v.positive("integrator.dt", dt)?;
+        }
+        v.positive("integrator.tolerance", c.integrator.tolerance)?;
+        v.positive("run.t_end", c.run.t_end)?;
+        if let Some(dt) = c.run.output_interval {
+            v.positive("run.output_interval", dt)?;
+        }
+
+        let initial = initial_state(&v, &c.initial, plane, wall, base)?;
+        let a_min = initial.radius.iter().cloned().fold(f64::INFINITY, f64::min);
+        let settings = Settings {
+            dt: c.integrator.dt.unwrap_or(0.1 * physics.contact_time(a_min)),
+            tolerance: c.integrator.tolerance,
+        };
+        Ok(Scene {
+            source: source.to_path_buf(),
+            physics,
+            plane,
+            wall,
+            mobility,
+            initial,
+            integrator,
+            settings,
+            t_end: c.run.t_end,
+            output_interval: c.run.output_interval.unwrap_or(c.run.t_end / 100.0),
+            config,
+        })
+    }
+
+    /// The scene with every default filled in, as TOML.
+    pub fn config_toml(&self) -> String {
+        toml::to_string(&self.config).expect("a scene configuration serialises")
+    }
+}
+
+fn initial_state(
+    v: &Validator,
+    c: &InitialConfig,
+    plane: Plane,
+    wall: bool,
+    base: &Path,
+) -> Result<State> {
+    match c.kind.as_str() {
+        "file" => {
+            let Some(rel) = &c.path else {
+                return Err(v.invalid(
+                    "initial.path",
+                    "required when initial.kind = \"file\"".into(),
+                ));
+            };
+            let path = base.join(rel);
+            let (positions, radius) = particles::read(&path)?;
+            check_positions(&path, plane, wall, &positions)?;
+            Ok(State::from_positions(plane, &positions, radius))
+        }
+        "circle" => {
+            if c.path.is_some() {
+                return Err(v.invalid(
+                    "initial.path",
+                    "only used when initial.kind = \"file\"".into(),
+                ));
+            }
+            if plane != Plane::Top {
+                return Err(v.invalid(
+                    "initial.kind",
+                    "the circle starter is a top-view disk: needs scene.plane = \"top\"".into(),
+                ));
+            }
+            if c.count == 0 {
+                return Err(v.invalid("initial.count", "must be at least 1".into()));
+            }
+            v.positive("initial.radius", c.radius)?;
+            v.positive("initial.disk_radius", c.disk_radius)?;
+            v.non_negative("initial.polydispersity", c.polydispersity)?;
+            if c.polydispersity >= 1.0 {
+                return Err(v.invalid(
+                    "initial.polydispersity",
+                    format!("must be below 1, got {}", c.polydispersity),
+                ));
+            }
+            let (positions, radius) =
+                starters::disk(c.count, c.radius, c.polydispersity, c.disk_radius, c.seed)
+                    .map_err(|m| v.invalid("initial.count", m))?;
+            Ok(State::from_positions(plane, &positions, radius))
+        }
+        other => Err(v.invalid(
+            "initial.kind",
+            format!("unknown starter `{other}`; valid: file, circle"),
+        )),
+    }
+}
+
+/// Positions must respect the plane's fixed coordinate and the slope.
+fn check_positions(path: &Path, plane: Plane, wall: bool, positions: &[[f64; 3]]) -> Result<()> {
+    let fixed = match plane {
+        Plane::Top => Some((2, "z", "top")),
+        Plane::Side => Some((0, "x", "side")),
+        Plane::ThreeD => None,
+    };
+    for (i, p) in positions.iter().enumerate() {
+        let row = i + 2; // the header is row 1
+        if let Some((axis, name, plane)) = fixed {
+            if p[axis] != 0.0 {
+                return Err(Error::Row {
+                    path: path.into(),
+                    row,
+                    message: format!("{name} = {} but plane `{plane}` holds {name} = 0", p[axis]),
+                });
+            }
+        }
+        if wall && p[2] < 0.0 {
+            return Err(Error::Row {
+                path: path.into(),
+                row,
+                message: format!("z = {} is below the slope z = 0", p[2]),
+            });
+        }
+    }
+    Ok(())
+}
+
+struct Validator<'a> {
+    path: &'a Path,
+}
+
+impl Validator<'_> {
+    fn invalid(&self, key: &str, message: String) -> Error {
+        Error::Invalid {
+            path: self.path.to_path_buf(),
+            key: key.to_string(),
+            message,
+        }
+    }
+    fn finite(&self, key: &str, x: f64) -> Result<()> {
+        if x.is_finite() {
+            Ok(())
+        } else {
+            Err(self.invalid(key, format!("must be finite, got {x}")))
+        }
+    }
+    fn positive(&self, key: &str, x: f64) -> Result<()> {
+        self.finite(key, x)?;
+        if x > 0.0 {
+            Ok(())
+        } else {
+            Err(self.invalid(key, format!("must be positive, got {x}")))
+        }
+    }
+    fn non_negative(&self, key: &str, x: f64) -> Result<()> {
+        self.finite(key, x)?;
+        if x >= 0.0 {
+            Ok(())
+        } else {
+            Err(self.invalid(key, format!("must not be negative, got {x}")))
+        }
+    }
+}

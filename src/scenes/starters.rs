@@ -1,0 +1,137 @@
+//! Random initial placements without contact (random sequential addition),
+//! reproducible from a seed with a named generator (ChaCha8), so the same
+//! seed gives the same spheres across crate upgrades.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
+
+/// Tries per sphere before giving up: a packing this hard to fill is denser
+/// than random sequential addition reaches.
+const TRIES_PER_SPHERE: usize = 20_000;
+
+/// Radii uniform in (1 +- polydispersity) a.
+fn radii(rng: &mut ChaCha8Rng, count: usize, a: f64, polydispersity: f64) -> Vec<f64> {
+    (0..count)
+        .map(|_| a * (1.0 + polydispersity * (2.0 * rng.random::<f64>() - 1.0)))
+        .collect()
+}
+
+/// `count` spheres in the disk x^2 + y^2 <= R^2 of the plane z = 0, wholly
+/// inside it and touching none other. Returns positions and radii, or a
+/// message when the disk is too full.
+pub fn disk(
+    count: usize,
+    a: f64,
+    polydispersity: f64,
+    disk_radius: f64,
+    seed: u64,
+) -> Result<(Vec<[f64; 3]>, Vec<f64>), String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let radius = radii(&mut rng, count, a, polydispersity);
+    place(&mut rng, radius, |rng, ai| {
+        let reach = disk_radius - ai;
+        let (r, phi) = (reach.max(0.0) * rng.random::<f64>().sqrt(), std::f64::consts::TAU * rng.random::<f64>());
+        [r * phi.cos(), r * phi.sin(), 0.0]
+    })
+    .map_err(|placed| {
+        let fraction = count as f64 * a * a / (disk_radius * disk_radius);
+        format!("could place only {placed} of {count} spheres without contact in a disk of radius {disk_radius} m (area fraction {fraction:.2}); use fewer or smaller spheres or a larger disk")
+    })
+}
+
+/// `count` spheres wholly inside a ball of radius R centred at `centre`,
+/// touching none other (a sedimenting cloud).
+pub fn ball(
+    count: usize,
+    a: f64,
+    polydispersity: f64,
+    ball_radius: f64,
+    centre: [f64; 3],
+    seed: u64,
+) -> Result<(Vec<[f64; 3]>, Vec<f64>), String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let radius = radii(&mut rng, count, a, polydispersity);
+    place(&mut rng, radius, |rng, ai| loop {
+        let p: [f64; 3] = std::array::from_fn(|_| 2.0 * rng.random::<f64>() - 1.0);
+        if p.iter().map(|c| c * c).sum::<f64>() <= 1.0 {
+            let reach = (ball_radius - ai).max(0.0);
+            break std::array::from_fn(|d| centre[d] + reach * p[d]);
+        }
+    })
+    .map_err(|placed| format!("could place only {placed} of {count} spheres without contact in a ball of radius {ball_radius} m"))
+}
+
+/// Random sequential addition: candidates from `sample` until one touches
+/// nothing placed so far. Err carries how many were placed.
+fn place(
+    rng: &mut ChaCha8Rng,
+    radius: Vec<f64>,
+    mut sample: impl FnMut(&mut ChaCha8Rng, f64) -> [f64; 3],
+) -> Result<(Vec<[f64; 3]>, Vec<f64>), usize> {
+    let a_max = radius.iter().cloned().fold(0.0, f64::max);
+    let h = 2.0 * a_max;
+    let cell = |p: &[f64; 3]| -> [i64; 3] { std::array::from_fn(|d| (p[d] / h).floor() as i64) };
+    let mut grid: HashMap<[i64; 3], Vec<usize>> = HashMap::new();
+    let mut positions: Vec<[f64; 3]> = Vec::with_capacity(radius.len());
+    for (i, &ai) in radius.iter().enumerate() {
+        let mut placed = false;
+        for _ in 0..TRIES_PER_SPHERE {
+            let p = sample(rng, ai);
+            let c = cell(&p);
+            let free = (0..27).all(|k| {
+                let nb = [c[0] + k % 3 - 1, c[1] + (k / 3) % 3 - 1, c[2] + k / 9 - 1];
+                grid.get(&nb).is_none_or(|members| {
+                    members.iter().all(|&j| {
+                        let q = positions[j];
+                        let r2: f64 = (0..3).map(|d| (p[d] - q[d]).powi(2)).sum();
+                        r2 >= (ai + radius[j]).powi(2)
+                    })
+                })
+            });
+            if free {
+                grid.entry(c).or_default().push(i);
+                positions.push(p);
+                placed = true;
+                break;
+            }
+        }
+        if !placed {
+            return Err(i);
+        }
+    }
+    Ok((positions, radius))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn disk_spheres_do_not_touch_and_stay_inside() {
+        let (p, r) = disk(500, 1e-3, 0.05, 0.05, 3).unwrap();
+        for i in 0..p.len() {
+            assert!((p[i][0].hypot(p[i][1]) + r[i]) <= 0.05 + 1e-15);
+            assert!((r[i] - 1e-3).abs() <= 0.05e-3 + 1e-18);
+            for j in 0..i {
+                let d = ((p[i][0] - p[j][0]).powi(2) + (p[i][1] - p[j][1]).powi(2)).sqrt();
+                assert!(d >= r[i] + r[j], "{i} and {j} touch");
+            }
+        }
+    }
+
+    #[test]
+    fn same_seed_same_spheres_other_seed_others() {
+        assert_eq!(disk(50, 1e-3, 0.05, 0.03, 9), disk(50, 1e-3, 0.05, 0.03, 9));
+        assert_ne!(
+            disk(50, 1e-3, 0.05, 0.03, 9),
+            disk(50, 1e-3, 0.05, 0.03, 10)
+        );
+    }
+
+    #[test]
+    fn an_overfull_disk_is_an_error_not_a_hang() {
+        let e = disk(2000, 1e-3, 0.0, 0.02, 1).unwrap_err();
+        assert!(e.contains("could place only"), "{e}");
+    }
+}

@@ -1,0 +1,108 @@
+//! The state of a scene: which coordinates are free, the spheres' radii and
+//! their free coordinates packed structure-of-arrays.
+//!
+//! A 2D scene stores only its two free coordinates, so nothing downstream
+//! (forces, mobility, integrators) can do work on the coordinate it holds
+//! fixed. The fixed coordinate is zero: the slope plane z = 0 for `top`,
+//! the section x = 0 for `side`.
+
+use serde::{Deserialize, Serialize};
+
+/// The plane the centres move in (the paper's models I and II, and 3D).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Plane {
+    /// Seen from above: centres in z = 0, no slope contact.
+    #[serde(rename = "top")]
+    Top,
+    /// Section along the flow: centres in x = 0, slope contact at z = 0.
+    #[serde(rename = "side")]
+    Side,
+    /// All three coordinates free.
+    #[serde(rename = "3d")]
+    ThreeD,
+}
+
+impl Plane {
+    /// The free axes (0 = x, 1 = y, 2 = z), in storage order.
+    pub fn free_axes(self) -> &'static [usize] {
+        match self {
+            Plane::Top => &[0, 1],
+            Plane::Side => &[1, 2],
+            Plane::ThreeD => &[0, 1, 2],
+        }
+    }
+
+    /// Number of free coordinates per sphere.
+    pub fn dims(self) -> usize {
+        self.free_axes().len()
+    }
+
+    /// Storage index of an axis, if it is free.
+    pub fn slot(self, axis: usize) -> Option<usize> {
+        self.free_axes().iter().position(|&a| a == axis)
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Plane::Top => "top",
+            Plane::Side => "side",
+            Plane::ThreeD => "3d",
+        }
+    }
+}
+
+/// Spheres and their free coordinates: `coords[d * n + i]` is free axis `d`
+/// of sphere `i`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    pub plane: Plane,
+    pub radius: Vec<f64>,
+    pub coords: Vec<f64>,
+}
+
+impl State {
+    /// Builds a state from full 3D positions, dropping the fixed coordinate.
+    pub fn from_positions(plane: Plane, positions: &[[f64; 3]], radius: Vec<f64>) -> Self {
+        let n = positions.len();
+        assert_eq!(n, radius.len(), "one radius per position");
+        let axes = plane.free_axes();
+        let mut coords = vec![0.0; axes.len() * n];
+        for (d, &axis) in axes.iter().enumerate() {
+            for (i, p) in positions.iter().enumerate() {
+                coords[d * n + i] = p[axis];
+            }
+        }
+        State {
+            plane,
+            radius,
+            coords,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.radius.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.radius.is_empty()
+    }
+
+    /// Full 3D position of sphere `i` from packed coordinates `coords`
+    /// (the state's own, or an integrator's stage).
+    pub fn position_in(&self, coords: &[f64], i: usize) -> [f64; 3] {
+        expand(self.plane, coords, self.len(), i)
+    }
+
+    pub fn position(&self, i: usize) -> [f64; 3] {
+        self.position_in(&self.coords, i)
+    }
+}
+
+/// Full 3D vector of sphere `i` from a packed array of `n` spheres.
+pub fn expand(plane: Plane, packed: &[f64], n: usize, i: usize) -> [f64; 3] {
+    let mut p = [0.0; 3];
+    for (d, &axis) in plane.free_axes().iter().enumerate() {
+        p[axis] = packed[d * n + i];
+    }
+    p
+}

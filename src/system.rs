@@ -1,0 +1,106 @@
+//! The right-hand side dr/dt = M(r) F(r): forces, then mobility.
+
+use crate::forces::{ContactStats, ForceField};
+use crate::integrators::Problem;
+use crate::mobility::{Mobility, MobilityKind};
+use crate::physics::Physics;
+use crate::state::Plane;
+
+/// A scene's physics with its buffers; evaluates velocities of packed
+/// coordinates.
+#[derive(Debug, Clone)]
+pub struct System {
+    pub physics: Physics,
+    pub plane: Plane,
+    pub wall: bool,
+    pub radius: Vec<f64>,
+    forces: ForceField,
+    mobility: Mobility,
+    force_buf: Vec<f64>,
+    evaluations: u64,
+}
+
+impl System {
+    pub fn new(
+        physics: Physics,
+        plane: Plane,
+        wall: bool,
+        mobility: MobilityKind,
+        radius: Vec<f64>,
+    ) -> Self {
+        let wall = wall && plane.slot(2).is_some();
+        System {
+            forces: ForceField::new(&physics, plane, wall, &radius),
+            mobility: Mobility::new(mobility, physics.viscosity),
+            force_buf: vec![0.0; plane.dims() * radius.len()],
+            physics,
+            plane,
+            wall,
+            radius,
+            evaluations: 0,
+        }
+    }
+
+    pub fn mobility_kind(&self) -> MobilityKind {
+        self.mobility.kind
+    }
+
+    pub fn len(&self) -> usize {
+        self.radius.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.radius.is_empty()
+    }
+
+    /// Right-hand side evaluations so far (each is one force and one
+    /// mobility evaluation).
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+
+    /// Forces at `coords` into `f`, with the contact measures.
+    pub fn forces(&mut self, coords: &[f64], f: &mut [f64]) -> ContactStats {
+        self.forces.evaluate(&self.radius, coords, f)
+    }
+
+    /// Forces and velocities at `coords` (for output): does not count as
+    /// an integrator's evaluation.
+    pub fn evaluate(&mut self, coords: &[f64], f: &mut [f64], v: &mut [f64]) -> ContactStats {
+        let stats = self.forces.evaluate(&self.radius, coords, f);
+        self.mobility
+            .apply(self.plane.dims(), &self.radius, coords, f, v);
+        stats
+    }
+}
+
+impl Problem for System {
+    fn dim(&self) -> usize {
+        self.force_buf.len()
+    }
+
+    fn velocity(&mut self, coords: &[f64], v: &mut [f64]) {
+        self.evaluations += 1;
+        self.forces
+            .evaluate(&self.radius, coords, &mut self.force_buf);
+        self.mobility
+            .apply(self.plane.dims(), &self.radius, coords, &self.force_buf, v);
+    }
+
+    /// Largest displacement error of any sphere, in units of its radius.
+    fn error_norm(&self, e: &[f64]) -> f64 {
+        let n = self.radius.len();
+        let dims = self.plane.dims();
+        let mut worst: f64 = 0.0;
+        for i in 0..n {
+            let s: f64 = (0..dims).map(|d| e[d * n + i] * e[d * n + i]).sum();
+            let r = s.sqrt() / self.radius[i];
+            // NaN must count as the worst error, so that the step is rejected.
+            if r.is_nan() {
+                return f64::INFINITY;
+            }
+            worst = worst.max(r);
+        }
+        worst
+    }
+}
