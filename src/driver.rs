@@ -129,7 +129,8 @@ pub fn run(scene: &Scene, out_dir: &Path, mut on_frame: impl FnMut(&Summary)) ->
     writeln!(summary, "{}", tables::SUMMARY_HEADER).map_err(|e| Error::io(&summary_path, e))?;
 
     let mut sim = Simulation::new(scene);
-    let frames = (scene.t_end / scene.output_interval).ceil() as usize;
+    // The tolerance keeps t_end = 10 intervals from becoming 11 by rounding.
+    let frames = (scene.t_end / scene.output_interval * (1.0 - 1e-12)).ceil() as usize;
     let mut last = None;
     for k in 0..=frames {
         let t = (k as f64 * scene.output_interval).min(scene.t_end);

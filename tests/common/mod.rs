@@ -1,0 +1,62 @@
+//! Helpers shared by the acceptance tests.
+#![allow(dead_code)]
+
+use nadare::integrators::{self, Integrator, Settings};
+use nadare::mobility::MobilityKind;
+use nadare::physics::Physics;
+use nadare::state::{Plane, State};
+use nadare::system::System;
+
+/// A system and its packed coordinates from full 3D positions.
+pub fn system(
+    physics: Physics,
+    plane: Plane,
+    wall: bool,
+    kind: MobilityKind,
+    positions: &[[f64; 3]],
+    radius: &[f64],
+) -> (System, Vec<f64>) {
+    let state = State::from_positions(plane, positions, radius.to_vec());
+    (
+        System::new(physics, plane, wall, kind, radius.to_vec()),
+        state.coords,
+    )
+}
+
+/// Physics with gravity switched off (pure contact relaxation).
+pub fn no_gravity() -> Physics {
+    Physics {
+        g: 0.0,
+        ..Physics::default()
+    }
+}
+
+pub fn integrator(name: &str, dt: f64, tolerance: f64) -> Box<dyn Integrator> {
+    (integrators::find(name).expect("registered").build)(&Settings { dt, tolerance })
+}
+
+/// Advances to `t_end` exactly, calling `each` after every accepted step.
+pub fn integrate(
+    sys: &mut System,
+    y: &mut [f64],
+    integ: &mut dyn Integrator,
+    t_end: f64,
+    mut each: impl FnMut(&mut System, &[f64]),
+) {
+    let mut t = 0.0;
+    while t_end - t > 1e-12 * t_end {
+        let h = integ.advance(sys, y, t_end - t).expect("step");
+        t += h;
+        each(sys, y);
+    }
+}
+
+/// Elastic energy of a packed configuration.
+pub fn energy(sys: &mut System, y: &[f64]) -> f64 {
+    let mut f = vec![0.0; y.len()];
+    sys.forces(y, &mut f).elastic_energy
+}
+
+pub fn rel_err(got: f64, want: f64) -> f64 {
+    ((got - want) / want).abs()
+}

@@ -1,0 +1,128 @@
+//! The mobility matrix is symmetric positive definite for random
+//! polydisperse overlapping configurations (rpy, stokes-drag), the packed
+//! product equals the dense matrix, and rp-paper is not positive definite.
+
+use nadare::mobility::{dense, Mobility, MobilityKind};
+use nalgebra::DVector;
+use quickcheck::QuickCheck;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const MU: f64 = 1.82e-5;
+
+/// A random packed configuration: 2..14 spheres of radius 0.5..1.5 mm,
+/// crowded into a box so that most overlap and some nest.
+fn config(seed: u64, dims: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let n = rng.random_range(2..=14);
+    let radius: Vec<f64> = (0..n).map(|_| rng.random_range(0.5e-3..1.5e-3)).collect();
+    let side = rng.random_range(1e-3..6e-3);
+    let coords = (0..dims * n).map(|_| rng.random_range(0.0..side)).collect();
+    (coords, radius)
+}
+
+fn spd(kind: MobilityKind, seed: u64, dims: usize) -> Result<(), String> {
+    let (coords, radius) = config(seed, dims);
+    let m = dense::matrix(kind, MU, dims, &radius, &coords);
+    let scale = m.amax();
+    let asym = (&m - m.transpose()).amax();
+    if asym > 1e-14 * scale {
+        return Err(format!("asymmetry {asym:e} of {scale:e}"));
+    }
+    let min_eig = m.clone().symmetric_eigen().eigenvalues.min();
+    if min_eig <= 1e-10 * scale {
+        return Err(format!("smallest eigenvalue {min_eig:e} of {scale:e}"));
+    }
+    if m.cholesky().is_none() {
+        return Err("Cholesky failed".into());
+    }
+    Ok(())
+}
+
+#[test]
+fn rpy_and_stokes_drag_are_spd_for_random_overlapping_polydisperse_configurations() {
+    fn prop(seed: u64) -> bool {
+        let mut ok = true;
+        for kind in [MobilityKind::Rpy, MobilityKind::StokesDrag] {
+            for dims in [2, 3] {
+                if let Err(e) = spd(kind, seed, dims) {
+                    eprintln!("seed {seed}, {kind:?}, {dims}D: {e}");
+                    ok = false;
+                }
+            }
+        }
+        ok
+    }
+    QuickCheck::new()
+        .tests(300)
+        .quickcheck(prop as fn(u64) -> bool);
+}
+
+#[test]
+fn the_random_configurations_do_overlap() {
+    let mut overlapping = 0;
+    for seed in 0..100 {
+        let (c, r) = config(seed, 3);
+        let n = r.len();
+        let any = (0..n).any(|i| {
+            (0..i).any(|j| {
+                (0..3)
+                    .map(|d| (c[d * n + i] - c[d * n + j]).powi(2))
+                    .sum::<f64>()
+                    < (r[i] + r[j]).powi(2)
+            })
+        });
+        overlapping += any as usize;
+    }
+    assert!(
+        overlapping >= 90,
+        "only {overlapping} of 100 configurations overlap"
+    );
+}
+
+#[test]
+fn rp_paper_is_not_positive_definite_for_two_equal_spheres_at_r_equal_a() {
+    let a = 1e-3;
+    let coords = [0.0, a, 0.0, 0.0, 0.0, 0.0];
+    let m = dense::matrix(MobilityKind::RpPaper, MU, 3, &[a, a], &coords);
+    let min_eig = m.symmetric_eigen().eigenvalues.min();
+    let self_mob = 1.0 / (6.0 * std::f64::consts::PI * MU * a);
+    // Broadside: 1/6 - 1/8 - 1/12 = -1/24 in units of 1/(pi mu a).
+    assert!(
+        min_eig < -0.2 * self_mob,
+        "smallest eigenvalue {min_eig:e}, self mobility {self_mob:e}"
+    );
+    let rpy = dense::matrix(MobilityKind::Rpy, MU, 3, &[a, a], &coords);
+    assert!(rpy.symmetric_eigen().eigenvalues.min() > 0.1 * self_mob);
+}
+
+/// The parallel packed pair sum is the dense matrix product.
+#[test]
+fn packed_product_equals_the_dense_matrix_product() {
+    for seed in 0..20 {
+        for dims in [2, 3] {
+            for kind in MobilityKind::ALL {
+                let (coords, radius) = config(seed, dims);
+                let n = radius.len();
+                let mut rng = ChaCha8Rng::seed_from_u64(seed + 1000);
+                let f: Vec<f64> = (0..dims * n)
+                    .map(|_| rng.random_range(-1e-6..1e-6))
+                    .collect();
+                let mut v = vec![0.0; dims * n];
+                Mobility::new(kind, MU).apply(dims, &radius, &coords, &f, &mut v);
+                let m = dense::matrix(kind, MU, dims, &radius, &coords);
+                let fd = DVector::from_fn(dims * n, |k, _| f[(k % dims) * n + k / dims]);
+                let vd = m * fd;
+                let scale = vd.amax();
+                for k in 0..dims * n {
+                    let got = v[(k % dims) * n + k / dims];
+                    assert!(
+                        (got - vd[k]).abs() <= 1e-12 * scale,
+                        "{kind:?} {dims}D seed {seed}: {got} vs {}",
+                        vd[k]
+                    );
+                }
+            }
+        }
+    }
+}
