@@ -22,11 +22,7 @@ pub enum Error {
     },
     /// A row of a particle file is malformed or not allowed.
     #[error("{}: row {row}: {message}", path.display())]
-    Row {
-        path: PathBuf,
-        row: usize,
-        message: String,
-    },
+    Row { path: PathBuf, row: usize, message: String },
     /// A name (integrator, mobility, ...) that nadare does not know.
     #[error("unknown {what} `{name}`; valid: {valid}")]
     Unknown {
@@ -43,9 +39,6 @@ pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
     pub fn io(path: impl Into<PathBuf>, err: std::io::Error) -> Self {
-        Error::Io {
-            path: path.into(),
-            err,
-        }
+        Error::Io { path: path.into(), err }
     }
 }

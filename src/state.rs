@@ -72,11 +72,7 @@ impl State {
                 coords[d * n + i] = p[axis];
             }
         }
-        State {
-            plane,
-            radius,
-            coords,
-        }
+        State { plane, radius, coords }
     }
 
     pub fn len(&self) -> usize {

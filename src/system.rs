@@ -18,16 +18,14 @@ pub struct System {
     mobility: Mobility,
     force_buf: Vec<f64>,
     evaluations: u64,
+    overlap_limit: f64,
 }
 
+/// Default for [`System::with_overlap_limit`].
+pub const DEFAULT_OVERLAP_LIMIT: f64 = 0.25;
+
 impl System {
-    pub fn new(
-        physics: Physics,
-        plane: Plane,
-        wall: bool,
-        mobility: MobilityKind,
-        radius: Vec<f64>,
-    ) -> Self {
+    pub fn new(physics: Physics, plane: Plane, wall: bool, mobility: MobilityKind, radius: Vec<f64>) -> Self {
         let wall = wall && plane.slot(2).is_some();
         System {
             forces: ForceField::new(&physics, plane, wall, &radius),
@@ -38,7 +36,15 @@ impl System {
             wall,
             radius,
             evaluations: 0,
+            overlap_limit: DEFAULT_OVERLAP_LIMIT,
         }
+    }
+
+    /// States with an overlap beyond `limit` radii are refused by the
+    /// integrators (a fixed-step run stops, an adaptive one shrinks).
+    pub fn with_overlap_limit(mut self, limit: f64) -> Self {
+        self.overlap_limit = limit;
+        self
     }
 
     pub fn mobility_kind(&self) -> MobilityKind {
@@ -68,8 +74,7 @@ impl System {
     /// an integrator's evaluation.
     pub fn evaluate(&mut self, coords: &[f64], f: &mut [f64], v: &mut [f64]) -> ContactStats {
         let stats = self.forces.evaluate(&self.radius, coords, f);
-        self.mobility
-            .apply(self.plane.dims(), &self.radius, coords, f, v);
+        self.mobility.apply(self.plane.dims(), &self.radius, coords, f, v);
         stats
     }
 }
@@ -79,12 +84,30 @@ impl Problem for System {
         self.force_buf.len()
     }
 
-    fn velocity(&mut self, coords: &[f64], v: &mut [f64]) {
+    fn velocity(&mut self, coords: &[f64], v: &mut [f64]) -> f64 {
         self.evaluations += 1;
-        self.forces
-            .evaluate(&self.radius, coords, &mut self.force_buf);
+        let stats = self.forces.evaluate(&self.radius, coords, &mut self.force_buf);
         self.mobility
             .apply(self.plane.dims(), &self.radius, coords, &self.force_buf, v);
+        if coords.iter().all(|c| c.is_finite()) {
+            stats.max_overlap_ratio
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    fn fault(&mut self, coords: &[f64]) -> f64 {
+        self.forces.max_overlap(&self.radius, coords)
+    }
+
+    fn fault_limit(&self) -> f64 {
+        self.overlap_limit
+    }
+
+    /// A tenth of the shortest contact time 6 pi mu a / k.
+    fn safe_step(&self) -> f64 {
+        let a_min = self.radius.iter().cloned().fold(f64::INFINITY, f64::min);
+        0.1 * self.physics.contact_time(a_min)
     }
 
     /// Largest displacement error of any sphere, in units of its radius.

@@ -29,11 +29,7 @@ fn run_scene(scene: &str, particles: Option<&str>) -> (bool, String, tempfile::T
         .arg(dir.path().join("out"))
         .output()
         .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8(out.stderr).unwrap(),
-        dir,
-    )
+    (out.status.success(), String::from_utf8(out.stderr).unwrap(), dir)
 }
 
 #[test]
@@ -47,7 +43,9 @@ fn run_writes_trajectory_summary_and_final_state() {
     assert!(traj.contains("ITEM: ATOMS id type radius x y z vx vy vz fx fy fz\n"));
     let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     assert_eq!(summary.lines().count(), 4);
-    assert!(summary.starts_with("time,step,dt,rejected,centroid_x,centroid_y,centroid_z,front_y,max_overlap_ratio,elastic_energy"));
+    assert!(summary.starts_with(
+        "time,step,dt,rejected,centroid_x,centroid_y,centroid_z,front_y,max_overlap_ratio,elastic_energy"
+    ));
     let fin = std::fs::read_to_string(out.join("final.csv")).unwrap();
     assert!(fin.starts_with("id,x,y,z,radius\n"));
     // final.csv is itself a particle file.
@@ -88,11 +86,7 @@ fn velocities_prints_one_evaluation_with_17_digits() {
 
 #[test]
 fn help_explains_every_command() {
-    for cmd in [
-        &["--help"][..],
-        &["run", "--help"],
-        &["velocities", "--help"],
-    ] {
+    for cmd in [&["--help"][..], &["run", "--help"], &["velocities", "--help"]] {
         let out = nadare().args(cmd).output().unwrap();
         assert!(out.status.success());
         let text = String::from_utf8(out.stdout).unwrap();
@@ -117,32 +111,16 @@ fn bad_input_gets_a_clear_error() {
     let file = "[initial]\nkind = \"file\"\npath = \"particles.csv\"\n";
     let cases: &[(&str, Option<&str>, &[&str])] = &[
         ("[fluid\nviscosity = 1", None, &["scene.toml", "line 1"]),
-        (
-            "[fluid]\nviscosty = 1.0\n",
-            None,
-            &["scene.toml", "viscosty"],
-        ),
-        (
-            "[fluid]\nviscosity = \"thick\"\n",
-            None,
-            &["scene.toml", "viscosity"],
-        ),
+        ("[fluid]\nviscosty = 1.0\n", None, &["scene.toml", "viscosty"]),
+        ("[fluid]\nviscosity = \"thick\"\n", None, &["scene.toml", "viscosity"]),
         (
             "[fluid]\nviscosity = -1.0\n",
             None,
             &["scene.toml", "fluid.viscosity", "positive"],
         ),
         ("[contact]\nstiffness = 0.0\n", None, &["contact.stiffness"]),
-        (
-            "[gravity]\nslope_deg = 90.0\n",
-            None,
-            &["gravity.slope_deg", "[0, 90)"],
-        ),
-        (
-            "[fluid]\nviscosity = nan\n",
-            None,
-            &["fluid.viscosity", "finite"],
-        ),
+        ("[gravity]\nslope_deg = 90.0\n", None, &["gravity.slope_deg", "[0, 90)"]),
+        ("[fluid]\nviscosity = nan\n", None, &["fluid.viscosity", "finite"]),
         ("[run]\nt_end = -1.0\n", None, &["run.t_end"]),
         ("[integrator]\ndt = 0.0\n", None, &["integrator.dt"]),
         (
@@ -155,22 +133,14 @@ fn bad_input_gets_a_clear_error() {
             None,
             &["hydrodynamics.mobility", "rpy, rp-paper, stokes-drag"],
         ),
-        (
-            "[scene]\nplane = \"top\"\nwall = true\n",
-            None,
-            &["scene.wall"],
-        ),
+        ("[scene]\nplane = \"top\"\nwall = true\n", None, &["scene.wall"]),
         (
             "[scene]\nplane = \"diagonal\"\n",
             None,
             &["scene.toml", "top", "side", "3d"],
         ),
         (file, None, &["particles.csv"]),
-        (
-            file,
-            Some("x,y,radius\n0,0,1e-3\n"),
-            &["particles.csv", "row 1", "`z`"],
-        ),
+        (file, Some("x,y,radius\n0,0,1e-3\n"), &["particles.csv", "row 1", "`z`"]),
         (
             file,
             Some("x,y,z,radius\n0,0,0,1e-3\n0,zero,0,1e-3\n"),
@@ -186,11 +156,7 @@ fn bad_input_gets_a_clear_error() {
             Some("x,y,z,radius\n0,0,0,inf\n"),
             &["particles.csv", "row 2", "finite"],
         ),
-        (
-            file,
-            Some("x,y,z,radius\n"),
-            &["particles.csv", "no spheres"],
-        ),
+        (file, Some("x,y,z,radius\n"), &["particles.csv", "no spheres"]),
         (
             file,
             Some("x,y,z,radius\n0,0,1e-3,1e-3\n"),
@@ -212,10 +178,7 @@ fn bad_input_gets_a_clear_error() {
         assert!(!ok, "accepted: {scene}");
         assert!(!err.contains("panicked"), "{scene}: {err}");
         for needle in *needles {
-            assert!(
-                err.contains(needle),
-                "for\n{scene}\nmessage lacks `{needle}`:\n{err}"
-            );
+            assert!(err.contains(needle), "for\n{scene}\nmessage lacks `{needle}`:\n{err}");
         }
     }
 }
@@ -228,7 +191,7 @@ fn the_embedded_demo_is_valid_and_its_front_moves_downslope() {
     scene.output_interval = 1e-4;
     let dir = tempfile::tempdir().unwrap();
     let mut fronts = vec![];
-    let report = nadare::driver::run(&scene, dir.path(), |row| fronts.push(row.front_y)).unwrap();
+    let report = nadare::driver::run(&scene, dir.path(), Default::default(), |row| fronts.push(row.front_y)).unwrap();
     assert_eq!(report.frames, 3);
     assert!(fronts[2] < fronts[0] - 1e-3, "front {fronts:?}");
 }

@@ -83,26 +83,13 @@ fn sphere_settling_on_the_slope() -> Exact {
     let (w, g, th) = (p.buoyant_weight(a), p.drag(a), p.slope_deg.to_radians());
     let z_eq = a - w * th.cos() / p.stiffness;
     let z0 = 0.9 * a;
-    let (sys, y0) = system(
-        p,
-        Plane::ThreeD,
-        true,
-        MobilityKind::Rpy,
-        &[[0.0, 0.0, z0]],
-        &[a],
-    );
+    let (sys, y0) = system(p, Plane::ThreeD, true, MobilityKind::Rpy, &[[0.0, 0.0, z0]], &[a]);
     let rate = p.stiffness / g;
     Exact {
         sys,
         y0,
         t_end: 2.0 / rate,
-        exact: Box::new(move |t| {
-            vec![
-                0.0,
-                -w * th.sin() / g * t,
-                z_eq + (z0 - z_eq) * (-rate * t).exp(),
-            ]
-        }),
+        exact: Box::new(move |t| vec![0.0, -w * th.sin() / g * t, z_eq + (z0 - z_eq) * (-rate * t).exp()]),
     }
 }
 
@@ -111,9 +98,7 @@ fn error_at_end(mut prob: Exact, integ: &mut dyn Integrator, dt: f64) -> f64 {
     let mut y = prob.y0.clone();
     let mut t = 0.0;
     while prob.t_end - t > 1e-12 * prob.t_end {
-        t += integ
-            .advance(&mut prob.sys, &mut y, dt.min(prob.t_end - t))
-            .unwrap();
+        t += integ.advance(&mut prob.sys, &mut y, dt.min(prob.t_end - t)).unwrap();
     }
     let want = (prob.exact)(prob.t_end);
     let diff: Vec<f64> = y.iter().zip(&want).map(|(a, b)| a - b).collect();
@@ -125,10 +110,7 @@ fn error_at_end(mut prob: Exact, integ: &mut dyn Integrator, dt: f64) -> f64 {
 #[apply(every_integrator)]
 fn observed_order_is_the_declared_order(#[case] name: &str) {
     let spec = integrators::find(name).unwrap();
-    for problem in [
-        separating_pair as fn() -> Exact,
-        sphere_settling_on_the_slope,
-    ] {
+    for problem in [separating_pair as fn() -> Exact, sphere_settling_on_the_slope] {
         let t_end = problem().t_end;
         let errors: Vec<f64> = [16.0, 32.0, 64.0]
             .iter()
@@ -183,9 +165,9 @@ fn elastic_energy_is_monotone(#[case] name: &str) {
     let pos: Vec<[f64; 3]> = (0..8)
         .map(|k| {
             [
-                1.8 * a * (k % 2) as f64,
-                1.8 * a * ((k / 2) % 2) as f64,
-                1.8 * a * (k / 4) as f64,
+                1.9 * a * (k % 2) as f64,
+                1.9 * a * ((k / 2) % 2) as f64,
+                1.9 * a * (k / 4) as f64,
             ]
         })
         .collect();

@@ -14,9 +14,7 @@ use std::path::{Path, PathBuf};
 const RTOL: f64 = 1e-9;
 
 fn golden_dir(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/golden")
-        .join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden").join(name)
 }
 
 /// Frames of a LAMMPS dump as (time, rows of the 11 numeric columns).
@@ -35,10 +33,7 @@ fn read_dump(path: &Path) -> Vec<(f64, Vec<Vec<f64>>)> {
         for _ in 0..3 {
             lines.next();
         }
-        assert_eq!(
-            lines.next(),
-            Some("ITEM: ATOMS id type radius x y z vx vy vz fx fy fz")
-        );
+        assert_eq!(lines.next(), Some("ITEM: ATOMS id type radius x y z vx vy vz fx fy fz"));
         let rows = (0..n)
             .map(|_| {
                 lines
@@ -77,7 +72,7 @@ fn golden(name: &str) {
     let dir = golden_dir(name);
     let scene = Scene::from_file(&dir.join("scene.toml")).unwrap();
     let out = tempfile::tempdir().unwrap();
-    let report = driver::run(&scene, out.path(), |_| {}).unwrap();
+    let report = driver::run(&scene, out.path(), Default::default(), |_| {}).unwrap();
     let frames = read_dump(&out.path().join("trajectory.lammpstrj"));
     assert_eq!(frames.len(), report.frames);
 

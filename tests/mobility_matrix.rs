@@ -53,9 +53,7 @@ fn rpy_and_stokes_drag_are_spd_for_random_overlapping_polydisperse_configuration
         }
         ok
     }
-    QuickCheck::new()
-        .tests(300)
-        .quickcheck(prop as fn(u64) -> bool);
+    QuickCheck::new().tests(300).quickcheck(prop as fn(u64) -> bool);
 }
 
 #[test]
@@ -65,19 +63,11 @@ fn the_random_configurations_do_overlap() {
         let (c, r) = config(seed, 3);
         let n = r.len();
         let any = (0..n).any(|i| {
-            (0..i).any(|j| {
-                (0..3)
-                    .map(|d| (c[d * n + i] - c[d * n + j]).powi(2))
-                    .sum::<f64>()
-                    < (r[i] + r[j]).powi(2)
-            })
+            (0..i).any(|j| (0..3).map(|d| (c[d * n + i] - c[d * n + j]).powi(2)).sum::<f64>() < (r[i] + r[j]).powi(2))
         });
         overlapping += any as usize;
     }
-    assert!(
-        overlapping >= 90,
-        "only {overlapping} of 100 configurations overlap"
-    );
+    assert!(overlapping >= 90, "only {overlapping} of 100 configurations overlap");
 }
 
 #[test]
@@ -105,9 +95,7 @@ fn packed_product_equals_the_dense_matrix_product() {
                 let (coords, radius) = config(seed, dims);
                 let n = radius.len();
                 let mut rng = ChaCha8Rng::seed_from_u64(seed + 1000);
-                let f: Vec<f64> = (0..dims * n)
-                    .map(|_| rng.random_range(-1e-6..1e-6))
-                    .collect();
+                let f: Vec<f64> = (0..dims * n).map(|_| rng.random_range(-1e-6..1e-6)).collect();
                 let mut v = vec![0.0; dims * n];
                 Mobility::new(kind, MU).apply(dims, &radius, &coords, &f, &mut v);
                 let m = dense::matrix(kind, MU, dims, &radius, &coords);

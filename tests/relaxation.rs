@@ -18,11 +18,7 @@ fn cluster(plane: Plane) -> (Vec<[f64; 3]>, Vec<f64>) {
     let a = 1e-3;
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let mut pos = vec![];
-    let (nx, nz) = if plane == Plane::ThreeD {
-        (3, 3)
-    } else {
-        (5, 1)
-    };
+    let (nx, nz) = if plane == Plane::ThreeD { (3, 3) } else { (5, 1) };
     for i in 0..nx {
         for j in 0..nx {
             for k in 0..nz {
@@ -37,9 +33,7 @@ fn cluster(plane: Plane) -> (Vec<[f64; 3]>, Vec<f64>) {
             }
         }
     }
-    let radius = (0..pos.len())
-        .map(|_| a * rng.random_range(0.9..1.1))
-        .collect();
+    let radius = (0..pos.len()).map(|_| a * rng.random_range(0.9..1.1)).collect();
     (pos, radius)
 }
 
@@ -69,10 +63,7 @@ fn elastic_energy_never_increases_and_falls_twelve_orders() {
                     last = e;
                 });
                 let label = format!("{} {plane:?} {kind:?}", spec.name);
-                assert!(
-                    worst_rise <= 0.0,
-                    "{label}: energy rose by {worst_rise:e} of E0"
-                );
+                assert!(worst_rise <= 0.0, "{label}: energy rose by {worst_rise:e} of E0");
                 assert!(
                     last <= 1e-12 * e0,
                     "{label}: E/E0 = {:e} after {} steps",

@@ -28,19 +28,9 @@ fn sedimenting_cloud_mean_speed_matches_the_dilute_drop_law() {
     let want = 1.0 + 1.2 * n as f64 * a / cloud_radius;
     let got = mean / u0;
     eprintln!("U/U0 = {got:.4}, dilute theory {want:.4}");
-    assert!(
-        rel_err(got, want) <= 0.03,
-        "U/U0 = {got}, dilute theory {want}"
-    );
+    assert!(rel_err(got, want) <= 0.03, "U/U0 = {got}, dilute theory {want}");
     // Without hydrodynamic interaction the cloud is no faster than one sphere.
-    let (mut drag, y) = system(
-        p,
-        Plane::ThreeD,
-        false,
-        MobilityKind::StokesDrag,
-        &pos,
-        &radius,
-    );
+    let (mut drag, y) = system(p, Plane::ThreeD, false, MobilityKind::StokesDrag, &pos, &radius);
     drag.velocity(&y, &mut v);
     let lone: f64 = (0..n)
         .map(|i| (0..3).map(|d| v[d * n + i] * g[d]).sum::<f64>())

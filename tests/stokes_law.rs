@@ -21,16 +21,8 @@ fn one_sphere_settles_at_the_stokes_speed_in_every_plane_and_mobility() {
     // Expected full 3D velocity per plane; the wall is far below.
     let cases = [
         (Plane::Top, [0.0, 0.0, 0.0], [0.0, -u * th.sin(), 0.0]),
-        (
-            Plane::Side,
-            [0.0, 0.2, 0.5],
-            [0.0, -u * th.sin(), -u * th.cos()],
-        ),
-        (
-            Plane::ThreeD,
-            [0.1, 0.2, 0.5],
-            [0.0, -u * th.sin(), -u * th.cos()],
-        ),
+        (Plane::Side, [0.0, 0.2, 0.5], [0.0, -u * th.sin(), -u * th.cos()]),
+        (Plane::ThreeD, [0.1, 0.2, 0.5], [0.0, -u * th.sin(), -u * th.cos()]),
     ];
     for kind in MobilityKind::ALL {
         for (plane, pos, want) in cases {
@@ -50,14 +42,7 @@ fn one_sphere_settles_at_the_stokes_speed_in_every_plane_and_mobility() {
         }
     }
     // The 3D speed is the full Stokes speed.
-    let (mut sys, y) = system(
-        p,
-        Plane::ThreeD,
-        false,
-        MobilityKind::Rpy,
-        &[[0.0; 3]],
-        &[a],
-    );
+    let (mut sys, y) = system(p, Plane::ThreeD, false, MobilityKind::Rpy, &[[0.0; 3]], &[a]);
     let mut v = vec![0.0; 3];
     sys.velocity(&y, &mut v);
     let speed = v.iter().map(|c| c * c).sum::<f64>().sqrt();

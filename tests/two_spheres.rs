@@ -70,8 +70,7 @@ fn pair_velocities_match_the_closed_form_in_all_three_branches() {
             for (i, (ai, fo)) in [(a1, 1), (a2, 0)].into_iter().enumerate() {
                 let fn_dot: f64 = (0..3).map(|d| n[d] * f[fo][d]).sum();
                 for d in 0..3 {
-                    let want =
-                        f[i][d] / (6.0 * PI * MU * ai) + c_iso * f[fo][d] + c_rr * fn_dot * n[d];
+                    let want = f[i][d] / (6.0 * PI * MU * ai) + c_iso * f[fo][d] + c_rr * fn_dot * n[d];
                     let got = v[d * 2 + i];
                     let scale = 1e-6 / (6.0 * PI * MU * a1.min(a2));
                     assert!(
@@ -83,10 +82,7 @@ fn pair_velocities_match_the_closed_form_in_all_three_branches() {
             }
         }
     }
-    assert!(
-        branches.iter().all(|&b| b > 5),
-        "every branch exercised: {branches:?}"
-    );
+    assert!(branches.iter().all(|&b| b > 5), "every branch exercised: {branches:?}");
 }
 
 /// The tensor is continuous where the branches meet.
@@ -101,14 +97,8 @@ fn rpy_is_continuous_across_branches() {
             let (al, bl) = nadare::mobility::kernels::rpy(a1, a2, lo * lo);
             let (ah, bh) = nadare::mobility::kernels::rpy(a1, a2, hi * hi);
             let scale = 1.0 / (6.0 * PI * a1.min(a2));
-            assert!(
-                (al - ah).abs() / scale < 1e-7,
-                "iso at r = {r}: {al} vs {ah}"
-            );
-            assert!(
-                (bl * lo * lo - bh * hi * hi).abs() / scale < 1e-7,
-                "rr at r = {r}"
-            );
+            assert!((al - ah).abs() / scale < 1e-7, "iso at r = {r}: {al} vs {ah}");
+            assert!((bl * lo * lo - bh * hi * hi).abs() / scale < 1e-7, "rr at r = {r}");
         }
     }
 }
@@ -165,11 +155,7 @@ fn rpy_speed(x: f64, along: bool) -> f64 {
 /// centres and about +3 % broadside at contact.
 #[test]
 fn docs_table_of_rpy_against_exact_hydrodynamics_is_current() {
-    let doc = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/docs/hydrodynamics.md"
-    ))
-    .unwrap();
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/hydrodynamics.md")).unwrap();
     let rows: Vec<Vec<f64>> = doc
         .lines()
         .skip_while(|l| !l.starts_with("| r/a"))
@@ -177,20 +163,13 @@ fn docs_table_of_rpy_against_exact_hydrodynamics_is_current() {
         .take_while(|l| l.starts_with('|'))
         .map(|l| {
             l.split('|')
-                .filter_map(|c| {
-                    c.trim()
-                        .trim_end_matches('%')
-                        .trim_start_matches('+')
-                        .parse()
-                        .ok()
-                })
+                .filter_map(|c| c.trim().trim_end_matches('%').trim_start_matches('+').parse().ok())
                 .collect()
         })
         .collect();
     assert!(rows.len() >= 7, "table rows: {}", rows.len());
     for row in &rows {
-        let [x, exact_along, rpy_along, dev_along, exact_broad, rpy_broad, dev_broad] = row[..]
-        else {
+        let [x, exact_along, rpy_along, dev_along, exact_broad, rpy_broad, dev_broad] = row[..] else {
             panic!("row {row:?}")
         };
         assert!(
@@ -198,10 +177,7 @@ fn docs_table_of_rpy_against_exact_hydrodynamics_is_current() {
             "along at {x}: {} vs {rpy_along}",
             rpy_speed(x, true)
         );
-        assert!(
-            (rpy_speed(x, false) - rpy_broad).abs() <= 5e-5,
-            "broadside at {x}"
-        );
+        assert!((rpy_speed(x, false) - rpy_broad).abs() <= 5e-5, "broadside at {x}");
         assert!((100.0 * (rpy_along / exact_along - 1.0) - dev_along).abs() <= 0.051);
         assert!((100.0 * (rpy_broad / exact_broad - 1.0) - dev_broad).abs() <= 0.051);
     }
@@ -209,8 +185,5 @@ fn docs_table_of_rpy_against_exact_hydrodynamics_is_current() {
     let along = rpy_speed(contact[0], true) / contact[1] - 1.0;
     let broad = rpy_speed(contact[0], false) / contact[4] - 1.0;
     assert!((along - 0.048).abs() < 0.001, "along at contact {along}");
-    assert!(
-        (broad - 0.030).abs() < 0.002,
-        "broadside at contact {broad}"
-    );
+    assert!((broad - 0.030).abs() < 0.002, "broadside at contact {broad}");
 }

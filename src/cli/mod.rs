@@ -3,7 +3,7 @@
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use nadare::driver::{self, Simulation};
+use nadare::driver::{self, RunOptions, RunReport, Simulation, INITIAL_OVERLAP_LIMIT};
 use nadare::integrators::REGISTRY;
 use nadare::io::tables;
 use nadare::scenes::Scene;
@@ -37,6 +37,21 @@ enum Command {
         /// Output folder (created if missing).
         #[arg(long, default_value = "out", value_name = "DIR")]
         out: PathBuf,
+        /// Run even if the initial spheres overlap by more than 1 % of a radius.
+        #[arg(long)]
+        allow_overlap: bool,
+        /// Write DIR/checkpoint.bin every N frames, atomically (0: never).
+        /// `nadare resume DIR` continues from it.
+        #[arg(long, default_value_t = 1, value_name = "N")]
+        checkpoint_every: u64,
+    },
+    /// Continue a stopped run from its last checkpoint.
+    ///
+    /// The output files are cut back to that checkpoint, so the finished
+    /// trajectory is identical, bit for bit, to a run that never stopped.
+    Resume {
+        /// The run's output folder.
+        dir: PathBuf,
     },
     /// Evaluate forces and velocities once, at the initial configuration.
     ///
@@ -62,7 +77,29 @@ pub fn main() -> Result<()> {
             .context("setting up the thread pool")?;
     }
     match cli.command {
-        Command::Run { scene, out } => run(scene.as_deref(), &out),
+        Command::Run {
+            scene,
+            out,
+            allow_overlap,
+            checkpoint_every,
+        } => run(
+            scene.as_deref(),
+            &out,
+            RunOptions {
+                allow_overlap,
+                checkpoint_every,
+            },
+        ),
+        Command::Resume { dir } => {
+            let started = Instant::now();
+            let bar = progress_bar();
+            let report = driver::resume(&dir, |row| {
+                bar.set_message(format!("t = {:.3e} s, dt = {:.2e} s", row.time, row.dt));
+            })?;
+            bar.finish_and_clear();
+            report_run(&report, started, &dir);
+            Ok(())
+        }
         Command::Velocities { scene, out } => velocities(&scene, out.as_deref()),
         Command::Integrators => {
             for s in REGISTRY {
@@ -74,13 +111,44 @@ pub fn main() -> Result<()> {
 }
 
 fn load(scene: Option<&Path>) -> Result<Scene> {
-    Ok(match scene {
+    let scene = match scene {
         Some(path) => Scene::from_file(path)?,
         None => Scene::demo(),
-    })
+    };
+    for w in &scene.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(scene)
 }
 
-fn run(scene: Option<&Path>, out: &Path) -> Result<()> {
+/// A progress bar on a terminal, hidden otherwise.
+fn progress_bar() -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
+    if std::io::stderr().is_terminal() {
+        bar.set_draw_target(ProgressDrawTarget::stderr());
+    }
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} [{elapsed_precise}, eta {eta}]")
+            .expect("valid template"),
+    );
+    bar
+}
+
+fn report_run(report: &RunReport, started: Instant, out: &Path) {
+    let s = report.stats;
+    println!(
+        "{} frames, {} steps, {} rejected, {} evaluations in {:.2} s; front y = {:.6e} m; output in {}",
+        report.frames,
+        s.steps,
+        s.rejected,
+        s.evaluations,
+        started.elapsed().as_secs_f64(),
+        report.last.front_y,
+        out.display()
+    );
+}
+
+fn run(scene: Option<&Path>, out: &Path, opts: RunOptions) -> Result<()> {
     let scene = load(scene)?;
     let a = scene.initial.radius.iter().sum::<f64>() / scene.initial.len() as f64;
     eprintln!(
@@ -93,50 +161,29 @@ fn run(scene: Option<&Path>, out: &Path) -> Result<()> {
         scene.t_end,
         scene.physics.alpha(a),
     );
-    let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
-    if std::io::stderr().is_terminal() {
-        bar.set_draw_target(ProgressDrawTarget::stderr());
-    }
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} [{elapsed_precise}, eta {eta}]")
-            .expect("valid template"),
-    );
+    let bar = progress_bar();
     let started = Instant::now();
-    let report = driver::run(&scene, out, |row| {
+    let report = driver::run(&scene, out, opts, |row| {
         bar.set_position((1000.0 * row.time / scene.t_end) as u64);
         bar.set_message(format!("t = {:.3e} s, dt = {:.2e} s", row.time, row.dt));
     })?;
     bar.finish_and_clear();
-    let s = report.stats;
-    println!(
-        "{} frames, {} steps, {} rejected, {} evaluations in {:.2} s; front y = {:.6e} m; output in {}",
-        report.frames,
-        s.steps,
-        s.rejected,
-        s.evaluations,
-        started.elapsed().as_secs_f64(),
-        report.last.front_y,
-        out.display()
-    );
+    report_run(&report, started, out);
     Ok(())
 }
 
 fn velocities(scene: &Path, out: Option<&Path>) -> Result<()> {
     let scene = load(Some(scene))?;
+    let overlap = scene.initial_overlap();
+    if overlap > INITIAL_OVERLAP_LIMIT {
+        eprintln!("warning: the spheres overlap by up to {overlap:.3} radii; evaluating them anyway");
+    }
     let mut sim = Simulation::new(&scene);
     let obs = sim.observe();
     let mut text = Vec::new();
-    tables::write_velocities(
-        &mut text,
-        &sim.system.radius,
-        &obs.position,
-        &obs.force,
-        &obs.velocity,
-    )?;
+    tables::write_velocities(&mut text, &sim.system.radius, &obs.position, &obs.force, &obs.velocity)?;
     match out {
-        Some(path) => {
-            std::fs::write(path, &text).with_context(|| format!("writing {}", path.display()))?
-        }
+        Some(path) => std::fs::write(path, &text).with_context(|| format!("writing {}", path.display()))?,
         None => std::io::stdout().write_all(&text)?,
     }
     Ok(())

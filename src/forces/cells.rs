@@ -67,8 +67,7 @@ impl CellList {
         let key = |c: [u64; 3]| c[0] + ncell[0] * (c[1] + ncell[1] * c[2]);
 
         self.keyed.clear();
-        self.keyed
-            .extend((0..n).map(|i| (key(cell_of(i)), i as u32)));
+        self.keyed.extend((0..n).map(|i| (key(cell_of(i)), i as u32)));
         self.keyed.sort_unstable();
         self.cell_keys.clear();
         self.cell_start.clear();
@@ -143,11 +142,7 @@ const OFFSETS_3D: [[i64; 3]; 27] = {
     let mut o = [[0i64; 3]; 27];
     let mut k = 0;
     while k < 27 {
-        o[k] = [
-            (k % 3) as i64 - 1,
-            ((k / 3) % 3) as i64 - 1,
-            (k / 9) as i64 - 1,
-        ];
+        o[k] = [(k % 3) as i64 - 1, ((k / 3) % 3) as i64 - 1, (k / 9) as i64 - 1];
         k += 1;
     }
     o
@@ -164,9 +159,7 @@ mod tests {
         let mut v = vec![];
         for i in 0..n {
             for j in i + 1..n {
-                let r2: f64 = (0..dims)
-                    .map(|d| (coords[d * n + i] - coords[d * n + j]).powi(2))
-                    .sum();
+                let r2: f64 = (0..dims).map(|d| (coords[d * n + i] - coords[d * n + j]).powi(2)).sum();
                 if r2 < (radius[i] + radius[j]).powi(2) {
                     v.push((i as u32, j as u32));
                 }

@@ -33,6 +33,9 @@ pub struct ForceField {
     gravity: Vec<f64>,
     cells: CellList,
     pairs: Vec<Pair>,
+    /// The coordinates `pairs` was found for: a state checked by
+    /// [`ForceField::max_overlap`] and then evaluated is searched once.
+    pairs_at: Vec<f64>,
 }
 
 impl ForceField {
@@ -56,12 +59,44 @@ impl ForceField {
             gravity,
             cells: CellList::default(),
             pairs: Vec::new(),
+            pairs_at: Vec::new(),
         }
     }
 
     /// The contacts found by the last call to `evaluate`.
     pub fn pairs(&self) -> &[Pair] {
         &self.pairs
+    }
+
+    fn find_pairs(&mut self, radius: &[f64], coords: &[f64]) {
+        if self.pairs_at != coords {
+            self.cells.contacts(self.dims, coords, radius, &mut self.pairs);
+            self.pairs_at.clear();
+            self.pairs_at.extend_from_slice(coords);
+        }
+    }
+
+    /// Largest overlap ratio at `coords` (sphere pairs and slope), infinite
+    /// when a coordinate is not finite.
+    pub fn max_overlap(&mut self, radius: &[f64], coords: &[f64]) -> f64 {
+        if !coords.iter().all(|c| c.is_finite()) {
+            return f64::INFINITY;
+        }
+        self.find_pairs(radius, coords);
+        let n = radius.len();
+        let dims = self.dims;
+        let mut worst: f64 = 0.0;
+        for p in &self.pairs {
+            let (i, j) = (p.i as usize, p.j as usize);
+            let r2: f64 = (0..dims).map(|d| (coords[d * n + i] - coords[d * n + j]).powi(2)).sum();
+            worst = worst.max((radius[i] + radius[j] - r2.sqrt()) / radius[i].min(radius[j]));
+        }
+        if let Some(zs) = self.wall_slot {
+            for i in 0..n {
+                worst = worst.max((radius[i] - coords[zs * n + i]) / radius[i]);
+            }
+        }
+        worst
     }
 
     /// Total force on every sphere at `coords`, written to `out` (packed).
@@ -72,7 +107,7 @@ impl ForceField {
         let mut stats = ContactStats::default();
         let k = self.stiffness;
 
-        self.cells.contacts(dims, coords, radius, &mut self.pairs);
+        self.find_pairs(radius, coords);
         stats.pair_contacts = self.pairs.len();
         for p in &self.pairs {
             let (i, j) = (p.i as usize, p.j as usize);
@@ -85,9 +120,7 @@ impl ForceField {
             let r = r2.sqrt();
             let overlap = radius[i] + radius[j] - r;
             stats.elastic_energy += 0.5 * k * overlap * overlap;
-            stats.max_overlap_ratio = stats
-                .max_overlap_ratio
-                .max(overlap / radius[i].min(radius[j]));
+            stats.max_overlap_ratio = stats.max_overlap_ratio.max(overlap / radius[i].min(radius[j]));
             // Coincident centres have no contact normal: no force, rather than NaN.
             if r > 0.0 {
                 let s = k * overlap / r;

@@ -4,7 +4,7 @@
 //! `tolerance`. The third-order solution is propagated (local extrapolation)
 //! and its last stage is reused as the next step's first (FSAL).
 
-use super::{combine, Integrator, Problem, Settings, Spec, Stats};
+use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats};
 use crate::error::{Error, Result};
 
 pub const SPEC: Spec = Spec {
@@ -77,7 +77,7 @@ impl Integrator for Adaptive {
                 h,
                 &[(2.0 / 9.0, k1), (1.0 / 3.0, k2), (4.0 / 9.0, k3)],
             );
-            p.velocity(&self.stage, k4);
+            let fault = p.velocity(&self.stage, k4);
             self.stats.evaluations += 3;
             // Difference of the 3rd- and 2nd-order solutions.
             combine(
@@ -92,7 +92,9 @@ impl Integrator for Adaptive {
                 ],
             );
             let err = p.error_norm(&self.err) / self.tolerance;
-            let finite = err.is_finite() && self.stage.iter().all(|v| v.is_finite());
+            // An unphysical result (too deep an overlap, or not finite) is
+            // rejected like an inaccurate one, but shrinks the step hard.
+            let finite = err.is_finite() && fault <= p.fault_limit();
             if finite && err <= 1.0 {
                 y.copy_from_slice(&self.stage);
                 self.k.swap(0, 3);
@@ -106,11 +108,7 @@ impl Integrator for Adaptive {
                 let proposal = h * fac;
                 // A step cut short to land on an output time says nothing
                 // against the longer step the controller wanted.
-                self.h = if truncated {
-                    proposal.max(self.h)
-                } else {
-                    proposal
-                };
+                self.h = if truncated { proposal.max(self.h) } else { proposal };
                 self.err_prev = e.max(1e-4);
                 self.rejected_last = false;
                 self.stats.steps += 1;
@@ -136,5 +134,34 @@ impl Integrator for Adaptive {
 
     fn stats(&self) -> Stats {
         self.stats
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        let mut vectors = vec![];
+        if let Some(y) = &self.fsal_state {
+            vectors = vec![y.clone(), self.k[0].clone()];
+        }
+        Snapshot {
+            stats: self.stats,
+            scalars: vec![self.h, self.err_prev, if self.rejected_last { 1.0 } else { 0.0 }],
+            vectors,
+        }
+    }
+
+    fn restore(&mut self, s: &Snapshot) -> Result<()> {
+        let (&[h, err_prev, rejected], 0 | 2) = (&s.scalars[..], s.vectors.len()) else {
+            return Err(Error::Runtime(
+                "the checkpoint does not hold an adaptive integrator's state".into(),
+            ));
+        };
+        self.stats = s.stats;
+        self.h = h;
+        self.err_prev = err_prev;
+        self.rejected_last = rejected != 0.0;
+        self.fsal_state = s.vectors.first().cloned();
+        if let Some(k1) = s.vectors.get(1) {
+            self.k[0] = k1.clone();
+        }
+        Ok(())
     }
 }

@@ -1,6 +1,6 @@
 //! Forward Euler: y += h f(y). First order, one evaluation per step.
 
-use super::{non_finite, Integrator, Problem, Spec, Stats};
+use super::{check_fixed_step, stats_only, Integrator, Problem, Snapshot, Spec, Stats};
 use crate::error::Result;
 
 pub const SPEC: Spec = Spec {
@@ -12,6 +12,7 @@ pub const SPEC: Spec = Spec {
         Box::new(Euler {
             dt: s.dt,
             v: Vec::new(),
+            next: Vec::new(),
             stats: Stats::default(),
         })
     },
@@ -20,6 +21,7 @@ pub const SPEC: Spec = Spec {
 pub struct Euler {
     dt: f64,
     v: Vec<f64>,
+    next: Vec<f64>,
     stats: Stats,
 }
 
@@ -27,19 +29,28 @@ impl Integrator for Euler {
     fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64> {
         let h = self.dt.min(h_max);
         self.v.resize(y.len(), 0.0);
+        self.next.resize(y.len(), 0.0);
         p.velocity(y, &mut self.v);
         self.stats.evaluations += 1;
-        if self.v.iter().any(|v| !v.is_finite()) {
-            return Err(non_finite(h));
+        for ((n, yi), vi) in self.next.iter_mut().zip(y.iter()).zip(&self.v) {
+            *n = yi + h * vi;
         }
-        for (yi, vi) in y.iter_mut().zip(&self.v) {
-            *yi += h * vi;
-        }
+        check_fixed_step(p, &self.next, h)?;
+        y.copy_from_slice(&self.next);
         self.stats.steps += 1;
         Ok(h)
     }
 
     fn stats(&self) -> Stats {
         self.stats
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        stats_only(self.stats)
+    }
+
+    fn restore(&mut self, s: &Snapshot) -> Result<()> {
+        self.stats = s.stats;
+        Ok(())
     }
 }

@@ -1,6 +1,6 @@
 //! Heun's method (explicit trapezoid): second order, two evaluations per step.
 
-use super::{combine, non_finite, Integrator, Problem, Settings, Spec, Stats};
+use super::{check_fixed_step, combine, stats_only, Integrator, Problem, Settings, Snapshot, Spec, Stats};
 use crate::error::Result;
 
 pub const SPEC: Spec = Spec {
@@ -38,15 +38,8 @@ impl Integrator for Heun {
         combine(&mut self.stage, Some(y), h, &[(1.0, &self.k1)]);
         p.velocity(&self.stage, &mut self.k2);
         self.stats.evaluations += 2;
-        combine(
-            &mut self.stage,
-            Some(y),
-            h,
-            &[(0.5, &self.k1), (0.5, &self.k2)],
-        );
-        if self.stage.iter().any(|v| !v.is_finite()) {
-            return Err(non_finite(h));
-        }
+        combine(&mut self.stage, Some(y), h, &[(0.5, &self.k1), (0.5, &self.k2)]);
+        check_fixed_step(p, &self.stage, h)?;
         y.copy_from_slice(&self.stage);
         self.stats.steps += 1;
         Ok(h)
@@ -54,5 +47,14 @@ impl Integrator for Heun {
 
     fn stats(&self) -> Stats {
         self.stats
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        stats_only(self.stats)
+    }
+
+    fn restore(&mut self, s: &Snapshot) -> Result<()> {
+        self.stats = s.stats;
+        Ok(())
     }
 }

@@ -17,11 +17,28 @@ use crate::error::{Error, Result};
 pub trait Problem {
     /// Length of the state vector.
     fn dim(&self) -> usize;
-    /// v = f(y).
-    fn velocity(&mut self, y: &[f64], v: &mut [f64]);
+    /// v = f(y). Returns the fault measure of `y` (see [`Problem::fault`]),
+    /// found on the way at no extra cost.
+    fn velocity(&mut self, y: &[f64], v: &mut [f64]) -> f64;
     /// Size of an error vector (a displacement), in the problem's natural
     /// unit: for spheres, the largest per-sphere error over its radius.
     fn error_norm(&self, e: &[f64]) -> f64;
+    /// How unphysical a state is: for spheres, the largest overlap over the
+    /// radius; infinite for a non-finite state.
+    fn fault(&mut self, y: &[f64]) -> f64;
+    /// States whose fault measure exceeds this are refused.
+    fn fault_limit(&self) -> f64;
+    /// A fixed step expected to be stable, offered when a step was not.
+    fn safe_step(&self) -> f64;
+}
+
+/// Internal state a checkpoint keeps, so that a resumed run continues bit
+/// for bit as if never stopped.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Snapshot {
+    pub stats: Stats,
+    pub scalars: Vec<f64>,
+    pub vectors: Vec<Vec<f64>>,
 }
 
 /// Counts an integrator keeps; pinned by the golden tests.
@@ -46,6 +63,9 @@ pub struct Settings {
 pub trait Integrator: Send {
     fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64>;
     fn stats(&self) -> Stats;
+    fn snapshot(&self) -> Snapshot;
+    /// Restores a snapshot taken from an integrator of the same kind.
+    fn restore(&mut self, s: &Snapshot) -> Result<()>;
 }
 
 /// What the registry knows of an integrator.
@@ -70,18 +90,11 @@ pub static REGISTRY: &[Spec] = &[euler::SPEC, heun::SPEC, adaptive::SPEC];
 
 /// Looks an integrator up by name; the error lists the valid names.
 pub fn find(name: &str) -> Result<&'static Spec> {
-    REGISTRY
-        .iter()
-        .find(|s| s.name == name)
-        .ok_or_else(|| Error::Unknown {
-            what: "integrator",
-            name: name.to_string(),
-            valid: REGISTRY
-                .iter()
-                .map(|s| s.name)
-                .collect::<Vec<_>>()
-                .join(", "),
-        })
+    REGISTRY.iter().find(|s| s.name == name).ok_or_else(|| Error::Unknown {
+        what: "integrator",
+        name: name.to_string(),
+        valid: REGISTRY.iter().map(|s| s.name).collect::<Vec<_>>().join(", "),
+    })
 }
 
 /// out = y + h * sum_k c_k v_k (y = 0 when `None`).
@@ -95,9 +108,28 @@ fn combine(out: &mut [f64], y: Option<&[f64]>, h: f64, terms: &[(f64, &[f64])]) 
     }
 }
 
-/// The error a fixed-step integrator returns for a non-finite state.
-fn non_finite(h: f64) -> Error {
-    Error::Runtime(format!(
-        "the state became non-finite in a step of dt = {h:e} s: the step is above the stability limit; try a smaller dt or the adaptive integrator"
-    ))
+/// Refuses a fixed step whose result `candidate` is unphysical.
+fn check_fixed_step(p: &mut dyn Problem, candidate: &[f64], h: f64) -> Result<()> {
+    let fault = p.fault(candidate);
+    let limit = p.fault_limit();
+    if fault <= limit {
+        return Ok(());
+    }
+    let what = if fault.is_finite() {
+        format!("an overlap of {fault:.3} radii (limit {limit})")
+    } else {
+        "a non-finite state".to_string()
+    };
+    Err(Error::Runtime(format!(
+        "a step of dt = {h:e} s gave {what}: dt is above the stability limit; a safe dt is {:.3e} s, or use the adaptive integrator",
+        p.safe_step().min(0.25 * h)
+    )))
+}
+
+/// Snapshot of an integrator whose only state is its counts.
+fn stats_only(stats: Stats) -> Snapshot {
+    Snapshot {
+        stats,
+        ..Snapshot::default()
+    }
 }

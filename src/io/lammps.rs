@@ -27,18 +27,8 @@ pub fn write_frame(out: &mut impl Write, f: &Frame) -> std::io::Result<()> {
     )?;
     writeln!(out, "ITEM: BOX BOUNDS ff ff ff")?;
     for d in 0..3 {
-        let lo = f
-            .position
-            .iter()
-            .map(|p| p[d])
-            .fold(f64::INFINITY, f64::min)
-            - a_max;
-        let hi = f
-            .position
-            .iter()
-            .map(|p| p[d])
-            .fold(f64::NEG_INFINITY, f64::max)
-            + a_max;
+        let lo = f.position.iter().map(|p| p[d]).fold(f64::INFINITY, f64::min) - a_max;
+        let hi = f.position.iter().map(|p| p[d]).fold(f64::NEG_INFINITY, f64::max) + a_max;
         writeln!(out, "{} {}", fmt17(lo), fmt17(hi))?;
     }
     writeln!(out, "ITEM: ATOMS id type radius x y z vx vy vz fx fy fz")?;

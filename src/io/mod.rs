@@ -1,6 +1,7 @@
 //! Reading particle files and writing what a run produces: LAMMPS dump
 //! trajectories (OVITO reads them), CSV tables.
 
+pub mod checkpoint;
 pub mod lammps;
 pub mod particles;
 pub mod tables;

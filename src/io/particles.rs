@@ -20,21 +20,14 @@ pub fn parse(input: impl std::io::Read, path: &Path) -> Result<(Vec<[f64; 3]>, V
         row,
         message,
     };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_reader(input);
-    let header = reader
-        .headers()
-        .map_err(|e| row_err(1, e.to_string()))?
-        .clone();
+    let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(input);
+    let header = reader.headers().map_err(|e| row_err(1, e.to_string()))?.clone();
     let mut index = [0usize; 4];
     for (k, name) in COLUMNS.iter().enumerate() {
-        index[k] = header.iter().position(|h| h == *name).ok_or_else(|| {
-            row_err(
-                1,
-                format!("missing column `{name}` (need {})", COLUMNS.join(",")),
-            )
-        })?;
+        index[k] = header
+            .iter()
+            .position(|h| h == *name)
+            .ok_or_else(|| row_err(1, format!("missing column `{name}` (need {})", COLUMNS.join(","))))?;
     }
     let mut positions = Vec::new();
     let mut radius = Vec::new();
@@ -55,10 +48,7 @@ pub fn parse(input: impl std::io::Read, path: &Path) -> Result<(Vec<[f64; 3]>, V
             v[k] = x;
         }
         if v[3] <= 0.0 {
-            return Err(row_err(
-                row,
-                format!("radius must be positive, got {}", v[3]),
-            ));
+            return Err(row_err(row, format!("radius must be positive, got {}", v[3])));
         }
         positions.push([v[0], v[1], v[2]]);
         radius.push(v[3]);

@@ -27,11 +27,7 @@ pub fn write_summary_row(out: &mut impl Write, s: &Summary) -> std::io::Result<(
 }
 
 /// `id,x,y,z,radius`: readable again as a particle file.
-pub fn write_positions(
-    out: &mut impl Write,
-    radius: &[f64],
-    position: &[[f64; 3]],
-) -> std::io::Result<()> {
+pub fn write_positions(out: &mut impl Write, radius: &[f64], position: &[[f64; 3]]) -> std::io::Result<()> {
     writeln!(out, "id,x,y,z,radius")?;
     for (i, (p, a)) in position.iter().zip(radius).enumerate() {
         writeln!(

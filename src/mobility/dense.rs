@@ -7,13 +7,7 @@ use std::f64::consts::PI;
 
 /// Dense mobility matrix for `dims` packed coordinates per sphere, indexed
 /// `dims * i + d` (sphere-major, unlike the packed state).
-pub fn matrix(
-    kind: MobilityKind,
-    viscosity: f64,
-    dims: usize,
-    radius: &[f64],
-    coords: &[f64],
-) -> DMatrix<f64> {
+pub fn matrix(kind: MobilityKind, viscosity: f64, dims: usize, radius: &[f64], coords: &[f64]) -> DMatrix<f64> {
     let n = radius.len();
     let mut m = DMatrix::zeros(dims * n, dims * n);
     for i in 0..n {
@@ -24,9 +18,7 @@ pub fn matrix(
             if i == j {
                 continue;
             }
-            let dx: Vec<f64> = (0..dims)
-                .map(|d| coords[d * n + i] - coords[d * n + j])
-                .collect();
+            let dx: Vec<f64> = (0..dims).map(|d| coords[d * n + i] - coords[d * n + j]).collect();
             let r2: f64 = dx.iter().map(|v| v * v).sum();
             if let Some((a, b)) = kind.pair(radius[i], radius[j], r2) {
                 for p in 0..dims {

@@ -44,8 +44,5 @@ fn far_field(ai: f64, aj: f64, r2: f64) -> (f64, f64) {
     let inv_r2 = 1.0 / r2;
     let c = inv_r2.sqrt() / (8.0 * PI);
     let s = ai * ai + aj * aj;
-    (
-        c * (1.0 + s * inv_r2 / 3.0),
-        c * inv_r2 * (1.0 - s * inv_r2),
-    )
+    (c * (1.0 + s * inv_r2 / 3.0), c * inv_r2 * (1.0 - s * inv_r2))
 }

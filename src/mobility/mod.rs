@@ -24,11 +24,7 @@ pub enum MobilityKind {
 }
 
 impl MobilityKind {
-    pub const ALL: [MobilityKind; 3] = [
-        MobilityKind::Rpy,
-        MobilityKind::RpPaper,
-        MobilityKind::StokesDrag,
-    ];
+    pub const ALL: [MobilityKind; 3] = [MobilityKind::Rpy, MobilityKind::RpPaper, MobilityKind::StokesDrag];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -82,14 +78,7 @@ impl Mobility {
     }
 
     /// v = M F for `dims` packed coordinates per sphere.
-    pub fn apply(
-        &mut self,
-        dims: usize,
-        radius: &[f64],
-        coords: &[f64],
-        forces: &[f64],
-        v: &mut [f64],
-    ) {
+    pub fn apply(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64], v: &mut [f64]) {
         let n = radius.len();
         let inv_mu = 1.0 / self.viscosity;
         let kind = self.kind;
@@ -117,42 +106,34 @@ impl Mobility {
 }
 
 /// rows[i] = sum_{j != i} mu M_ij F_j.
-fn pair_sum<const D: usize>(
-    kind: MobilityKind,
-    radius: &[f64],
-    coords: &[f64],
-    forces: &[f64],
-    rows: &mut [[f64; 3]],
-) {
+fn pair_sum<const D: usize>(kind: MobilityKind, radius: &[f64], coords: &[f64], forces: &[f64], rows: &mut [[f64; 3]]) {
     let n = radius.len();
     let x: [&[f64]; D] = std::array::from_fn(|d| &coords[d * n..(d + 1) * n]);
     let f: [&[f64]; D] = std::array::from_fn(|d| &forces[d * n..(d + 1) * n]);
-    rows.par_chunks_mut(ROWS_PER_TASK)
-        .enumerate()
-        .for_each(|(chunk, out)| {
-            for (k, row) in out.iter_mut().enumerate() {
-                let i = chunk * ROWS_PER_TASK + k;
-                let xi: [f64; D] = std::array::from_fn(|d| x[d][i]);
-                let ai = radius[i];
-                let mut acc = [0.0; D];
-                let mut add = |j: usize| {
-                    let mut dx = [0.0; D];
-                    let mut r2 = 0.0;
-                    let mut rf = 0.0;
-                    for d in 0..D {
-                        dx[d] = xi[d] - x[d][j];
-                        r2 += dx[d] * dx[d];
-                        rf += dx[d] * f[d][j];
-                    }
-                    let (a, b) = kind.pair(ai, radius[j], r2).unwrap_or((0.0, 0.0));
-                    for d in 0..D {
-                        acc[d] += a * f[d][j] + b * rf * dx[d];
-                    }
-                };
-                (0..i).for_each(&mut add);
-                (i + 1..n).for_each(&mut add);
-                *row = [0.0; 3];
-                row[..D].copy_from_slice(&acc);
-            }
-        });
+    rows.par_chunks_mut(ROWS_PER_TASK).enumerate().for_each(|(chunk, out)| {
+        for (k, row) in out.iter_mut().enumerate() {
+            let i = chunk * ROWS_PER_TASK + k;
+            let xi: [f64; D] = std::array::from_fn(|d| x[d][i]);
+            let ai = radius[i];
+            let mut acc = [0.0; D];
+            let mut add = |j: usize| {
+                let mut dx = [0.0; D];
+                let mut r2 = 0.0;
+                let mut rf = 0.0;
+                for d in 0..D {
+                    dx[d] = xi[d] - x[d][j];
+                    r2 += dx[d] * dx[d];
+                    rf += dx[d] * f[d][j];
+                }
+                let (a, b) = kind.pair(ai, radius[j], r2).unwrap_or((0.0, 0.0));
+                for d in 0..D {
+                    acc[d] += a * f[d][j] + b * rf * dx[d];
+                }
+            };
+            (0..i).for_each(&mut add);
+            (i + 1..n).for_each(&mut add);
+            *row = [0.0; 3];
+            row[..D].copy_from_slice(&acc);
+        }
+    });
 }

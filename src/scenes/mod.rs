@@ -110,6 +110,9 @@ pub struct RunConfig {
     /// Time between output frames (s); default t_end / 100.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub output_interval: Option<f64>,
+    /// Largest overlap, in radii, a step may produce: beyond it a fixed-step
+    /// run stops and the adaptive integrator shrinks its step.
+    pub max_overlap: f64,
 }
 
 impl Default for FluidConfig {
@@ -187,6 +190,7 @@ impl Default for RunConfig {
         RunConfig {
             t_end: 1e-3,
             output_interval: None,
+            max_overlap: crate::system::DEFAULT_OVERLAP_LIMIT,
         }
     }
 }
@@ -196,6 +200,8 @@ impl Default for RunConfig {
 pub struct Scene {
     /// Where it came from (for messages and output headers).
     pub source: PathBuf,
+    /// The folder a particle file's path is relative to.
+    pub base: PathBuf,
     pub config: SceneConfig,
     pub physics: Physics,
     pub plane: Plane,
@@ -206,6 +212,9 @@ pub struct Scene {
     pub settings: Settings,
     pub t_end: f64,
     pub output_interval: f64,
+    pub max_overlap: f64,
+    /// Things that are allowed but probably not meant.
+    pub warnings: Vec<String>,
 }
 
 impl Scene {
@@ -219,8 +228,7 @@ impl Scene {
 
     /// The embedded default scene.
     pub fn demo() -> Scene {
-        Scene::from_toml(DEMO, Path::new(DEMO_NAME), Path::new("."))
-            .expect("the embedded demo scene is valid")
+        Scene::from_toml(DEMO, Path::new(DEMO_NAME), Path::new(".")).expect("the embedded demo scene is valid")
     }
 
     /// Parses `text` as a scene; `source` names it in errors, `base` is the
@@ -262,14 +270,13 @@ impl Scene {
         if wall && plane == Plane::Top {
             return Err(v.invalid(
                 "scene.wall",
-                "the top view holds z = 0 and has no slope contact; use plane = \"side\" or \"3d\""
-                    .into(),
+                "the top view holds z = 0 and has no slope contact; use plane = \"side\" or \"3d\"".into(),
             ));
         }
         let mobility = MobilityKind::from_name(&c.hydrodynamics.mobility)
             .map_err(|e| v.invalid("hydrodynamics.mobility", e.to_string()))?;
-        let integrator = integrators::find(&c.integrator.kind)
-            .map_err(|e| v.invalid("integrator.kind", e.to_string()))?;
+        let integrator =
+            integrators::find(&c.integrator.kind).map_err(|e| v.invalid("integrator.kind", e.to_string()))?;
         if let Some(dt) = c.integrator.dt {
             v.positive("integrator.dt", dt)?;
         }
@@ -277,6 +284,16 @@ impl Scene {
         v.positive("run.t_end", c.run.t_end)?;
         if let Some(dt) = c.run.output_interval {
             v.positive("run.output_interval", dt)?;
+        }
+        v.positive("run.max_overlap", c.run.max_overlap)?;
+        let mut warnings = vec![];
+        if c.particles.density < c.fluid.density {
+            warnings.push(format!(
+                "{}: particles.density = {} is below fluid.density = {}: the spheres will rise",
+                source.display(),
+                c.particles.density,
+                c.fluid.density
+            ));
         }
 
         let initial = initial_state(&v, &c.initial, plane, wall, base)?;
@@ -287,6 +304,7 @@ impl Scene {
         };
         Ok(Scene {
             source: source.to_path_buf(),
+            base: base.to_path_buf(),
             physics,
             plane,
             wall,
@@ -296,8 +314,16 @@ impl Scene {
             settings,
             t_end: c.run.t_end,
             output_interval: c.run.output_interval.unwrap_or(c.run.t_end / 100.0),
+            max_overlap: c.run.max_overlap,
+            warnings,
             config,
         })
+    }
+
+    /// Largest overlap of the initial configuration, in radii.
+    pub fn initial_overlap(&self) -> f64 {
+        crate::forces::ForceField::new(&self.physics, self.plane, self.wall, &self.initial.radius)
+            .max_overlap(&self.initial.radius, &self.initial.coords)
     }
 
     /// The scene with every default filled in, as TOML.
@@ -306,20 +332,11 @@ impl Scene {
     }
 }
 
-fn initial_state(
-    v: &Validator,
-    c: &InitialConfig,
-    plane: Plane,
-    wall: bool,
-    base: &Path,
-) -> Result<State> {
+fn initial_state(v: &Validator, c: &InitialConfig, plane: Plane, wall: bool, base: &Path) -> Result<State> {
     match c.kind.as_str() {
         "file" => {
             let Some(rel) = &c.path else {
-                return Err(v.invalid(
-                    "initial.path",
-                    "required when initial.kind = \"file\"".into(),
-                ));
+                return Err(v.invalid("initial.path", "required when initial.kind = \"file\"".into()));
             };
             let path = base.join(rel);
             let (positions, radius) = particles::read(&path)?;
@@ -328,10 +345,7 @@ fn initial_state(
         }
         "circle" => {
             if c.path.is_some() {
-                return Err(v.invalid(
-                    "initial.path",
-                    "only used when initial.kind = \"file\"".into(),
-                ));
+                return Err(v.invalid("initial.path", "only used when initial.kind = \"file\"".into()));
             }
             if plane != Plane::Top {
                 return Err(v.invalid(
@@ -351,9 +365,8 @@ fn initial_state(
                     format!("must be below 1, got {}", c.polydispersity),
                 ));
             }
-            let (positions, radius) =
-                starters::disk(c.count, c.radius, c.polydispersity, c.disk_radius, c.seed)
-                    .map_err(|m| v.invalid("initial.count", m))?;
+            let (positions, radius) = starters::disk(c.count, c.radius, c.polydispersity, c.disk_radius, c.seed)
+                .map_err(|m| v.invalid("initial.count", m))?;
             Ok(State::from_positions(plane, &positions, radius))
         }
         other => Err(v.invalid(

@@ -59,7 +59,9 @@ pub fn ball(
             break std::array::from_fn(|d| centre[d] + reach * p[d]);
         }
     })
-    .map_err(|placed| format!("could place only {placed} of {count} spheres without contact in a ball of radius {ball_radius} m"))
+    .map_err(|placed| {
+        format!("could place only {placed} of {count} spheres without contact in a ball of radius {ball_radius} m")
+    })
 }
 
 /// Random sequential addition: candidates from `sample` until one touches
@@ -123,10 +125,7 @@ mod tests {
     #[test]
     fn same_seed_same_spheres_other_seed_others() {
         assert_eq!(disk(50, 1e-3, 0.05, 0.03, 9), disk(50, 1e-3, 0.05, 0.03, 9));
-        assert_ne!(
-            disk(50, 1e-3, 0.05, 0.03, 9),
-            disk(50, 1e-3, 0.05, 0.03, 10)
-        );
+        assert_ne!(disk(50, 1e-3, 0.05, 0.03, 9), disk(50, 1e-3, 0.05, 0.03, 10));
     }
 
     #[test]

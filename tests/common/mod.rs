@@ -7,7 +7,8 @@ use nadare::physics::Physics;
 use nadare::state::{Plane, State};
 use nadare::system::System;
 
-/// A system and its packed coordinates from full 3D positions.
+/// A system and its packed coordinates from full 3D positions. The tests
+/// start from deliberately deep overlaps, so the fault limit is one radius.
 pub fn system(
     physics: Physics,
     plane: Plane,
@@ -18,7 +19,7 @@ pub fn system(
 ) -> (System, Vec<f64>) {
     let state = State::from_positions(plane, positions, radius.to_vec());
     (
-        System::new(physics, plane, wall, kind, radius.to_vec()),
+        System::new(physics, plane, wall, kind, radius.to_vec()).with_overlap_limit(1.0),
         state.coords,
     )
 }
