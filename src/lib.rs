@@ -17,5 +17,6 @@ pub mod physics;
 pub mod scenes;
 pub mod state;
 pub mod system;
+pub mod validation;
 
 pub use error::{Error, Result};

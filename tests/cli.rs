@@ -195,3 +195,28 @@ fn the_embedded_demo_is_valid_and_its_front_moves_downslope() {
     assert_eq!(report.frames, 3);
     assert!(fronts[2] < fronts[0] - 1e-3, "front {fronts:?}");
 }
+
+#[test]
+fn validate_quick_writes_a_passing_report_with_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = nadare()
+        .args(["validate", "--quick", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report = std::fs::read_to_string(dir.path().join("REPORT.md")).unwrap();
+    assert!(report.contains(", 0 failed,"), "{report}");
+    assert!(!report.contains("**FAIL**"));
+    for png in [
+        "convergence-separating-pair.png",
+        "two-spheres.png",
+        "cloud-side.png",
+        "lammps.png",
+        "relaxation.png",
+    ] {
+        let bytes = std::fs::read(dir.path().join(png)).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG") && bytes.len() > 10_000, "{png}");
+        assert!(report.contains(&format!("]({png})")), "{png} not in the report");
+    }
+}

@@ -7,12 +7,11 @@
 mod common;
 use common::*;
 use nadare::driver::Simulation;
-use nadare::integrators::{self, Integrator, Settings, REGISTRY};
+use nadare::integrators::{self, REGISTRY};
 use nadare::mobility::MobilityKind;
-use nadare::physics::Physics;
 use nadare::scenes::Scene;
 use nadare::state::Plane;
-use nadare::system::System;
+use nadare::validation::convergence;
 use rstest::rstest;
 use rstest_reuse::{self, *};
 use std::path::Path;
@@ -37,98 +36,20 @@ fn every_registered_integrator_has_a_case_in_this_suite() {
     }
 }
 
-/// A problem with a closed-form solution: a system, its start, its end
-/// time, and the exact packed state at any time.
-struct Exact {
-    sys: System,
-    y0: Vec<f64>,
-    t_end: f64,
-    exact: Box<dyn Fn(f64) -> Vec<f64>>,
-}
-
-/// Two overlapping spheres (no gravity, Stokes drag) separate with the
-/// overlap decaying as exp(-k (1/g1 + 1/g2) t).
-fn separating_pair() -> Exact {
-    let p = no_gravity();
-    let (a1, a2) = (1.0e-3, 0.8e-3);
-    let d0 = 0.2e-3;
-    let (g1, g2) = (p.drag(a1), p.drag(a2));
-    let lambda = p.stiffness * (1.0 / g1 + 1.0 / g2);
-    let x2 = a1 + a2 - d0;
-    let (sys, y0) = system(
-        p,
-        Plane::Top,
-        false,
-        MobilityKind::StokesDrag,
-        &[[0.0; 3], [x2, 0.0, 0.0]],
-        &[a1, a2],
-    );
-    let k = p.stiffness;
-    Exact {
-        sys,
-        y0,
-        t_end: 2.0 / lambda,
-        exact: Box::new(move |t| {
-            let moved = d0 / lambda * (1.0 - (-lambda * t).exp());
-            vec![-k / g1 * moved, x2 + k / g2 * moved, 0.0, 0.0]
-        }),
-    }
-}
-
-/// One sphere on the slope (3D, wall): it slides at the Stokes speed while
-/// its height relaxes exponentially to z_eq = a - F_g cos(theta) / k.
-fn sphere_settling_on_the_slope() -> Exact {
-    let p = Physics::default();
-    let a = 1e-3;
-    let (w, g, th) = (p.buoyant_weight(a), p.drag(a), p.slope_deg.to_radians());
-    let z_eq = a - w * th.cos() / p.stiffness;
-    let z0 = 0.9 * a;
-    let (sys, y0) = system(p, Plane::ThreeD, true, MobilityKind::Rpy, &[[0.0, 0.0, z0]], &[a]);
-    let rate = p.stiffness / g;
-    Exact {
-        sys,
-        y0,
-        t_end: 2.0 / rate,
-        exact: Box::new(move |t| vec![0.0, -w * th.sin() / g * t, z_eq + (z0 - z_eq) * (-rate * t).exp()]),
-    }
-}
-
-/// Largest error at t_end over spheres, in radii, stepping with at most `dt`.
-fn error_at_end(mut prob: Exact, integ: &mut dyn Integrator, dt: f64) -> f64 {
-    let mut y = prob.y0.clone();
-    let mut t = 0.0;
-    while prob.t_end - t > 1e-12 * prob.t_end {
-        t += integ.advance(&mut prob.sys, &mut y, dt.min(prob.t_end - t)).unwrap();
-    }
-    let want = (prob.exact)(prob.t_end);
-    let diff: Vec<f64> = y.iter().zip(&want).map(|(a, b)| a - b).collect();
-    nadare::integrators::Problem::error_norm(&prob.sys, &diff)
-}
-
-/// Observed order by step halving, with every step capped at dt (an
-/// adaptive integrator given an infinite tolerance takes exactly those).
+/// Observed order by step halving on both closed-form problems, with
+/// every step capped at dt (an adaptive integrator given an infinite
+/// tolerance takes exactly those).
 #[apply(every_integrator)]
 fn observed_order_is_the_declared_order(#[case] name: &str) {
     let spec = integrators::find(name).unwrap();
-    for problem in [separating_pair as fn() -> Exact, sphere_settling_on_the_slope] {
-        let t_end = problem().t_end;
-        let errors: Vec<f64> = [16.0, 32.0, 64.0]
-            .iter()
-            .map(|steps| {
-                let dt = t_end / steps;
-                let mut integ = (spec.build)(&Settings {
-                    dt,
-                    tolerance: f64::INFINITY,
-                });
-                error_at_end(problem(), integ.as_mut(), dt)
-            })
-            .collect();
-        let order = (errors[1] / errors[2]).log2();
+    for problem in convergence::PROBLEMS {
+        let study = convergence::order_study(spec, problem, &[16.0, 32.0, 64.0]);
         assert!(
-            (order - spec.order as f64).abs() <= 0.1,
-            "{name}: observed order {order:.3}, declared {} (errors {errors:?})",
-            spec.order
+            study.error.iter().all(|e| *e > 0.0 && e.is_finite()),
+            "{name}: {:?}",
+            study.error
         );
+        convergence::order_case(&study, spec.order).assert();
     }
 }
 
@@ -140,18 +61,11 @@ fn adaptive_error_scales_with_tolerance(#[case] name: &str) {
         return;
     }
     let tolerances = [1e-4, 1e-5, 1e-6, 1e-7];
-    let mut errors = vec![];
-    for tol in tolerances {
-        let prob = separating_pair();
-        let mut integ = (spec.build)(&Settings {
-            dt: prob.t_end / 1000.0,
-            tolerance: tol,
-        });
-        let e = error_at_end(prob, integ.as_mut(), f64::INFINITY);
-        assert!(e <= 10.0 * tol, "{name}: error {e:e} at tolerance {tol:e}");
-        errors.push(e);
+    let errors = convergence::tolerance_study(spec, &tolerances);
+    for (e, tol) in errors.iter().zip(tolerances) {
+        assert!(*e <= 10.0 * tol, "{name}: error {e:e} at tolerance {tol:e}");
     }
-    let slope = (errors[0] / errors[3]).log10() / (tolerances[0] / tolerances[3]).log10();
+    let slope = convergence::tolerance_slope(&tolerances, &errors);
     assert!(
         (0.6..=1.4).contains(&slope),
         "{name}: error ~ tol^{slope:.2} (errors {errors:?})"

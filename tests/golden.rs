@@ -17,37 +17,17 @@ fn golden_dir(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden").join(name)
 }
 
-/// Frames of a LAMMPS dump as (time, rows of the 11 numeric columns).
+/// Frames of a dump as (time, rows of the 11 numeric columns after id and type).
 fn read_dump(path: &Path) -> Vec<(f64, Vec<Vec<f64>>)> {
     let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let mut frames = vec![];
-    while let Some(l) = lines.next() {
-        assert_eq!(l, "ITEM: TIMESTEP");
-        lines.next();
-        assert_eq!(lines.next(), Some("ITEM: TIME"));
-        let time: f64 = lines.next().unwrap().parse().unwrap();
-        assert_eq!(lines.next(), Some("ITEM: NUMBER OF ATOMS"));
-        let n: usize = lines.next().unwrap().parse().unwrap();
-        assert_eq!(lines.next(), Some("ITEM: BOX BOUNDS ff ff ff"));
-        for _ in 0..3 {
-            lines.next();
-        }
-        assert_eq!(lines.next(), Some("ITEM: ATOMS id type radius x y z vx vy vz fx fy fz"));
-        let rows = (0..n)
-            .map(|_| {
-                lines
-                    .next()
-                    .unwrap()
-                    .split(' ')
-                    .skip(2)
-                    .map(|v| v.parse().unwrap())
-                    .collect()
-            })
-            .collect();
-        frames.push((time, rows));
-    }
+    let frames = nadare::io::lammps::read_dump(&text, path).unwrap();
     frames
+        .into_iter()
+        .map(|f| {
+            assert_eq!(f.columns.join(" "), "id type radius x y z vx vy vz fx fy fz");
+            (f.time.unwrap(), f.rows.into_iter().map(|r| r[2..].to_vec()).collect())
+        })
+        .collect()
 }
 
 fn trajectory_csv(frames: &[(f64, Vec<Vec<f64>>)]) -> String {

@@ -3,6 +3,7 @@
 //! product equals the dense matrix, and rp-paper is not positive definite.
 
 use nadare::mobility::{dense, Mobility, MobilityKind};
+use nadare::validation::analytic::{crowded, definiteness};
 use nalgebra::DVector;
 use quickcheck::QuickCheck;
 use rand::{Rng, SeedableRng};
@@ -10,30 +11,16 @@ use rand_chacha::ChaCha8Rng;
 
 const MU: f64 = 1.82e-5;
 
-/// A random packed configuration: 2..14 spheres of radius 0.5..1.5 mm,
-/// crowded into a box so that most overlap and some nest.
-fn config(seed: u64, dims: usize) -> (Vec<f64>, Vec<f64>) {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let n = rng.random_range(2..=14);
-    let radius: Vec<f64> = (0..n).map(|_| rng.random_range(0.5e-3..1.5e-3)).collect();
-    let side = rng.random_range(1e-3..6e-3);
-    let coords = (0..dims * n).map(|_| rng.random_range(0.0..side)).collect();
-    (coords, radius)
-}
-
 fn spd(kind: MobilityKind, seed: u64, dims: usize) -> Result<(), String> {
-    let (coords, radius) = config(seed, dims);
-    let m = dense::matrix(kind, MU, dims, &radius, &coords);
-    let scale = m.amax();
-    let asym = (&m - m.transpose()).amax();
-    if asym > 1e-14 * scale {
-        return Err(format!("asymmetry {asym:e} of {scale:e}"));
+    let (min_eig, asym) = definiteness(kind, seed, dims);
+    if asym > 1e-14 {
+        return Err(format!("asymmetry {asym:e}"));
     }
-    let min_eig = m.clone().symmetric_eigen().eigenvalues.min();
-    if min_eig <= 1e-10 * scale {
-        return Err(format!("smallest eigenvalue {min_eig:e} of {scale:e}"));
+    if min_eig <= 1e-10 {
+        return Err(format!("smallest eigenvalue / largest entry {min_eig:e}"));
     }
-    if m.cholesky().is_none() {
+    let (coords, radius) = crowded(seed, dims);
+    if dense::matrix(kind, MU, dims, &radius, &coords).cholesky().is_none() {
         return Err("Cholesky failed".into());
     }
     Ok(())
@@ -60,7 +47,7 @@ fn rpy_and_stokes_drag_are_spd_for_random_overlapping_polydisperse_configuration
 fn the_random_configurations_do_overlap() {
     let mut overlapping = 0;
     for seed in 0..100 {
-        let (c, r) = config(seed, 3);
+        let (c, r) = crowded(seed, 3);
         let n = r.len();
         let any = (0..n).any(|i| {
             (0..i).any(|j| (0..3).map(|d| (c[d * n + i] - c[d * n + j]).powi(2)).sum::<f64>() < (r[i] + r[j]).powi(2))
@@ -72,18 +59,15 @@ fn the_random_configurations_do_overlap() {
 
 #[test]
 fn rp_paper_is_not_positive_definite_for_two_equal_spheres_at_r_equal_a() {
+    nadare::validation::analytic::rp_paper_indefinite().assert();
     let a = 1e-3;
-    let coords = [0.0, a, 0.0, 0.0, 0.0, 0.0];
-    let m = dense::matrix(MobilityKind::RpPaper, MU, 3, &[a, a], &coords);
-    let min_eig = m.symmetric_eigen().eigenvalues.min();
-    let self_mob = 1.0 / (6.0 * std::f64::consts::PI * MU * a);
-    // Broadside: 1/6 - 1/8 - 1/12 = -1/24 in units of 1/(pi mu a).
-    assert!(
-        min_eig < -0.2 * self_mob,
-        "smallest eigenvalue {min_eig:e}, self mobility {self_mob:e}"
-    );
-    let rpy = dense::matrix(MobilityKind::Rpy, MU, 3, &[a, a], &coords);
-    assert!(rpy.symmetric_eigen().eigenvalues.min() > 0.1 * self_mob);
+    let rpy = dense::matrix(MobilityKind::Rpy, MU, 3, &[a, a], &[0.0, a, 0.0, 0.0, 0.0, 0.0]);
+    assert!(rpy.symmetric_eigen().eigenvalues.min() > 0.1 / (6.0 * std::f64::consts::PI * MU * a));
+}
+
+#[test]
+fn rpy_positive_definite_case_passes() {
+    nadare::validation::analytic::rpy_positive_definite(100).assert();
 }
 
 /// The parallel packed pair sum is the dense matrix product.
@@ -92,7 +76,7 @@ fn packed_product_equals_the_dense_matrix_product() {
     for seed in 0..20 {
         for dims in [2, 3] {
             for kind in MobilityKind::ALL {
-                let (coords, radius) = config(seed, dims);
+                let (coords, radius) = crowded(seed, dims);
                 let n = radius.len();
                 let mut rng = ChaCha8Rng::seed_from_u64(seed + 1000);
                 let f: Vec<f64> = (0..dims * n).map(|_| rng.random_range(-1e-6..1e-6)).collect();

@@ -297,7 +297,9 @@ fn the_same_scene_gives_the_same_bytes_on_one_and_two_threads_and_records_how() 
         assert!(record.contains(&format!("threads = {threads}")), "{record}");
         assert!(record.contains(&format!("version = \"{}\"", env!("CARGO_PKG_VERSION"))));
         assert!(
-            record.contains("seed = 8") && record.contains("viscosity = 0.0000182") && record.contains("[scene.initial]")
+            record.contains("seed = 8")
+                && record.contains("viscosity = 0.0000182")
+                && record.contains("[scene.initial]")
         );
         outputs.push(["trajectory.lammpstrj", "summary.csv", "final.csv"].map(|f| std::fs::read(out.join(f)).unwrap()));
     }

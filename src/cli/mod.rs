@@ -65,6 +65,22 @@ enum Command {
     },
     /// List the integrators `[integrator] kind` accepts.
     Integrators,
+    /// Run every validation case and write a report with plots.
+    ///
+    /// Analytic laws, energy relaxation, integrator convergence, LAMMPS,
+    /// pystokes and exact hydrodynamics, the sedimenting cloud. Writes
+    /// DIR/REPORT.md and its PNG figures; exits non-zero if any case fails.
+    Validate {
+        /// A smaller run that finishes within a few minutes on 2 cores.
+        #[arg(long)]
+        quick: bool,
+        /// Output folder.
+        #[arg(long, default_value = "validation", value_name = "DIR")]
+        out: PathBuf,
+        /// Folder with the reference data (default: the source tree's reference/).
+        #[arg(long, value_name = "DIR")]
+        reference: Option<PathBuf>,
+    },
 }
 
 pub fn main() -> Result<()> {
@@ -101,6 +117,27 @@ pub fn main() -> Result<()> {
             Ok(())
         }
         Command::Velocities { scene, out } => velocities(&scene, out.as_deref()),
+        Command::Validate { quick, out, reference } => {
+            let reference = reference.unwrap_or_else(nadare::validation::references::default_dir);
+            let report = nadare::validation::report::validate(
+                nadare::validation::report::Options { quick },
+                &out,
+                &reference,
+                &mut |section| eprintln!("validate: {section}"),
+            )?;
+            let failures = report.failures();
+            println!(
+                "{} cases, {} failed; report in {}",
+                report.cases.len(),
+                failures.len(),
+                out.join("REPORT.md").display()
+            );
+            for c in &failures {
+                eprintln!("FAIL {}: measured {:e} {}, bound {}", c.id, c.measured, c.unit, c.bound);
+            }
+            anyhow::ensure!(failures.is_empty(), "{} validation cases failed", failures.len());
+            Ok(())
+        }
         Command::Integrators => {
             for s in REGISTRY {
                 println!("{:10} order {}  {}", s.name, s.order, s.summary);

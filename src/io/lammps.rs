@@ -19,11 +19,12 @@ pub struct Frame<'a> {
 pub fn write_frame(out: &mut impl Write, f: &Frame) -> std::io::Result<()> {
     let n = f.radius.len();
     let a_max = f.radius.iter().cloned().fold(0.0, f64::max);
+    // The order LAMMPS itself writes with `dump_modify time yes`.
     writeln!(
         out,
-        "ITEM: TIMESTEP\n{}\nITEM: TIME\n{}\nITEM: NUMBER OF ATOMS\n{n}",
-        f.step,
-        fmt17(f.time)
+        "ITEM: TIME\n{}\nITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{n}",
+        fmt17(f.time),
+        f.step
     )?;
     writeln!(out, "ITEM: BOX BOUNDS ff ff ff")?;
     for d in 0..3 {
@@ -41,4 +42,128 @@ pub fn write_frame(out: &mut impl Write, f: &Frame) -> std::io::Result<()> {
         writeln!(out)?;
     }
     Ok(())
+}
+
+/// One frame read back from a dump: its step, its time (when the dump has
+/// `ITEM: TIME`), the column names and the rows, sorted by id.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DumpFrame {
+    pub step: u64,
+    pub time: Option<f64>,
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl DumpFrame {
+    /// Index of a column by name.
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+}
+
+/// Reads every frame of a LAMMPS `dump custom` text file (ours or LAMMPS's).
+pub fn read_dump(text: &str, path: &std::path::Path) -> crate::Result<Vec<DumpFrame>> {
+    let mut frames = vec![];
+    let mut lines = text.lines().enumerate().peekable();
+    let bad = |line: usize, message: String| crate::Error::Row {
+        path: path.into(),
+        row: line + 1,
+        message,
+    };
+    let mut step = None;
+    let mut time = None;
+    while let Some((ln, item)) = lines.next() {
+        let mut value = |what: &str| -> crate::Result<String> {
+            lines
+                .next()
+                .map(|(_, v)| v.trim().to_string())
+                .ok_or_else(|| bad(ln, format!("no value after {what}")))
+        };
+        match item.trim() {
+            "ITEM: TIMESTEP" => step = Some(value("TIMESTEP")?.parse().map_err(|_| bad(ln + 1, "bad step".into()))?),
+            "ITEM: TIME" => time = Some(value("TIME")?.parse().map_err(|_| bad(ln + 1, "bad time".into()))?),
+            "ITEM: NUMBER OF ATOMS" => {
+                let n: usize = value("NUMBER OF ATOMS")?
+                    .parse()
+                    .map_err(|_| bad(ln + 1, "bad count".into()))?;
+                let (bl, bounds) = lines.next().ok_or_else(|| bad(ln, "no box".into()))?;
+                if !bounds.starts_with("ITEM: BOX BOUNDS") {
+                    return Err(bad(bl, "expected ITEM: BOX BOUNDS".into()));
+                }
+                for _ in 0..3 {
+                    lines.next();
+                }
+                let (al, atoms) = lines.next().ok_or_else(|| bad(ln, "no ATOMS line".into()))?;
+                let columns: Vec<String> = atoms
+                    .strip_prefix("ITEM: ATOMS")
+                    .ok_or_else(|| bad(al, "expected ITEM: ATOMS".into()))?
+                    .split_whitespace()
+                    .map(String::from)
+                    .collect();
+                let mut rows = Vec::with_capacity(n);
+                for _ in 0..n {
+                    let (rl, row) = lines
+                        .next()
+                        .ok_or_else(|| bad(al, format!("frame ends before {n} atoms")))?;
+                    let row: Vec<f64> = row
+                        .split_whitespace()
+                        .map(|v| v.parse().map_err(|_| bad(rl, format!("`{v}` is not a number"))))
+                        .collect::<crate::Result<_>>()?;
+                    if row.len() != columns.len() {
+                        return Err(bad(rl, format!("{} values for {} columns", row.len(), columns.len())));
+                    }
+                    rows.push(row);
+                }
+                if let Some(id) = columns.iter().position(|c| c == "id") {
+                    rows.sort_by(|a, b| a[id].total_cmp(&b[id]));
+                }
+                let step = step
+                    .take()
+                    .ok_or_else(|| bad(ln, "frame without ITEM: TIMESTEP".into()))?;
+                frames.push(DumpFrame {
+                    step,
+                    time: time.take(),
+                    columns,
+                    rows,
+                });
+            }
+            "" => {}
+            other => return Err(bad(ln, format!("unexpected `{other}`"))),
+        }
+    }
+    Ok(frames)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_written_frame_reads_back() {
+        let radius = [1e-3, 2e-3];
+        let position = [[0.1, -0.2, 0.0], [1.0 / 3.0, 0.0, 5e-4]];
+        let zero = [[0.0; 3]; 2];
+        let mut text = Vec::new();
+        for step in [0, 7] {
+            let f = Frame {
+                step,
+                time: step as f64 * 1e-9,
+                radius: &radius,
+                position: &position,
+                velocity: &zero,
+                force: &zero,
+            };
+            write_frame(&mut text, &f).unwrap();
+        }
+        let frames = read_dump(std::str::from_utf8(&text).unwrap(), std::path::Path::new("t")).unwrap();
+        assert_eq!(frames.len(), 2);
+        assert_eq!((frames[1].step, frames[1].time), (7, Some(7.0 * 1e-9)));
+        let x = frames[1].column("x").unwrap();
+        assert_eq!(frames[1].rows[1][x], 1.0 / 3.0, "17 digits round-trip");
+        assert!(read_dump(
+            "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\n",
+            std::path::Path::new("t")
+        )
+        .is_err());
+    }
 }

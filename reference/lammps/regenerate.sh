@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Regenerates every LAMMPS reference dump. Needs network access to PyPI and
+# Debian's packages (the tests only read the committed dumps).
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+top="$(cd "$here/../.." && pwd)"
+if ! dpkg -s libmpich12 >/dev/null 2>&1; then apt-get install -y libmpich12; fi
+if [ ! -x "$top/.venv-lammps/bin/python" ]; then
+  python3 -m venv "$top/.venv-lammps"
+  "$top/.venv-lammps/bin/pip" install lammps==2025.7.22.4.0
+fi
+mkdir -p "$top/.mpishim"
+ln -sf "$(dpkg -L libmpich12 | grep 'libmpich.so.12$')" "$top/.mpishim/libmpi.so.12"
+lmp="$(ls "$top"/.venv-lammps/lib/python3.*/site-packages/lammps/lmp)"
+python3 "$here/make_cases.py"
+for case in pair side-cluster top-disk; do
+  (cd "$here/$case" && LD_LIBRARY_PATH="$top/.mpishim" "$lmp" -in deck.in -log log.lammps -screen none)
+  echo "$case: $(grep -c 'ITEM: TIMESTEP' "$here/$case/dump.lammpstrj") frames"
+done

@@ -1,0 +1,50 @@
+//! nadare against reference data from tools nobody here wrote (committed
+//! in reference/; only the regenerate scripts need LAMMPS or Python).
+
+use nadare::validation::references::{self, LAMMPS_CASES, PYSTOKES_FILES};
+
+#[test]
+fn euler_with_stokes_drag_reproduces_every_lammps_frame() {
+    let dir = references::default_dir();
+    for case in LAMMPS_CASES {
+        let c = references::compare_lammps(&dir, case).unwrap();
+        assert!(c.steps.len() >= 6, "{case}: {} frames", c.steps.len());
+        references::lammps_case(&c).assert();
+        if case == "pair" {
+            for closed in references::lammps_pair_closed_form(&c) {
+                closed.assert();
+            }
+        }
+    }
+}
+
+#[test]
+fn the_lammps_scenes_exercise_contacts_and_the_slope() {
+    // The cases would be weak if nothing touched: check the dumps move the
+    // spheres apart from a rigid translation.
+    let dir = references::default_dir();
+    let c = references::compare_lammps(&dir, "side-cluster").unwrap();
+    let (first, last) = (&c.lammps_x[0], c.lammps_x.last().unwrap());
+    let dz: Vec<f64> = first.iter().zip(last).map(|(a, b)| b[2] - a[2]).collect();
+    let spread =
+        dz.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - dz.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(spread > 1e-5, "the side cluster fell rigidly (spread {spread:e} m)");
+    assert!(last.iter().any(|p| p[2] < 1.1e-3), "nothing rests on the slope");
+}
+
+#[test]
+fn rpy_matches_pystokes_to_1e_10() {
+    let dir = references::default_dir();
+    for name in PYSTOKES_FILES {
+        references::pystokes_case(&dir, name).unwrap().assert();
+    }
+}
+
+#[test]
+fn rpy_deviates_from_exact_two_sphere_hydrodynamics_as_known() {
+    let rows = references::exact_table(&references::default_dir()).unwrap();
+    assert!(rows.len() >= 7);
+    for case in references::exact_cases(&rows) {
+        case.assert();
+    }
+}
