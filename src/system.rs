@@ -47,6 +47,23 @@ impl System {
         self
     }
 
+    /// A system for spheres at full 3D `positions`, with their packed
+    /// coordinates (the plane's fixed coordinate is dropped).
+    pub fn at(
+        physics: Physics,
+        plane: Plane,
+        wall: bool,
+        mobility: MobilityKind,
+        positions: &[[f64; 3]],
+        radius: &[f64],
+    ) -> (Self, Vec<f64>) {
+        let state = crate::state::State::from_positions(plane, positions, radius.to_vec());
+        (
+            System::new(physics, plane, wall, mobility, radius.to_vec()),
+            state.coords,
+        )
+    }
+
     pub fn mobility_kind(&self) -> MobilityKind {
         self.mobility.kind
     }

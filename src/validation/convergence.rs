@@ -5,7 +5,7 @@ use super::{Bound, Case};
 use crate::integrators::{Problem, Settings, Spec};
 use crate::mobility::MobilityKind;
 use crate::physics::Physics;
-use crate::state::{Plane, State};
+use crate::state::Plane;
 use crate::system::System;
 
 /// A system, its start, its end time, and the exact state at any time.
@@ -15,18 +15,6 @@ pub struct Exact {
     pub y0: Vec<f64>,
     pub t_end: f64,
     pub exact: Box<dyn Fn(f64) -> Vec<f64>>,
-}
-
-fn system(
-    physics: Physics,
-    plane: Plane,
-    wall: bool,
-    kind: MobilityKind,
-    pos: &[[f64; 3]],
-    radius: &[f64],
-) -> (System, Vec<f64>) {
-    let state = State::from_positions(plane, pos, radius.to_vec());
-    (System::new(physics, plane, wall, kind, radius.to_vec()), state.coords)
 }
 
 /// Two overlapping spheres (no gravity, Stokes drag) separate with the
@@ -41,7 +29,7 @@ pub fn separating_pair() -> Exact {
     let (g1, g2) = (p.drag(a1), p.drag(a2));
     let lambda = p.stiffness * (1.0 / g1 + 1.0 / g2);
     let x2 = a1 + a2 - d0;
-    let (system, y0) = system(
+    let (system, y0) = System::at(
         p,
         Plane::Top,
         false,
@@ -70,7 +58,7 @@ pub fn sphere_on_the_slope() -> Exact {
     let (w, g, th) = (p.buoyant_weight(a), p.drag(a), p.slope_deg.to_radians());
     let z_eq = a - w * th.cos() / p.stiffness;
     let z0 = 0.9 * a;
-    let (system, y0) = system(p, Plane::ThreeD, true, MobilityKind::Rpy, &[[0.0, 0.0, z0]], &[a]);
+    let (system, y0) = System::at(p, Plane::ThreeD, true, MobilityKind::Rpy, &[[0.0, 0.0, z0]], &[a]);
     let rate = p.stiffness / g;
     Exact {
         name: "sphere on the slope",

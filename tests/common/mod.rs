@@ -4,7 +4,7 @@
 use nadare::integrators::{self, Integrator, Settings};
 use nadare::mobility::MobilityKind;
 use nadare::physics::Physics;
-use nadare::state::{Plane, State};
+use nadare::state::Plane;
 use nadare::system::System;
 
 /// A system and its packed coordinates from full 3D positions. The tests
@@ -17,11 +17,8 @@ pub fn system(
     positions: &[[f64; 3]],
     radius: &[f64],
 ) -> (System, Vec<f64>) {
-    let state = State::from_positions(plane, positions, radius.to_vec());
-    (
-        System::new(physics, plane, wall, kind, radius.to_vec()).with_overlap_limit(1.0),
-        state.coords,
-    )
+    let (sys, coords) = System::at(physics, plane, wall, kind, positions, radius);
+    (sys.with_overlap_limit(1.0), coords)
 }
 
 /// Physics with gravity switched off (pure contact relaxation).
