@@ -2,6 +2,7 @@
 //! the top view (2 free coordinates) and in 3D; throughput in pairs/s.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use nadare::forces::cells::CellList;
 use nadare::mobility::{Mobility, MobilityKind};
 use nadare::scenes::starters;
 use nadare::state::{Plane, State};
@@ -26,21 +27,27 @@ fn product(c: &mut Criterion) {
             let mut v = vec![0.0; f.len()];
             let mut m = Mobility::new(MobilityKind::Rpy, 1.82e-5);
             group.throughput(Throughput::Elements((n * (n - 1)) as u64));
-            group.bench_with_input(BenchmarkId::new(plane.name(), n), &n, |b, _| {
-                b.iter(|| {
-                    m.apply(
-                        plane.dims(),
-                        &state.radius,
-                        black_box(&state.coords),
-                        black_box(&f),
-                        &mut v,
-                    )
-                })
+            let (radius, coords) = (&state.radius, &state.coords);
+            // The touching pairs come from the force evaluation in a run.
+            let mut near = vec![];
+            CellList::default().contacts(plane.dims(), coords, radius, &mut near);
+            group.bench_with_input(BenchmarkId::new(format!("{}/fast", plane.name()), n), &n, |b, _| {
+                b.iter(|| m.apply_with_pairs(plane.dims(), radius, black_box(coords), black_box(&f), &near, &mut v))
             });
+            if n <= 2000 {
+                group.bench_with_input(BenchmarkId::new(format!("{}/plain", plane.name()), n), &n, |b, _| {
+                    b.iter(|| m.apply_plain(plane.dims(), radius, black_box(coords), black_box(&f), &mut v))
+                });
+            }
         }
     }
     group.finish();
 }
 
-criterion_group!(benches, product);
+// Criterion's own plots need system fonts, which a fresh machine lacks.
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = product
+}
 criterion_main!(benches);

@@ -91,7 +91,8 @@ impl System {
     /// an integrator's evaluation.
     pub fn evaluate(&mut self, coords: &[f64], f: &mut [f64], v: &mut [f64]) -> ContactStats {
         let stats = self.forces.evaluate(&self.radius, coords, f);
-        self.mobility.apply(self.plane.dims(), &self.radius, coords, f, v);
+        self.mobility
+            .apply_with_pairs(self.plane.dims(), &self.radius, coords, f, self.forces.pairs(), v);
         stats
     }
 }
@@ -104,8 +105,14 @@ impl Problem for System {
     fn velocity(&mut self, coords: &[f64], v: &mut [f64]) -> f64 {
         self.evaluations += 1;
         let stats = self.forces.evaluate(&self.radius, coords, &mut self.force_buf);
-        self.mobility
-            .apply(self.plane.dims(), &self.radius, coords, &self.force_buf, v);
+        self.mobility.apply_with_pairs(
+            self.plane.dims(),
+            &self.radius,
+            coords,
+            &self.force_buf,
+            self.forces.pairs(),
+            v,
+        );
         if coords.iter().all(|c| c.is_finite()) {
             stats.max_overlap_ratio
         } else {

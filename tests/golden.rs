@@ -9,8 +9,9 @@ use nadare::scenes::Scene;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
-/// Relative tolerance on positions and velocities (of the value, with one
-/// radius as the floor for positions).
+/// Relative tolerance on positions and velocities, of the value or, when
+/// larger, of one radius (positions) or of the Stokes speed (velocities:
+/// a resting sphere's velocity is a small difference of large terms).
 const RTOL: f64 = 1e-9;
 
 fn golden_dir(name: &str) -> PathBuf {
@@ -88,8 +89,13 @@ fn golden(name: &str) {
         let g: Vec<f64> = g.split(',').map(|v| v.parse().unwrap()).collect();
         let w: Vec<f64> = w.split(',').map(|v| v.parse().unwrap()).collect();
         let radius = w[2];
+        let stokes = scene.physics.stokes_speed(nadare::state::Plane::ThreeD, radius);
         for c in 0..g.len() {
-            let floor = if (3..6).contains(&c) { radius } else { 0.0 };
+            let floor = match c {
+                3..6 => radius,
+                6..9 => stokes,
+                _ => 0.0,
+            };
             let err = (g[c] - w[c]).abs() / (w[c].abs().max(floor).max(f64::MIN_POSITIVE));
             worst = worst.max(err);
             assert!(

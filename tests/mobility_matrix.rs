@@ -98,3 +98,40 @@ fn packed_product_equals_the_dense_matrix_product() {
         }
     }
 }
+
+/// The fast kernel (lanes, masks, contact-list correction) against the
+/// plain sum, on crowded avalanches with many contacts, to 1e-12.
+#[test]
+fn fast_kernel_equals_the_plain_sum() {
+    use nadare::scenes::starters;
+    for dims in [2usize, 3] {
+        for kind in [MobilityKind::Rpy, MobilityKind::RpPaper] {
+            // Place without contact, then squeeze by 5 %: many overlaps.
+            let (pos, radius) = if dims == 2 {
+                starters::disk(1003, 1e-3, 0.05, 0.05, 9).unwrap()
+            } else {
+                starters::ball(1003, 1e-3, 0.05, 0.02, [0.0; 3], 9).unwrap()
+            };
+            let plane = if dims == 2 {
+                nadare::state::Plane::Top
+            } else {
+                nadare::state::Plane::ThreeD
+            };
+            let squeezed: Vec<[f64; 3]> = pos.iter().map(|p| p.map(|c| 0.95 * c)).collect();
+            let state = nadare::state::State::from_positions(plane, &squeezed, radius.clone());
+            let n = radius.len();
+            let mut rng = ChaCha8Rng::seed_from_u64(4);
+            let f: Vec<f64> = (0..dims * n).map(|_| rng.random_range(-1e-6..1e-6)).collect();
+            let (mut fast, mut plain) = (vec![0.0; dims * n], vec![0.0; dims * n]);
+            let mut m = Mobility::new(kind, MU);
+            m.apply(dims, &radius, &state.coords, &f, &mut fast);
+            m.apply_plain(dims, &radius, &state.coords, &f, &mut plain);
+            let scale = plain.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            let worst = fast.iter().zip(&plain).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / scale;
+            assert!(worst <= 1e-12, "{kind:?} {dims}D: {worst:e}");
+            let mut near = vec![];
+            nadare::forces::cells::CellList::default().contacts(dims, &state.coords, &radius, &mut near);
+            assert!(near.len() > 100, "{dims}D: only {} overlapping pairs", near.len());
+        }
+    }
+}

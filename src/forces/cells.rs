@@ -19,6 +19,9 @@ pub struct Pair {
 #[derive(Debug, Default, Clone)]
 pub struct CellList {
     keyed: Vec<(u64, u32)>,
+    sorted: Vec<(u64, u32)>,
+    /// Dense mode: counts, then key -> cell index.
+    slot: Vec<u32>,
     cell_keys: Vec<u64>,
     cell_start: Vec<u32>,
 }
@@ -68,7 +71,31 @@ impl CellList {
 
         self.keyed.clear();
         self.keyed.extend((0..n).map(|i| (key(cell_of(i)), i as u32)));
-        self.keyed.sort_unstable();
+        // A compact box gets a dense table from cell key to cell (a
+        // counting sort, O(1) look-ups); a sparse one sorts the keys and
+        // searches them. Both give the same order, hence the same pairs.
+        let total = ncell[0] * ncell[1] * ncell[2];
+        let dense = total <= 4 * n as u64 + 64;
+        if dense {
+            self.slot.clear();
+            self.slot.resize(total as usize + 1, 0);
+            for &(k, _) in &self.keyed {
+                self.slot[k as usize + 1] += 1;
+            }
+            for k in 0..total as usize {
+                self.slot[k + 1] += self.slot[k];
+            }
+            self.sorted.clear();
+            self.sorted.resize(n, (0, 0));
+            for &(k, i) in &self.keyed {
+                let at = &mut self.slot[k as usize];
+                self.sorted[*at as usize] = (k, i);
+                *at += 1;
+            }
+            std::mem::swap(&mut self.keyed, &mut self.sorted);
+        } else {
+            self.keyed.sort_unstable();
+        }
         self.cell_keys.clear();
         self.cell_start.clear();
         for (s, &(k, _)) in self.keyed.iter().enumerate() {
@@ -78,6 +105,13 @@ impl CellList {
             }
         }
         self.cell_start.push(n as u32);
+        if dense {
+            // Reuse the table: key -> cell index, u32::MAX when empty.
+            self.slot.iter_mut().for_each(|s| *s = u32::MAX);
+            for (c, &k) in self.cell_keys.iter().enumerate() {
+                self.slot[k as usize] = c as u32;
+            }
+        }
 
         let offsets: &[[i64; 3]] = if dims == 2 { &OFFSETS_2D } else { &OFFSETS_3D };
         for (c, &ck) in self.cell_keys.iter().enumerate() {
@@ -99,8 +133,16 @@ impl CellList {
                 if nk < ck {
                     continue;
                 }
-                let Ok(nc) = self.cell_keys.binary_search(&nk) else {
-                    continue;
+                let nc = if dense {
+                    match self.slot[nk as usize] {
+                        u32::MAX => continue,
+                        c => c as usize,
+                    }
+                } else {
+                    match self.cell_keys.binary_search(&nk) {
+                        Ok(c) => c,
+                        Err(_) => continue,
+                    }
                 };
                 let others = self.cell_start[nc] as usize..self.cell_start[nc + 1] as usize;
                 for s in members.clone() {
@@ -175,7 +217,11 @@ mod tests {
             for n in [2, 17, 400] {
                 let radius: Vec<f64> = (0..n).map(|_| rng.random_range(0.5..1.5)).collect();
                 let side = (n as f64).powf(1.0 / dims as f64) * 1.6;
-                let coords: Vec<f64> = (0..dims * n).map(|_| rng.random_range(0.0..side)).collect();
+                let mut coords: Vec<f64> = (0..dims * n).map(|_| rng.random_range(0.0..side)).collect();
+                if n == 400 {
+                    // Two far-apart halves: a box too large for the dense table.
+                    coords[..n / 2].iter_mut().for_each(|x| *x += 1e4);
+                }
                 let mut cl = CellList::default();
                 let mut out = vec![];
                 cl.contacts(dims, &coords, &radius, &mut out);

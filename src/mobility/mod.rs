@@ -6,9 +6,11 @@
 //! in a fixed order, so the result is bitwise the same for any thread count.
 
 pub mod dense;
+pub mod fast;
 pub mod kernels;
 
 use crate::error::{Error, Result};
+use crate::forces::cells::{CellList, Pair};
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
@@ -57,7 +59,7 @@ impl MobilityKind {
     }
 }
 
-/// Rows per parallel task: large enough to amortise scheduling.
+/// Rows per parallel task of the plain sum.
 const ROWS_PER_TASK: usize = 32;
 
 /// A mobility with its scratch space.
@@ -66,6 +68,9 @@ pub struct Mobility {
     pub kind: MobilityKind,
     pub viscosity: f64,
     rows: Vec<[f64; 3]>,
+    pad: fast::Padded,
+    cells: CellList,
+    near: Vec<Pair>,
 }
 
 impl Mobility {
@@ -74,28 +79,66 @@ impl Mobility {
             kind,
             viscosity,
             rows: Vec::new(),
+            pad: fast::Padded::default(),
+            cells: CellList::default(),
+            near: Vec::new(),
         }
     }
 
-    /// v = M F for `dims` packed coordinates per sphere.
+    /// v = M F for `dims` packed coordinates per sphere; finds the
+    /// touching pairs itself.
     pub fn apply(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64], v: &mut [f64]) {
-        let n = radius.len();
-        let inv_mu = 1.0 / self.viscosity;
-        let kind = self.kind;
-        if kind == MobilityKind::StokesDrag {
-            for d in 0..dims {
-                for i in 0..n {
-                    v[d * n + i] = forces[d * n + i] * inv_mu / (6.0 * PI * radius[i]);
-                }
-            }
-            return;
+        let mut near = std::mem::take(&mut self.near);
+        if self.kind != MobilityKind::StokesDrag {
+            self.cells.contacts(dims, coords, radius, &mut near);
         }
-        self.rows.resize(n, [0.0; 3]);
+        self.apply_with_pairs(dims, radius, coords, forces, &near, v);
+        self.near = near;
+    }
+
+    /// v = M F, given every pair closer than a_i + a_j (the force field's
+    /// contact list), so that no second search is needed.
+    pub fn apply_with_pairs(
+        &mut self,
+        dims: usize,
+        radius: &[f64],
+        coords: &[f64],
+        forces: &[f64],
+        near: &[Pair],
+        v: &mut [f64],
+    ) {
+        self.rows.clear();
+        self.rows.resize(radius.len(), [0.0; 3]);
+        if self.kind != MobilityKind::StokesDrag {
+            let input = fast::Input {
+                dims,
+                radius,
+                coords,
+                forces,
+                near,
+            };
+            fast::pair_sum(self.kind, &input, &mut self.pad, &mut self.rows);
+        }
+        self.finish(dims, radius, forces, v);
+    }
+
+    /// The plain all-pairs sum, one branch per pair and no lanes: the
+    /// reference the fast kernel is tested and benchmarked against.
+    pub fn apply_plain(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64], v: &mut [f64]) {
+        self.rows.clear();
+        self.rows.resize(radius.len(), [0.0; 3]);
         match dims {
-            2 => pair_sum::<2>(kind, radius, coords, forces, &mut self.rows),
-            3 => pair_sum::<3>(kind, radius, coords, forces, &mut self.rows),
+            2 => pair_sum::<2>(self.kind, radius, coords, forces, &mut self.rows),
+            3 => pair_sum::<3>(self.kind, radius, coords, forces, &mut self.rows),
             _ => unreachable!("planes have 2 or 3 free coordinates"),
         }
+        self.finish(dims, radius, forces, v);
+    }
+
+    /// v = (rows + F / (6 pi a)) / mu.
+    fn finish(&self, dims: usize, radius: &[f64], forces: &[f64], v: &mut [f64]) {
+        let n = radius.len();
+        let inv_mu = 1.0 / self.viscosity;
         for (i, row) in self.rows.iter().enumerate() {
             let self_mob = 1.0 / (6.0 * PI * radius[i]);
             for d in 0..dims {

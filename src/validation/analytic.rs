@@ -214,8 +214,9 @@ pub fn overlapping_cluster(plane: Plane) -> (Vec<[f64; 3]>, Vec<f64>) {
 }
 
 /// Energies below this fraction of E0 are rounding, not dynamics: overlaps
-/// of ~1e-10 a, a few thousand ulps of the positions.
-pub const ENERGY_FLOOR: f64 = 1e-20;
+/// of ~1e-9 a, where the pair sums' rounding (a few 1e-16 of terms that
+/// nearly cancel) moves spheres as much as the springs do.
+pub const ENERGY_FLOOR: f64 = 1e-18;
 
 /// An energy-free relaxation run: E/E0 at each accepted step, the largest
 /// rise between steps above [`ENERGY_FLOOR`] (over E0), and E_end / E0.

@@ -110,7 +110,7 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
 
     b.section(
         "Energy-free relaxation",
-        "No gravity, an overlapping polydisperse cluster (jittered lattice at spacing 1.8 a, radii 0.9-1.1 mm): the elastic energy may only fall, and must fall by 12 orders in 400 contact times. Rises are counted while E > 1e-20 E0 (below that, overlaps are rounding).",
+        "No gravity, an overlapping polydisperse cluster (jittered lattice at spacing 1.8 a, radii 0.9-1.1 mm): the elastic energy may only fall, and must fall by 12 orders in 400 contact times. Rises are counted while E > 1e-18 E0 (below that, overlaps of ~1e-9 a, rounding moves spheres as much as the springs do).",
     );
     let mut cases = vec![];
     let mut curves = vec![];

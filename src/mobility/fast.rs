@@ -1,0 +1,247 @@
+//! The fast pair sum: the far-field tensor for every pair, branch-free over
+//! padded structure-of-arrays in 8 independent lanes (so the compiler
+//! vectorises it), compiled for AVX-512 and AVX2 and picked at run time;
+//! pairs closer than a_i + a_j are masked out here and added exactly from
+//! the contact list (the overlap branches, or rp-paper's formula).
+//!
+//! On AVX-512 an explicit kernel replaces the division and square root by
+//! the 14-bit reciprocal square root and two Newton steps (relative error
+//! ~1e-16, so within 1e-12 of the plain sum, as `tests/mobility_matrix.rs`
+//! checks); elsewhere the portable lanes are used.
+//!
+//! Each row is summed by one thread in a fixed order, so the result does
+//! not depend on the thread count.
+
+use super::MobilityKind;
+use crate::forces::cells::Pair;
+use rayon::prelude::*;
+use std::f64::consts::PI;
+
+const LANES: usize = 8;
+const ROWS_PER_TASK: usize = 32;
+
+/// Padded copies of the inputs (zero force and radius in the padding, so
+/// padded entries contribute exactly nothing).
+#[derive(Debug, Clone, Default)]
+pub struct Padded {
+    x: [Vec<f64>; 3],
+    f: [Vec<f64>; 3],
+    a: Vec<f64>,
+}
+
+impl Padded {
+    fn load(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64]) {
+        let n = radius.len();
+        let len = n.div_ceil(LANES) * LANES;
+        for d in 0..dims {
+            for (dst, src) in [(&mut self.x[d], coords), (&mut self.f[d], forces)] {
+                dst.clear();
+                dst.extend_from_slice(&src[d * n..(d + 1) * n]);
+                dst.resize(len, 0.0);
+            }
+        }
+        self.a.clear();
+        self.a.extend_from_slice(radius);
+        self.a.resize(len, 0.0);
+    }
+}
+
+/// What the pair sum reads: packed coordinates and forces, and every pair
+/// closer than a_i + a_j.
+pub struct Input<'a> {
+    pub dims: usize,
+    pub radius: &'a [f64],
+    pub coords: &'a [f64],
+    pub forces: &'a [f64],
+    pub near: &'a [Pair],
+}
+
+/// rows[i] = sum_{j != i} mu M_ij F_j.
+pub fn pair_sum(kind: MobilityKind, input: &Input, pad: &mut Padded, rows: &mut [[f64; 3]]) {
+    let Input {
+        dims,
+        radius,
+        coords,
+        forces,
+        near,
+    } = *input;
+    pad.load(dims, radius, coords, forces);
+    let p = &*pad;
+    rows.par_chunks_mut(ROWS_PER_TASK).enumerate().for_each(|(chunk, out)| {
+        let start = chunk * ROWS_PER_TASK;
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F, checked just above.
+            unsafe {
+                if dims == 2 {
+                    avx512::far_rows::<2>(p, start, out)
+                } else {
+                    avx512::far_rows::<3>(p, start, out)
+                }
+            }
+            return;
+        }
+        if dims == 2 {
+            far_rows_2d(p, start, out)
+        } else {
+            far_rows_3d(p, start, out)
+        }
+    });
+    // The masked pairs, exactly: few, so serial (and so in a fixed order).
+    let n = radius.len();
+    for pr in near {
+        let (i, j) = (pr.i as usize, pr.j as usize);
+        let mut dx = [0.0; 3];
+        let mut r2 = 0.0;
+        for d in 0..dims {
+            dx[d] = coords[d * n + i] - coords[d * n + j];
+            r2 += dx[d] * dx[d];
+        }
+        let Some((a, b)) = kind.pair(radius[i], radius[j], r2) else {
+            continue;
+        };
+        let (mut fi_r, mut fj_r) = (0.0, 0.0);
+        for d in 0..dims {
+            fi_r += dx[d] * forces[d * n + i];
+            fj_r += dx[d] * forces[d * n + j];
+        }
+        for d in 0..dims {
+            rows[i][d] += a * forces[d * n + j] + b * fj_r * dx[d];
+            rows[j][d] += a * forces[d * n + i] + b * fi_r * dx[d];
+        }
+    }
+}
+
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
+fn far_rows_2d(p: &Padded, start: usize, out: &mut [[f64; 3]]) {
+    far_rows::<2>(p, start, out)
+}
+
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
+fn far_rows_3d(p: &Padded, start: usize, out: &mut [[f64; 3]]) {
+    far_rows::<3>(p, start, out)
+}
+
+#[inline(always)]
+fn far_rows<const D: usize>(p: &Padded, start: usize, out: &mut [[f64; 3]]) {
+    let c8 = 1.0 / (8.0 * PI);
+    let len = p.a.len();
+    for (k, row) in out.iter_mut().enumerate() {
+        let i = start + k;
+        let xi: [f64; D] = std::array::from_fn(|d| p.x[d][i]);
+        let ai = p.a[i];
+        let mut acc = [[0.0f64; LANES]; D];
+        let mut j = 0;
+        while j < len {
+            let xj: [&[f64; LANES]; D] = std::array::from_fn(|d| p.x[d][j..j + LANES].try_into().unwrap());
+            let fj: [&[f64; LANES]; D] = std::array::from_fn(|d| p.f[d][j..j + LANES].try_into().unwrap());
+            let aj: &[f64; LANES] = p.a[j..j + LANES].try_into().unwrap();
+            for l in 0..LANES {
+                let mut dx = [0.0; D];
+                let mut r2 = 0.0;
+                let mut rf = 0.0;
+                for d in 0..D {
+                    dx[d] = xi[d] - xj[d][l];
+                    r2 += dx[d] * dx[d];
+                    rf += dx[d] * fj[d][l];
+                }
+                let reach = ai + aj[l];
+                let inv_r2 = 1.0 / r2;
+                let c = c8 * inv_r2.sqrt();
+                let s = ai * ai + aj[l] * aj[l];
+                let a = c * (1.0 + s * inv_r2 * (1.0 / 3.0));
+                let b = c * inv_r2 * (1.0 - s * inv_r2);
+                // The self pair (r = 0) and touching pairs are masked; a
+                // select, so NaN or infinity from them goes nowhere.
+                let far = r2 >= reach * reach;
+                for d in 0..D {
+                    let term = a * fj[d][l] + b * rf * dx[d];
+                    acc[d][l] += if far { term } else { 0.0 };
+                }
+            }
+            j += LANES;
+        }
+        *row = [0.0; 3];
+        for d in 0..D {
+            row[d] = acc[d].iter().sum();
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::{Padded, LANES};
+    use std::arch::x86_64::*;
+    use std::f64::consts::PI;
+
+    /// The far-field rows with 8-lane AVX-512 vectors.
+    ///
+    /// # Safety
+    /// The CPU must support AVX-512F.
+    #[target_feature(enable = "avx512f")]
+    pub unsafe fn far_rows<const D: usize>(p: &Padded, start: usize, out: &mut [[f64; 3]]) {
+        let len = p.a.len();
+        let c8 = _mm512_set1_pd(1.0 / (8.0 * PI));
+        let third = _mm512_set1_pd(1.0 / 3.0);
+        let one = _mm512_set1_pd(1.0);
+        let half = _mm512_set1_pd(0.5);
+        let three_halves = _mm512_set1_pd(1.5);
+        for (k, row) in out.iter_mut().enumerate() {
+            let i = start + k;
+            let xi: [__m512d; D] = std::array::from_fn(|d| _mm512_set1_pd(p.x[d][i]));
+            let ai = _mm512_set1_pd(p.a[i]);
+            let ai2 = _mm512_mul_pd(ai, ai);
+            let mut acc = [_mm512_setzero_pd(); D];
+            let mut j = 0;
+            while j < len {
+                // SAFETY: j + LANES <= len, the padded length of every array.
+                let (aj, mut r2, mut rf) = unsafe {
+                    (
+                        _mm512_loadu_pd(p.a.as_ptr().add(j)),
+                        _mm512_setzero_pd(),
+                        _mm512_setzero_pd(),
+                    )
+                };
+                let mut dx = [_mm512_setzero_pd(); D];
+                let mut fj = [_mm512_setzero_pd(); D];
+                for d in 0..D {
+                    // SAFETY: as above.
+                    let (xj, f) = unsafe {
+                        (
+                            _mm512_loadu_pd(p.x[d].as_ptr().add(j)),
+                            _mm512_loadu_pd(p.f[d].as_ptr().add(j)),
+                        )
+                    };
+                    dx[d] = _mm512_sub_pd(xi[d], xj);
+                    fj[d] = f;
+                    r2 = _mm512_fmadd_pd(dx[d], dx[d], r2);
+                    rf = _mm512_fmadd_pd(dx[d], f, rf);
+                }
+                let reach = _mm512_add_pd(ai, aj);
+                let far = _mm512_cmp_pd_mask::<_CMP_GE_OQ>(r2, _mm512_mul_pd(reach, reach));
+                // 1/r: 14-bit estimate, two Newton steps y (3/2 - r2 y^2 / 2).
+                let mut y = _mm512_rsqrt14_pd(r2);
+                let hr2 = _mm512_mul_pd(half, r2);
+                for _ in 0..2 {
+                    y = _mm512_mul_pd(y, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(y, y), three_halves));
+                }
+                let inv_r2 = _mm512_mul_pd(y, y);
+                let c = _mm512_mul_pd(c8, y);
+                let s = _mm512_fmadd_pd(aj, aj, ai2);
+                let si = _mm512_mul_pd(s, inv_r2);
+                let a = _mm512_mul_pd(c, _mm512_fmadd_pd(si, third, one));
+                let b = _mm512_mul_pd(_mm512_mul_pd(c, inv_r2), _mm512_sub_pd(one, si));
+                let brf = _mm512_mul_pd(b, rf);
+                for d in 0..D {
+                    let term = _mm512_fmadd_pd(a, fj[d], _mm512_mul_pd(brf, dx[d]));
+                    acc[d] = _mm512_mask_add_pd(acc[d], far, acc[d], term);
+                }
+                j += LANES;
+            }
+            *row = [0.0; 3];
+            for d in 0..D {
+                row[d] = _mm512_reduce_add_pd(acc[d]);
+            }
+        }
+    }
+}
