@@ -1,5 +1,6 @@
 //! The right-hand side dr/dt = M(r) F(r): forces, then mobility.
 
+use crate::forces::stiffness::Stiffness;
 use crate::forces::{ContactStats, ForceField};
 use crate::integrators::Problem;
 use crate::mobility::{Mobility, MobilityKind};
@@ -19,6 +20,10 @@ pub struct System {
     force_buf: Vec<f64>,
     evaluations: u64,
     overlap_limit: f64,
+    /// Inverse self mobilities 6 pi mu a_i, and the contact stiffness of
+    /// the state a linearly implicit step started from.
+    drag: Vec<f64>,
+    stiffness: Stiffness,
 }
 
 /// Default for [`System::with_overlap_limit`].
@@ -27,6 +32,7 @@ pub const DEFAULT_OVERLAP_LIMIT: f64 = 0.25;
 impl System {
     pub fn new(physics: Physics, plane: Plane, wall: bool, mobility: MobilityKind, radius: Vec<f64>) -> Self {
         let wall = wall && plane.slot(2).is_some();
+        let drag = radius.iter().map(|&a| physics.drag(a)).collect();
         System {
             forces: ForceField::new(&physics, plane, wall, &radius),
             mobility: Mobility::new(mobility, physics.viscosity),
@@ -37,6 +43,8 @@ impl System {
             radius,
             evaluations: 0,
             overlap_limit: DEFAULT_OVERLAP_LIMIT,
+            drag,
+            stiffness: Stiffness::default(),
         }
     }
 
@@ -126,6 +134,16 @@ impl Problem for System {
 
     fn fault_limit(&self) -> f64 {
         self.overlap_limit
+    }
+
+    /// The contact springs through the spheres' own drag: the stiff part.
+    fn prepare_stiff(&mut self, y: &[f64]) {
+        self.forces
+            .prepare_stiffness(&self.radius, &self.drag, y, &mut self.stiffness);
+    }
+
+    fn solve_stiff(&mut self, c: f64, b: &[f64], x: &mut [f64]) -> crate::Result<()> {
+        self.stiffness.solve(c, b, x)
     }
 
     /// A tenth of the shortest contact time 6 pi mu a / k.

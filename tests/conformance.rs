@@ -21,6 +21,7 @@ use std::path::Path;
 #[case::euler("euler")]
 #[case::heun("heun")]
 #[case::adaptive("adaptive")]
+#[case::rosenbrock("rosenbrock")]
 fn every_integrator(#[case] name: &str) {}
 
 #[test]
@@ -43,7 +44,7 @@ fn every_registered_integrator_has_a_case_in_this_suite() {
 fn observed_order_is_the_declared_order(#[case] name: &str) {
     let spec = integrators::find(name).unwrap();
     for problem in convergence::PROBLEMS {
-        let study = convergence::order_study(spec, problem, &[16.0, 32.0, 64.0]);
+        let study = convergence::order_study(spec, problem, &[64.0, 128.0, 256.0]);
         assert!(
             study.error.iter().all(|e| *e > 0.0 && e.is_finite()),
             "{name}: {:?}",

@@ -3,6 +3,7 @@
 //! of the fluid.
 
 pub mod cells;
+pub mod stiffness;
 
 use crate::physics::Physics;
 use crate::state::Plane;
@@ -66,6 +67,20 @@ impl ForceField {
     /// The contacts found by the last call to `evaluate`.
     pub fn pairs(&self) -> &[Pair] {
         &self.pairs
+    }
+
+    /// Records the contact stiffness at `coords` for linearly implicit steps.
+    pub fn prepare_stiffness(&mut self, radius: &[f64], drag: &[f64], coords: &[f64], out: &mut stiffness::Stiffness) {
+        self.find_pairs(radius, coords);
+        out.prepare(
+            self.dims,
+            self.stiffness,
+            self.wall_slot,
+            drag,
+            radius,
+            coords,
+            &self.pairs,
+        );
     }
 
     fn find_pairs(&mut self, radius: &[f64], coords: &[f64]) {

@@ -4,6 +4,7 @@
 //! `tolerance`. The third-order solution is propagated (local extrapolation)
 //! and its last stage is reused as the next step's first (FSAL).
 
+use super::control::{Controller, Verdict};
 use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats};
 use crate::error::{Error, Result};
 
@@ -15,19 +16,9 @@ pub const SPEC: Spec = Spec {
     build: |s: &Settings| Box::new(Adaptive::new(s)),
 };
 
-const SAFETY: f64 = 0.9;
-const FAC_MIN: f64 = 0.2;
-const FAC_MAX: f64 = 5.0;
-/// PI gains for an error estimate of order 3 (Hairer & Wanner, IV.2).
-const BETA1: f64 = 0.7 / 3.0;
-const BETA2: f64 = 0.4 / 3.0;
-const MAX_REJECTIONS_IN_A_ROW: u32 = 60;
-
 pub struct Adaptive {
     tolerance: f64,
-    h: f64,
-    err_prev: f64,
-    rejected_last: bool,
+    control: Controller,
     k: [Vec<f64>; 4],
     stage: Vec<f64>,
     err: Vec<f64>,
@@ -40,9 +31,7 @@ impl Adaptive {
     pub fn new(s: &Settings) -> Self {
         Adaptive {
             tolerance: s.tolerance,
-            h: s.dt,
-            err_prev: 1.0,
-            rejected_last: false,
+            control: Controller::new(s.dt, 3),
             k: Default::default(),
             stage: Vec::new(),
             err: Vec::new(),
@@ -62,10 +51,8 @@ impl Integrator for Adaptive {
             p.velocity(y, &mut self.k[0]);
             self.stats.evaluations += 1;
         }
-        let mut rejections = 0;
         loop {
-            let truncated = self.h > h_max;
-            let h = self.h.min(h_max);
+            let (h, truncated) = self.control.trial(h_max);
             let [k1, k2, k3, k4] = &mut self.k;
             combine(&mut self.stage, Some(y), h, &[(0.5, k1)]);
             p.velocity(&self.stage, k2);
@@ -94,41 +81,18 @@ impl Integrator for Adaptive {
             let err = p.error_norm(&self.err) / self.tolerance;
             // An unphysical result (too deep an overlap, or not finite) is
             // rejected like an inaccurate one, but shrinks the step hard.
-            let finite = err.is_finite() && fault <= p.fault_limit();
-            if finite && err <= 1.0 {
+            let physical = fault <= p.fault_limit();
+            if let Verdict::Accept = self.control.judge(h, truncated, err, physical)? {
                 y.copy_from_slice(&self.stage);
                 self.k.swap(0, 3);
                 match &mut self.fsal_state {
                     Some(s) => s.copy_from_slice(y),
                     None => self.fsal_state = Some(y.to_vec()),
                 }
-                let e = err.max(1e-10);
-                let cap = if self.rejected_last { 1.0 } else { FAC_MAX };
-                let fac = (SAFETY * e.powf(-BETA1) * self.err_prev.powf(BETA2)).clamp(FAC_MIN, cap);
-                let proposal = h * fac;
-                // A step cut short to land on an output time says nothing
-                // against the longer step the controller wanted.
-                self.h = if truncated { proposal.max(self.h) } else { proposal };
-                self.err_prev = e.max(1e-4);
-                self.rejected_last = false;
                 self.stats.steps += 1;
                 return Ok(h);
             }
             self.stats.rejected += 1;
-            rejections += 1;
-            self.rejected_last = true;
-            let fac = if finite {
-                (SAFETY * err.powf(-1.0 / 3.0)).clamp(FAC_MIN, 1.0)
-            } else {
-                FAC_MIN
-            };
-            self.h = h * fac;
-            if rejections >= MAX_REJECTIONS_IN_A_ROW || self.h < 1e-300 {
-                return Err(Error::Runtime(format!(
-                    "adaptive step rejected {rejections} times in a row, down to dt = {:e} s: the state is not recoverable",
-                    self.h
-                )));
-            }
         }
     }
 
@@ -143,7 +107,7 @@ impl Integrator for Adaptive {
         }
         Snapshot {
             stats: self.stats,
-            scalars: vec![self.h, self.err_prev, if self.rejected_last { 1.0 } else { 0.0 }],
+            scalars: self.control.scalars().to_vec(),
             vectors,
         }
     }
@@ -155,9 +119,7 @@ impl Integrator for Adaptive {
             ));
         };
         self.stats = s.stats;
-        self.h = h;
-        self.err_prev = err_prev;
-        self.rejected_last = rejected != 0.0;
+        self.control.restore([h, err_prev, rejected]);
         self.fsal_state = s.vectors.first().cloned();
         if let Some(k1) = s.vectors.get(1) {
             self.k[0] = k1.clone();

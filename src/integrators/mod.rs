@@ -8,8 +8,10 @@
 //! without passing the suite.
 
 pub mod adaptive;
+pub mod control;
 pub mod euler;
 pub mod heun;
+pub mod rosenbrock;
 
 use crate::error::{Error, Result};
 
@@ -30,6 +32,15 @@ pub trait Problem {
     fn fault_limit(&self) -> f64;
     /// A fixed step expected to be stable, offered when a step was not.
     fn safe_step(&self) -> f64;
+    /// Builds an approximation J of the Jacobian of the problem's stiff
+    /// part at `y`, for [`Problem::solve_stiff`]. By default there is none.
+    fn prepare_stiff(&mut self, _y: &[f64]) {}
+    /// Solves (I - c J) x = b with the J of the last `prepare_stiff`
+    /// (J = 0 by default: x = b).
+    fn solve_stiff(&mut self, _c: f64, b: &[f64], x: &mut [f64]) -> Result<()> {
+        x.copy_from_slice(b);
+        Ok(())
+    }
 }
 
 /// Internal state a checkpoint keeps, so that a resumed run continues bit
@@ -86,7 +97,7 @@ impl std::fmt::Debug for Spec {
 }
 
 /// Every integrator `run` may use.
-pub static REGISTRY: &[Spec] = &[euler::SPEC, heun::SPEC, adaptive::SPEC];
+pub static REGISTRY: &[Spec] = &[euler::SPEC, heun::SPEC, adaptive::SPEC, rosenbrock::SPEC];
 
 /// Looks an integrator up by name; the error lists the valid names.
 pub fn find(name: &str) -> Result<&'static Spec> {

@@ -159,10 +159,12 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
         "Integrator convergence",
         "Error at t_end in sphere radii against the step, on two problems with closed-form solutions: two overlapping spheres separating (Stokes drag, overlap ~ exp(-lambda t)) and one sphere sliding on the slope while its height relaxes. Every step is capped at dt; the adaptive integrator then runs its 3rd-order method at that step. The order is fitted between the two finest steps.",
     );
+    // Fitted between the two finest steps: ROS2 reaches its asymptotic
+    // order only below lambda dt ~ 0.01.
     let steps: Vec<f64> = if opts.quick {
-        vec![8.0, 16.0, 32.0, 64.0]
+        vec![16.0, 32.0, 64.0, 128.0, 256.0]
     } else {
-        vec![8.0, 16.0, 32.0, 64.0, 128.0, 256.0]
+        vec![8.0, 16.0, 32.0, 64.0, 128.0, 256.0, 512.0, 1024.0]
     };
     let mut cases = vec![];
     for problem in convergence::PROBLEMS {

@@ -1,0 +1,112 @@
+//! Adaptive Rosenbrock-W method ROS2 (Verwer, Spee, Blom & Hundsdorfer,
+//! SIAM J. Sci. Comput. 20, 1999) for the stiff contact springs:
+//!
+//!     W = I - gamma h J,  gamma = 1 + 1/sqrt(2)
+//!     W k1 = f(y_n)
+//!     W k2 = f(y_n + h k1) - 2 k1
+//!     y_{n+1} = y_n + h (3/2 k1 + 1/2 k2)
+//!
+//! It is second order for any matrix J, so J can be the cheap stiff part
+//! only: the contact springs acting through the spheres' own drag (the
+//! problem's `prepare_stiff`/`solve_stiff`), while hydrodynamic
+//! interactions stay explicit. Two evaluations per step. The error estimate
+//! is the difference from the first-order solution y_n + h k1, in sphere
+//! radii, controlled like `adaptive`'s.
+
+use super::control::{Controller, Verdict};
+use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats};
+use crate::error::{Error, Result};
+
+pub const SPEC: Spec = Spec {
+    name: "rosenbrock",
+    summary: "Rosenbrock-W ROS2, contact springs linearly implicit, error in sphere radii, PI step control",
+    order: 2,
+    adaptive: true,
+    build: |s: &Settings| Box::new(Rosenbrock::new(s)),
+};
+
+const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
+
+pub struct Rosenbrock {
+    tolerance: f64,
+    control: Controller,
+    f: Vec<f64>,
+    k1: Vec<f64>,
+    k2: Vec<f64>,
+    stage: Vec<f64>,
+    err: Vec<f64>,
+    stats: Stats,
+}
+
+impl Rosenbrock {
+    pub fn new(s: &Settings) -> Self {
+        Rosenbrock {
+            tolerance: s.tolerance,
+            control: Controller::new(s.dt, 2),
+            f: Vec::new(),
+            k1: Vec::new(),
+            k2: Vec::new(),
+            stage: Vec::new(),
+            err: Vec::new(),
+            stats: Stats::default(),
+        }
+    }
+}
+
+impl Integrator for Rosenbrock {
+    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64> {
+        let n = y.len();
+        for b in [&mut self.f, &mut self.k1, &mut self.k2, &mut self.stage, &mut self.err] {
+            b.resize(n, 0.0);
+        }
+        // f(y_n) and J(y_n) do not depend on the step: once per step.
+        p.velocity(y, &mut self.f);
+        self.stats.evaluations += 1;
+        p.prepare_stiff(y);
+        loop {
+            let (h, truncated) = self.control.trial(h_max);
+            p.solve_stiff(GAMMA * h, &self.f, &mut self.k1)?;
+            combine(&mut self.stage, Some(y), h, &[(1.0, &self.k1)]);
+            p.velocity(&self.stage, &mut self.k2);
+            self.stats.evaluations += 1;
+            for (r, (k2, k1)) in self.stage.iter_mut().zip(self.k2.iter().zip(&self.k1)) {
+                *r = k2 - 2.0 * k1;
+            }
+            p.solve_stiff(GAMMA * h, &self.stage, &mut self.k2)?;
+            combine(&mut self.stage, Some(y), h, &[(1.5, &self.k1), (0.5, &self.k2)]);
+            // The error: y_{n+1} - (y_n + h k1) = h (k1 + k2) / 2.
+            combine(&mut self.err, None, h, &[(0.5, &self.k1), (0.5, &self.k2)]);
+            let err = p.error_norm(&self.err) / self.tolerance;
+            let physical = p.fault(&self.stage) <= p.fault_limit();
+            if let Verdict::Accept = self.control.judge(h, truncated, err, physical)? {
+                y.copy_from_slice(&self.stage);
+                self.stats.steps += 1;
+                return Ok(h);
+            }
+            self.stats.rejected += 1;
+        }
+    }
+
+    fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            stats: self.stats,
+            scalars: self.control.scalars().to_vec(),
+            vectors: vec![],
+        }
+    }
+
+    fn restore(&mut self, s: &Snapshot) -> Result<()> {
+        let &[h, err_prev, rejected] = &s.scalars[..] else {
+            return Err(Error::Runtime(
+                "the checkpoint does not hold a rosenbrock integrator's state".into(),
+            ));
+        };
+        self.stats = s.stats;
+        self.control.restore([h, err_prev, rejected]);
+        Ok(())
+    }
+}
