@@ -7,6 +7,7 @@
 //! right-hand side, [`driver`] runs it.
 
 pub mod analysis;
+pub mod bench;
 pub mod driver;
 pub mod error;
 pub mod forces;

@@ -136,14 +136,24 @@ impl Problem for System {
         self.overlap_limit
     }
 
+    /// All forces through the spheres' own drag, D F(y): it holds the
+    /// contact springs, the stiff part.
+    fn stiff_velocity(&mut self, y: &[f64], out: &mut [f64]) {
+        self.forces.evaluate(&self.radius, y, out);
+        let n = self.radius.len();
+        for (k, v) in out.iter_mut().enumerate() {
+            *v /= self.drag[k % n];
+        }
+    }
+
     /// The contact springs through the spheres' own drag: the stiff part.
     fn prepare_stiff(&mut self, y: &[f64]) {
         self.forces
             .prepare_stiffness(&self.radius, &self.drag, y, &mut self.stiffness);
     }
 
-    fn solve_stiff(&mut self, c: f64, b: &[f64], x: &mut [f64]) -> crate::Result<()> {
-        self.stiffness.solve(c, b, x)
+    fn solve_stiff(&mut self, c: f64, b: &[f64], x: &mut [f64], rtol: f64) -> crate::Result<()> {
+        self.stiffness.solve(c, b, x, rtol)
     }
 
     /// A tenth of the shortest contact time 6 pi mu a / k.

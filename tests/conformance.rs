@@ -22,6 +22,7 @@ use std::path::Path;
 #[case::heun("heun")]
 #[case::adaptive("adaptive")]
 #[case::rosenbrock("rosenbrock")]
+#[case::imex("imex")]
 fn every_integrator(#[case] name: &str) {}
 
 #[test]

@@ -35,6 +35,15 @@ pub fn centroid_and_front(position: &[[f64; 3]]) -> ([f64; 3], f64) {
     (c, front)
 }
 
+/// The front of a benchmark: the mean y of the `fraction` most downslope
+/// spheres (at least one).
+pub fn front_mean(position: &[[f64; 3]], fraction: f64) -> f64 {
+    let mut y: Vec<f64> = position.iter().map(|p| p[1]).collect();
+    let k = ((fraction * y.len() as f64).round() as usize).clamp(1, y.len());
+    y.select_nth_unstable_by(k - 1, |a, b| a.total_cmp(b));
+    y[..k].iter().sum::<f64>() / k as f64
+}
+
 impl Summary {
     pub fn new(
         time: f64,

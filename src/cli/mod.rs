@@ -25,15 +25,49 @@ pub struct Cli {
 }
 
 #[derive(Subcommand)]
+enum Bench {
+    /// Pairs per second of the RPY pair sum: nadare's kernel and the plain sum.
+    Mobility {
+        /// Number of spheres (default: 500, 2000 and 8000).
+        #[arg(long, value_name = "N")]
+        n: Option<usize>,
+        /// Plane: top or 3d (default: both).
+        #[arg(long, value_name = "P")]
+        plane: Option<String>,
+    },
+    /// Wall time against error for every integrator on bench-circle-small.
+    ///
+    /// Error: the largest deviation, over frames every 1e-4 s, of the
+    /// centroid and of the front (mean y of the 1 % most downslope spheres)
+    /// from a converged reference run, in mean radii. Writes DIR/work-precision.csv
+    /// and DIR/work-precision.png.
+    WorkPrecision {
+        /// Simulated time (default: the scene's 1 ms).
+        #[arg(long, value_name = "T")]
+        t_end: Option<f64>,
+        /// Output folder.
+        #[arg(long, default_value = "bench-out", value_name = "DIR")]
+        out: PathBuf,
+        /// Only these integrators (comma separated; default: all).
+        #[arg(long, value_name = "LIST")]
+        only: Option<String>,
+    },
+}
+
+#[derive(Subcommand)]
 enum Command {
     /// Run a scene and write its trajectory, summary and final state.
     ///
     /// Writes DIR/trajectory.lammpstrj (LAMMPS dump with ITEM: TIME; open it
     /// in OVITO), DIR/summary.csv (one row per frame) and DIR/final.csv.
     Run {
-        /// Scene file (TOML). Without one, runs the embedded demo: 300
-        /// spheres sliding in the top view.
+        /// Scene file (TOML). Without one (and without --preset), runs the
+        /// embedded demo: 300 spheres sliding in the top view.
+        #[arg(conflicts_with = "preset")]
         scene: Option<PathBuf>,
+        /// A built-in scene instead of a file (`nadare presets` lists them).
+        #[arg(long, value_name = "NAME")]
+        preset: Option<String>,
         /// Output folder (created if missing).
         #[arg(long, default_value = "out", value_name = "DIR")]
         out: PathBuf,
@@ -65,6 +99,13 @@ enum Command {
     },
     /// List the integrators `[integrator] kind` accepts.
     Integrators,
+    /// List the built-in scenes `run --preset` accepts.
+    Presets,
+    /// Measure speed: the pair sum, or run time against error.
+    Bench {
+        #[command(subcommand)]
+        what: Bench,
+    },
     /// Run every validation case and write a report with plots.
     ///
     /// Analytic laws, energy relaxation, integrator convergence, LAMMPS,
@@ -95,11 +136,13 @@ pub fn main() -> Result<()> {
     match cli.command {
         Command::Run {
             scene,
+            preset,
             out,
             allow_overlap,
             checkpoint_every,
         } => run(
             scene.as_deref(),
+            preset.as_deref(),
             &out,
             RunOptions {
                 allow_overlap,
@@ -138,6 +181,13 @@ pub fn main() -> Result<()> {
             anyhow::ensure!(failures.is_empty(), "{} validation cases failed", failures.len());
             Ok(())
         }
+        Command::Presets => {
+            for (name, what, _) in nadare::scenes::PRESETS {
+                println!("{name:20} {what}");
+            }
+            Ok(())
+        }
+        Command::Bench { what } => bench(what),
         Command::Integrators => {
             for s in REGISTRY {
                 println!("{:10} order {}  {}", s.name, s.order, s.summary);
@@ -147,10 +197,11 @@ pub fn main() -> Result<()> {
     }
 }
 
-fn load(scene: Option<&Path>) -> Result<Scene> {
-    let scene = match scene {
-        Some(path) => Scene::from_file(path)?,
-        None => Scene::demo(),
+fn load(scene: Option<&Path>, preset: Option<&str>) -> Result<Scene> {
+    let scene = match (scene, preset) {
+        (Some(path), _) => Scene::from_file(path)?,
+        (None, Some(name)) => Scene::preset(name)?,
+        (None, None) => Scene::demo(),
     };
     for w in &scene.warnings {
         eprintln!("warning: {w}");
@@ -185,8 +236,8 @@ fn report_run(report: &RunReport, started: Instant, out: &Path) {
     );
 }
 
-fn run(scene: Option<&Path>, out: &Path, opts: RunOptions) -> Result<()> {
-    let scene = load(scene)?;
+fn run(scene: Option<&Path>, preset: Option<&str>, out: &Path, opts: RunOptions) -> Result<()> {
+    let scene = load(scene, preset)?;
     let a = scene.initial.radius.iter().sum::<f64>() / scene.initial.len() as f64;
     eprintln!(
         "{}: {} spheres, plane {}, mobility {}, integrator {}, t_end {:e} s, alpha = F_g/(k a) = {:.3e}",
@@ -210,7 +261,7 @@ fn run(scene: Option<&Path>, out: &Path, opts: RunOptions) -> Result<()> {
 }
 
 fn velocities(scene: &Path, out: Option<&Path>) -> Result<()> {
-    let scene = load(Some(scene))?;
+    let scene = load(Some(scene), None)?;
     let overlap = scene.initial_overlap();
     if overlap > INITIAL_OVERLAP_LIMIT {
         eprintln!("warning: the spheres overlap by up to {overlap:.3} radii; evaluating them anyway");
@@ -224,4 +275,40 @@ fn velocities(scene: &Path, out: Option<&Path>) -> Result<()> {
         None => std::io::stdout().write_all(&text)?,
     }
     Ok(())
+}
+
+fn bench(what: Bench) -> Result<()> {
+    use nadare::bench;
+    match what {
+        Bench::Mobility { n, plane } => {
+            let sizes = n.map_or(vec![500, 2000, 8000], |n| vec![n]);
+            let planes = match plane.as_deref() {
+                None => vec![nadare::state::Plane::Top, nadare::state::Plane::ThreeD],
+                Some("top") => vec![nadare::state::Plane::Top],
+                Some("3d") => vec![nadare::state::Plane::ThreeD],
+                Some(other) => anyhow::bail!("unknown plane `{other}` for the benchmark; valid: top, 3d"),
+            };
+            println!("plane,n,fast_pairs_per_s,plain_pairs_per_s,max_relative_difference");
+            for plane in planes {
+                for &n in &sizes {
+                    anyhow::ensure!(n >= 2, "--n must be at least 2");
+                    let r = bench::mobility(plane, n)?;
+                    println!(
+                        "{},{n},{:.4e},{:.4e},{:.2e}",
+                        plane.name(),
+                        r.fast,
+                        r.plain,
+                        r.difference
+                    );
+                }
+            }
+            Ok(())
+        }
+        Bench::WorkPrecision { t_end, out, only } => {
+            let only: Option<Vec<String>> = only.map(|s| s.split(',').map(|x| x.trim().to_string()).collect());
+            let rows = bench::work_precision(t_end, &out, only.as_deref(), &mut |line| eprintln!("{line}"))?;
+            println!("{} runs; table in {}", rows, out.join("work-precision.csv").display());
+            Ok(())
+        }
+    }
 }

@@ -11,6 +11,7 @@ pub mod adaptive;
 pub mod control;
 pub mod euler;
 pub mod heun;
+pub mod imex;
 pub mod rosenbrock;
 
 use crate::error::{Error, Result};
@@ -32,12 +33,17 @@ pub trait Problem {
     fn fault_limit(&self) -> f64;
     /// A fixed step expected to be stable, offered when a step was not.
     fn safe_step(&self) -> f64;
+    /// The stiff part s(y) of the velocity, the part an implicit-explicit
+    /// method treats implicitly (zero by default: nothing is stiff).
+    fn stiff_velocity(&mut self, _y: &[f64], out: &mut [f64]) {
+        out.iter_mut().for_each(|v| *v = 0.0);
+    }
     /// Builds an approximation J of the Jacobian of the problem's stiff
     /// part at `y`, for [`Problem::solve_stiff`]. By default there is none.
     fn prepare_stiff(&mut self, _y: &[f64]) {}
     /// Solves (I - c J) x = b with the J of the last `prepare_stiff`
-    /// (J = 0 by default: x = b).
-    fn solve_stiff(&mut self, _c: f64, b: &[f64], x: &mut [f64]) -> Result<()> {
+    /// (J = 0 by default: x = b), to a relative residual `rtol`.
+    fn solve_stiff(&mut self, _c: f64, b: &[f64], x: &mut [f64], _rtol: f64) -> Result<()> {
         x.copy_from_slice(b);
         Ok(())
     }
@@ -97,7 +103,7 @@ impl std::fmt::Debug for Spec {
 }
 
 /// Every integrator `run` may use.
-pub static REGISTRY: &[Spec] = &[euler::SPEC, heun::SPEC, adaptive::SPEC, rosenbrock::SPEC];
+pub static REGISTRY: &[Spec] = &[euler::SPEC, heun::SPEC, adaptive::SPEC, rosenbrock::SPEC, imex::SPEC];
 
 /// Looks an integrator up by name; the error lists the valid names.
 pub fn find(name: &str) -> Result<&'static Spec> {

@@ -1,10 +1,12 @@
 //! Adaptive Rosenbrock-W method ROS2 (Verwer, Spee, Blom & Hundsdorfer,
 //! SIAM J. Sci. Comput. 20, 1999) for the stiff contact springs:
 //!
-//!     W = I - gamma h J,  gamma = 1 + 1/sqrt(2)
-//!     W k1 = f(y_n)
-//!     W k2 = f(y_n + h k1) - 2 k1
-//!     y_{n+1} = y_n + h (3/2 k1 + 1/2 k2)
+//! ```text
+//! W = I - gamma h J,  gamma = 1 + 1/sqrt(2)
+//! W k1 = f(y_n)
+//! W k2 = f(y_n + h k1) - 2 k1
+//! y_{n+1} = y_n + h (3/2 k1 + 1/2 k2)
+//! ```
 //!
 //! It is second order for any matrix J, so J can be the cheap stiff part
 //! only: the contact springs acting through the spheres' own drag (the
@@ -26,6 +28,8 @@ pub const SPEC: Spec = Spec {
 };
 
 const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
+/// The stages' linear solves: accurate enough not to show in the order.
+const SOLVE_RTOL: f64 = 1e-10;
 
 pub struct Rosenbrock {
     tolerance: f64,
@@ -65,14 +69,14 @@ impl Integrator for Rosenbrock {
         p.prepare_stiff(y);
         loop {
             let (h, truncated) = self.control.trial(h_max);
-            p.solve_stiff(GAMMA * h, &self.f, &mut self.k1)?;
+            p.solve_stiff(GAMMA * h, &self.f, &mut self.k1, SOLVE_RTOL)?;
             combine(&mut self.stage, Some(y), h, &[(1.0, &self.k1)]);
             p.velocity(&self.stage, &mut self.k2);
             self.stats.evaluations += 1;
             for (r, (k2, k1)) in self.stage.iter_mut().zip(self.k2.iter().zip(&self.k1)) {
                 *r = k2 - 2.0 * k1;
             }
-            p.solve_stiff(GAMMA * h, &self.stage, &mut self.k2)?;
+            p.solve_stiff(GAMMA * h, &self.stage, &mut self.k2, SOLVE_RTOL)?;
             combine(&mut self.stage, Some(y), h, &[(1.5, &self.k1), (0.5, &self.k2)]);
             // The error: y_{n+1} - (y_n + h k1) = h (k1 + k2) / 2.
             combine(&mut self.err, None, h, &[(0.5, &self.k1), (0.5, &self.k2)]);

@@ -20,6 +20,20 @@ pub const DEMO: &str = include_str!("demo.toml");
 /// What errors and headers call the embedded default.
 pub const DEMO_NAME: &str = "<embedded demo scene>";
 
+/// Built-in scenes, by name: `nadare run --preset NAME`.
+pub const PRESETS: &[(&str, &str, &str)] = &[
+    (
+        "demo",
+        "300 spheres sliding in the top view (the default of `nadare run`)",
+        DEMO,
+    ),
+    (
+        "bench-circle-small",
+        "the benchmark: the paper's small circular starter, 2000 spheres, 1 ms",
+        include_str!("bench-circle-small.toml"),
+    ),
+];
+
 /// A scene file as written, with every default filled in.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -229,6 +243,18 @@ impl Scene {
     /// The embedded default scene.
     pub fn demo() -> Scene {
         Scene::from_toml(DEMO, Path::new(DEMO_NAME), Path::new(".")).expect("the embedded demo scene is valid")
+    }
+
+    /// A built-in scene; the error lists the valid names.
+    pub fn preset(name: &str) -> Result<Scene> {
+        let Some((_, _, text)) = PRESETS.iter().find(|p| p.0 == name) else {
+            return Err(Error::Unknown {
+                what: "preset",
+                name: name.into(),
+                valid: PRESETS.iter().map(|p| p.0).collect::<Vec<_>>().join(", "),
+            });
+        };
+        Scene::from_toml(text, Path::new(&format!("<preset {name}>")), Path::new("."))
     }
 
     /// Parses `text` as a scene; `source` names it in errors, `base` is the

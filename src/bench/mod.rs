@@ -1,0 +1,322 @@
+//! Measurements a user runs (`nadare bench`): the pair sum's throughput,
+//! and wall time against error for every integrator on the benchmark scene.
+//! Timings belong here, never in tests.
+
+use crate::analysis::front_mean;
+use crate::driver::Simulation;
+use crate::error::{Error, Result};
+use crate::forces::cells::CellList;
+use crate::mobility::{Mobility, MobilityKind};
+use crate::scenes::{starters, Scene};
+use crate::state::{expand, Plane, State};
+use crate::validation::plots::{self, Axis, Series};
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// Pair throughput of the fast kernel and of the plain sum, and their
+/// largest difference relative to the largest velocity.
+pub struct MobilityBench {
+    pub fast: f64,
+    pub plain: f64,
+    pub difference: f64,
+}
+
+/// Repeats `f` for at least `least`, returns seconds per call.
+fn time_per_call(least: Duration, mut f: impl FnMut()) -> f64 {
+    f();
+    let start = Instant::now();
+    let mut calls = 0u32;
+    while calls == 0 || start.elapsed() < least {
+        f();
+        calls += 1;
+    }
+    start.elapsed().as_secs_f64() / calls as f64
+}
+
+/// `n` spheres of 1 mm at area fraction 0.3 (top) or volume fraction 0.1
+/// (3d), random forces; the touching pairs are found once, as a run's force
+/// evaluation does.
+pub fn mobility(plane: Plane, n: usize) -> Result<MobilityBench> {
+    let a = 1e-3;
+    let (pos, radius) = match plane {
+        Plane::ThreeD => starters::ball(n, a, 0.05, a * (n as f64 / 0.1).cbrt(), [0.0; 3], 1),
+        _ => starters::disk(n, a, 0.05, a * (n as f64 / 0.3).sqrt(), 1),
+    }
+    .map_err(Error::Runtime)?;
+    let plane = if plane == Plane::Side { Plane::Top } else { plane };
+    let state = State::from_positions(plane, &pos, radius);
+    let dims = plane.dims();
+    let f: Vec<f64> = (0..state.coords.len())
+        .map(|k| ((k * 7919) % 1000) as f64 * 1e-9 - 5e-7)
+        .collect();
+    let mut near = vec![];
+    CellList::default().contacts(dims, &state.coords, &state.radius, &mut near);
+    let mut m = Mobility::new(MobilityKind::Rpy, 1.82e-5);
+    let (mut fast, mut plain) = (vec![0.0; f.len()], vec![0.0; f.len()]);
+    let pairs = (n * (n - 1)) as f64;
+    let t_fast = time_per_call(Duration::from_secs(1), || {
+        m.apply_with_pairs(dims, &state.radius, &state.coords, &f, &near, &mut fast)
+    });
+    let t_plain = time_per_call(Duration::from_millis(500), || {
+        m.apply_plain(dims, &state.radius, &state.coords, &f, &mut plain)
+    });
+    let scale = plain.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    let difference = fast.iter().zip(&plain).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / scale;
+    Ok(MobilityBench {
+        fast: pairs / t_fast,
+        plain: pairs / t_plain,
+        difference,
+    })
+}
+
+/// Centroid and front of a frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Marks {
+    time: f64,
+    centroid: [f64; 3],
+    front: f64,
+}
+
+fn marks(sim: &Simulation) -> Marks {
+    let n = sim.system.len();
+    let pos: Vec<[f64; 3]> = (0..n).map(|i| expand(sim.system.plane, &sim.coords, n, i)).collect();
+    let (centroid, _) = crate::analysis::centroid_and_front(&pos);
+    Marks {
+        time: sim.time,
+        centroid,
+        front: front_mean(&pos, 0.01),
+    }
+}
+
+/// Runs `scene` to its end, marking every output time; wall seconds, or
+/// the error that stopped it.
+fn marked_run(scene: &Scene) -> (std::result::Result<Vec<Marks>, String>, f64, crate::integrators::Stats) {
+    let mut sim = Simulation::new(scene);
+    let frames = (scene.t_end / scene.output_interval).round() as usize;
+    let start = Instant::now();
+    let mut out = vec![marks(&sim)];
+    for k in 1..=frames {
+        if let Err(e) = sim.advance_to(k as f64 * scene.output_interval) {
+            return (Err(e.to_string()), start.elapsed().as_secs_f64(), sim.stats());
+        }
+        out.push(marks(&sim));
+    }
+    (Ok(out), start.elapsed().as_secs_f64(), sim.stats())
+}
+
+/// The benchmark scene with another integrator and end time.
+fn variant(t_end: f64, kind: &str, dt: Option<f64>, tolerance: Option<f64>) -> Result<Scene> {
+    let base = Scene::preset("bench-circle-small")?;
+    let mut config = base.config.clone();
+    config.run.t_end = t_end;
+    config.run.output_interval = Some(if t_end >= 1e-3 { 1e-4 } else { t_end / 10.0 });
+    config.integrator.kind = kind.into();
+    config.integrator.dt = dt;
+    if let Some(t) = tolerance {
+        config.integrator.tolerance = t;
+    }
+    Scene::from_config(config, &base.source, &base.base)
+}
+
+/// The sweep: (integrator, dt, tolerance) from coarse to fine.
+pub fn sweep() -> Vec<(&'static str, Option<f64>, Option<f64>)> {
+    let mut v = vec![];
+    for dt in [4e-7, 2e-7, 1e-7, 5e-8] {
+        v.push(("euler", Some(dt), None));
+    }
+    for dt in [4e-7, 2e-7, 1e-7] {
+        v.push(("heun", Some(dt), None));
+    }
+    for tol in [1e-1, 1e-2, 1e-3] {
+        v.push(("adaptive", Some(1e-8), Some(tol)));
+    }
+    for tol in [1e-1, 1e-2] {
+        v.push(("rosenbrock", Some(1e-8), Some(tol)));
+    }
+    for dt in [1e-4, 5e-5, 2e-5, 1e-5, 5e-6] {
+        v.push(("imex", Some(dt), None));
+    }
+    v
+}
+
+const REFERENCE_TOLERANCE: f64 = 1e-5;
+
+/// Reference marks for `t_end`: read from `benches/reference/` if there,
+/// else computed with `adaptive` at a tolerance of 1e-5 radii (explicit,
+/// its steps far below the stability limit) and written there.
+fn reference(t_end: f64, progress: &mut dyn FnMut(&str)) -> Result<Vec<Marks>> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/reference");
+    let dir = if dir.is_dir() {
+        dir
+    } else {
+        Path::new("benches/reference").to_path_buf()
+    };
+    let path = dir.join(format!("bench-circle-small-{t_end:e}.csv"));
+    if let Ok(text) = std::fs::read_to_string(&path) {
+        let rows: Option<Vec<Marks>> = text
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.starts_with("time"))
+            .map(|l| {
+                let v: Vec<f64> = l.split(',').filter_map(|c| c.parse().ok()).collect();
+                (v.len() == 5).then(|| Marks {
+                    time: v[0],
+                    centroid: [v[1], v[2], v[3]],
+                    front: v[4],
+                })
+            })
+            .collect();
+        return rows.ok_or_else(|| Error::Parse {
+            path: path.clone(),
+            message: "malformed reference".into(),
+        });
+    }
+    progress(&format!(
+        "computing the reference (adaptive, tolerance {REFERENCE_TOLERANCE}) into {}",
+        path.display()
+    ));
+    let scene = variant(t_end, "adaptive", Some(1e-8), Some(REFERENCE_TOLERANCE))?;
+    let (marks, wall, stats) = marked_run(&scene);
+    let marks = marks.map_err(Error::Runtime)?;
+    let mut text = format!(
+        "# bench-circle-small reference: adaptive at tolerance {REFERENCE_TOLERANCE} radii, {} steps, {} rejected, {wall:.1} s wall\n# made by `nadare bench work-precision`\ntime,centroid_x,centroid_y,centroid_z,front\n",
+        stats.steps, stats.rejected
+    );
+    for m in &marks {
+        writeln!(
+            text,
+            "{:e},{:e},{:e},{:e},{:e}",
+            m.time, m.centroid[0], m.centroid[1], m.centroid[2], m.front
+        )
+        .unwrap();
+    }
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
+    Ok(marks)
+}
+
+/// Largest deviation of the centroid and of the front from the reference,
+/// over all frames, in mean radii.
+fn deviation(run: &[Marks], reference: &[Marks], a: f64) -> (f64, f64) {
+    let mut worst = (0.0f64, 0.0f64);
+    for (m, r) in run.iter().zip(reference) {
+        let dc = (0..3)
+            .map(|d| (m.centroid[d] - r.centroid[d]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        worst.0 = worst.0.max(dc / a);
+        worst.1 = worst.1.max((m.front - r.front).abs() / a);
+    }
+    worst
+}
+
+/// Runs the sweep and writes `work-precision.csv` and `.png` into `out`;
+/// returns the number of runs.
+pub fn work_precision(
+    t_end: Option<f64>,
+    out: &Path,
+    only: Option<&[String]>,
+    progress: &mut dyn FnMut(&str),
+) -> Result<usize> {
+    let t_end = t_end.unwrap_or(1e-3);
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let reference = reference(t_end, progress)?;
+    let a = {
+        let s = Scene::preset("bench-circle-small")?;
+        s.initial.radius.iter().sum::<f64>() / s.initial.len() as f64
+    };
+    let mut csv = String::from(
+        "integrator,dt,tolerance,wall_s,steps,rejected,evaluations,error_centroid,error_front,error,status\n",
+    );
+    let mut series: Vec<Series> = vec![];
+    let mut runs = 0;
+    for (kind, dt, tol) in sweep() {
+        if only.is_some_and(|o| !o.iter().any(|k| k == kind)) {
+            continue;
+        }
+        let scene = variant(t_end, kind, dt, tol)?;
+        let (result, wall, stats) = marked_run(&scene);
+        runs += 1;
+        let (ec, ef, status) = match &result {
+            Ok(m) if m.len() == reference.len() => {
+                let (ec, ef) = deviation(m, &reference, a);
+                (ec, ef, "ok".to_string())
+            }
+            Ok(_) => (f64::NAN, f64::NAN, "frames differ from the reference".into()),
+            Err(e) => (
+                f64::INFINITY,
+                f64::INFINITY,
+                format!("stopped: {}", e.replace(',', ";")),
+            ),
+        };
+        let err = ec.max(ef);
+        let dt_s = dt.map_or(String::new(), |d| format!("{d:e}"));
+        let tol_s = tol.map_or(String::new(), |t| format!("{t:e}"));
+        writeln!(
+            csv,
+            "{kind},{dt_s},{tol_s},{wall:.3},{},{},{},{ec:.4e},{ef:.4e},{err:.4e},{status}",
+            stats.steps, stats.rejected, stats.evaluations
+        )
+        .unwrap();
+        progress(&format!(
+            "{kind:10} dt {dt_s:8} tol {tol_s:6}: {wall:8.2} s, {} steps, error {err:.3e} radii ({status})",
+            stats.steps
+        ));
+        if err.is_finite() {
+            match series.iter_mut().find(|s| s.label == kind) {
+                Some(s) => s.points.push((wall, err)),
+                None => series.push(Series {
+                    label: kind.into(),
+                    points: vec![(wall, err)],
+                    markers: false,
+                }),
+            }
+        }
+    }
+    let path = out.join("work-precision.csv");
+    std::fs::write(&path, csv).map_err(|e| Error::io(&path, e))?;
+    for s in &mut series {
+        s.points.sort_by(|p, q| p.0.total_cmp(&q.0));
+    }
+    series.push(Series {
+        label: "0.5 radius".into(),
+        points: vec![(0.1, 0.5), (5000.0, 0.5)],
+        markers: false,
+    });
+    plots::chart(
+        &out.join("work-precision.png"),
+        &format!("bench-circle-small, t_end = {t_end:e} s: wall time against error"),
+        Axis {
+            label: "wall time (s)",
+            log: true,
+        },
+        Axis {
+            label: "error (radii)",
+            log: true,
+        },
+        &series,
+    )?;
+    Ok(runs)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_sweep_measures_every_registered_integrator() {
+        let sweep = super::sweep();
+        for spec in crate::integrators::REGISTRY {
+            assert!(
+                sweep.iter().any(|s| s.0 == spec.name),
+                "{} is not in the work-precision sweep",
+                spec.name
+            );
+        }
+    }
+
+    #[test]
+    fn the_front_is_the_mean_of_the_most_downslope_spheres() {
+        let pos: Vec<[f64; 3]> = (0..200).map(|i| [0.0, i as f64, 0.0]).collect();
+        assert_eq!(super::front_mean(&pos, 0.01), 0.5);
+        assert_eq!(super::front_mean(&pos[..10], 0.01), 0.0);
+    }
+}
