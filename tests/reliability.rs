@@ -378,3 +378,25 @@ fn resume_without_a_checkpoint_says_so() {
     let o = nadare().arg("resume").arg(dir.path().join("nowhere")).output().unwrap();
     assert!(!o.status.success() && stderr(&o).contains("run.toml"));
 }
+
+#[test]
+fn an_unknown_preset_lists_the_valid_ones_and_presets_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = nadare()
+        .args(["run", "--preset", "avalanche-xl", "--out"])
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains("avalanche-xl") && err.contains("demo") && err.contains("bench-circle-small"),
+        "{err}"
+    );
+    assert!(!dir.path().join("out").exists());
+    let list = String::from_utf8(nadare().arg("presets").output().unwrap().stdout).unwrap();
+    for (name, _, _) in nadare::scenes::PRESETS {
+        assert!(list.contains(name));
+        nadare::scenes::Scene::preset(name).unwrap();
+    }
+}
