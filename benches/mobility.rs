@@ -30,7 +30,7 @@ fn product(c: &mut Criterion) {
             let (radius, coords) = (&state.radius, &state.coords);
             // The touching pairs come from the force evaluation in a run.
             let mut near = vec![];
-            CellList::default().contacts(plane.dims(), coords, radius, &mut near);
+            CellList::default().contacts(plane.dims(), coords, radius, 0.0, &mut near);
             group.bench_with_input(BenchmarkId::new(format!("{}/fast", plane.name()), n), &n, |b, _| {
                 b.iter(|| m.apply_with_pairs(plane.dims(), radius, black_box(coords), black_box(&f), &near, &mut v))
             });

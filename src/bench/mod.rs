@@ -51,7 +51,7 @@ pub fn mobility(plane: Plane, n: usize) -> Result<MobilityBench> {
         .map(|k| ((k * 7919) % 1000) as f64 * 1e-9 - 5e-7)
         .collect();
     let mut near = vec![];
-    CellList::default().contacts(dims, &state.coords, &state.radius, &mut near);
+    CellList::default().contacts(dims, &state.coords, &state.radius, 0.0, &mut near);
     let mut m = Mobility::new(MobilityKind::Rpy, 1.82e-5);
     let (mut fast, mut plain) = (vec![0.0; f.len()], vec![0.0; f.len()]);
     let pairs = (n * (n - 1)) as f64;

@@ -31,9 +31,10 @@ pub struct CellList {
 const MAX_CELLS_PER_AXIS: f64 = (1u64 << 21) as f64;
 
 impl CellList {
-    /// Writes into `out` every pair that overlaps (`|r_ij| < a_i + a_j`),
-    /// for `dims` packed coordinates per sphere.
-    pub fn contacts(&mut self, dims: usize, coords: &[f64], radius: &[f64], out: &mut Vec<Pair>) {
+    /// Writes into `out` every pair closer than `a_i + a_j + margin` (with
+    /// `margin = 0`: every overlapping pair), for `dims` packed coordinates
+    /// per sphere.
+    pub fn contacts(&mut self, dims: usize, coords: &[f64], radius: &[f64], margin: f64, out: &mut Vec<Pair>) {
         out.clear();
         let n = radius.len();
         if n < 2 {
@@ -47,7 +48,7 @@ impl CellList {
             lo[d] = c.iter().cloned().fold(f64::INFINITY, f64::min);
             hi[d] = c.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         }
-        let mut h = 2.0 * a_max;
+        let mut h = 2.0 * a_max + margin;
         for d in 0..dims {
             h = h.max((hi[d] - lo[d]) / MAX_CELLS_PER_AXIS);
         }
@@ -155,7 +156,7 @@ impl CellList {
                             let dx = coords[d * n + i] - coords[d * n + j];
                             r2 += dx * dx;
                         }
-                        let reach = radius[i] + radius[j];
+                        let reach = radius[i] + radius[j] + margin;
                         if r2 < reach * reach {
                             let (i, j) = if i < j { (i, j) } else { (j, i) };
                             out.push(Pair {
@@ -224,7 +225,7 @@ mod tests {
                 }
                 let mut cl = CellList::default();
                 let mut out = vec![];
-                cl.contacts(dims, &coords, &radius, &mut out);
+                cl.contacts(dims, &coords, &radius, 0.0, &mut out);
                 let mut got: Vec<(u32, u32)> = out.iter().map(|p| (p.i, p.j)).collect();
                 got.sort();
                 let want = brute(dims, &coords, &radius);

@@ -9,6 +9,9 @@ use crate::physics::Physics;
 use crate::state::Plane;
 use cells::{CellList, Pair};
 
+/// Verlet skin, in units of the smallest radius.
+const SKIN: f64 = 0.2;
+
 /// Contact measures of one configuration, found while computing forces.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ContactStats {
@@ -37,6 +40,12 @@ pub struct ForceField {
     /// The coordinates `pairs` was found for: a state checked by
     /// [`ForceField::max_overlap`] and then evaluated is searched once.
     pairs_at: Vec<f64>,
+    /// Verlet list: every pair within `skin` of touching at `built_at`.
+    /// While no sphere has moved `skin / 2` since, every overlapping pair
+    /// is among them, so only they are tested.
+    candidates: Vec<Pair>,
+    built_at: Vec<f64>,
+    skin: f64,
 }
 
 impl ForceField {
@@ -61,6 +70,9 @@ impl ForceField {
             cells: CellList::default(),
             pairs: Vec::new(),
             pairs_at: Vec::new(),
+            candidates: Vec::new(),
+            built_at: Vec::new(),
+            skin: SKIN * radius.iter().cloned().fold(f64::INFINITY, f64::min),
         }
     }
 
@@ -84,11 +96,38 @@ impl ForceField {
     }
 
     fn find_pairs(&mut self, radius: &[f64], coords: &[f64]) {
-        if self.pairs_at != coords {
-            self.cells.contacts(self.dims, coords, radius, &mut self.pairs);
-            self.pairs_at.clear();
-            self.pairs_at.extend_from_slice(coords);
+        if self.pairs_at == coords {
+            return;
         }
+        let n = radius.len();
+        let dims = self.dims;
+        let limit = 0.25 * self.skin * self.skin;
+        let moved_far = self.built_at.len() != coords.len()
+            || (0..n).any(|i| {
+                let d2: f64 = (0..dims).map(|d| (coords[d * n + i] - self.built_at[d * n + i]).powi(2)).sum();
+                !(d2 <= limit)
+            });
+        if moved_far {
+            self.cells.contacts(dims, coords, radius, self.skin, &mut self.candidates);
+            self.built_at.clear();
+            self.built_at.extend_from_slice(coords);
+        }
+        // The same test, in the same arithmetic, as a fresh cell search.
+        self.pairs.clear();
+        for p in &self.candidates {
+            let (i, j) = (p.i as usize, p.j as usize);
+            let mut r2 = 0.0;
+            for d in 0..dims {
+                let dx = coords[d * n + i] - coords[d * n + j];
+                r2 += dx * dx;
+            }
+            let reach = radius[i] + radius[j];
+            if r2 < reach * reach {
+                self.pairs.push(*p);
+            }
+        }
+        self.pairs_at.clear();
+        self.pairs_at.extend_from_slice(coords);
     }
 
     /// Largest overlap ratio at `coords` (sphere pairs and slope), infinite
@@ -158,5 +197,41 @@ impl ForceField {
             }
         }
         stats
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// As spheres move, a little or a lot, the Verlet list's contacts are
+    /// exactly a fresh search's.
+    #[test]
+    fn the_verlet_list_finds_exactly_the_fresh_contacts() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let n = 300;
+        let radius: Vec<f64> = (0..n).map(|_| rng.random_range(0.9e-3..1.1e-3)).collect();
+        let mut coords: Vec<f64> = (0..2 * n).map(|_| rng.random_range(0.0..0.03)).collect();
+        let mut field = ForceField::new(&Physics::default(), Plane::Top, false, &radius);
+        let mut f = vec![0.0; 2 * n];
+        let mut rebuilt = 0;
+        for step in 0..200 {
+            let scale = if step % 50 == 49 { 1e-3 } else { 2e-6 };
+            coords.iter_mut().for_each(|c| *c += rng.random_range(-scale..scale));
+            let before = field.built_at.clone();
+            field.evaluate(&radius, &coords, &mut f);
+            rebuilt += (field.built_at != before) as usize;
+            let mut fresh = vec![];
+            CellList::default().contacts(2, &coords, &radius, 0.0, &mut fresh);
+            let key = |p: &Pair| (p.i, p.j);
+            let mut got: Vec<_> = field.pairs().iter().map(key).collect();
+            let mut want: Vec<_> = fresh.iter().map(key).collect();
+            got.sort();
+            want.sort();
+            assert_eq!(got, want, "step {step}");
+        }
+        assert!((4..100).contains(&rebuilt), "rebuilt {rebuilt} times in 200 steps");
     }
 }

@@ -234,7 +234,7 @@ mod tests {
         }
         coords[n - 1] = 100.0;
         let mut pairs = vec![];
-        CellList::default().contacts(dims, &coords, &radius, &mut pairs);
+        CellList::default().contacts(dims, &coords, &radius, 0.0, &mut pairs);
         assert!(pairs.len() >= n - 2);
         let drag: Vec<f64> = (0..n).map(|i| 1.0 + 0.1 * i as f64).collect();
         let mut s = Stiffness::default();

@@ -90,7 +90,7 @@ impl Mobility {
     pub fn apply(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64], v: &mut [f64]) {
         let mut near = std::mem::take(&mut self.near);
         if self.kind != MobilityKind::StokesDrag {
-            self.cells.contacts(dims, coords, radius, &mut near);
+            self.cells.contacts(dims, coords, radius, 0.0, &mut near);
         }
         self.apply_with_pairs(dims, radius, coords, forces, &near, v);
         self.near = near;
