@@ -83,14 +83,9 @@ impl State {
         self.radius.is_empty()
     }
 
-    /// Full 3D position of sphere `i` from packed coordinates `coords`
-    /// (the state's own, or an integrator's stage).
-    pub fn position_in(&self, coords: &[f64], i: usize) -> [f64; 3] {
-        expand(self.plane, coords, self.len(), i)
-    }
-
+    /// Full 3D position of sphere `i`.
     pub fn position(&self, i: usize) -> [f64; 3] {
-        self.position_in(&self.coords, i)
+        expand(self.plane, &self.coords, self.len(), i)
     }
 }
 

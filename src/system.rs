@@ -18,7 +18,6 @@ pub struct System {
     forces: ForceField,
     mobility: Mobility,
     force_buf: Vec<f64>,
-    evaluations: u64,
     overlap_limit: f64,
     /// Inverse self mobilities 6 pi mu a_i, and the contact stiffness of
     /// the state a linearly implicit step started from.
@@ -41,7 +40,6 @@ impl System {
             plane,
             wall,
             radius,
-            evaluations: 0,
             overlap_limit: DEFAULT_OVERLAP_LIMIT,
             drag,
             stiffness: Stiffness::default(),
@@ -72,22 +70,12 @@ impl System {
         )
     }
 
-    pub fn mobility_kind(&self) -> MobilityKind {
-        self.mobility.kind
-    }
-
     pub fn len(&self) -> usize {
         self.radius.len()
     }
 
     pub fn is_empty(&self) -> bool {
         self.radius.is_empty()
-    }
-
-    /// Right-hand side evaluations so far (each is one force and one
-    /// mobility evaluation).
-    pub fn evaluations(&self) -> u64 {
-        self.evaluations
     }
 
     /// Forces at `coords` into `f`, with the contact measures.
@@ -106,12 +94,7 @@ impl System {
 }
 
 impl Problem for System {
-    fn dim(&self) -> usize {
-        self.force_buf.len()
-    }
-
     fn velocity(&mut self, coords: &[f64], v: &mut [f64]) -> f64 {
-        self.evaluations += 1;
         let stats = self.forces.evaluate(&self.radius, coords, &mut self.force_buf);
         self.mobility.apply_with_pairs(
             self.plane.dims(),

@@ -3,7 +3,7 @@
 use crate::forces::ContactStats;
 
 /// One row of `summary.csv`.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Summary {
     pub time: f64,
     pub step: u64,

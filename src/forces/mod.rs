@@ -20,10 +20,6 @@ pub struct ContactStats {
     /// Largest overlap over the smaller radius of the pair (or the sphere's
     /// own radius for the slope): 0 when nothing touches.
     pub max_overlap_ratio: f64,
-    /// Number of touching sphere pairs.
-    pub pair_contacts: usize,
-    /// Number of spheres touching the slope.
-    pub wall_contacts: usize,
 }
 
 /// Everything needed to turn positions into forces, with reusable buffers.
@@ -104,11 +100,14 @@ impl ForceField {
         let limit = 0.25 * self.skin * self.skin;
         let moved_far = self.built_at.len() != coords.len()
             || (0..n).any(|i| {
-                let d2: f64 = (0..dims).map(|d| (coords[d * n + i] - self.built_at[d * n + i]).powi(2)).sum();
-                !(d2 <= limit)
+                let d2: f64 = (0..dims)
+                    .map(|d| (coords[d * n + i] - self.built_at[d * n + i]).powi(2))
+                    .sum();
+                d2.is_nan() || d2 > limit
             });
         if moved_far {
-            self.cells.contacts(dims, coords, radius, self.skin, &mut self.candidates);
+            self.cells
+                .contacts(dims, coords, radius, self.skin, &mut self.candidates);
             self.built_at.clear();
             self.built_at.extend_from_slice(coords);
         }
@@ -162,7 +161,6 @@ impl ForceField {
         let k = self.stiffness;
 
         self.find_pairs(radius, coords);
-        stats.pair_contacts = self.pairs.len();
         for p in &self.pairs {
             let (i, j) = (p.i as usize, p.j as usize);
             let mut dx = [0.0; 3];
@@ -192,7 +190,6 @@ impl ForceField {
                     out[zs * n + i] += k * overlap;
                     stats.elastic_energy += 0.5 * k * overlap * overlap;
                     stats.max_overlap_ratio = stats.max_overlap_ratio.max(overlap / radius[i]);
-                    stats.wall_contacts += 1;
                 }
             }
         }

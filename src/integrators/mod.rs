@@ -18,8 +18,6 @@ use crate::error::{Error, Result};
 
 /// An autonomous ODE system, as integrators see it.
 pub trait Problem {
-    /// Length of the state vector.
-    fn dim(&self) -> usize;
     /// v = f(y). Returns the fault measure of `y` (see [`Problem::fault`]),
     /// found on the way at no extra cost.
     fn velocity(&mut self, y: &[f64], v: &mut [f64]) -> f64;
@@ -59,7 +57,7 @@ pub struct Snapshot {
 }
 
 /// Counts an integrator keeps; pinned by the golden tests.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Stats {
     pub steps: u64,
     pub rejected: u64,

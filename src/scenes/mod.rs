@@ -351,11 +351,6 @@ impl Scene {
         crate::forces::ForceField::new(&self.physics, self.plane, self.wall, &self.initial.radius)
             .max_overlap(&self.initial.radius, &self.initial.coords)
     }
-
-    /// The scene with every default filled in, as TOML.
-    pub fn config_toml(&self) -> String {
-        toml::to_string(&self.config).expect("a scene configuration serialises")
-    }
 }
 
 fn initial_state(v: &Validator, c: &InitialConfig, plane: Plane, wall: bool, base: &Path) -> Result<State> {
