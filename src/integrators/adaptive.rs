@@ -100,6 +100,10 @@ impl Integrator for Adaptive {
         self.stats
     }
 
+    fn stats_mut(&mut self) -> &mut Stats {
+        &mut self.stats
+    }
+
     fn snapshot(&self) -> Snapshot {
         let mut vectors = vec![];
         if let Some(y) = &self.fsal_state {

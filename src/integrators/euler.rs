@@ -1,6 +1,6 @@
 //! Forward Euler: y += h f(y). First order, one evaluation per step.
 
-use super::{check_fixed_step, stats_only, Integrator, Problem, Snapshot, Spec, Stats};
+use super::{check_fixed_step, Integrator, Problem, Spec, Stats};
 use crate::error::Result;
 
 pub const SPEC: Spec = Spec {
@@ -45,12 +45,7 @@ impl Integrator for Euler {
         self.stats
     }
 
-    fn snapshot(&self) -> Snapshot {
-        stats_only(self.stats)
-    }
-
-    fn restore(&mut self, s: &Snapshot) -> Result<()> {
-        self.stats = s.stats;
-        Ok(())
+    fn stats_mut(&mut self) -> &mut Stats {
+        &mut self.stats
     }
 }

@@ -1,6 +1,6 @@
 //! Heun's method (explicit trapezoid): second order, two evaluations per step.
 
-use super::{check_fixed_step, combine, stats_only, Integrator, Problem, Settings, Snapshot, Spec, Stats};
+use super::{check_fixed_step, combine, Integrator, Problem, Settings, Spec, Stats};
 use crate::error::Result;
 
 pub const SPEC: Spec = Spec {
@@ -49,12 +49,7 @@ impl Integrator for Heun {
         self.stats
     }
 
-    fn snapshot(&self) -> Snapshot {
-        stats_only(self.stats)
-    }
-
-    fn restore(&mut self, s: &Snapshot) -> Result<()> {
-        self.stats = s.stats;
-        Ok(())
+    fn stats_mut(&mut self) -> &mut Stats {
+        &mut self.stats
     }
 }

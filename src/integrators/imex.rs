@@ -13,7 +13,7 @@
 //! relative mobility below twice their own, which it does; one far-field
 //! evaluation per step. First order, fixed step dt.
 
-use super::{check_fixed_step, stats_only, Integrator, Problem, Settings, Snapshot, Spec, Stats};
+use super::{check_fixed_step, Integrator, Problem, Settings, Spec, Stats};
 use crate::error::{Error, Result};
 
 pub const SPEC: Spec = Spec {
@@ -144,12 +144,7 @@ impl Integrator for Imex {
         self.stats
     }
 
-    fn snapshot(&self) -> Snapshot {
-        stats_only(self.stats)
-    }
-
-    fn restore(&mut self, s: &Snapshot) -> Result<()> {
-        self.stats = s.stats;
-        Ok(())
+    fn stats_mut(&mut self) -> &mut Stats {
+        &mut self.stats
     }
 }

@@ -78,9 +78,20 @@ pub struct Settings {
 pub trait Integrator: Send {
     fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64>;
     fn stats(&self) -> Stats;
-    fn snapshot(&self) -> Snapshot;
+    fn stats_mut(&mut self) -> &mut Stats;
+    /// What a checkpoint keeps; by default the counts only (integrators
+    /// with state between steps override this and `restore`).
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            stats: self.stats(),
+            ..Snapshot::default()
+        }
+    }
     /// Restores a snapshot taken from an integrator of the same kind.
-    fn restore(&mut self, s: &Snapshot) -> Result<()>;
+    fn restore(&mut self, s: &Snapshot) -> Result<()> {
+        *self.stats_mut() = s.stats;
+        Ok(())
+    }
 }
 
 /// What the registry knows of an integrator.
@@ -139,12 +150,4 @@ fn check_fixed_step(p: &mut dyn Problem, candidate: &[f64], h: f64) -> Result<()
         "a step of dt = {h:e} s gave {what}: dt is above the stability limit; a safe dt is {:.3e} s, or use the adaptive integrator",
         p.safe_step().min(0.25 * h)
     )))
-}
-
-/// Snapshot of an integrator whose only state is its counts.
-fn stats_only(stats: Stats) -> Snapshot {
-    Snapshot {
-        stats,
-        ..Snapshot::default()
-    }
 }

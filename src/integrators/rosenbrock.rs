@@ -95,6 +95,10 @@ impl Integrator for Rosenbrock {
         self.stats
     }
 
+    fn stats_mut(&mut self) -> &mut Stats {
+        &mut self.stats
+    }
+
     fn snapshot(&self) -> Snapshot {
         Snapshot {
             stats: self.stats,
