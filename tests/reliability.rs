@@ -274,7 +274,7 @@ fn stiffness_times_100_and_five_percent_initial_overlaps() {
 }
 
 const LONG_RUN: &str =
-    "[initial]\nkind = \"circle\"\ncount = 300\ndisk_radius = 0.03\n[run]\nt_end = 1.2e-3\noutput_interval = 1e-5\n";
+    "[initial]\nkind = \"circle\"\ncount = 300\ndisk_radius = 0.03\n[run]\nt_end = 3e-3\noutput_interval = 3e-5\n";
 
 #[test]
 fn the_same_scene_gives_the_same_bytes_on_one_and_two_threads_and_records_how() {
@@ -334,7 +334,7 @@ fn a_killed_run_resumes_to_the_same_bytes() {
         assert!(start.elapsed() < Duration::from_secs(60), "no checkpoint appeared");
         std::thread::sleep(Duration::from_millis(2));
     }
-    let delay = Duration::from_millis((nanos % 900) as u64);
+    let delay = Duration::from_millis((nanos % 500) as u64);
     eprintln!("killing {delay:?} after the first checkpoint");
     std::thread::sleep(delay);
     assert!(
