@@ -8,10 +8,18 @@
 //!
 //! The implicit equation is solved by Newton's method with the contact set
 //! of each iterate (the springs are piecewise linear, so it converges in a
-//! few iterations, new contacts included). The contact modes are damped for
-//! any step, as long as hydrodynamic interaction lowers the spheres'
-//! relative mobility below twice their own, which it does; one far-field
-//! evaluation per step. First order, fixed step dt.
+//! few iterations, new contacts included). One far-field evaluation per
+//! step. First order, fixed step dt.
+//!
+//! Stability: a contact mode is damped at any step when hydrodynamic
+//! interaction gives it less than twice the spheres' own mobility, as it
+//! does for the relative motion of touching spheres (the top-view
+//! avalanche). Motion of many spheres together against the slope has a
+//! collective mobility several times the self one, and then large steps are
+//! unstable: a 16-sphere layer pressed onto a level slope settles at
+//! dt = 0.01 tau_c but lifts off the slope at dt = 10 tau_c
+//! (tau_c = 6 pi mu a / k). Use `imex` with a wall only at steps of about a
+//! contact time, or another integrator.
 
 use super::{check_fixed_step, Integrator, Problem, Settings, Spec, Stats};
 use crate::error::{Error, Result};
