@@ -97,3 +97,18 @@ pub fn expand(plane: Plane, packed: &[f64], n: usize, i: usize) -> [f64; 3] {
     }
     p
 }
+
+/// r_i - r_j of two spheres in packed coordinates (zero beyond `dims`) and
+/// its squared length. Every contact test uses this arithmetic (the pair
+/// sum's lanes too), so the contact list and the pair sum's far-field mask
+/// agree to the bit about which pairs touch.
+#[inline(always)]
+pub fn separation(dims: usize, coords: &[f64], n: usize, i: usize, j: usize) -> ([f64; 3], f64) {
+    let mut dx = [0.0; 3];
+    let mut r2 = 0.0;
+    for d in 0..dims {
+        dx[d] = coords[d * n + i] - coords[d * n + j];
+        r2 += dx[d] * dx[d];
+    }
+    (dx, r2)
+}

@@ -8,6 +8,8 @@
 //! order for a given configuration.
 
 /// One sphere-sphere contact candidate `i < j` closer than `a_i + a_j`.
+use crate::state::separation;
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pair {
     pub i: u32,
@@ -151,11 +153,7 @@ impl CellList {
                     let from = if nc == c { s + 1 } else { others.start };
                     for t in from..others.end {
                         let j = self.keyed[t].1 as usize;
-                        let mut r2 = 0.0;
-                        for d in 0..dims {
-                            let dx = coords[d * n + i] - coords[d * n + j];
-                            r2 += dx * dx;
-                        }
+                        let (_, r2) = separation(dims, coords, n, i, j);
                         let reach = radius[i] + radius[j] + margin;
                         if r2 < reach * reach {
                             let (i, j) = if i < j { (i, j) } else { (j, i) };

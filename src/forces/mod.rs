@@ -6,7 +6,7 @@ pub mod cells;
 pub mod stiffness;
 
 use crate::physics::Physics;
-use crate::state::Plane;
+use crate::state::{separation, Plane};
 use cells::{CellList, Pair};
 
 /// Verlet skin, in units of the smallest radius.
@@ -115,11 +115,7 @@ impl ForceField {
         self.pairs.clear();
         for p in &self.candidates {
             let (i, j) = (p.i as usize, p.j as usize);
-            let mut r2 = 0.0;
-            for d in 0..dims {
-                let dx = coords[d * n + i] - coords[d * n + j];
-                r2 += dx * dx;
-            }
+            let (_, r2) = separation(dims, coords, n, i, j);
             let reach = radius[i] + radius[j];
             if r2 < reach * reach {
                 self.pairs.push(*p);
@@ -141,7 +137,7 @@ impl ForceField {
         let mut worst: f64 = 0.0;
         for p in &self.pairs {
             let (i, j) = (p.i as usize, p.j as usize);
-            let r2: f64 = (0..dims).map(|d| (coords[d * n + i] - coords[d * n + j]).powi(2)).sum();
+            let (_, r2) = separation(dims, coords, n, i, j);
             worst = worst.max((radius[i] + radius[j] - r2.sqrt()) / radius[i].min(radius[j]));
         }
         if let Some(zs) = self.wall_slot {
@@ -163,12 +159,7 @@ impl ForceField {
         self.find_pairs(radius, coords);
         for p in &self.pairs {
             let (i, j) = (p.i as usize, p.j as usize);
-            let mut dx = [0.0; 3];
-            let mut r2 = 0.0;
-            for d in 0..dims {
-                dx[d] = coords[d * n + i] - coords[d * n + j];
-                r2 += dx[d] * dx[d];
-            }
+            let (dx, r2) = separation(dims, coords, n, i, j);
             let r = r2.sqrt();
             let overlap = radius[i] + radius[j] - r;
             stats.elastic_energy += 0.5 * k * overlap * overlap;

@@ -77,12 +77,7 @@ impl Stiffness {
         self.normals.clear();
         for p in pairs {
             let (i, j) = (p.i as usize, p.j as usize);
-            let mut nrm = [0.0; 3];
-            let mut r2 = 0.0;
-            for (d, c) in nrm.iter_mut().enumerate().take(dims) {
-                *c = coords[d * n + i] - coords[d * n + j];
-                r2 += *c * *c;
-            }
+            let (mut nrm, r2) = crate::state::separation(dims, coords, n, i, j);
             if r2 > 0.0 {
                 let inv = 1.0 / r2.sqrt();
                 nrm.iter_mut().for_each(|c| *c *= inv);

@@ -91,12 +91,7 @@ pub fn pair_sum(kind: MobilityKind, input: &Input, pad: &mut Padded, rows: &mut 
     let n = radius.len();
     for pr in near {
         let (i, j) = (pr.i as usize, pr.j as usize);
-        let mut dx = [0.0; 3];
-        let mut r2 = 0.0;
-        for d in 0..dims {
-            dx[d] = coords[d * n + i] - coords[d * n + j];
-            r2 += dx[d] * dx[d];
-        }
+        let (dx, r2) = crate::state::separation(dims, coords, n, i, j);
         let Some((a, b)) = kind.pair(radius[i], radius[j], r2) else {
             continue;
         };
@@ -214,7 +209,10 @@ mod avx512 {
                     };
                     dx[d] = _mm512_sub_pd(xi[d], xj);
                     fj[d] = f;
-                    r2 = _mm512_fmadd_pd(dx[d], dx[d], r2);
+                    // Multiply then add, not fused: the same bits as the
+                    // contact list's r2, so no pair is both masked here and
+                    // missing there, or counted twice.
+                    r2 = _mm512_add_pd(r2, _mm512_mul_pd(dx[d], dx[d]));
                     rf = _mm512_fmadd_pd(dx[d], f, rf);
                 }
                 let reach = _mm512_add_pd(ai, aj);
