@@ -55,15 +55,21 @@ fn observed_order_is_the_declared_order(#[case] name: &str) {
     }
 }
 
-/// An adaptive integrator's error follows its tolerance.
+/// An adaptive integrator's error follows its tolerance; a fixed-step
+/// one ignores it (same error, to the bit, for every tolerance).
 #[apply(every_integrator)]
-fn adaptive_error_scales_with_tolerance(#[case] name: &str) {
+fn error_follows_the_tolerance_only_if_adaptive(#[case] name: &str) {
     let spec = integrators::find(name).unwrap();
-    if !spec.adaptive {
-        return;
-    }
     let tolerances = [1e-4, 1e-5, 1e-6, 1e-7];
     let errors = convergence::tolerance_study(spec, &tolerances);
+    if !spec.adaptive {
+        assert!(errors[0] > 0.0 && errors[0].is_finite(), "{name}: {errors:?}");
+        assert!(
+            errors.iter().all(|e| e.to_bits() == errors[0].to_bits()),
+            "{name} depends on the tolerance: {errors:?}"
+        );
+        return;
+    }
     for (e, tol) in errors.iter().zip(tolerances) {
         assert!(*e <= 10.0 * tol, "{name}: error {e:e} at tolerance {tol:e}");
     }

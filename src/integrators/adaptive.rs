@@ -105,25 +105,25 @@ impl Integrator for Adaptive {
     }
 
     fn snapshot(&self) -> Snapshot {
-        let mut vectors = vec![];
-        if let Some(y) = &self.fsal_state {
-            vectors = vec![y.clone(), self.k[0].clone()];
-        }
+        let vectors = match &self.fsal_state {
+            Some(y) => vec![y.clone(), self.k[0].clone()],
+            None => vec![],
+        };
         Snapshot {
             stats: self.stats,
-            scalars: self.control.scalars().to_vec(),
+            scalars: self.control.scalars(),
             vectors,
         }
     }
 
     fn restore(&mut self, s: &Snapshot) -> Result<()> {
-        let (&[h, err_prev, rejected], 0 | 2) = (&s.scalars[..], s.vectors.len()) else {
+        if !matches!(s.vectors.len(), 0 | 2) {
             return Err(Error::Runtime(
                 "the checkpoint does not hold an adaptive integrator's state".into(),
             ));
-        };
+        }
+        self.control.restore(&s.scalars, "adaptive")?;
         self.stats = s.stats;
-        self.control.restore([h, err_prev, rejected]);
         self.fsal_state = s.vectors.first().cloned();
         if let Some(k1) = s.vectors.get(1) {
             self.k[0] = k1.clone();

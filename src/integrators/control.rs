@@ -79,13 +79,21 @@ impl Controller {
     }
 
     /// The state a checkpoint keeps.
-    pub fn scalars(&self) -> [f64; 3] {
-        [self.h, self.err_prev, if self.rejected_last { 1.0 } else { 0.0 }]
+    pub fn scalars(&self) -> Vec<f64> {
+        vec![self.h, self.err_prev, if self.rejected_last { 1.0 } else { 0.0 }]
     }
 
-    pub fn restore(&mut self, s: [f64; 3]) {
-        self.h = s[0];
-        self.err_prev = s[1];
-        self.rejected_last = s[2] != 0.0;
+    /// Restores what [`Controller::scalars`] wrote; `who` names the
+    /// integrator in the error for anything else.
+    pub fn restore(&mut self, s: &[f64], who: &str) -> Result<()> {
+        let &[h, err_prev, rejected] = s else {
+            return Err(Error::Runtime(format!(
+                "the checkpoint does not hold a {who} integrator's state"
+            )));
+        };
+        self.h = h;
+        self.err_prev = err_prev;
+        self.rejected_last = rejected != 0.0;
+        Ok(())
     }
 }

@@ -17,7 +17,7 @@
 
 use super::control::{Controller, Verdict};
 use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats};
-use crate::error::{Error, Result};
+use crate::error::Result;
 
 pub const SPEC: Spec = Spec {
     name: "rosenbrock",
@@ -102,19 +102,14 @@ impl Integrator for Rosenbrock {
     fn snapshot(&self) -> Snapshot {
         Snapshot {
             stats: self.stats,
-            scalars: self.control.scalars().to_vec(),
+            scalars: self.control.scalars(),
             vectors: vec![],
         }
     }
 
     fn restore(&mut self, s: &Snapshot) -> Result<()> {
-        let &[h, err_prev, rejected] = &s.scalars[..] else {
-            return Err(Error::Runtime(
-                "the checkpoint does not hold a rosenbrock integrator's state".into(),
-            ));
-        };
+        self.control.restore(&s.scalars, "rosenbrock")?;
         self.stats = s.stats;
-        self.control.restore([h, err_prev, rejected]);
         Ok(())
     }
 }
