@@ -112,3 +112,73 @@ pub fn separation(dims: usize, coords: &[f64], n: usize, i: usize, j: usize) -> 
     }
     (dx, r2)
 }
+
+/// Whether some sphere has moved more than `limit` since `then`, after the
+/// motion common to all (the mean displacement) is taken out. While this is
+/// false no pair distance has changed by more than `2 limit`, however far
+/// the spheres travelled together, so a neighbour list stays valid through
+/// an avalanche's collective motion. NaN counts as moved.
+pub fn moved_apart(dims: usize, now: &[f64], then: &[f64], n: usize, limit: f64) -> bool {
+    if now.len() != then.len() || now.len() != dims * n {
+        return true;
+    }
+    if n == 0 {
+        return false;
+    }
+    let mut d2 = vec![0.0; n];
+    for d in 0..dims {
+        let (a, b) = (&now[d * n..(d + 1) * n], &then[d * n..(d + 1) * n]);
+        let mean = a.iter().zip(b).map(|(x, y)| x - y).sum::<f64>() / n as f64;
+        for ((s, x), y) in d2.iter_mut().zip(a).zip(b) {
+            let e = x - y - mean;
+            *s += e * e;
+        }
+    }
+    let limit2 = limit * limit;
+    d2.iter().any(|s| s.is_nan() || *s > limit2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn moving_together_is_not_moving_apart() {
+        let then = vec![0.0, 1.0, 2.0, 0.0, 0.0, 0.0];
+        let shifted: Vec<f64> = then.iter().map(|c| c + 5.0).collect();
+        assert!(!moved_apart(2, &shifted, &then, 3, 1e-9));
+        let mut one = shifted.clone();
+        one[1] += 0.1;
+        assert!(moved_apart(2, &one, &then, 3, 0.05));
+        assert!(!moved_apart(2, &one, &then, 3, 0.1));
+        one[4] = f64::NAN;
+        assert!(moved_apart(2, &one, &then, 3, 1e9));
+    }
+
+    /// The promise a neighbour list relies on: unless `moved_apart`, no pair
+    /// distance changed by more than twice the limit.
+    #[test]
+    fn not_moved_apart_bounds_every_pair_distance_change() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (n, dims, limit) = (40, 3, 0.1);
+        for _ in 0..200 {
+            let then: Vec<f64> = (0..dims * n).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let drift: Vec<f64> = (0..dims).map(|_| rng.random_range(-10.0..10.0)).collect();
+            let now: Vec<f64> = (0..dims * n)
+                .map(|k| then[k] + drift[k / n] + rng.random_range(-0.07..0.07))
+                .collect();
+            if moved_apart(dims, &now, &then, n, limit) {
+                continue;
+            }
+            for i in 0..n {
+                for j in 0..i {
+                    let (_, a) = separation(dims, &then, n, i, j);
+                    let (_, b) = separation(dims, &now, n, i, j);
+                    assert!((a.sqrt() - b.sqrt()).abs() <= 2.0 * limit);
+                }
+            }
+        }
+    }
+}

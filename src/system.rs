@@ -23,6 +23,9 @@ pub struct System {
     /// the state a linearly implicit step started from.
     drag: Vec<f64>,
     stiffness: Stiffness,
+    /// The pair sum's share of the velocity where the last multiple-time-
+    /// stepping split was made (see [`Problem::freeze`]).
+    far: Vec<f64>,
 }
 
 /// Default for [`System::with_overlap_limit`].
@@ -43,6 +46,7 @@ impl System {
             overlap_limit: DEFAULT_OVERLAP_LIMIT,
             drag,
             stiffness: Stiffness::default(),
+            far: Vec::new(),
         }
     }
 
@@ -111,6 +115,49 @@ impl Problem for System {
         }
     }
 
+    /// Near: each sphere's own drag, F_i / (6 pi mu a_i), which holds the
+    /// stiff contact springs; far: every hydrodynamic pair term, frozen.
+    /// Pair terms in the near part would be cheaper to keep exact, but they
+    /// make the split unstable: the near mobility of a touching pair's
+    /// relative motion falls below the far field's push on it, and frozen
+    /// pushes then drive spheres into each other (measured on
+    /// bench-circle-small: inner steps stalled at overlaps of 0.25 radii
+    /// within 0.1 ms for every outer step tried, 1e-5 to 5e-5 s).
+    fn freeze(&mut self, coords: &[f64], v: &mut [f64]) -> f64 {
+        let fault = self.velocity(coords, v);
+        let n = self.radius.len();
+        self.far.resize(v.len(), 0.0);
+        for (k, (f, vk)) in self.far.iter_mut().zip(v.iter()).enumerate() {
+            *f = vk - self.force_buf[k] / self.drag[k % n];
+        }
+        fault
+    }
+
+    fn near_velocity(&mut self, coords: &[f64], v: &mut [f64]) -> f64 {
+        let stats = self.forces.evaluate(&self.radius, coords, &mut self.force_buf);
+        let n = self.radius.len();
+        for d in 0..self.plane.dims() {
+            let range = d * n..(d + 1) * n;
+            for (((vk, f), far), drag) in v[range.clone()]
+                .iter_mut()
+                .zip(&self.force_buf[range.clone()])
+                .zip(&self.far[range])
+                .zip(&self.drag)
+            {
+                *vk = far + f / drag;
+            }
+        }
+        if coords.iter().all(|c| c.is_finite()) {
+            stats.max_overlap_ratio
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    fn near_stiffness(&mut self, coords: &[f64]) -> Option<f64> {
+        Some(self.forces.stiffness_bound(&self.radius, &self.drag, coords))
+    }
+
     fn fault(&mut self, coords: &[f64]) -> f64 {
         self.forces.max_overlap(&self.radius, coords)
     }
@@ -148,17 +195,21 @@ impl Problem for System {
     /// Largest displacement error of any sphere, in units of its radius.
     fn error_norm(&self, e: &[f64]) -> f64 {
         let n = self.radius.len();
-        let dims = self.plane.dims();
+        let mut s = vec![0.0; n];
+        for d in 0..self.plane.dims() {
+            for (si, x) in s.iter_mut().zip(&e[d * n..(d + 1) * n]) {
+                *si += x * x;
+            }
+        }
         let mut worst: f64 = 0.0;
-        for i in 0..n {
-            let s: f64 = (0..dims).map(|d| e[d * n + i] * e[d * n + i]).sum();
-            let r = s.sqrt() / self.radius[i];
+        for (si, a) in s.iter().zip(&self.radius) {
+            let r = si / (a * a);
             // NaN must count as the worst error, so that the step is rejected.
             if r.is_nan() {
                 return f64::INFINITY;
             }
             worst = worst.max(r);
         }
-        worst
+        worst.sqrt()
     }
 }

@@ -23,6 +23,7 @@ use std::path::Path;
 #[case::adaptive("adaptive")]
 #[case::rosenbrock("rosenbrock")]
 #[case::imex("imex")]
+#[case::mts("mts")]
 fn every_integrator(#[case] name: &str) {}
 
 #[test]
@@ -55,8 +56,9 @@ fn observed_order_is_the_declared_order(#[case] name: &str) {
     }
 }
 
-/// An adaptive integrator's error follows its tolerance; a fixed-step
-/// one ignores it (same error, to the bit, for every tolerance).
+/// An adaptive integrator's error follows its tolerance with the declared
+/// exponent; a fixed-step one ignores it (same error, to the bit, for
+/// every tolerance).
 #[apply(every_integrator)]
 fn error_follows_the_tolerance_only_if_adaptive(#[case] name: &str) {
     let spec = integrators::find(name).unwrap();
@@ -70,13 +72,14 @@ fn error_follows_the_tolerance_only_if_adaptive(#[case] name: &str) {
         );
         return;
     }
+    let p = spec.tolerance_exponent;
     for (e, tol) in errors.iter().zip(tolerances) {
-        assert!(*e <= 10.0 * tol, "{name}: error {e:e} at tolerance {tol:e}");
+        assert!(*e <= 10.0 * tol.powf(p), "{name}: error {e:e} at tolerance {tol:e}");
     }
     let slope = convergence::tolerance_slope(&tolerances, &errors);
     assert!(
-        (0.6..=1.4).contains(&slope),
-        "{name}: error ~ tol^{slope:.2} (errors {errors:?})"
+        (slope - p).abs() <= 0.4 * p,
+        "{name}: error ~ tol^{slope:.2}, declared tol^{p} (errors {errors:?})"
     );
 }
 
@@ -153,4 +156,35 @@ fn one_and_two_threads_are_identical(#[case] name: &str) {
         a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
         "{name}: 1 and 2 threads differ"
     );
+}
+
+/// The closed-form problems above have no pair hydrodynamics, so `mts`
+/// freezes nothing there. Here its outer step is what matters: 30 spheres
+/// sedimenting through each other's flow in 3D (RPY, loose enough never to
+/// touch), against an `adaptive` run at 1e-10 radii. Halving the outer step
+/// halves the error.
+#[test]
+fn mts_outer_step_converges_at_first_order_with_hydrodynamics() {
+    use nadare::scenes::starters;
+    let a = 1e-3;
+    let (pos, radius) = starters::ball(30, a, 0.05, 20.0 * a, [0.0; 3], 4).unwrap();
+    let p = nadare::physics::Physics::default();
+    let t_end = 10.0 * a / p.stokes_speed(Plane::ThreeD, a);
+    let run = |name: &str, dt: f64, tol: f64| {
+        let (mut sys, mut y) = system(p, Plane::ThreeD, false, MobilityKind::Rpy, &pos, &radius);
+        let mut integ = integrator(name, dt, tol);
+        integrate(&mut sys, &mut y, integ.as_mut(), t_end, |_, _| {});
+        assert!(energy(&mut sys, &y) == 0.0, "spheres touched");
+        (sys, y)
+    };
+    let (sys, want) = run("adaptive", t_end / 1000.0, 1e-10);
+    let error = |dt: f64| {
+        let (_, got) = run("mts", dt, 1e-9);
+        let diff: Vec<f64> = got.iter().zip(&want).map(|(g, w)| g - w).collect();
+        nadare::integrators::Problem::error_norm(&sys, &diff)
+    };
+    let errors: Vec<f64> = [8.0, 16.0, 32.0].iter().map(|k| error(t_end / k)).collect();
+    let order = (errors[1] / errors[2]).log2();
+    assert!(errors[0] > 1e-3, "the frozen far field should matter: {errors:?}");
+    assert!((order - 1.0).abs() < 0.1, "order {order:.3}, errors {errors:?}");
 }

@@ -122,7 +122,7 @@ fn variant(t_end: f64, kind: &str, dt: Option<f64>, tolerance: Option<f64>) -> R
 /// The sweep: (integrator, dt, tolerance) from coarse to fine.
 pub fn sweep() -> Vec<(&'static str, Option<f64>, Option<f64>)> {
     let mut v = vec![];
-    for dt in [4e-7, 2e-7, 1e-7, 5e-8] {
+    for dt in [3e-7, 2.5e-7, 2e-7, 1e-7, 5e-8] {
         v.push(("euler", Some(dt), None));
     }
     for dt in [4e-7, 2e-7, 1e-7] {
@@ -136,6 +136,9 @@ pub fn sweep() -> Vec<(&'static str, Option<f64>, Option<f64>)> {
     }
     for dt in [1e-4, 5e-5, 2e-5, 1e-5, 5e-6] {
         v.push(("imex", Some(dt), None));
+    }
+    for (dt, tol) in [(1e-4, 3e-1), (1e-4, 1e-1), (5e-5, 1e-1), (2e-5, 3e-2), (1e-5, 1e-2)] {
+        v.push(("mts", Some(dt), Some(tol)));
     }
     v
 }
@@ -226,7 +229,7 @@ pub fn work_precision(
         s.initial.radius.iter().sum::<f64>() / s.initial.len() as f64
     };
     let mut csv = String::from(
-        "integrator,dt,tolerance,wall_s,steps,rejected,evaluations,error_centroid,error_front,error,status\n",
+        "integrator,dt,tolerance,wall_s,steps,rejected,evaluations,substeps,error_centroid,error_front,error,status\n",
     );
     let mut series: Vec<Series> = vec![];
     let mut runs = 0;
@@ -254,8 +257,8 @@ pub fn work_precision(
         let tol_s = tol.map_or(String::new(), |t| format!("{t:e}"));
         writeln!(
             csv,
-            "{kind},{dt_s},{tol_s},{wall:.3},{},{},{},{ec:.4e},{ef:.4e},{err:.4e},{status}",
-            stats.steps, stats.rejected, stats.evaluations
+            "{kind},{dt_s},{tol_s},{wall:.3},{},{},{},{},{ec:.4e},{ef:.4e},{err:.4e},{status}",
+            stats.steps, stats.rejected, stats.evaluations, stats.substeps
         )
         .unwrap();
         progress(&format!(

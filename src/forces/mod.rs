@@ -6,11 +6,11 @@ pub mod cells;
 pub mod stiffness;
 
 use crate::physics::Physics;
-use crate::state::{separation, Plane};
+use crate::state::{moved_apart, separation, Plane};
 use cells::{CellList, Pair};
 
 /// Verlet skin, in units of the smallest radius.
-const SKIN: f64 = 0.2;
+const SKIN: f64 = 0.4;
 
 /// Contact measures of one configuration, found while computing forces.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -37,11 +37,13 @@ pub struct ForceField {
     /// [`ForceField::max_overlap`] and then evaluated is searched once.
     pairs_at: Vec<f64>,
     /// Verlet list: every pair within `skin` of touching at `built_at`.
-    /// While no sphere has moved `skin / 2` since, every overlapping pair
-    /// is among them, so only they are tested.
+    /// While no sphere has moved `skin / 2` since (after the common motion
+    /// is taken out, see [`moved_apart`]), every overlapping pair is among
+    /// them, so only they are tested.
     candidates: Vec<Pair>,
     built_at: Vec<f64>,
     skin: f64,
+    bound: Vec<f64>,
 }
 
 impl ForceField {
@@ -69,12 +71,38 @@ impl ForceField {
             candidates: Vec::new(),
             built_at: Vec::new(),
             skin: SKIN * radius.iter().cloned().fold(f64::INFINITY, f64::min),
+            bound: Vec::new(),
         }
     }
 
     /// The contacts found by the last call to `evaluate`.
     pub fn pairs(&self) -> &[Pair] {
         &self.pairs
+    }
+
+    /// An upper bound on the spectral radius of D K, the contact springs'
+    /// stiffness K through the spheres' own mobility D = 1 / drag, at
+    /// `coords`: block Gershgorin on the similar symmetric D^1/2 K D^1/2,
+    /// over the touching pairs and the slope. The springs' tangential part,
+    /// smaller by the overlap ratio, is covered by a 5 % margin; a contact
+    /// made during a step is not, and shows as that step's error.
+    pub fn stiffness_bound(&mut self, radius: &[f64], drag: &[f64], coords: &[f64]) -> f64 {
+        self.find_pairs(radius, coords);
+        let n = radius.len();
+        let k = self.stiffness;
+        self.bound.clear();
+        self.bound.resize(n, 0.0);
+        for p in &self.pairs {
+            let (i, j) = (p.i as usize, p.j as usize);
+            let off = k / (drag[i] * drag[j]).sqrt();
+            self.bound[i] += k / drag[i] + off;
+            self.bound[j] += k / drag[j] + off;
+        }
+        let wall = self.wall_slot.is_some();
+        let worst = (0..n)
+            .map(|i| self.bound[i] + if wall { k / drag[i] } else { 0.0 })
+            .fold(0.0, f64::max);
+        1.05 * worst
     }
 
     /// Records the contact stiffness at `coords` for linearly implicit steps.
@@ -97,17 +125,12 @@ impl ForceField {
         }
         let n = radius.len();
         let dims = self.dims;
-        let limit = 0.25 * self.skin * self.skin;
-        let moved_far = self.built_at.len() != coords.len()
-            || (0..n).any(|i| {
-                let d2: f64 = (0..dims)
-                    .map(|d| (coords[d * n + i] - self.built_at[d * n + i]).powi(2))
-                    .sum();
-                d2.is_nan() || d2 > limit
-            });
-        if moved_far {
+        if moved_apart(dims, coords, &self.built_at, n, 0.5 * self.skin) {
             self.cells
                 .contacts(dims, coords, radius, self.skin, &mut self.candidates);
+            // One order for a given set of pairs, whatever the positions the
+            // list was built at: forces then do not depend on when it was.
+            self.candidates.sort_unstable_by_key(|p| (p.i, p.j));
             self.built_at.clear();
             self.built_at.extend_from_slice(coords);
         }

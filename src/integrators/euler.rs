@@ -8,6 +8,7 @@ pub const SPEC: Spec = Spec {
     summary: "forward Euler, fixed step dt, first order",
     order: 1,
     adaptive: false,
+    tolerance_exponent: 0.0,
     build: |s| {
         Box::new(Euler {
             dt: s.dt,

@@ -8,6 +8,7 @@ pub const SPEC: Spec = Spec {
     summary: "Heun (explicit trapezoid), fixed step dt, second order",
     order: 2,
     adaptive: false,
+    tolerance_exponent: 0.0,
     build: |s: &Settings| {
         Box::new(Heun {
             dt: s.dt,

@@ -29,6 +29,7 @@ pub const SPEC: Spec = Spec {
     summary: "IMEX Euler, contact springs implicit (Newton + CG), hydrodynamics explicit, fixed step dt, first order",
     order: 1,
     adaptive: false,
+    tolerance_exponent: 0.0,
     build: |s: &Settings| Box::new(Imex::new(s)),
 };
 

@@ -8,10 +8,12 @@
 //! without passing the suite.
 
 pub mod adaptive;
+pub mod chebyshev;
 pub mod control;
 pub mod euler;
 pub mod heun;
 pub mod imex;
+pub mod mts;
 pub mod rosenbrock;
 
 use crate::error::{Error, Result};
@@ -45,6 +47,25 @@ pub trait Problem {
         x.copy_from_slice(b);
         Ok(())
     }
+    /// Multiple time stepping: writes the full velocity at `y` into `v`
+    /// (returning the fault measure, as [`Problem::velocity`]) and splits
+    /// it there into a cheap near part and the rest, which
+    /// [`Problem::near_velocity`] then holds frozen at its value at `y`.
+    /// By default nothing is frozen: the near part is the whole velocity.
+    fn freeze(&mut self, y: &[f64], v: &mut [f64]) -> f64 {
+        self.velocity(y, v)
+    }
+    /// The frozen part of the last [`Problem::freeze`] plus the near part
+    /// at `y`; returns the fault measure of `y`.
+    fn near_velocity(&mut self, y: &[f64], v: &mut [f64]) -> f64 {
+        self.velocity(y, v)
+    }
+    /// An upper bound on the spectral radius of the near part's Jacobian
+    /// at `y`, for stabilised explicit steps; `None` if unknown (then the
+    /// steps are plain Euler).
+    fn near_stiffness(&mut self, _y: &[f64]) -> Option<f64> {
+        None
+    }
 }
 
 /// Internal state a checkpoint keeps, so that a resumed run continues bit
@@ -62,6 +83,9 @@ pub struct Stats {
     pub steps: u64,
     pub rejected: u64,
     pub evaluations: u64,
+    /// Cheap near-field evaluations of a multiple-time-stepping
+    /// integrator's inner steps; zero for the others.
+    pub substeps: u64,
 }
 
 /// Settings from the scene's `[integrator]` table.
@@ -102,6 +126,12 @@ pub struct Spec {
     pub order: u32,
     /// Whether it chooses its own steps (then `tolerance` applies).
     pub adaptive: bool,
+    /// How the error of an adaptive integrator follows its tolerance,
+    /// error ~ tolerance^this, which the conformance suite verifies: 1 for
+    /// error-per-step control that propagates a higher-order solution,
+    /// 1/2 for a first-order method controlling its error per step (steps
+    /// ~ tolerance^1/2, each adding its error). 0 for fixed-step ones.
+    pub tolerance_exponent: f64,
     pub build: fn(&Settings) -> Box<dyn Integrator>,
 }
 
@@ -112,7 +142,14 @@ impl std::fmt::Debug for Spec {
 }
 
 /// Every integrator `run` may use.
-pub static REGISTRY: &[Spec] = &[euler::SPEC, heun::SPEC, adaptive::SPEC, rosenbrock::SPEC, imex::SPEC];
+pub static REGISTRY: &[Spec] = &[
+    euler::SPEC,
+    heun::SPEC,
+    adaptive::SPEC,
+    rosenbrock::SPEC,
+    imex::SPEC,
+    mts::SPEC,
+];
 
 /// Looks an integrator up by name; the error lists the valid names.
 pub fn find(name: &str) -> Result<&'static Spec> {

@@ -10,7 +10,7 @@ use std::io::Write;
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"NADARECK";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 
 /// A run's state after a completed output frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,7 +49,7 @@ impl Checkpoint {
         put_u64(&mut b, self.trajectory_len);
         put_u64(&mut b, self.summary_len);
         let s = self.integrator.stats;
-        for x in [s.steps, s.rejected, s.evaluations] {
+        for x in [s.steps, s.rejected, s.evaluations, s.substeps] {
             put_u64(&mut b, x);
         }
         put_f64s(&mut b, &self.coords);
@@ -85,6 +85,7 @@ impl Checkpoint {
                 steps: r.u64()?,
                 rejected: r.u64()?,
                 evaluations: r.u64()?,
+                substeps: r.u64()?,
             };
             let coords = r.f64s()?;
             let scalars = r.f64s()?;
@@ -164,6 +165,7 @@ mod tests {
                     steps: 5,
                     rejected: 1,
                     evaluations: 17,
+                    substeps: 40,
                 },
                 scalars: vec![2.5],
                 vectors: vec![vec![1.0, 2.0], vec![]],

@@ -149,13 +149,15 @@ pub fn order_case(study: &Study, declared: u32) -> Case {
     }
 }
 
-/// Error at t_end of an adaptive integrator for each tolerance, free steps.
+/// Error at t_end of an adaptive integrator for each tolerance, free steps:
+/// `dt` is t_end, the first trial step (rejected down at once) or, for
+/// `mts`, a single outer step.
 pub fn tolerance_study(spec: &'static Spec, tolerances: &[f64]) -> Vec<f64> {
     tolerances
         .iter()
         .map(|&tol| {
             let p = separating_pair();
-            let first = p.t_end / 1000.0;
+            let first = p.t_end;
             error_at_end(
                 p,
                 spec,

@@ -210,12 +210,12 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
                 "slope of log(error) against log(tolerance) for `{}`, free steps, separating pair",
                 spec.name
             ),
-            truth: "closed-form solution; error per step control gives error ~ tolerance".into(),
+            truth: "closed-form solution; the declared error ~ tolerance^p".into(),
             measured: slope,
             unit: "",
             bound: Bound::Within {
-                target: 1.0,
-                tolerance: 0.4,
+                target: spec.tolerance_exponent,
+                tolerance: 0.4 * spec.tolerance_exponent,
             },
         });
         tol_series.push(Series {
