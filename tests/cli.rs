@@ -172,6 +172,26 @@ fn bad_input_gets_a_clear_error() {
             None,
             &["initial.count", "could place only"],
         ),
+        (
+            "[initial]\nkind = \"triangle\"\n",
+            None,
+            &["initial.kind", "side-view pile", "scene.plane = \"side\""],
+        ),
+        (
+            "[scene]\nplane = \"side\"\n[initial]\nkind = \"line\"\n",
+            None,
+            &["initial.kind", "band across the slope", "scene.plane = \"top\""],
+        ),
+        (
+            "[initial]\nkind = \"line\"\nband_thickness = 0.0\n",
+            None,
+            &["initial.band_thickness", "positive"],
+        ),
+        (
+            "[initial]\nkind = \"spiral\"\n",
+            None,
+            &["initial.kind", "spiral", "file, circle, line, triangle"],
+        ),
     ];
     for (scene, particles, needles) in cases {
         let (ok, err, _dir) = run_scene(scene, *particles);
@@ -219,4 +239,75 @@ fn validate_quick_writes_a_passing_report_with_plots() {
         assert!(bytes.starts_with(b"\x89PNG") && bytes.len() > 10_000, "{png}");
         assert!(report.contains(&format!("]({png})")), "{png} not in the report");
     }
+}
+
+/// Every preset `run --preset` offers is listed by `nadare presets`, and the
+/// paper's runs hold 2000 spheres of the paper's radius, in the plane their
+/// starter needs, none touching.
+#[test]
+fn presets_list_the_papers_runs() {
+    let out = String::from_utf8(nadare().arg("presets").output().unwrap().stdout).unwrap();
+    for (name, _, _) in nadare::scenes::PRESETS {
+        assert!(out.contains(name), "{name} missing from:\n{out}");
+    }
+    for (size, a) in [("small", 1e-3), ("medium", 2.5e-3), ("large", 5e-3)] {
+        for (kind, plane) in [
+            ("circle", nadare::state::Plane::Top),
+            ("line", nadare::state::Plane::Top),
+            ("side", nadare::state::Plane::Side),
+        ] {
+            let scene = nadare::scenes::Scene::preset(&format!("{kind}-{size}")).unwrap();
+            assert_eq!(scene.initial.len(), 2000);
+            assert_eq!(scene.plane, plane);
+            let mean = scene.initial.radius.iter().sum::<f64>() / 2000.0;
+            assert!((mean / a - 1.0).abs() < 0.01, "{kind}-{size}: mean radius {mean}");
+            assert_eq!(scene.initial_overlap(), 0.0, "{kind}-{size}");
+        }
+    }
+}
+
+/// `analyze` on a short top-view run: one row per frame, a head in every
+/// frame, the maps and their figures; on a folder that is not a run, an
+/// error naming the missing file.
+#[test]
+fn analyze_writes_tables_and_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write(
+        dir.path(),
+        "scene.toml",
+        "[initial]\ncount = 300\ndisk_radius = 0.03\n[integrator]\nkind = \"mts\"\ndt = 5e-5\ntolerance = 0.1\n[run]\nt_end = 5e-4\noutput_interval = 1e-4\n",
+    );
+    let out = dir.path().join("out");
+    let ran = nadare().arg("run").arg(&scene).arg("--out").arg(&out).output().unwrap();
+    assert!(ran.status.success(), "{}", String::from_utf8_lossy(&ran.stderr));
+    let done = nadare().arg("analyze").arg(&out).output().unwrap();
+    assert!(done.status.success(), "{}", String::from_utf8_lossy(&done.stderr));
+    let an = out.join("analysis");
+    for f in [
+        "front.csv",
+        "front.png",
+        "heads.csv",
+        "heads.png",
+        "map_vx.png",
+        "map_vy.png",
+        "vorticity.png",
+        "fields.csv",
+        "vortices.csv",
+    ] {
+        assert!(an.join(f).is_file(), "{f} missing");
+    }
+    let front = std::fs::read_to_string(an.join("front.csv")).unwrap();
+    let rows: Vec<&str> = front.lines().skip(1).collect();
+    assert_eq!(rows.len(), 6);
+    for r in &rows {
+        let heads: usize = r.rsplit(',').next().unwrap().parse().unwrap();
+        assert!(heads >= 1, "{r}");
+    }
+    let vortices = std::fs::read_to_string(an.join("vortices.csv")).unwrap();
+    assert_eq!(vortices.lines().count(), 3, "{vortices}");
+
+    let bad = nadare().arg("analyze").arg(dir.path()).output().unwrap();
+    assert!(!bad.status.success());
+    let err = String::from_utf8(bad.stderr).unwrap();
+    assert!(err.contains("run.toml") && !err.contains("panicked"), "{err}");
 }

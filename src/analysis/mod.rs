@@ -1,4 +1,9 @@
-//! Measurements of a configuration: what `summary.csv` records.
+//! Measurements of a configuration: what `summary.csv` records, and the
+//! analysis of a whole run (`nadare analyze`).
+
+pub mod grid;
+pub mod heads;
+pub mod run;
 
 use crate::forces::ContactStats;
 

@@ -101,6 +101,14 @@ enum Command {
     Integrators,
     /// List the built-in scenes `run --preset` accepts.
     Presets,
+    /// Analyse a run's output folder: front, centroid and spread against
+    /// time, heads (top view) or the head-tail structure and frontal angle
+    /// (side view), velocity maps in the frame moving with the front. Writes
+    /// CSV and PNG into DIR/analysis.
+    Analyze {
+        /// The folder `nadare run` wrote.
+        dir: PathBuf,
+    },
     /// Measure speed: the pair sum, or run time against error.
     Bench {
         #[command(subcommand)]
@@ -187,6 +195,23 @@ pub fn main() -> Result<()> {
             }
             Ok(())
         }
+        Command::Analyze { dir } => {
+            let f = nadare::analysis::run::analyze(&dir)?;
+            let what = match (f.heads, f.last_side) {
+                (Some(h), _) => format!("{h} heads in the last frame"),
+                (None, Some(s)) => format!(
+                    "last frame: head {:.3e} m high, tail {:.3e} m, frontal angle {:.1} degrees",
+                    s.head_height, s.tail_length, s.frontal_angle_deg
+                ),
+                (None, None) => "no side profile".into(),
+            };
+            println!(
+                "{} frames analysed; {what}; tables and figures in {}",
+                f.frames,
+                f.out.display()
+            );
+            Ok(())
+        }
         Command::Bench { what } => bench(what),
         Command::Integrators => {
             for s in REGISTRY {
@@ -224,8 +249,13 @@ fn progress_bar() -> ProgressBar {
 
 fn report_run(report: &RunReport, started: Instant, out: &Path) {
     let s = report.stats;
+    let inner = if s.substeps > 0 {
+        format!(" ({} inner)", s.substeps)
+    } else {
+        String::new()
+    };
     println!(
-        "{} frames, {} steps, {} rejected, {} evaluations in {:.2} s; front y = {:.6e} m; output in {}",
+        "{} frames, {} steps{inner}, {} rejected, {} evaluations in {:.2} s; front y = {:.6e} m; output in {}",
         report.frames,
         s.steps,
         s.rejected,

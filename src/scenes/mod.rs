@@ -32,6 +32,51 @@ pub const PRESETS: &[(&str, &str, &str)] = &[
         "the benchmark: the paper's small circular starter, 2000 spheres, 1 ms",
         include_str!("bench-circle-small.toml"),
     ),
+    (
+        "circle-small",
+        "paper, circular starter: 2000 spheres of 1 mm in a disk of 0.065 m, top view, 10 ms",
+        include_str!("circle-small.toml"),
+    ),
+    (
+        "circle-medium",
+        "paper, circular starter: 2000 spheres of 2.5 mm in a disk of 0.17 m, top view, 4 ms",
+        include_str!("circle-medium.toml"),
+    ),
+    (
+        "circle-large",
+        "paper, circular starter: 2000 spheres of 5 mm in a disk of 0.34 m, top view, 2 ms",
+        include_str!("circle-large.toml"),
+    ),
+    (
+        "line-small",
+        "paper, linear starter: 2000 spheres of 1 mm in a band 0.35 m across the slope, top view, 20 ms",
+        include_str!("line-small.toml"),
+    ),
+    (
+        "line-medium",
+        "paper, linear starter: 2000 spheres of 2.5 mm in a band 0.85 m across the slope, top view, 8 ms",
+        include_str!("line-medium.toml"),
+    ),
+    (
+        "line-large",
+        "paper, linear starter: 2000 spheres of 5 mm in a band 1.7 m across the slope, top view, 4 ms",
+        include_str!("line-large.toml"),
+    ),
+    (
+        "side-small",
+        "paper, side view: 2000 spheres of 1 mm in a triangle of 0.18 m on the slope, 2 ms",
+        include_str!("side-small.toml"),
+    ),
+    (
+        "side-medium",
+        "paper, side view: 2000 spheres of 2.5 mm in a triangle of 0.45 m on the slope, 0.8 ms",
+        include_str!("side-medium.toml"),
+    ),
+    (
+        "side-large",
+        "paper, side view: 2000 spheres of 5 mm in a triangle of 0.9 m on the slope, 0.4 ms",
+        include_str!("side-large.toml"),
+    ),
 ];
 
 /// A scene file as written, with every default filled in.
@@ -90,8 +135,13 @@ pub struct HydrodynamicsConfig {
     pub mobility: String,
 }
 
-/// `kind = "file"` reads `path`; `kind = "circle"` places `count` spheres
-/// at random, without contact, in a disk of radius `disk_radius` (top view).
+/// `kind = "file"` reads `path`; the random starters place `count` spheres
+/// of radii uniform in (1 +- polydispersity) radius, without contact, from
+/// `seed`: `circle` in a disk of radius `disk_radius` (top view), `line` in
+/// a band of `band_length` across the slope and `band_thickness` along it
+/// (top view), `triangle` in a right triangle resting on the slope with
+/// legs `triangle_base` (on the slope) and `triangle_height` (its vertical
+/// upslope side) (side view).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct InitialConfig {
@@ -103,7 +153,18 @@ pub struct InitialConfig {
     pub polydispersity: f64,
     pub seed: u64,
     pub disk_radius: f64,
+    pub band_length: f64,
+    pub band_thickness: f64,
+    pub triangle_base: f64,
+    pub triangle_height: f64,
 }
+
+/// The random starters: name, plane, and what they fill.
+const STARTERS: &[(&str, Plane, &str)] = &[
+    ("circle", Plane::Top, "a top-view disk"),
+    ("line", Plane::Top, "a top-view band across the slope"),
+    ("triangle", Plane::Side, "a side-view pile on the slope"),
+];
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -187,6 +248,12 @@ impl Default for InitialConfig {
             polydispersity: 0.05,
             seed: 1,
             disk_radius: 0.065,
+            band_length: 0.35,
+            // The paper's "10 particles thick" band cannot hold 2000
+            // spheres without contact (area fraction 0.9): twice that.
+            band_thickness: 0.04,
+            triangle_base: 0.18,
+            triangle_height: 0.18,
         }
     }
 }
@@ -364,21 +431,29 @@ fn initial_state(v: &Validator, c: &InitialConfig, plane: Plane, wall: bool, bas
             check_positions(&path, plane, wall, &positions)?;
             Ok(State::from_positions(plane, &positions, radius))
         }
-        "circle" => {
+        kind => {
+            let Some(&(_, needs, what)) = STARTERS.iter().find(|s| s.0 == kind) else {
+                return Err(v.invalid(
+                    "initial.kind",
+                    format!(
+                        "unknown starter `{kind}`; valid: file, {}",
+                        STARTERS.iter().map(|s| s.0).collect::<Vec<_>>().join(", ")
+                    ),
+                ));
+            };
             if c.path.is_some() {
                 return Err(v.invalid("initial.path", "only used when initial.kind = \"file\"".into()));
             }
-            if plane != Plane::Top {
+            if plane != needs {
                 return Err(v.invalid(
                     "initial.kind",
-                    "the circle starter is a top-view disk: needs scene.plane = \"top\"".into(),
+                    format!("the {kind} starter is {what}: needs scene.plane = \"{}\"", needs.name()),
                 ));
             }
             if c.count == 0 {
                 return Err(v.invalid("initial.count", "must be at least 1".into()));
             }
             v.positive("initial.radius", c.radius)?;
-            v.positive("initial.disk_radius", c.disk_radius)?;
             v.non_negative("initial.polydispersity", c.polydispersity)?;
             if c.polydispersity >= 1.0 {
                 return Err(v.invalid(
@@ -386,14 +461,26 @@ fn initial_state(v: &Validator, c: &InitialConfig, plane: Plane, wall: bool, bas
                     format!("must be below 1, got {}", c.polydispersity),
                 ));
             }
-            let (positions, radius) = starters::disk(c.count, c.radius, c.polydispersity, c.disk_radius, c.seed)
-                .map_err(|m| v.invalid("initial.count", m))?;
+            let (n, a, poly, seed) = (c.count, c.radius, c.polydispersity, c.seed);
+            let placed = match kind {
+                "circle" => {
+                    v.positive("initial.disk_radius", c.disk_radius)?;
+                    starters::disk(n, a, poly, c.disk_radius, seed)
+                }
+                "line" => {
+                    v.positive("initial.band_length", c.band_length)?;
+                    v.positive("initial.band_thickness", c.band_thickness)?;
+                    starters::band(n, a, poly, c.band_length, c.band_thickness, seed)
+                }
+                _ => {
+                    v.positive("initial.triangle_base", c.triangle_base)?;
+                    v.positive("initial.triangle_height", c.triangle_height)?;
+                    starters::triangle(n, a, poly, c.triangle_base, c.triangle_height, seed)
+                }
+            };
+            let (positions, radius) = placed.map_err(|m| v.invalid("initial.count", m))?;
             Ok(State::from_positions(plane, &positions, radius))
         }
-        other => Err(v.invalid(
-            "initial.kind",
-            format!("unknown starter `{other}`; valid: file, circle"),
-        )),
     }
 }
 

@@ -40,6 +40,59 @@ pub fn disk(
     })
 }
 
+/// `count` spheres in the band |x| <= L/2, |y| <= w/2 of the plane z = 0
+/// (the paper's linear starter: a band across the slope), wholly inside it
+/// and touching none other.
+pub fn band(
+    count: usize,
+    a: f64,
+    polydispersity: f64,
+    length: f64,
+    thickness: f64,
+    seed: u64,
+) -> Result<(Vec<[f64; 3]>, Vec<f64>), String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let radius = radii(&mut rng, count, a, polydispersity);
+    place(&mut rng, radius, |rng, ai| {
+        let (hx, hy) = ((0.5 * length - ai).max(0.0), (0.5 * thickness - ai).max(0.0));
+        [hx * (2.0 * rng.random::<f64>() - 1.0), hy * (2.0 * rng.random::<f64>() - 1.0), 0.0]
+    })
+    .map_err(|placed| {
+        let fraction = count as f64 * std::f64::consts::PI * a * a / (length * thickness);
+        format!("could place only {placed} of {count} spheres without contact in a band of {length} m by {thickness} m (area fraction {fraction:.2}); use fewer or smaller spheres or a larger band")
+    })
+}
+
+/// `count` spheres in the side view's plane x = 0, inside the right
+/// triangle with legs on the slope (`base`, downslope from y = 0) and on the
+/// vertical y = 0 (`height`): a pile resting on the slope, its vertical side
+/// upslope. Wholly inside it (so on or above the slope) and touching none
+/// other.
+pub fn triangle(
+    count: usize,
+    a: f64,
+    polydispersity: f64,
+    base: f64,
+    height: f64,
+    seed: u64,
+) -> Result<(Vec<[f64; 3]>, Vec<f64>), String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let radius = radii(&mut rng, count, a, polydispersity);
+    let hyp = base.hypot(height);
+    place(&mut rng, radius, |rng, ai| loop {
+        let (y, z) = (-base * rng.random::<f64>(), height * rng.random::<f64>());
+        // Distance inside the hypotenuse z = height (1 + y / base).
+        let inside = (height * y - base * z + height * base) / hyp;
+        if y <= -ai && z >= ai && inside >= ai {
+            break [0.0, y, z];
+        }
+    })
+    .map_err(|placed| {
+        let fraction = count as f64 * std::f64::consts::PI * a * a / (0.5 * base * height);
+        format!("could place only {placed} of {count} spheres without contact in a triangle of {base} m by {height} m (area fraction {fraction:.2}); use fewer or smaller spheres or a larger triangle")
+    })
+}
+
 /// `count` spheres wholly inside a ball of radius R centred at `centre`,
 /// touching none other (a sedimenting cloud).
 pub fn ball(
@@ -120,6 +173,38 @@ mod tests {
                 assert!(d >= r[i] + r[j], "{i} and {j} touch");
             }
         }
+    }
+
+    /// No two spheres of a placement touch; `inside` holds for each.
+    fn apart_and_inside(p: &[[f64; 3]], r: &[f64], inside: impl Fn(&[f64; 3], f64) -> bool) {
+        for i in 0..p.len() {
+            assert!(inside(&p[i], r[i]), "sphere {i} at {:?} is not inside", p[i]);
+            for j in 0..i {
+                let d2: f64 = (0..3).map(|d| (p[i][d] - p[j][d]).powi(2)).sum();
+                assert!(d2 >= (r[i] + r[j]).powi(2), "{i} and {j} touch");
+            }
+        }
+    }
+
+    #[test]
+    fn band_spheres_do_not_touch_and_stay_inside() {
+        let (p, r) = band(200, 1e-3, 0.05, 0.1, 0.02, 5).unwrap();
+        assert_eq!(p.len(), 200);
+        apart_and_inside(&p, &r, |q, a| {
+            q[0].abs() + a <= 0.05 + 1e-15 && q[1].abs() + a <= 0.01 + 1e-15 && q[2] == 0.0
+        });
+    }
+
+    #[test]
+    fn triangle_spheres_rest_inside_the_pile() {
+        let (base, height) = (0.06, 0.04);
+        let (p, r) = triangle(100, 1e-3, 0.05, base, height, 6).unwrap();
+        let hyp = f64::hypot(base, height);
+        apart_and_inside(&p, &r, |q, a| {
+            q[0] == 0.0 && q[1] <= -a && q[2] >= a && (height * q[1] - base * q[2] + height * base) / hyp >= a - 1e-15
+        });
+        let e = triangle(3000, 1e-3, 0.0, base, height, 6).unwrap_err();
+        assert!(e.contains("triangle"), "{e}");
     }
 
     #[test]

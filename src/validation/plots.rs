@@ -165,3 +165,54 @@ pub fn panels(
     }
     root.present().map_err(|e| plot_error(path, e))
 }
+
+/// A map of a grid's values in a diverging palette symmetric about zero
+/// (blue negative, red positive, white zero; grey where there is no data),
+/// with the scale in the title.
+pub fn heatmap(path: &Path, title: &str, grid: &crate::analysis::grid::Grid, labels: (&str, &str)) -> Result<()> {
+    register_font();
+    let scale = grid
+        .values
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let scale = if scale > 0.0 { scale } else { 1.0 };
+    let (x0, y0) = (grid.x0, grid.y0);
+    let (x1, y1) = (x0 + grid.nx as f64 * grid.h, y0 + grid.ny as f64 * grid.h);
+    let aspect = (y1 - y0) / (x1 - x0);
+    let w = 900u32;
+    let hgt = ((w as f64 - 100.0) * aspect + 120.0).clamp(300.0, 1400.0) as u32;
+    let root = BitMapBackend::new(path, (w, hgt)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+    let mut c = ChartBuilder::on(&root)
+        .caption(format!("{title} (colour scale +-{scale:.3e})"), (FONT, 20))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| plot_error(path, e))?;
+    c.configure_mesh()
+        .x_desc(labels.0)
+        .y_desc(labels.1)
+        .label_style((FONT, 14))
+        .disable_mesh()
+        .draw()
+        .map_err(|e| plot_error(path, e))?;
+    let colour = |v: f64| -> RGBColor {
+        if !v.is_finite() {
+            return RGBColor(220, 220, 220);
+        }
+        let t = (v / scale).clamp(-1.0, 1.0);
+        let fade = |c: u8| (255.0 - (255.0 - c as f64) * t.abs()) as u8;
+        let (r, g, b) = if t >= 0.0 { (214, 39, 40) } else { (31, 119, 180) };
+        RGBColor(fade(r), fade(g), fade(b))
+    };
+    c.draw_series((0..grid.ny).flat_map(|iy| {
+        (0..grid.nx).map(move |ix| {
+            let (cx, cy) = (x0 + ix as f64 * grid.h, y0 + iy as f64 * grid.h);
+            Rectangle::new([(cx, cy), (cx + grid.h, cy + grid.h)], colour(grid.at(ix, iy)).filled())
+        })
+    }))
+    .map_err(|e| plot_error(path, e))?;
+    root.present().map_err(|e| plot_error(path, e))
+}
