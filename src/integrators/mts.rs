@@ -107,7 +107,8 @@ impl Mts {
                 None => Stages::new(1),
                 Some(rho) => {
                     let most = Stages::new(MAX_STAGES);
-                    if h * rho > most.beta {
+                    // A NaN bound takes this branch too, and fails the step.
+                    if h * rho > most.beta || rho.is_nan() {
                         // Not the controller's choice: it should not learn from it.
                         (h, truncated) = (most.beta / rho, true);
                         most
