@@ -2,6 +2,8 @@
 //! and wall time against error for every integrator on the benchmark scene.
 //! Timings belong here, never in tests.
 
+pub mod stability;
+
 use crate::analysis::front_mean;
 use crate::driver::Simulation;
 use crate::error::{Error, Result};

@@ -52,6 +52,15 @@ enum Bench {
         #[arg(long, value_name = "LIST")]
         only: Option<String>,
     },
+    /// The largest stable step of every fixed-step integrator (the mean
+    /// step of the adaptive ones) against the contact stiffness (k x1, x10,
+    /// x100) and the sphere size (s = 1, 2.5, 5), on 300 pressed spheres.
+    /// Writes DIR/stability.csv.
+    Stability {
+        /// Output folder.
+        #[arg(long, default_value = "bench-out", value_name = "DIR")]
+        out: PathBuf,
+    },
 }
 
 #[derive(Subcommand)]
@@ -332,6 +341,11 @@ fn bench(what: Bench) -> Result<()> {
                     );
                 }
             }
+            Ok(())
+        }
+        Bench::Stability { out } => {
+            let rows = bench::stability::write(&out, &mut |line| eprintln!("{line}"))?;
+            println!("{rows} rows; table in {}", out.join("stability.csv").display());
             Ok(())
         }
         Bench::WorkPrecision { t_end, out, only } => {
