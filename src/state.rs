@@ -118,14 +118,16 @@ pub fn separation(dims: usize, coords: &[f64], n: usize, i: usize, j: usize) -> 
 /// false no pair distance has changed by more than `2 limit`, however far
 /// the spheres travelled together, so a neighbour list stays valid through
 /// an avalanche's collective motion. NaN counts as moved.
-pub fn moved_apart(dims: usize, now: &[f64], then: &[f64], n: usize, limit: f64) -> bool {
+/// `d2` is scratch space.
+pub fn moved_apart(dims: usize, now: &[f64], then: &[f64], n: usize, limit: f64, d2: &mut Vec<f64>) -> bool {
     if now.len() != then.len() || now.len() != dims * n {
         return true;
     }
     if n == 0 {
         return false;
     }
-    let mut d2 = vec![0.0; n];
+    d2.clear();
+    d2.resize(n, 0.0);
     for d in 0..dims {
         let (a, b) = (&now[d * n..(d + 1) * n], &then[d * n..(d + 1) * n]);
         let mean = a.iter().zip(b).map(|(x, y)| x - y).sum::<f64>() / n as f64;
@@ -148,13 +150,13 @@ mod tests {
     fn moving_together_is_not_moving_apart() {
         let then = vec![0.0, 1.0, 2.0, 0.0, 0.0, 0.0];
         let shifted: Vec<f64> = then.iter().map(|c| c + 5.0).collect();
-        assert!(!moved_apart(2, &shifted, &then, 3, 1e-9));
+        assert!(!moved_apart(2, &shifted, &then, 3, 1e-9, &mut vec![]));
         let mut one = shifted.clone();
         one[1] += 0.1;
-        assert!(moved_apart(2, &one, &then, 3, 0.05));
-        assert!(!moved_apart(2, &one, &then, 3, 0.1));
+        assert!(moved_apart(2, &one, &then, 3, 0.05, &mut vec![]));
+        assert!(!moved_apart(2, &one, &then, 3, 0.1, &mut vec![]));
         one[4] = f64::NAN;
-        assert!(moved_apart(2, &one, &then, 3, 1e9));
+        assert!(moved_apart(2, &one, &then, 3, 1e9, &mut vec![]));
     }
 
     /// The promise a neighbour list relies on: unless `moved_apart`, no pair
@@ -169,7 +171,7 @@ mod tests {
             let now: Vec<f64> = (0..dims * n)
                 .map(|k| then[k] + drift[k / n] + rng.random_range(-0.07..0.07))
                 .collect();
-            if moved_apart(dims, &now, &then, n, limit) {
+            if moved_apart(dims, &now, &then, n, limit, &mut vec![]) {
                 continue;
             }
             for i in 0..n {

@@ -105,13 +105,16 @@ fn read_frames(path: &Path) -> Result<Vec<Frame>> {
         .collect()
 }
 
-/// What `analyze` found, for its one-line report.
+/// What `analyze` found, frame by frame.
 pub struct Findings {
     pub frames: usize,
     pub out: PathBuf,
-    /// Heads in the last frame (top view).
-    pub heads: Option<usize>,
-    pub last_side: Option<SideProfile>,
+    /// Mean radius of the spheres.
+    pub radius: f64,
+    /// Time and heads of every frame (top view).
+    pub heads: Vec<(f64, Vec<Head>)>,
+    /// Time and head-tail structure of every frame (side view).
+    pub side: Vec<(f64, SideProfile)>,
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
@@ -150,7 +153,7 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
     });
     let mut head_table = String::from("time,head,x,width,thickness,tip_y,count\n");
     let (mut count_series, mut angle_series, mut front_series, mut centroid_series) = (vec![], vec![], vec![], vec![]);
-    let (mut last_heads, mut last_side) = (None, None);
+    let (mut all_heads, mut all_side) = (vec![], vec![]);
     for (k, f) in frames.iter().enumerate() {
         let (c, _) = centroid_and_front(&f.position);
         let n = f.position.len() as f64;
@@ -183,7 +186,7 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
                     .unwrap();
                 }
                 count_series.push((f.time, hs.len() as f64));
-                last_heads = Some(hs.len());
+                all_heads.push((f.time, hs));
             }
             _ => {
                 let s = side_profile(&f.position, &f.radius, 2.0 * a);
@@ -196,10 +199,10 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
                         )
                         .unwrap();
                         angle_series.push((f.time, s.frontal_angle_deg));
+                        all_side.push((f.time, s));
                     }
                     None => writeln!(table, ",,,,").unwrap(),
                 }
-                last_side = s;
             }
         }
     }
@@ -314,8 +317,9 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
     Ok(Findings {
         frames: frames.len(),
         out,
-        heads: last_heads,
-        last_side,
+        radius: a,
+        heads: all_heads,
+        side: all_side,
     })
 }
 

@@ -36,7 +36,7 @@ const LADDER: std::ops::RangeInclusive<i32> = -2..=12;
 pub const CONFIGS: [(f64, f64); 5] = [(1.0, 1.0), (10.0, 1.0), (100.0, 1.0), (1.0, 2.5), (1.0, 5.0)];
 
 /// The pressed lattice for spheres of radius s mm.
-fn pressed(s: f64) -> Result<(Vec<[f64; 3]>, Vec<f64>)> {
+fn pressed(s: f64) -> (Vec<[f64; 3]>, Vec<f64>) {
     let a = 1e-3 * s;
     let d = 1.96 * a;
     let side = (SPHERES as f64).sqrt().ceil() as usize;
@@ -46,8 +46,7 @@ fn pressed(s: f64) -> Result<(Vec<[f64; 3]>, Vec<f64>)> {
             [d * (i + 0.5 * (j % 2.0)), d * 0.75f64.sqrt() * j, 0.0]
         })
         .collect();
-    let (_, radius) = starters::disk(SPHERES, a, 0.05, 1.0, 7).map_err(Error::Runtime)?;
-    Ok((pos, radius))
+    (pos, starters::random_radii(SPHERES, a, 0.05, 7))
 }
 
 /// Runs over `span`; the final coordinates and the mean accepted step, or
@@ -97,7 +96,7 @@ pub fn table(progress: &mut dyn FnMut(&str)) -> Result<Vec<Row>> {
             stiffness: kf * Physics::default().stiffness,
             ..Physics::default()
         };
-        let start = pressed(s)?;
+        let start = pressed(s);
         let tau = physics.contact_time(start.1.iter().cloned().fold(f64::INFINITY, f64::min));
         let reference = crate::integrators::find("adaptive")?;
         let mut references: std::collections::HashMap<u64, Vec<f64>> = Default::default();
@@ -176,7 +175,7 @@ mod tests {
     /// the fault limit, on most lattice neighbours.
     #[test]
     fn the_pressed_lattice_overlaps_as_documented() {
-        let (pos, radius) = pressed(1.0).unwrap();
+        let (pos, radius) = pressed(1.0);
         let (mut neighbours, mut touching, mut deepest) = (0, 0, 0.0f64);
         for i in 0..pos.len() {
             for j in 0..i {

@@ -139,6 +139,25 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         reference: Option<PathBuf>,
     },
+    /// Run ensembles of the paper's presets and write a report of the
+    /// paper's findings beside ours, with figures, into OUT/REPORT.md.
+    Reproduce {
+        /// Samples per size of the circular and linear starters.
+        #[arg(long, default_value_t = 10)]
+        samples: usize,
+        /// Samples per size of the side view (slower: `adaptive`).
+        #[arg(long, default_value_t = 1)]
+        side_samples: usize,
+        /// Fraction of each preset's t_end to run.
+        #[arg(long, default_value_t = 1.0, value_name = "F")]
+        time_factor: f64,
+        /// Where the runs go.
+        #[arg(long, default_value = "reproduce-runs", value_name = "DIR")]
+        work: PathBuf,
+        /// Where the report goes.
+        #[arg(long, default_value = "validation/paper", value_name = "DIR")]
+        out: PathBuf,
+    },
 }
 
 pub fn main() -> Result<()> {
@@ -177,6 +196,30 @@ pub fn main() -> Result<()> {
             Ok(())
         }
         Command::Velocities { scene, out } => velocities(&scene, out.as_deref()),
+        Command::Reproduce {
+            samples,
+            side_samples,
+            time_factor,
+            work,
+            out,
+        } => {
+            anyhow::ensure!(
+                samples >= 1 && side_samples >= 1,
+                "--samples and --side-samples must be at least 1"
+            );
+            anyhow::ensure!(
+                time_factor > 0.0 && time_factor <= 1.0,
+                "--time-factor must lie in (0, 1], got {time_factor}"
+            );
+            let plan = nadare::validation::paper::Plan {
+                samples,
+                side_samples,
+                time_factor,
+            };
+            nadare::validation::paper::reproduce(plan, &work, &out, &mut |line| eprintln!("{line}"))?;
+            println!("report in {}", out.join("REPORT.md").display());
+            Ok(())
+        }
         Command::Validate { quick, out, reference } => {
             let reference = reference.unwrap_or_else(nadare::validation::references::default_dir);
             let report = nadare::validation::report::validate(
@@ -206,9 +249,9 @@ pub fn main() -> Result<()> {
         }
         Command::Analyze { dir } => {
             let f = nadare::analysis::run::analyze(&dir)?;
-            let what = match (f.heads, f.last_side) {
-                (Some(h), _) => format!("{h} heads in the last frame"),
-                (None, Some(s)) => format!(
+            let what = match (f.heads.last(), f.side.last()) {
+                (Some((_, h)), _) => format!("{} heads in the last frame", h.len()),
+                (None, Some((_, s))) => format!(
                     "last frame: head {:.3e} m high, tail {:.3e} m, frontal angle {:.1} degrees",
                     s.head_height, s.tail_length, s.frontal_angle_deg
                 ),

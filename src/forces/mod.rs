@@ -43,7 +43,8 @@ pub struct ForceField {
     candidates: Vec<Pair>,
     built_at: Vec<f64>,
     skin: f64,
-    bound: Vec<f64>,
+    /// Scratch space, per sphere.
+    scratch: Vec<f64>,
 }
 
 impl ForceField {
@@ -71,7 +72,7 @@ impl ForceField {
             candidates: Vec::new(),
             built_at: Vec::new(),
             skin: SKIN * radius.iter().cloned().fold(f64::INFINITY, f64::min),
-            bound: Vec::new(),
+            scratch: Vec::new(),
         }
     }
 
@@ -90,17 +91,17 @@ impl ForceField {
         self.find_pairs(radius, coords);
         let n = radius.len();
         let k = self.stiffness;
-        self.bound.clear();
-        self.bound.resize(n, 0.0);
+        self.scratch.clear();
+        self.scratch.resize(n, 0.0);
         for p in &self.pairs {
             let (i, j) = (p.i as usize, p.j as usize);
             let off = k / (drag[i] * drag[j]).sqrt();
-            self.bound[i] += k / drag[i] + off;
-            self.bound[j] += k / drag[j] + off;
+            self.scratch[i] += k / drag[i] + off;
+            self.scratch[j] += k / drag[j] + off;
         }
         let wall = self.wall_slot.is_some();
         let worst = (0..n)
-            .map(|i| self.bound[i] + if wall { k / drag[i] } else { 0.0 })
+            .map(|i| self.scratch[i] + if wall { k / drag[i] } else { 0.0 })
             .fold(0.0, f64::max);
         1.05 * worst
     }
@@ -125,7 +126,7 @@ impl ForceField {
         }
         let n = radius.len();
         let dims = self.dims;
-        if moved_apart(dims, coords, &self.built_at, n, 0.5 * self.skin) {
+        if moved_apart(dims, coords, &self.built_at, n, 0.5 * self.skin, &mut self.scratch) {
             self.cells
                 .contacts(dims, coords, radius, self.skin, &mut self.candidates);
             // One order for a given set of pairs, whatever the positions the

@@ -17,6 +17,12 @@ fn radii(rng: &mut ChaCha8Rng, count: usize, a: f64, polydispersity: f64) -> Vec
         .collect()
 }
 
+/// The radii a starter seeded with `seed` gives its spheres (they are drawn
+/// before any position).
+pub fn random_radii(count: usize, a: f64, polydispersity: f64, seed: u64) -> Vec<f64> {
+    radii(&mut ChaCha8Rng::seed_from_u64(seed), count, a, polydispersity)
+}
+
 /// `count` spheres in the disk x^2 + y^2 <= R^2 of the plane z = 0, wholly
 /// inside it and touching none other. Returns positions and radii, or a
 /// message when the disk is too full.

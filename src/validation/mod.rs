@@ -6,6 +6,7 @@
 pub mod analytic;
 pub mod cloud;
 pub mod convergence;
+pub mod paper;
 pub mod plots;
 pub mod references;
 pub mod report;
