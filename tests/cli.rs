@@ -119,6 +119,12 @@ fn bad_input_gets_a_clear_error() {
             &["scene.toml", "fluid.viscosity", "positive"],
         ),
         ("[contact]\nstiffness = 0.0\n", None, &["contact.stiffness"]),
+        (
+            "[contact]\nstiffness = 10.0\nalpha = 1e-4\n",
+            None,
+            &["contact.alpha", "not both"],
+        ),
+        ("[contact]\nalpha = -1.0\n", None, &["contact.alpha", "positive"]),
         ("[gravity]\nslope_deg = 90.0\n", None, &["gravity.slope_deg", "[0, 90)"]),
         ("[fluid]\nviscosity = nan\n", None, &["fluid.viscosity", "finite"]),
         ("[run]\nt_end = -1.0\n", None, &["run.t_end"]),

@@ -60,3 +60,40 @@ fn reproduce_writes_a_report_with_every_figure() {
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--time-factor"));
 }
+
+/// A scene in reduced units (sizes in radii, times in flow times a / U0,
+/// the spring as alpha) is the same run at any radius: at 1 mm and 2 mm the
+/// reduced positions agree to the bit (a factor of 2 is exact in floating
+/// point), and the SI values are the paper's at 1 mm.
+#[test]
+fn a_scene_in_reduced_units_is_the_same_run_at_any_radius() {
+    let text = |a: f64| {
+        format!(
+            "[units]\nreduced = true\n[contact]\nalpha = 7.7253e-5\n[initial]\ncount = 200\nradius = {a:e}\ndisk_radius = 30.0\n[integrator]\nkind = \"euler\"\ndt = 5e-5\n[run]\nt_end = 0.25\n"
+        )
+    };
+    let mut reduced = vec![];
+    for a in [1e-3, 2e-3] {
+        let scene =
+            nadare::scenes::Scene::from_toml(&text(a), std::path::Path::new("reduced"), std::path::Path::new("."))
+                .unwrap();
+        let flow = a / scene.physics.stokes_speed(scene.plane, a);
+        assert!((scene.t_end / (0.25 * flow) - 1.0).abs() < 1e-12);
+        assert!((scene.physics.alpha(a) / 7.7253e-5 - 1.0).abs() < 1e-12);
+        if a == 1e-3 {
+            assert!(
+                (scene.physics.stiffness / 10.0 - 1.0).abs() < 1e-3,
+                "{}",
+                scene.physics.stiffness
+            );
+        }
+        let mut sim = nadare::driver::Simulation::new(&scene);
+        sim.advance_to(scene.t_end).unwrap();
+        assert!(sim.stats().steps >= 5_000, "{:?}", sim.stats());
+        reduced.push(sim.coords.iter().map(|c| c / a).collect::<Vec<f64>>());
+    }
+    assert!(reduced[0]
+        .iter()
+        .zip(&reduced[1])
+        .all(|(x, y)| x.to_bits() == y.to_bits()));
+}

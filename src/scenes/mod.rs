@@ -87,6 +87,7 @@ pub struct SceneConfig {
     pub particles: ParticlesConfig,
     pub contact: ContactConfig,
     pub gravity: GravityConfig,
+    pub units: UnitsConfig,
     pub scene: PlaneConfig,
     pub hydrodynamics: HydrodynamicsConfig,
     pub initial: InitialConfig,
@@ -107,10 +108,27 @@ pub struct ParticlesConfig {
     pub density: f64,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// The contact spring: `stiffness` (N/m), or `alpha` = F_g / (k a), the
+/// model's one dimensionless group, with a = `initial.radius`; one of them
+/// (default: the paper's 10 N/m).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ContactConfig {
-    pub stiffness: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<f64>,
+}
+
+/// `reduced = true`: the starter's sizes (and a particle file's positions
+/// and radii) are in units of `initial.radius` (which stays in metres),
+/// times (`run.t_end`, `run.output_interval`, `integrator.dt`) in flow
+/// times a / U0, U0 the Stokes speed of one sphere of radius a under the
+/// plane's gravity.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct UnitsConfig {
+    pub reduced: bool,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -203,13 +221,6 @@ impl Default for ParticlesConfig {
     fn default() -> Self {
         ParticlesConfig {
             density: Physics::default().particle_density,
-        }
-    }
-}
-impl Default for ContactConfig {
-    fn default() -> Self {
-        ContactConfig {
-            stiffness: Physics::default().stiffness,
         }
     }
 }
@@ -341,7 +352,7 @@ impl Scene {
         v.positive("fluid.viscosity", c.fluid.viscosity)?;
         v.non_negative("fluid.density", c.fluid.density)?;
         v.positive("particles.density", c.particles.density)?;
-        v.positive("contact.stiffness", c.contact.stiffness)?;
+        v.positive("initial.radius", c.initial.radius)?;
         v.non_negative("gravity.g", c.gravity.g)?;
         v.finite("gravity.slope_deg", c.gravity.slope_deg)?;
         if !(0.0..90.0).contains(&c.gravity.slope_deg) {
@@ -350,15 +361,62 @@ impl Scene {
                 format!("must lie in [0, 90) degrees, got {}", c.gravity.slope_deg),
             ));
         }
-        let physics = Physics {
+        let mut physics = Physics {
             fluid_density: c.fluid.density,
             viscosity: c.fluid.viscosity,
             particle_density: c.particles.density,
-            stiffness: c.contact.stiffness,
             g: c.gravity.g,
             slope_deg: c.gravity.slope_deg,
+            ..Physics::default()
+        };
+        let a = c.initial.radius;
+        physics.stiffness = match (c.contact.stiffness, c.contact.alpha) {
+            (Some(_), Some(_)) => {
+                return Err(v.invalid(
+                    "contact.alpha",
+                    "give contact.stiffness or contact.alpha, not both".into(),
+                ))
+            }
+            (Some(k), None) => {
+                v.positive("contact.stiffness", k)?;
+                k
+            }
+            (None, Some(alpha)) => {
+                v.positive("contact.alpha", alpha)?;
+                physics.buoyant_weight(a) / (alpha * a)
+            }
+            (None, None) => Physics::default().stiffness,
         };
         let plane = c.scene.plane;
+        // Reduced units: everything below reads SI.
+        let scaled;
+        let c = if c.units.reduced {
+            let flow = a / physics.stokes_speed(plane, a);
+            if !(flow.is_finite() && flow > 0.0) {
+                return Err(v.invalid(
+                    "units.reduced",
+                    "needs gravity and a density difference: the flow time a/U0 is not finite".into(),
+                ));
+            }
+            let mut r = config.clone();
+            let i = &mut r.initial;
+            for x in [
+                &mut i.disk_radius,
+                &mut i.band_length,
+                &mut i.band_thickness,
+                &mut i.triangle_base,
+                &mut i.triangle_height,
+            ] {
+                *x *= a;
+            }
+            r.run.t_end *= flow;
+            r.run.output_interval = r.run.output_interval.map(|t| t * flow);
+            r.integrator.dt = r.integrator.dt.map(|t| t * flow);
+            scaled = r;
+            &scaled
+        } else {
+            c
+        };
         let wall = c.scene.wall.unwrap_or(plane != Plane::Top);
         if wall && plane == Plane::Top {
             return Err(v.invalid(
@@ -389,7 +447,7 @@ impl Scene {
             ));
         }
 
-        let initial = initial_state(&v, &c.initial, plane, wall, base)?;
+        let initial = initial_state(&v, &c.initial, plane, wall, base, c.units.reduced)?;
         let a_min = initial.radius.iter().cloned().fold(f64::INFINITY, f64::min);
         let settings = Settings {
             dt: c.integrator.dt.unwrap_or(0.1 * physics.contact_time(a_min)),
@@ -420,14 +478,25 @@ impl Scene {
     }
 }
 
-fn initial_state(v: &Validator, c: &InitialConfig, plane: Plane, wall: bool, base: &Path) -> Result<State> {
+fn initial_state(
+    v: &Validator,
+    c: &InitialConfig,
+    plane: Plane,
+    wall: bool,
+    base: &Path,
+    reduced: bool,
+) -> Result<State> {
     match c.kind.as_str() {
         "file" => {
             let Some(rel) = &c.path else {
                 return Err(v.invalid("initial.path", "required when initial.kind = \"file\"".into()));
             };
             let path = base.join(rel);
-            let (positions, radius) = particles::read(&path)?;
+            let (mut positions, mut radius) = particles::read(&path)?;
+            if reduced {
+                positions.iter_mut().flatten().for_each(|x| *x *= c.radius);
+                radius.iter_mut().for_each(|r| *r *= c.radius);
+            }
             check_positions(&path, plane, wall, &positions)?;
             Ok(State::from_positions(plane, &positions, radius))
         }
@@ -453,7 +522,6 @@ fn initial_state(v: &Validator, c: &InitialConfig, plane: Plane, wall: bool, bas
             if c.count == 0 {
                 return Err(v.invalid("initial.count", "must be at least 1".into()));
             }
-            v.positive("initial.radius", c.radius)?;
             v.non_negative("initial.polydispersity", c.polydispersity)?;
             if c.polydispersity >= 1.0 {
                 return Err(v.invalid(
