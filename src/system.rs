@@ -195,15 +195,11 @@ impl Problem for System {
     /// Largest displacement error of any sphere, in units of its radius.
     fn error_norm(&self, e: &[f64]) -> f64 {
         let n = self.radius.len();
-        let mut s = vec![0.0; n];
-        for d in 0..self.plane.dims() {
-            for (si, x) in s.iter_mut().zip(&e[d * n..(d + 1) * n]) {
-                *si += x * x;
-            }
-        }
+        let dims = self.plane.dims();
         let mut worst: f64 = 0.0;
-        for (si, a) in s.iter().zip(&self.radius) {
-            let r = si / (a * a);
+        for (i, a) in self.radius.iter().enumerate() {
+            let s: f64 = (0..dims).map(|d| e[d * n + i] * e[d * n + i]).sum();
+            let r = s / (a * a);
             // NaN must count as the worst error, so that the step is rejected.
             if r.is_nan() {
                 return f64::INFINITY;
