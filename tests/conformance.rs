@@ -64,15 +64,14 @@ fn error_follows_the_tolerance_only_if_adaptive(#[case] name: &str) {
     let spec = integrators::find(name).unwrap();
     let tolerances = [1e-4, 1e-5, 1e-6, 1e-7];
     let errors = convergence::tolerance_study(spec, &tolerances);
-    if !spec.adaptive {
+    let Some(p) = spec.tolerance_exponent else {
         assert!(errors[0] > 0.0 && errors[0].is_finite(), "{name}: {errors:?}");
         assert!(
             errors.iter().all(|e| e.to_bits() == errors[0].to_bits()),
             "{name} depends on the tolerance: {errors:?}"
         );
         return;
-    }
-    let p = spec.tolerance_exponent;
+    };
     for (e, tol) in errors.iter().zip(tolerances) {
         assert!(*e <= 10.0 * tol.powf(p), "{name}: error {e:e} at tolerance {tol:e}");
     }

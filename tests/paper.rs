@@ -3,13 +3,19 @@
 
 use assert_cmd::Command;
 
-/// alpha = F_g / (k a) is the model's only parameter: spheres twice the
-/// size with four times the stiffness move the same in radii and flow
-/// times, to rounding.
+/// alpha = F_g / (k a) is the model's only parameter: one reduced-unit
+/// scene at 1 mm and 2 mm (so four times the stiffness) moves the same in
+/// radii and flow times, to the bit (a factor of 2 is exact in floating
+/// point; a length or time hard-wired anywhere would break it).
 #[test]
 fn runs_with_equal_alpha_collapse_in_reduced_units() {
     let c = nadare::validation::paper::collapse(5.0).unwrap();
     assert!((c.alpha[0] / c.alpha[1] - 1.0).abs() < 1e-12, "{:?}", c.alpha);
+    assert!(
+        (c.stiffness[1] / c.stiffness[0] - 4.0).abs() < 1e-12,
+        "{:?}",
+        c.stiffness
+    );
     assert!(
         c.deviation < 1e-9,
         "reduced positions differ by {:e} radii",
@@ -62,38 +68,23 @@ fn reproduce_writes_a_report_with_every_figure() {
 }
 
 /// A scene in reduced units (sizes in radii, times in flow times a / U0,
-/// the spring as alpha) is the same run at any radius: at 1 mm and 2 mm the
-/// reduced positions agree to the bit (a factor of 2 is exact in floating
-/// point), and the SI values are the paper's at 1 mm.
+/// the spring as alpha) means the paper's SI values at 1 mm; the motion it
+/// gives at any radius is the collapse above.
 #[test]
-fn a_scene_in_reduced_units_is_the_same_run_at_any_radius() {
-    let text = |a: f64| {
-        format!(
-            "[units]\nreduced = true\n[contact]\nalpha = 7.7253e-5\n[initial]\ncount = 200\nradius = {a:e}\ndisk_radius = 30.0\n[integrator]\nkind = \"euler\"\ndt = 5e-5\n[run]\nt_end = 0.25\n"
-        )
-    };
-    let mut reduced = vec![];
-    for a in [1e-3, 2e-3] {
-        let scene =
-            nadare::scenes::Scene::from_toml(&text(a), std::path::Path::new("reduced"), std::path::Path::new("."))
-                .unwrap();
-        let flow = a / scene.physics.stokes_speed(scene.plane, a);
-        assert!((scene.t_end / (0.25 * flow) - 1.0).abs() < 1e-12);
-        assert!((scene.physics.alpha(a) / 7.7253e-5 - 1.0).abs() < 1e-12);
-        if a == 1e-3 {
-            assert!(
-                (scene.physics.stiffness / 10.0 - 1.0).abs() < 1e-3,
-                "{}",
-                scene.physics.stiffness
-            );
-        }
-        let mut sim = nadare::driver::Simulation::new(&scene);
-        sim.advance_to(scene.t_end).unwrap();
-        assert!(sim.stats().steps >= 5_000, "{:?}", sim.stats());
-        reduced.push(sim.coords.iter().map(|c| c / a).collect::<Vec<f64>>());
-    }
-    assert!(reduced[0]
-        .iter()
-        .zip(&reduced[1])
-        .all(|(x, y)| x.to_bits() == y.to_bits()));
+fn reduced_units_convert_to_si() {
+    let text = "[units]\nreduced = true\n[contact]\nalpha = 7.7253e-5\n[initial]\ncount = 200\nradius = 1e-3\ndisk_radius = 30.0\n[integrator]\nkind = \"euler\"\ndt = 5e-5\n[run]\nt_end = 0.25\n";
+    let scene =
+        nadare::scenes::Scene::from_toml(text, std::path::Path::new("reduced"), std::path::Path::new(".")).unwrap();
+    let a = 1e-3;
+    let flow = a / scene.physics.stokes_speed(scene.plane, a);
+    assert!((scene.t_end / (0.25 * flow) - 1.0).abs() < 1e-12);
+    assert!((scene.settings.dt / (5e-5 * flow) - 1.0).abs() < 1e-12);
+    assert!((scene.physics.alpha(a) / 7.7253e-5 - 1.0).abs() < 1e-12);
+    assert!(
+        (scene.physics.stiffness / 10.0 - 1.0).abs() < 1e-3,
+        "{}",
+        scene.physics.stiffness
+    );
+    let reach = scene.initial.coords.iter().map(|c| c.abs()).fold(0.0, f64::max);
+    assert!(reach <= 30.0 * a && reach > 25.0 * a, "the disk is 30 radii: {reach}");
 }

@@ -12,8 +12,7 @@ pub const SPEC: Spec = Spec {
     name: "adaptive",
     summary: "Bogacki-Shampine 3(2), error per step in sphere radii, PI step control",
     order: 3,
-    adaptive: true,
-    tolerance_exponent: 1.0,
+    tolerance_exponent: Some(1.0),
     build: |s: &Settings| Box::new(Adaptive::new(s)),
 };
 

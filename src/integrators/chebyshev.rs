@@ -44,23 +44,6 @@ impl Stages {
         }
     }
 
-    /// The fewest stages whose stability interval covers `h_rho`.
-    pub fn covering(h_rho: f64) -> Stages {
-        // beta(s) is about 1.93 s^2: start just below and walk up.
-        let mut s = ((h_rho / 1.95).max(1.0).sqrt().floor() as usize).max(1);
-        loop {
-            let st = Stages::new(s);
-            if st.beta >= h_rho {
-                return st;
-            }
-            s += 1;
-        }
-    }
-
-    pub fn count(&self) -> usize {
-        self.rest.len() + 1
-    }
-
     /// The amplification factor of the step for y' = lambda y, z = h lambda.
     pub fn amplification(&self, z: f64) -> f64 {
         let (mut older, mut old) = (1.0, 1.0 + self.first * z);
@@ -72,6 +55,32 @@ impl Stages {
     }
 }
 
+/// Stages by count, each built once, when first asked for: an integrator
+/// picks a count every step.
+#[derive(Debug, Clone, Default)]
+pub struct Table {
+    built: Vec<Stages>,
+}
+
+impl Table {
+    pub fn get(&mut self, s: usize) -> &Stages {
+        let s = s.max(1);
+        while self.built.len() < s {
+            let next = Stages::new(self.built.len() + 1);
+            self.built.push(next);
+        }
+        &self.built[s - 1]
+    }
+
+    /// The fewest stages, at most `max`, whose stability interval covers
+    /// `h_rho`; `None` if `max` do not (or `h_rho` is NaN).
+    pub fn covering(&mut self, h_rho: f64, max: usize) -> Option<usize> {
+        // beta(s) is about 1.93 s^2: start just below and walk up.
+        let start = ((h_rho / 1.95).max(1.0).sqrt().floor() as usize).clamp(1, max);
+        (start..=max).find(|&s| self.get(s).beta >= h_rho)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -79,7 +88,7 @@ mod tests {
     #[test]
     fn one_stage_is_forward_euler() {
         let st = Stages::new(1);
-        assert_eq!(st.count(), 1);
+        assert!(st.rest.is_empty());
         assert!((st.first - 1.0).abs() < 1e-15);
         assert!((st.amplification(-0.3) - 0.7).abs() < 1e-15);
     }
@@ -111,10 +120,13 @@ mod tests {
 
     #[test]
     fn covering_picks_the_fewest_stages() {
+        let mut table = Table::default();
         for h_rho in [0.5, 1.9, 2.5, 10.0, 100.0, 3000.0] {
-            let st = Stages::covering(h_rho);
-            assert!(st.beta >= h_rho);
-            assert!(st.count() == 1 || Stages::new(st.count() - 1).beta < h_rho);
+            let s = table.covering(h_rho, 200).unwrap();
+            assert!(table.get(s).beta >= h_rho);
+            assert!(s == 1 || table.get(s - 1).beta < h_rho);
         }
+        assert_eq!(table.covering(1e9, 200), None);
+        assert_eq!(table.covering(f64::NAN, 200), None);
     }
 }

@@ -7,8 +7,7 @@ pub const SPEC: Spec = Spec {
     name: "euler",
     summary: "forward Euler, fixed step dt, first order",
     order: 1,
-    adaptive: false,
-    tolerance_exponent: 0.0,
+    tolerance_exponent: None,
     build: |s| {
         Box::new(Euler {
             dt: s.dt,

@@ -7,8 +7,7 @@ pub const SPEC: Spec = Spec {
     name: "heun",
     summary: "Heun (explicit trapezoid), fixed step dt, second order",
     order: 2,
-    adaptive: false,
-    tolerance_exponent: 0.0,
+    tolerance_exponent: None,
     build: |s: &Settings| {
         Box::new(Heun {
             dt: s.dt,

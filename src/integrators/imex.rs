@@ -28,8 +28,7 @@ pub const SPEC: Spec = Spec {
     name: "imex",
     summary: "IMEX Euler, contact springs implicit (Newton + CG), hydrodynamics explicit, fixed step dt, first order",
     order: 1,
-    adaptive: false,
-    tolerance_exponent: 0.0,
+    tolerance_exponent: None,
     build: |s: &Settings| Box::new(Imex::new(s)),
 };
 

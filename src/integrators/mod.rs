@@ -124,15 +124,21 @@ pub struct Spec {
     pub summary: &'static str,
     /// Convergence order that the conformance suite verifies.
     pub order: u32,
-    /// Whether it chooses its own steps (then `tolerance` applies).
-    pub adaptive: bool,
-    /// How the error of an adaptive integrator follows its tolerance,
-    /// error ~ tolerance^this, which the conformance suite verifies: 1 for
-    /// error-per-step control that propagates a higher-order solution,
-    /// 1/2 for a first-order method controlling its error per step (steps
-    /// ~ tolerance^1/2, each adding its error). 0 for fixed-step ones.
-    pub tolerance_exponent: f64,
+    /// `None` for a fixed-step integrator (it ignores the tolerance); for an
+    /// adaptive one, how its error follows the tolerance, error ~
+    /// tolerance^p, which the conformance suite verifies: 1 for
+    /// error-per-step control that propagates a higher-order solution, 1/2
+    /// for a first-order method controlling its error per step (steps ~
+    /// tolerance^1/2, each adding its error).
+    pub tolerance_exponent: Option<f64>,
     pub build: fn(&Settings) -> Box<dyn Integrator>,
+}
+
+impl Spec {
+    /// Whether it chooses its own steps (then `tolerance` applies).
+    pub fn adaptive(&self) -> bool {
+        self.tolerance_exponent.is_some()
+    }
 }
 
 impl std::fmt::Debug for Spec {

@@ -14,7 +14,7 @@
 //! over an outer step, which is stable for the top view's contact modes but
 //! not for many spheres pressed together onto the slope.
 
-use super::chebyshev::Stages;
+use super::chebyshev::Table;
 use super::control::{Controller, Verdict};
 use super::{Integrator, Problem, Settings, Snapshot, Spec, Stats};
 use crate::error::{Error, Result};
@@ -23,8 +23,7 @@ pub const SPEC: Spec = Spec {
     name: "mts",
     summary: "multiple time stepping: far field frozen for dt, adaptive Runge-Kutta-Chebyshev inner steps, first order",
     order: 1,
-    adaptive: true,
-    tolerance_exponent: 0.5,
+    tolerance_exponent: Some(0.5),
     build: |s: &Settings| Box::new(Mts::new(s)),
 };
 
@@ -39,6 +38,7 @@ pub struct Mts {
     dt: f64,
     tolerance: f64,
     inner: Controller,
+    stages: Table,
     /// Full velocity at `fsal_state`, which is also where the problem's
     /// split was last made.
     v_full: Vec<f64>,
@@ -61,6 +61,7 @@ impl Mts {
             dt: s.dt,
             tolerance: s.tolerance,
             inner: Controller::new(s.dt, 2),
+            stages: Table::default(),
             v_full: Vec::new(),
             fsal_state: None,
             z: Vec::new(),
@@ -74,9 +75,11 @@ impl Mts {
         }
     }
 
-    /// One Chebyshev step of `h` from `z` (velocity `vz`) into `old`,
-    /// with the near velocity there in `f`; returns the fault measure.
-    fn chebyshev_step(&mut self, p: &mut dyn Problem, st: &Stages, h: f64) -> f64 {
+    /// One Chebyshev step of `s` stages and length `h` from `z` (velocity
+    /// `vz`) into `old`, with the near velocity there in `f`; returns the
+    /// fault measure.
+    fn chebyshev_step(&mut self, p: &mut dyn Problem, s: usize, h: f64) -> f64 {
+        let st = self.stages.get(s);
         for ((o, z), v) in self.old.iter_mut().zip(&self.z).zip(&self.vz) {
             *o = z + st.first * h * v;
         }
@@ -89,7 +92,7 @@ impl Mts {
             std::mem::swap(&mut self.older, &mut self.old);
             std::mem::swap(&mut self.old, &mut self.new);
         }
-        self.stats.substeps += st.count() as u64;
+        self.stats.substeps += s as u64;
         p.near_velocity(&self.old, &mut self.f)
     }
 
@@ -104,20 +107,15 @@ impl Mts {
                 )));
             }
             let stages = match p.near_stiffness(&self.z) {
-                None => Stages::new(1),
-                Some(rho) => {
-                    let most = Stages::new(MAX_STAGES);
-                    // A NaN bound takes this branch too, and fails the step.
-                    if h * rho > most.beta || rho.is_nan() {
-                        // Not the controller's choice: it should not learn from it.
-                        (h, truncated) = (most.beta / rho, true);
-                        most
-                    } else {
-                        Stages::covering(h * rho)
-                    }
-                }
+                None => 1,
+                Some(rho) => self.stages.covering(h * rho, MAX_STAGES).unwrap_or_else(|| {
+                    // Not the controller's choice: it should not learn from
+                    // it. A NaN bound lands here too, and fails the step.
+                    (h, truncated) = (self.stages.get(MAX_STAGES).beta / rho, true);
+                    MAX_STAGES
+                }),
             };
-            let fault = self.chebyshev_step(p, &stages, h);
+            let fault = self.chebyshev_step(p, stages, h);
             for ((e, a), b) in self.err.iter_mut().zip(&self.f).zip(&self.vz) {
                 *e = 0.5 * h * (a - b);
             }

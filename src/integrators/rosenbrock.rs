@@ -23,8 +23,7 @@ pub const SPEC: Spec = Spec {
     name: "rosenbrock",
     summary: "Rosenbrock-W ROS2, contact springs linearly implicit, error in sphere radii, PI step control",
     order: 2,
-    adaptive: true,
-    tolerance_exponent: 1.0,
+    tolerance_exponent: Some(1.0),
     build: |s: &Settings| Box::new(Rosenbrock::new(s)),
 };
 

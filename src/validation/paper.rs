@@ -80,39 +80,41 @@ fn ensemble(
     })
 }
 
-/// Two runs with equal alpha = F_g / (k a): spheres of radius a and 2 a,
-/// stiffness k and 4 k, the same seed (so the same starter in units of a),
-/// Euler at one contact time; their fronts in radii against time in flow
-/// times a / U0, and the largest difference of any sphere's position in
-/// radii at the end.
+/// One scene in reduced units (`[units] reduced`, the spring as alpha,
+/// sizes in radii, times in flow times a / U0) run at radius a and 2 a: the
+/// same seed, so the same starter in units of a; Euler at one contact time.
+/// Their stiffnesses, fronts in radii against time in flow times, and the
+/// largest difference of any sphere's position in radii at the end.
 pub struct Collapse {
     pub alpha: [f64; 2],
+    pub stiffness: [f64; 2],
     pub fronts: [Vec<(f64, f64)>; 2],
     pub deviation: f64,
 }
 
 /// Runs the two scenes of [`Collapse`] for `flow_times` flow times.
 pub fn collapse(flow_times: f64) -> Result<Collapse> {
-    let mut alpha = [0.0; 2];
-    let mut fronts: [Vec<(f64, f64)>; 2] = Default::default();
+    // The paper's spring at 1 mm, and one contact time in flow times.
+    let (paper, a) = (crate::physics::Physics::default(), 1e-3);
+    let tau = paper.contact_time(a) * paper.stokes_speed(crate::state::Plane::Top, a) / a;
+    let text = |radius: f64| {
+        format!(
+            "[units]\nreduced = true\n[contact]\nalpha = {:e}\n[initial]\ncount = 300\nradius = {radius:e}\ndisk_radius = 30.0\n[integrator]\nkind = \"euler\"\ndt = {tau:e}\n[run]\nt_end = {flow_times:e}\noutput_interval = {:e}\n",
+            paper.alpha(a),
+            flow_times / 10.0
+        )
+    };
+    let mut c = Collapse {
+        alpha: [0.0; 2],
+        stiffness: [0.0; 2],
+        fronts: Default::default(),
+        deviation: 0.0,
+    };
     let mut reduced: [Vec<f64>; 2] = Default::default();
-    for (k, scale) in [1.0, 2.0].into_iter().enumerate() {
-        let a = 1e-3 * scale;
-        let physics = crate::physics::Physics {
-            stiffness: 10.0 * scale * scale,
-            ..Default::default()
-        };
-        let flow = a / physics.stokes_speed(crate::state::Plane::Top, a);
-        let text = format!(
-            "[contact]\nstiffness = {}\n[initial]\ncount = 300\nradius = {a:e}\ndisk_radius = {}\n[integrator]\nkind = \"euler\"\ndt = {:e}\n[run]\nt_end = {:e}\noutput_interval = {:e}\n",
-            physics.stiffness,
-            0.03 * scale,
-            physics.contact_time(a),
-            flow_times * flow,
-            flow_times * flow / 10.0
-        );
-        let scene = Scene::from_toml(&text, Path::new("<collapse>"), Path::new("."))?;
-        alpha[k] = physics.alpha(a);
+    for (k, radius) in [a, 2.0 * a].into_iter().enumerate() {
+        let scene = Scene::from_toml(&text(radius), Path::new("<collapse>"), Path::new("."))?;
+        let flow = radius / scene.physics.stokes_speed(scene.plane, radius);
+        (c.alpha[k], c.stiffness[k]) = (scene.physics.alpha(radius), scene.physics.stiffness);
         let mut sim = crate::driver::Simulation::new(&scene);
         let n = scene.initial.len();
         for frame in 0..=10 {
@@ -120,20 +122,16 @@ pub fn collapse(flow_times: f64) -> Result<Collapse> {
             let pos: Vec<[f64; 3]> = (0..n)
                 .map(|i| crate::state::expand(scene.plane, &sim.coords, n, i))
                 .collect();
-            fronts[k].push((sim.time / flow, crate::analysis::front_mean(&pos, 0.01) / a));
+            c.fronts[k].push((sim.time / flow, crate::analysis::front_mean(&pos, 0.01) / radius));
         }
-        reduced[k] = sim.coords.iter().map(|c| c / a).collect();
+        reduced[k] = sim.coords.iter().map(|x| x / radius).collect();
     }
-    let deviation = reduced[0]
+    c.deviation = reduced[0]
         .iter()
         .zip(&reduced[1])
         .map(|(x, y)| (x - y).abs())
         .fold(0.0, f64::max);
-    Ok(Collapse {
-        alpha,
-        fronts,
-        deviation,
-    })
+    Ok(c)
 }
 
 /// Least-squares slope and intercept of y on x.
@@ -420,7 +418,9 @@ pub fn reproduce(plan: Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(&
     let c = collapse(COLLAPSE_FLOW_TIMES * plan.time_factor)?;
     writeln!(
         md,
-        "## Dimensionless form\n\nThe model has one parameter, alpha = F_g / (k a). Two 300-sphere circular starters, radius 1 mm with k = 10 N/m and radius 2 mm with k = 40 N/m (alpha = {:.4e} and {:.4e}), same seed, `euler` at one contact time, {:.0} flow times a/U0: the largest difference of any sphere's position, in radii, at the end is {:.2e} ({:.1} s). With a factor of 2 every quantity changes by a power of two, which is exact in floating point, so the agreement is to the bit; any length or time hard-wired into the forces, the mobility, the contact search or the integrators would break it. Their fronts in radii against time in flow times lie on one curve:\n\n![collapse](collapse.png)\n",
+        "## Dimensionless form\n\nThe model has one parameter, alpha = F_g / (k a). Two 300-sphere circular starters, radius 1 mm with k = {:.0} N/m and radius 2 mm with k = {:.0} N/m (alpha = {:.4e} and {:.4e}), same seed, `euler` at one contact time, {:.0} flow times a/U0: the largest difference of any sphere's position, in radii, at the end is {:.2e} ({:.1} s). With a factor of 2 every quantity changes by a power of two, which is exact in floating point, so the agreement is to the bit; any length or time hard-wired into the forces, the mobility, the contact search or the integrators would break it. Their fronts in radii against time in flow times lie on one curve:\n\n![collapse](collapse.png)\n",
+        c.stiffness[0],
+        c.stiffness[1],
         c.alpha[0],
         c.alpha[1],
         COLLAPSE_FLOW_TIMES * plan.time_factor,

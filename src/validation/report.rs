@@ -201,7 +201,7 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
     }
     let tolerances = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7];
     let mut tol_series = vec![];
-    for spec in REGISTRY.iter().filter(|s| s.adaptive) {
+    for (spec, p) in REGISTRY.iter().filter_map(|s| s.tolerance_exponent.map(|p| (s, p))) {
         let errors = convergence::tolerance_study(spec, &tolerances);
         let slope = convergence::tolerance_slope(&tolerances, &errors);
         cases.push(Case {
@@ -214,8 +214,8 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
             measured: slope,
             unit: "",
             bound: Bound::Within {
-                target: spec.tolerance_exponent,
-                tolerance: 0.4 * spec.tolerance_exponent,
+                target: p,
+                tolerance: 0.4 * p,
             },
         });
         tol_series.push(Series {
