@@ -34,6 +34,7 @@ pub const DEFAULT_OVERLAP_LIMIT: f64 = 0.25;
 impl System {
     pub fn new(physics: Physics, plane: Plane, wall: bool, mobility: MobilityKind, radius: Vec<f64>) -> Self {
         let wall = wall && plane.slot(2).is_some();
+        assert!(wall || !mobility.needs_wall(), "rpy-wall needs a scene with the slope");
         let drag = radius.iter().map(|&a| physics.drag(a)).collect();
         System {
             forces: ForceField::new(&physics, plane, wall, &radius),

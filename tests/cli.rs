@@ -137,7 +137,7 @@ fn bad_input_gets_a_clear_error() {
         (
             "[hydrodynamics]\nmobility = \"lattice\"\n",
             None,
-            &["hydrodynamics.mobility", "rpy, rp-paper, stokes-drag"],
+            &["hydrodynamics.mobility", "rpy, rpy-wall, rp-paper, stokes-drag"],
         ),
         ("[scene]\nplane = \"top\"\nwall = true\n", None, &["scene.wall"]),
         (
@@ -192,6 +192,11 @@ fn bad_input_gets_a_clear_error() {
             "[initial]\nkind = \"line\"\nband_thickness = 0.0\n",
             None,
             &["initial.band_thickness", "positive"],
+        ),
+        (
+            "[hydrodynamics]\nmobility = \"rpy-wall\"\n",
+            None,
+            &["hydrodynamics.mobility", "needs the slope"],
         ),
         (
             "[initial]\nkind = \"spiral\"\n",

@@ -75,7 +75,7 @@ fn rpy_positive_definite_case_passes() {
 fn packed_product_equals_the_dense_matrix_product() {
     for seed in 0..20 {
         for dims in [2, 3] {
-            for kind in MobilityKind::ALL {
+            for kind in MobilityKind::ALL.into_iter().filter(|k| !k.needs_wall()) {
                 let (coords, radius) = crowded(seed, dims);
                 let n = radius.len();
                 let mut rng = ChaCha8Rng::seed_from_u64(seed + 1000);

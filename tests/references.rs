@@ -1,7 +1,7 @@
 //! nadare against reference data from tools nobody here wrote (committed
 //! in reference/; only the regenerate scripts need LAMMPS or Python).
 
-use nadare::validation::references::{self, LAMMPS_CASES, PYSTOKES_FILES};
+use nadare::validation::references::{self, LAMMPS_CASES, PYSTOKES_FILES, PYSTOKES_WALL_FILES, SWAN_BRADY_FILES};
 
 #[test]
 fn euler_with_stokes_drag_reproduces_every_lammps_frame() {
@@ -41,10 +41,35 @@ fn rpy_matches_pystokes_to_1e_10() {
 }
 
 #[test]
+fn rpy_wall_shares_the_blake_part_with_pystokes() {
+    let dir = references::default_dir();
+    for name in PYSTOKES_WALL_FILES {
+        for case in references::pystokes_wall_cases(&dir, name).unwrap() {
+            case.assert();
+        }
+    }
+}
+
+#[test]
 fn rpy_deviates_from_exact_two_sphere_hydrodynamics_as_known() {
     let rows = references::exact_table(&references::default_dir()).unwrap();
     assert!(rows.len() >= 7);
     for case in references::exact_cases(&rows) {
+        case.assert();
+    }
+}
+
+#[test]
+fn rpy_wall_matches_swan_and_brady_to_1e_12() {
+    let dir = references::default_dir();
+    for name in SWAN_BRADY_FILES {
+        references::swan_brady_case(&dir, name).unwrap().assert();
+    }
+}
+
+#[test]
+fn rpy_wall_self_terms_are_rotne_prager_blake_and_deviate_from_exact_as_known() {
+    for case in references::wall_self_cases(&references::default_dir()).unwrap() {
         case.assert();
     }
 }

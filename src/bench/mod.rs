@@ -36,17 +36,28 @@ fn time_per_call(least: Duration, mut f: impl FnMut()) -> f64 {
     start.elapsed().as_secs_f64() / calls as f64
 }
 
-/// `n` spheres of 1 mm at area fraction 0.3 (top) or volume fraction 0.1
-/// (3d), random forces; the touching pairs are found once, as a run's force
-/// evaluation does.
-pub fn mobility(plane: Plane, n: usize) -> Result<MobilityBench> {
+/// `n` spheres of 1 mm at area fraction 0.3 (top, side) or volume fraction
+/// 0.1 (3d), random forces; the touching pairs are found once, as a run's
+/// force evaluation does. In the side view the disk stands in the yz plane;
+/// with the wall, the lowest sphere rests one radius above it.
+pub fn mobility(plane: Plane, n: usize, kind: MobilityKind) -> Result<MobilityBench> {
     let a = 1e-3;
-    let (pos, radius) = match plane {
+    let (mut pos, radius) = match plane {
         Plane::ThreeD => starters::ball(n, a, 0.05, a * (n as f64 / 0.1).cbrt(), [0.0; 3], 1),
         _ => starters::disk(n, a, 0.05, a * (n as f64 / 0.3).sqrt(), 1),
     }
     .map_err(Error::Runtime)?;
-    let plane = if plane == Plane::Side { Plane::Top } else { plane };
+    if plane == Plane::Side {
+        pos = pos.iter().map(|p| [0.0, p[0], p[1]]).collect();
+    }
+    if kind.needs_wall() {
+        let lift = pos
+            .iter()
+            .zip(&radius)
+            .map(|(p, r)| r - p[2])
+            .fold(f64::NEG_INFINITY, f64::max);
+        pos.iter_mut().for_each(|p| p[2] += lift);
+    }
     let state = State::from_positions(plane, &pos, radius);
     let dims = plane.dims();
     let f: Vec<f64> = (0..state.coords.len())
@@ -54,7 +65,7 @@ pub fn mobility(plane: Plane, n: usize) -> Result<MobilityBench> {
         .collect();
     let mut near = vec![];
     CellList::default().contacts(dims, &state.coords, &state.radius, 0.0, &mut near);
-    let mut m = Mobility::new(MobilityKind::Rpy, 1.82e-5);
+    let mut m = Mobility::new(kind, 1.82e-5);
     let (mut fast, mut plain) = (vec![0.0; f.len()], vec![0.0; f.len()]);
     let pairs = (n * (n - 1)) as f64;
     let t_fast = time_per_call(Duration::from_secs(1), || {

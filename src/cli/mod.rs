@@ -31,9 +31,14 @@ enum Bench {
         /// Number of spheres (default: 500, 2000 and 8000).
         #[arg(long, value_name = "N")]
         n: Option<usize>,
-        /// Plane: top or 3d (default: both).
+        /// Plane: top, side or 3d (default: top and 3d; side and 3d for
+        /// rpy-wall).
         #[arg(long, value_name = "P")]
         plane: Option<String>,
+        /// Mobility: rpy (default) or rpy-wall (the spheres then rest one
+        /// radius above the wall).
+        #[arg(long, value_name = "KIND", default_value = "rpy")]
+        mobility: String,
     },
     /// Wall time against error for every integrator on bench-circle-small.
     ///
@@ -362,21 +367,32 @@ fn velocities(scene: &Path, out: Option<&Path>) -> Result<()> {
 fn bench(what: Bench) -> Result<()> {
     use nadare::bench;
     match what {
-        Bench::Mobility { n, plane } => {
+        Bench::Mobility { n, plane, mobility } => {
+            use nadare::state::Plane;
+            let kind = nadare::mobility::MobilityKind::from_name(&mobility)?;
+            anyhow::ensure!(
+                matches!(kind.name(), "rpy" | "rpy-wall"),
+                "the benchmark times rpy or rpy-wall, not `{mobility}`"
+            );
             let sizes = n.map_or(vec![500, 2000, 8000], |n| vec![n]);
-            let planes = match plane.as_deref() {
-                None => vec![nadare::state::Plane::Top, nadare::state::Plane::ThreeD],
-                Some("top") => vec![nadare::state::Plane::Top],
-                Some("3d") => vec![nadare::state::Plane::ThreeD],
-                Some(other) => anyhow::bail!("unknown plane `{other}` for the benchmark; valid: top, 3d"),
+            let planes = match (plane.as_deref(), kind.needs_wall()) {
+                (None, false) => vec![Plane::Top, Plane::ThreeD],
+                (None, true) => vec![Plane::Side, Plane::ThreeD],
+                (Some("top"), false) => vec![Plane::Top],
+                (Some("side"), _) => vec![Plane::Side],
+                (Some("3d"), _) => vec![Plane::ThreeD],
+                (Some(other), _) => anyhow::bail!(
+                    "plane `{other}` for the {mobility} benchmark; valid: {}",
+                    if kind.needs_wall() { "side, 3d" } else { "top, side, 3d" }
+                ),
             };
-            println!("plane,n,fast_pairs_per_s,plain_pairs_per_s,max_relative_difference");
+            println!("mobility,plane,n,fast_pairs_per_s,plain_pairs_per_s,max_relative_difference");
             for plane in planes {
                 for &n in &sizes {
                     anyhow::ensure!(n >= 2, "--n must be at least 2");
-                    let r = bench::mobility(plane, n)?;
+                    let r = bench::mobility(plane, n, kind)?;
                     println!(
-                        "{},{n},{:.4e},{:.4e},{:.2e}",
+                        "{mobility},{},{n},{:.4e},{:.4e},{:.2e}",
                         plane.name(),
                         r.fast,
                         r.plain,

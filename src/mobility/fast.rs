@@ -17,20 +17,20 @@ use crate::forces::cells::Pair;
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
-const LANES: usize = 8;
-const ROWS_PER_TASK: usize = 32;
+pub(super) const LANES: usize = 8;
+pub(super) const ROWS_PER_TASK: usize = 32;
 
 /// Padded copies of the inputs (zero force and radius in the padding, so
 /// padded entries contribute exactly nothing).
 #[derive(Debug, Clone, Default)]
 pub struct Padded {
-    x: [Vec<f64>; 3],
-    f: [Vec<f64>; 3],
-    a: Vec<f64>,
+    pub(super) x: [Vec<f64>; 3],
+    pub(super) f: [Vec<f64>; 3],
+    pub(super) a: Vec<f64>,
 }
 
 impl Padded {
-    fn load(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64]) {
+    pub(super) fn load(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64]) {
         let n = radius.len();
         let len = n.div_ceil(LANES) * LANES;
         for d in 0..dims {

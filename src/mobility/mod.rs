@@ -1,13 +1,15 @@
 //! Mobilities: forces in, velocities out, v = M F.
 //!
 //! The self term F_i / (6 pi mu a_i) is common to all; the pair terms are
-//! one of the kernels in [`kernels`]. `stokes-drag` does no pair work at all.
+//! one of the kernels in [`kernels`]. `stokes-drag` does no pair work at all;
+//! `rpy-wall` adds the slope's image terms ([`wall`]) to `rpy`.
 //! The pair sum runs over rows in parallel; each row is summed by one thread
 //! in a fixed order, so the result is bitwise the same for any thread count.
 
 pub mod dense;
 pub mod fast;
 pub mod kernels;
+pub mod wall;
 
 use crate::error::{Error, Result};
 use crate::forces::cells::{CellList, Pair};
@@ -23,17 +25,32 @@ pub enum MobilityKind {
     RpPaper,
     /// Rotne-Prager-Yamakawa with the overlap branches (default).
     Rpy,
+    /// `rpy` above the no-slip slope z = 0: the image terms of Swan & Brady
+    /// for unequal spheres, with the wall-overlap damping of Usabiaga et al.
+    /// (see [`Mobility`]). Needs a scene with a slope (side or 3d).
+    RpyWall,
 }
 
 impl MobilityKind {
-    pub const ALL: [MobilityKind; 3] = [MobilityKind::Rpy, MobilityKind::RpPaper, MobilityKind::StokesDrag];
+    pub const ALL: [MobilityKind; 4] = [
+        MobilityKind::Rpy,
+        MobilityKind::RpyWall,
+        MobilityKind::RpPaper,
+        MobilityKind::StokesDrag,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             MobilityKind::StokesDrag => "stokes-drag",
             MobilityKind::RpPaper => "rp-paper",
             MobilityKind::Rpy => "rpy",
+            MobilityKind::RpyWall => "rpy-wall",
         }
+    }
+
+    /// Whether the last packed coordinate must be the height above a wall.
+    pub fn needs_wall(self) -> bool {
+        self == MobilityKind::RpyWall
     }
 
     pub fn from_name(name: &str) -> Result<Self> {
@@ -54,7 +71,7 @@ impl MobilityKind {
         match self {
             MobilityKind::StokesDrag => None,
             MobilityKind::RpPaper => Some(kernels::rp_paper(ai, aj, r2)),
-            MobilityKind::Rpy => Some(kernels::rpy(ai, aj, r2)),
+            MobilityKind::Rpy | MobilityKind::RpyWall => Some(kernels::rpy(ai, aj, r2)),
         }
     }
 }
@@ -63,6 +80,14 @@ impl MobilityKind {
 const ROWS_PER_TASK: usize = 32;
 
 /// A mobility with its scratch space.
+///
+/// `rpy-wall` treats a sphere that dips into the wall (centre height z_i
+/// below its radius, as resting spheres do by their contact overlap) as
+/// Usabiaga et al. do (J. Chem. Phys. 146, 134104, 2017, appendix): the
+/// whole mobility is evaluated with such heights raised to a_i and then
+/// scaled by B_i = z_i / a_i on both sides, M = B M(z_eff) B, which keeps
+/// it positive definite. A sphere whose centre reaches the wall (B_i = 0)
+/// is held by it.
 #[derive(Debug, Clone)]
 pub struct Mobility {
     pub kind: MobilityKind,
@@ -71,6 +96,10 @@ pub struct Mobility {
     pad: fast::Padded,
     cells: CellList,
     near: Vec<Pair>,
+    /// rpy-wall: damping B_i, raised coordinates and damped forces.
+    damping: Vec<f64>,
+    raised: Vec<f64>,
+    damped: Vec<f64>,
 }
 
 impl Mobility {
@@ -82,6 +111,9 @@ impl Mobility {
             pad: fast::Padded::default(),
             cells: CellList::default(),
             near: Vec::new(),
+            damping: Vec::new(),
+            raised: Vec::new(),
+            damped: Vec::new(),
         }
     }
 
@@ -107,6 +139,10 @@ impl Mobility {
         near: &[Pair],
         v: &mut [f64],
     ) {
+        if self.kind == MobilityKind::RpyWall {
+            self.apply_wall(dims, radius, coords, forces, Some(near), v);
+            return;
+        }
         self.rows.clear();
         self.rows.resize(radius.len(), [0.0; 3]);
         if self.kind != MobilityKind::StokesDrag {
@@ -122,9 +158,77 @@ impl Mobility {
         self.finish(dims, radius, forces, v);
     }
 
+    /// rpy-wall: v = B M(z_eff) B F (see [`Mobility`]).
+    fn apply_wall(
+        &mut self,
+        dims: usize,
+        radius: &[f64],
+        coords: &[f64],
+        forces: &[f64],
+        near: Option<&[Pair]>,
+        v: &mut [f64],
+    ) {
+        let n = radius.len();
+        let z = (dims - 1) * n;
+        self.damping.clear();
+        self.damping
+            .extend(radius.iter().zip(&coords[z..]).map(|(a, h)| (h / a).clamp(0.0, 1.0)));
+        self.raised.clear();
+        self.raised.extend_from_slice(coords);
+        for (h, a) in self.raised[z..].iter_mut().zip(radius) {
+            *h = h.max(*a);
+        }
+        self.damped.clear();
+        self.damped
+            .extend(forces.iter().enumerate().map(|(k, f)| f * self.damping[k % n]));
+        self.rows.clear();
+        self.rows.resize(n, [0.0; 3]);
+        let mut raised_near = std::mem::take(&mut self.near);
+        match near {
+            Some(near) => {
+                // Raising spheres moves them apart from some: find the
+                // touching pairs again only then.
+                let pairs = if self.damping.iter().any(|&b| b < 1.0) {
+                    self.cells.contacts(dims, &self.raised, radius, 0.0, &mut raised_near);
+                    &raised_near[..]
+                } else {
+                    near
+                };
+                let input = fast::Input {
+                    dims,
+                    radius,
+                    coords: &self.raised,
+                    forces: &self.damped,
+                    near: pairs,
+                };
+                fast::pair_sum(MobilityKind::Rpy, &input, &mut self.pad, &mut self.rows);
+            }
+            None => {
+                match dims {
+                    2 => pair_sum::<2>(MobilityKind::Rpy, radius, &self.raised, &self.damped, &mut self.rows),
+                    _ => pair_sum::<3>(MobilityKind::Rpy, radius, &self.raised, &self.damped, &mut self.rows),
+                }
+                self.pad.load(dims, radius, &self.raised, &self.damped);
+            }
+        }
+        self.near = raised_near;
+        // The pad holds the raised coordinates and damped forces.
+        wall::add(dims, &self.pad, &mut self.rows);
+        let damped = std::mem::take(&mut self.damped);
+        self.finish(dims, radius, &damped, v);
+        self.damped = damped;
+        for (k, vk) in v.iter_mut().enumerate() {
+            *vk *= self.damping[k % n];
+        }
+    }
+
     /// The plain all-pairs sum, one branch per pair and no lanes: the
     /// reference the fast kernel is tested and benchmarked against.
     pub fn apply_plain(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64], v: &mut [f64]) {
+        if self.kind == MobilityKind::RpyWall {
+            self.apply_wall(dims, radius, coords, forces, None, v);
+            return;
+        }
         self.rows.clear();
         self.rows.resize(radius.len(), [0.0; 3]);
         match dims {

@@ -426,6 +426,12 @@ impl Scene {
         }
         let mobility = MobilityKind::from_name(&c.hydrodynamics.mobility)
             .map_err(|e| v.invalid("hydrodynamics.mobility", e.to_string()))?;
+        if mobility.needs_wall() && !wall {
+            return Err(v.invalid(
+                "hydrodynamics.mobility",
+                "\"rpy-wall\" is the slope's hydrodynamics and needs the slope: plane = \"side\" or \"3d\" with scene.wall = true".into(),
+            ));
+        }
         let integrator =
             integrators::find(&c.integrator.kind).map_err(|e| v.invalid("integrator.kind", e.to_string()))?;
         if let Some(dt) = c.integrator.dt {

@@ -24,7 +24,7 @@ pub fn stokes_law() -> Case {
         (Plane::ThreeD, [0.1, 0.2, 0.5], [0.0, -u * th.sin(), -u * th.cos()]),
     ];
     let mut worst: f64 = 0.0;
-    for kind in MobilityKind::ALL {
+    for kind in MobilityKind::ALL.into_iter().filter(|k| !k.needs_wall()) {
         for (plane, pos, want) in cases {
             let state = State::from_positions(plane, &[pos], vec![a]);
             let mut sys = System::new(p, plane, plane != Plane::Top, kind, vec![a]);
@@ -38,7 +38,7 @@ pub fn stokes_law() -> Case {
     }
     Case {
         id: "analytic/stokes-law".into(),
-        checks: "one sphere settles at the Stokes speed in top, side and 3d, for every mobility".into(),
+        checks: "one sphere settles at the Stokes speed in top, side and 3d, for every free-space mobility".into(),
         truth: "Stokes' law 2 (rho_p - rho_f) g a^2 / (9 mu)".into(),
         measured: worst,
         unit: "relative",
@@ -167,6 +167,40 @@ pub fn rpy_positive_definite(configurations: u64) -> Case {
         unit: "relative",
         bound: Bound::AtLeast(1e-10),
     }
+}
+
+/// `rpy-wall` over the same crowded configurations, read with the last
+/// coordinate as the height (side view in 2D): heights from 0, so spheres
+/// overlap each other and dip into the wall. Smallest normalised
+/// eigenvalue and largest asymmetry.
+pub fn rpy_wall_positive_definite(configurations: u64) -> [Case; 2] {
+    let (mut worst, mut asym) = (f64::INFINITY, 0.0f64);
+    for seed in 0..configurations {
+        for dims in [2, 3] {
+            let (e, a) = definiteness(MobilityKind::RpyWall, seed, dims);
+            worst = worst.min(e);
+            asym = asym.max(a);
+        }
+    }
+    let truth = "the Faxen-corrected Blake tensor is symmetric (reciprocity) and, damped as Usabiaga et al. (2017), positive definite";
+    [
+        Case {
+            id: "analytic/rpy-wall-positive-definite".into(),
+            checks: format!("smallest eigenvalue / largest entry of the rpy-wall mobility over {configurations} overlapping polydisperse configurations above and into the wall (side and 3d)"),
+            truth: truth.into(),
+            measured: worst,
+            unit: "relative",
+            bound: Bound::AtLeast(1e-10),
+        },
+        Case {
+            id: "analytic/rpy-wall-symmetric".into(),
+            checks: "largest |M - M^T| / largest entry of the rpy-wall mobility, unequal radii, same configurations".into(),
+            truth: truth.into(),
+            measured: asym,
+            unit: "relative",
+            bound: Bound::AtMost(1e-14),
+        },
+    ]
 }
 
 /// The paper's tensor for two equal spheres at r = a: its smallest

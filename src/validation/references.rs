@@ -173,33 +173,50 @@ pub fn lammps_pair_closed_form(c: &LammpsComparison) -> [Case; 2] {
 
 pub const PYSTOKES_FILES: [&str; 4] = ["top-50", "top-500", "3d-50", "3d-500"];
 
-/// nadare's `rpy` product against pystokes' `mobilityTT` for the forces in
-/// the file: the largest per-sphere |v - v_ref| / |v_ref|.
-pub fn pystokes_case(dir: &Path, name: &str) -> Result<Case> {
-    let path = dir.join("pystokes").join(format!("{name}.csv"));
-    let file = std::fs::File::open(&path).map_err(|e| Error::io(&path, e))?;
+/// The wall cases: each file `wall-NAME.csv` has a twin `wall-NAME-small.csv`
+/// on the same centres at a tenth of the radius.
+pub const PYSTOKES_WALL_FILES: [&str; 3] = ["side-50", "3d-50", "3d-300"];
+
+/// A velocity file (x,y,z,radius,fx,fy,fz,vx,vy,vz), and nadare's
+/// velocities for the same spheres and forces.
+struct Velocities {
+    plane: Plane,
+    rows: Vec<[f64; 10]>,
+    ours: Vec<[f64; 3]>,
+}
+
+impl Velocities {
+    /// The largest per-sphere |v - v_ref| / |v_ref|.
+    fn worst_relative(&self) -> f64 {
+        let mut worst: f64 = 0.0;
+        for (r, got) in self.rows.iter().zip(&self.ours) {
+            let diff: f64 = (0..3).map(|d| (got[d] - r[7 + d]).powi(2)).sum::<f64>().sqrt();
+            let norm: f64 = (0..3).map(|d| r[7 + d].powi(2)).sum::<f64>().sqrt();
+            worst = worst.max(diff / norm);
+        }
+        worst
+    }
+}
+
+fn velocities(path: &Path, plane: Plane, kind: MobilityKind) -> Result<Velocities> {
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
     let mut rows: Vec<[f64; 10]> = vec![];
     for (k, rec) in csv::Reader::from_reader(file).records().enumerate() {
         let rec = rec.map_err(|e| Error::Row {
-            path: path.clone(),
+            path: path.to_path_buf(),
             row: k + 2,
             message: e.to_string(),
         })?;
         let mut row = [0.0; 10];
         for (c, v) in row.iter_mut().enumerate() {
             *v = rec.get(c).and_then(|s| s.parse().ok()).ok_or_else(|| Error::Row {
-                path: path.clone(),
+                path: path.to_path_buf(),
                 row: k + 2,
                 message: format!("column {c} is not a number"),
             })?;
         }
         rows.push(row);
     }
-    let plane = if name.starts_with("top") {
-        Plane::Top
-    } else {
-        Plane::ThreeD
-    };
     let pos: Vec<[f64; 3]> = rows.iter().map(|r| [r[0], r[1], r[2]]).collect();
     let radius: Vec<f64> = rows.iter().map(|r| r[3]).collect();
     let state = State::from_positions(plane, &pos, radius.clone());
@@ -210,15 +227,23 @@ pub fn pystokes_case(dir: &Path, name: &str) -> Result<Case> {
     );
     let mut v = vec![0.0; state.coords.len()];
     let mu = crate::physics::Physics::default().viscosity;
-    Mobility::new(MobilityKind::Rpy, mu).apply(plane.dims(), &radius, &state.coords, &forces.coords, &mut v);
+    Mobility::new(kind, mu).apply(plane.dims(), &radius, &state.coords, &forces.coords, &mut v);
     let n = rows.len();
-    let mut worst: f64 = 0.0;
-    for (i, r) in rows.iter().enumerate() {
-        let got = crate::state::expand(plane, &v, n, i);
-        let diff: f64 = (0..3).map(|d| (got[d] - r[7 + d]).powi(2)).sum::<f64>().sqrt();
-        let norm: f64 = (0..3).map(|d| r[7 + d].powi(2)).sum::<f64>().sqrt();
-        worst = worst.max(diff / norm);
-    }
+    let ours = (0..n).map(|i| crate::state::expand(plane, &v, n, i)).collect();
+    Ok(Velocities { plane, rows, ours })
+}
+
+/// nadare's `rpy` product against pystokes' `mobilityTT` for the forces in
+/// the file: the largest per-sphere |v - v_ref| / |v_ref|.
+pub fn pystokes_case(dir: &Path, name: &str) -> Result<Case> {
+    let path = dir.join("pystokes").join(format!("{name}.csv"));
+    let plane = if name.starts_with("top") {
+        Plane::Top
+    } else {
+        Plane::ThreeD
+    };
+    let v = velocities(&path, plane, MobilityKind::Rpy)?;
+    let (n, worst) = (v.rows.len(), v.worst_relative());
     Ok(Case {
         id: format!("pystokes/{name}"),
         checks: format!(
@@ -230,6 +255,180 @@ pub fn pystokes_case(dir: &Path, name: &str) -> Result<Case> {
         unit: "relative",
         bound: Bound::AtMost(1e-10),
     })
+}
+
+/// The Rotne-Prager-Blake self mobility of a sphere at height h, times
+/// 6 pi mu a: (parallel, normal).
+pub fn rpb_self(a: f64, h: f64) -> (f64, f64) {
+    let x = a / h;
+    (
+        1.0 - 9.0 / 16.0 * x + x.powi(3) / 8.0 - x.powi(5) / 16.0,
+        1.0 - 9.0 / 8.0 * x + x.powi(3) / 2.0 - x.powi(5) / 8.0,
+    )
+}
+
+/// |v_ours - v_ref| over |v_ref - v_self| (2-norms over all spheres): the
+/// pair part's relative difference, since both sides' self terms are the
+/// Rotne-Prager-Blake ones.
+fn pair_difference(v: &Velocities) -> f64 {
+    let mu = crate::physics::Physics::default().viscosity;
+    let (mut diff, mut pair) = (0.0, 0.0);
+    for (r, got) in v.rows.iter().zip(&v.ours) {
+        let (par, nor) = rpb_self(r[3], r[2]);
+        let drag = 6.0 * std::f64::consts::PI * mu * r[3];
+        let own = [par * r[4] / drag, par * r[5] / drag, nor * r[6] / drag];
+        for d in 0..3 {
+            diff += (got[d] - r[7 + d]).powi(2);
+            pair += (r[7 + d] - own[d]).powi(2);
+        }
+    }
+    (diff / pair).sqrt()
+}
+
+/// nadare's `rpy-wall` against pystokes' `wallBounded` on separated spheres
+/// above the wall. The two write the finite-size image terms differently
+/// (pystokes' are not symmetric, M_ij != M_ji^T; Swan & Brady's are), so the
+/// cases check what must agree: the point-force (Blake) part, by the
+/// difference shrinking as a^2 when the radius is cut tenfold on the same
+/// centres, and bound the finite-size difference itself.
+pub fn pystokes_wall_cases(dir: &Path, name: &str) -> Result<[Case; 2]> {
+    let plane = if name.starts_with("side") {
+        Plane::Side
+    } else {
+        Plane::ThreeD
+    };
+    let file = |tag: &str| dir.join("pystokes").join(format!("wall-{name}{tag}.csv"));
+    let full = velocities(&file(""), plane, MobilityKind::RpyWall)?;
+    let small = velocities(&file("-small"), plane, MobilityKind::RpyWall)?;
+    let (d_full, d_small) = (pair_difference(&full), pair_difference(&small));
+    let n = full.rows.len();
+    let truth = "pystokes 2.3.2, pystokes.wallBounded.Rbm.mobilityTT, reference/pystokes";
+    Ok([
+        Case {
+            id: format!("pystokes/wall-{name}"),
+            checks: format!(
+                "rpy-wall pair velocities of {n} equal separated spheres ({}) above the wall: relative difference (finite-size image terms written differently)",
+                full.plane.name()
+            ),
+            truth: truth.into(),
+            measured: d_full,
+            unit: "relative",
+            bound: Bound::AtMost(0.02),
+        },
+        Case {
+            id: format!("pystokes/wall-{name}-blake"),
+            checks: "the same difference at a tenth of the radius over that at the full radius (a^2 scaling: 0.01, so the point-force Blake parts agree)".into(),
+            truth: truth.into(),
+            measured: d_small / d_full,
+            unit: "ratio",
+            bound: Bound::Within {
+                target: 0.01,
+                tolerance: 0.003,
+            },
+        },
+    ])
+}
+
+pub const SWAN_BRADY_FILES: [&str; 2] = ["side-40", "3d-60"];
+
+/// nadare's `rpy-wall` against Swan & Brady's equal-radius closed form
+/// (transcribed in reference/swan-brady) on spheres near the wall and near
+/// each other: the largest per-sphere |v - v_ref| / |v_ref|.
+pub fn swan_brady_case(dir: &Path, name: &str) -> Result<Case> {
+    let path = dir.join("swan-brady").join(format!("{name}.csv"));
+    let plane = if name.starts_with("side") {
+        Plane::Side
+    } else {
+        Plane::ThreeD
+    };
+    let v = velocities(&path, plane, MobilityKind::RpyWall)?;
+    let worst = v.worst_relative();
+    Ok(Case {
+        id: format!("swan-brady/{name}"),
+        checks: format!(
+            "rpy-wall velocities of {} equal spheres ({}) from 1.02 radii above the wall and 2.02 apart",
+            v.rows.len(),
+            plane.name()
+        ),
+        truth: "Swan & Brady, Phys. Fluids 19, 113306 (2007), closed form in reference/swan-brady".into(),
+        measured: worst,
+        unit: "relative",
+        bound: Bound::AtMost(1e-12),
+    })
+}
+
+/// `rpy-wall`'s self mobility of one sphere at height h a above the wall,
+/// over 1/(6 pi mu a): (parallel, normal).
+pub fn wall_self_mobility(h: f64) -> (f64, f64) {
+    let (a, mu) = (1e-3, crate::physics::Physics::default().viscosity);
+    let mut v = [0.0; 3];
+    Mobility::new(MobilityKind::RpyWall, mu).apply(3, &[a], &[0.0, 0.0, h * a], &[1.0, 0.0, 1.0], &mut v);
+    let drag = 6.0 * std::f64::consts::PI * mu * a;
+    (v[0] * drag, v[2] * drag)
+}
+
+/// `rpy-wall`'s self terms against the tabulated Rotne-Prager-Blake values,
+/// and their deviation from exact near-wall hydrodynamics at h = 1.1 a.
+pub fn wall_self_cases(dir: &Path) -> Result<[Case; 3]> {
+    let path = dir.join("exact").join("wall_self.csv");
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let mut rows = vec![];
+    for (k, l) in text.lines().skip(1).enumerate() {
+        let v: Vec<f64> = l.split(',').filter_map(|c| c.trim().parse().ok()).collect();
+        let [h, rpb_par, exact_par, rpb_nor, exact_nor] = v[..] else {
+            return Err(Error::Row {
+                path: path.clone(),
+                row: k + 2,
+                message: "needs five numbers".into(),
+            });
+        };
+        rows.push((h, rpb_par, exact_par, rpb_nor, exact_nor));
+    }
+    let table = rows
+        .iter()
+        .map(|&(h, rp, _, rn, _)| {
+            let (p, n) = wall_self_mobility(h);
+            (p - rp).abs().max((n - rn).abs())
+        })
+        .fold(0.0, f64::max);
+    let (h, _, exact_par, _, exact_nor) = rows[0];
+    let (par, nor) = wall_self_mobility(h);
+    let truth = "reference/exact/wall_self.csv (Faxen series parallel, Brenner 1961 normal)";
+    Ok([
+        Case {
+            id: "exact/wall-rpb-table".into(),
+            checks: format!(
+                "rpy-wall self mobility at {} heights against the tabulated Rotne-Prager-Blake values (4 decimals)",
+                rows.len()
+            ),
+            truth: "Rotne-Prager-Blake self terms as tabulated in reference/exact/wall_self.csv".into(),
+            measured: table,
+            unit: "1/(6 pi mu a)",
+            bound: Bound::AtMost(6e-5),
+        },
+        Case {
+            id: "exact/wall-parallel-near".into(),
+            checks: format!("rpy-wall over exact, parallel self mobility, h/a = {h}"),
+            truth: truth.into(),
+            measured: par / exact_par - 1.0,
+            unit: "relative",
+            bound: Bound::Within {
+                target: 0.283,
+                tolerance: 0.002,
+            },
+        },
+        Case {
+            id: "exact/wall-normal-near".into(),
+            checks: format!("rpy-wall over exact, normal self mobility, h/a = {h}"),
+            truth: truth.into(),
+            measured: nor / exact_nor - 1.0,
+            unit: "relative",
+            bound: Bound::Within {
+                target: 2.153,
+                tolerance: 0.005,
+            },
+        },
+    ])
 }
 
 /// One row of `reference/exact/two_spheres.csv`.

@@ -96,12 +96,14 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
     );
     let (zuk, branches) = analytic::two_sphere_closed_form();
     let configurations = if opts.quick { 100 } else { 1000 };
-    b.table(vec![
+    let mut laws = vec![
         analytic::stokes_law(),
         zuk,
         analytic::rpy_positive_definite(configurations),
-        analytic::rp_paper_indefinite(),
-    ]);
+    ];
+    laws.extend(analytic::rpy_wall_positive_definite(configurations));
+    laws.push(analytic::rp_paper_indefinite());
+    b.table(laws);
     writeln!(
         b.md,
         "Pairs per RPY branch (separated, overlapping, nested): {branches:?}.\n"
@@ -274,6 +276,13 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
     for name in references::PYSTOKES_FILES {
         cases.push(references::pystokes_case(reference, name)?);
     }
+    for name in references::PYSTOKES_WALL_FILES {
+        cases.extend(references::pystokes_wall_cases(reference, name)?);
+    }
+    for name in references::SWAN_BRADY_FILES {
+        cases.push(references::swan_brady_case(reference, name)?);
+    }
+    cases.extend(references::wall_self_cases(reference)?);
     let rows = references::exact_table(reference)?;
     cases.extend(references::exact_cases(&rows));
     b.table(cases);
