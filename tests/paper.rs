@@ -50,11 +50,19 @@ fn reproduce_writes_a_report_with_every_figure() {
         "fig6b.png",
         "fig7b.png",
         "frontal-angle.png",
+        "heads-thickness.png",
+        "side-wall-front.png",
+        "side-wall-rpy-map_vy.png",
+        "side-wall-rpy-wall-map_vy.png",
         "collapse.png",
     ] {
         assert!(report.contains(figure), "{figure} not in the report");
         assert!(out.join(figure).is_file(), "{figure} not written");
     }
+    assert!(
+        report.contains("| rpy-wall |"),
+        "no rpy-wall row in the wall comparison"
+    );
     for paper in ["17.6", "14.4", "14.6", "60 degrees", "one head"] {
         assert!(report.contains(paper), "the paper's `{paper}` is not beside ours");
     }

@@ -108,6 +108,8 @@ fn read_frames(path: &Path) -> Result<Vec<Frame>> {
 /// What `analyze` found, frame by frame.
 pub struct Findings {
     pub frames: usize,
+    /// Number of spheres.
+    pub spheres: usize,
     pub out: PathBuf,
     /// Mean radius of the spheres.
     pub radius: f64,
@@ -115,6 +117,8 @@ pub struct Findings {
     pub heads: Vec<(f64, Vec<Head>)>,
     /// Time and head-tail structure of every frame (side view).
     pub side: Vec<(f64, SideProfile)>,
+    /// Time, front position (y, m) and front speed (m/s) of every frame.
+    pub front: Vec<(f64, f64, f64)>,
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
@@ -153,7 +157,7 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
     });
     let mut head_table = String::from("time,head,x,width,thickness,tip_y,count\n");
     let (mut count_series, mut angle_series, mut front_series, mut centroid_series) = (vec![], vec![], vec![], vec![]);
-    let (mut all_heads, mut all_side) = (vec![], vec![]);
+    let (mut all_heads, mut all_side, mut all_front) = (vec![], vec![], vec![]);
     for (k, f) in frames.iter().enumerate() {
         let (c, _) = centroid_and_front(&f.position);
         let n = f.position.len() as f64;
@@ -172,6 +176,7 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
         )
         .unwrap();
         front_series.push((f.time, fronts[k]));
+        all_front.push((f.time, fronts[k], speed(k)));
         centroid_series.push((f.time, c[1]));
         match plane {
             Plane::Top => {
@@ -316,10 +321,12 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
     }
     Ok(Findings {
         frames: frames.len(),
+        spheres: last.position.len(),
         out,
         radius: a,
         heads: all_heads,
         side: all_side,
+        front: all_front,
     })
 }
 

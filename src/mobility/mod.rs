@@ -65,7 +65,8 @@ impl MobilityKind {
     }
 
     /// Pair coefficients (A, B) of M_ij = A I + B r r, in units of 1/mu;
-    /// `None` for a mobility without pair terms.
+    /// `None` for a mobility without pair terms. For `rpy-wall` the
+    /// free-space part (its image terms are [`wall`]'s).
     #[inline(always)]
     pub fn pair(self, ai: f64, aj: f64, r2: f64) -> Option<(f64, f64)> {
         match self {

@@ -64,17 +64,17 @@ pub const PRESETS: &[(&str, &str, &str)] = &[
     ),
     (
         "side-small",
-        "paper, side view: 2000 spheres of 1 mm in a triangle of 0.18 m on the slope, 2 ms",
+        "paper, side view: 2000 spheres of 1 mm in a triangle of 0.18 m on the slope, 8 ms",
         include_str!("side-small.toml"),
     ),
     (
         "side-medium",
-        "paper, side view: 2000 spheres of 2.5 mm in a triangle of 0.45 m on the slope, 0.8 ms",
+        "paper, side view: 2000 spheres of 2.5 mm in a triangle of 0.45 m on the slope, 3.2 ms",
         include_str!("side-medium.toml"),
     ),
     (
         "side-large",
-        "paper, side view: 2000 spheres of 5 mm in a triangle of 0.9 m on the slope, 0.4 ms",
+        "paper, side view: 2000 spheres of 5 mm in a triangle of 0.9 m on the slope, 1.6 ms",
         include_str!("side-large.toml"),
     ),
 ];

@@ -18,6 +18,12 @@ use std::time::Instant;
 const SIZES: [(&str, f64); 3] = [("small", 1.0), ("medium", 2.5), ("large", 5.0)];
 /// The paper's mean head counts of the linear starter (10 samples each).
 const PAPER_HEADS: [f64; 3] = [17.6, 14.4, 14.6];
+/// The wall comparison: a side-view triangle of this many spheres and this
+/// base and height (m; the paper's 2000 in 0.18 m at the same area
+/// fraction), run this long (s), with rpy and with rpy-wall.
+const WALL_COUNT: usize = 500;
+const WALL_TRIANGLE: f64 = 0.09;
+const WALL_T_END: f64 = 8e-3;
 /// Length of the equal-alpha runs, in flow times a / U0.
 const COLLAPSE_FLOW_TIMES: f64 = 10.0;
 
@@ -48,8 +54,19 @@ fn ensemble(
     work: &Path,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Ensemble> {
+    ensemble_of(preset, &Scene::preset(preset)?, samples, plan, work, progress)
+}
+
+/// As [`ensemble`], for any scene; `preset` names its runs.
+fn ensemble_of(
+    preset: &str,
+    base: &Scene,
+    samples: usize,
+    plan: &Plan,
+    work: &Path,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Ensemble> {
     let start = Instant::now();
-    let base = Scene::preset(preset)?;
     let mut runs = vec![];
     let mut dirs = vec![];
     for k in 0..samples {
@@ -187,6 +204,14 @@ pub fn reproduce(plan: Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(&
     let mut circles = vec![];
     let mut lines = vec![];
     let mut sides = vec![];
+    let thin = {
+        let preset = Scene::preset("line-small")?;
+        let mut config = preset.config.clone();
+        config.initial.count /= 2;
+        config.initial.band_thickness /= 2.0;
+        let base = Scene::from_config(config, &preset.source, &preset.base)?;
+        ensemble_of("line-small-thin", &base, plan.samples, &plan, work, progress)?
+    };
     for (size, _) in SIZES {
         circles.push(ensemble(
             &format!("circle-{size}"),
@@ -277,15 +302,11 @@ pub fn reproduce(plan: Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(&
     md.push_str("## Linear starter (Figs. 5, 6a, 6b)\n\n| size | paper: mean heads | ours: mean heads in the last frame | ours: mean head width / a |\n|---|---|---|---|\n");
     let (mut fig6a, mut fig6b, mut ours_heads) = (vec![], vec![], vec![]);
     for ((e, (size, _)), paper) in lines.iter().zip(SIZES).zip(PAPER_HEADS) {
-        let last: Vec<usize> = e
-            .runs
-            .iter()
-            .map(|r| r.heads.last().map_or(0, |(_, h)| h.len()))
-            .collect();
+        let last = last_counts(e);
         let mean = last.iter().sum::<usize>() as f64 / last.len() as f64;
         let a = e.runs[0].radius;
         let heads: Vec<&Head> = late_heads(e).collect();
-        let width = heads.iter().map(|h| h.width).sum::<f64>() / heads.len().max(1) as f64;
+        let width = mean_width(e);
         writeln!(md, "| {size} | {paper} | {mean:.1} ({last:?}) | {:.1} |", width / a).unwrap();
         ours_heads.push(mean);
         fig6a.push(series(
@@ -302,10 +323,11 @@ pub fn reproduce(plan: Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(&
         .collect();
     writeln!(
         md,
-        "\nOurs differ from the paper: {} times fewer heads (small, medium, large). Not tuned; candidate causes, not yet tested: our band is 20 diameters thick where the paper's is 10 (2000 spheres do not fit in 10 without contact), the runs' length (the paper does not give its), and the head criterion (`src/analysis/heads.rs`), which is ours.",
+        "\nOurs differ from the paper: {} times fewer heads (small, medium, large). Not tuned. One candidate cause is tested below: our band is 20 diameters thick where the paper's is 10 (2000 spheres do not fit in 10 without contact). The run length is looked at there too; not tested: the head criterion (`src/analysis/heads.rs`), which is ours.",
         ratio.join(", ")
     )
     .unwrap();
+    md.push_str(&thin_band_section(&lines[0], &thin, out)?);
     let pooled: Vec<(f64, f64)> = fig6a.iter().flat_map(|s| s.points.iter().cloned()).collect();
     let (slope, icept) = fit(&pooled);
     writeln!(
@@ -394,12 +416,20 @@ pub fn reproduce(plan: Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(&
         .any(|r| r.side.last().is_some_and(|(_, s)| s.tail_length > 0.0));
     writeln!(
         md,
-        "\nThe runs cover {} flow times a/U0 (small, medium, large). {}",
+        "\nThe runs cover {} flow times a/U0 (small, medium, large); the three scenes are the same in units of a except for alpha = F_g / (k a) ({}), so equal rows mean that the reduced motion does not depend on alpha at these values (contacts nearly rigid). {}",
         covered.join(", "),
+        sides
+            .iter()
+            .map(|e| {
+                let scene = Scene::preset(&e.preset).expect("a preset");
+                format!("{:.1e}", scene.physics.alpha(e.runs[0].radius))
+            })
+            .collect::<Vec<_>>()
+            .join(", "),
         if tails {
             "A tail has formed behind the head."
         } else {
-            "No tail has formed yet: the head-tail structure and the approach of the frontal angle to 60 degrees need longer side-view runs than `adaptive` affords here (`mts` and `imex` stall in the side view, docs/performance.md), so this part of the paper is not reproduced yet."
+            "No tail has formed within these runs with the paper's hydrodynamics (`rpy`), and the frontal angle stays far below 60 degrees: this part of the paper is not reproduced here. The next section shows what the slope's own hydrodynamics changes."
         }
     )
     .unwrap();
@@ -412,6 +442,29 @@ pub fn reproduce(plan: Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(&
     )?;
     copy(&sides[0].dirs[0].join("analysis/map_vy.png"), &out.join("fig7b.png"))?;
     md.push_str("\n![frontal angle](frontal-angle.png)\n\n![along-slope velocity relative to the front, side-small sample 1](fig7b.png)\n\n");
+
+    // What the slope's own hydrodynamics changes in the side view.
+    let mut walls = vec![];
+    for mobility in ["rpy", "rpy-wall"] {
+        let preset = Scene::preset("side-small")?;
+        let mut config = preset.config.clone();
+        config.initial.count = WALL_COUNT;
+        config.initial.triangle_base = WALL_TRIANGLE;
+        config.initial.triangle_height = WALL_TRIANGLE;
+        config.run.t_end = WALL_T_END;
+        config.run.output_interval = Some(WALL_T_END / 40.0);
+        config.hydrodynamics.mobility = mobility.into();
+        let base = Scene::from_config(config, &preset.source, &preset.base)?;
+        walls.push(ensemble_of(
+            &format!("side-wall-{mobility}"),
+            &base,
+            plan.side_samples,
+            &plan,
+            work,
+            progress,
+        )?);
+    }
+    md.push_str(&wall_section(&walls, plan.time_factor, out)?);
 
     // Dimensionless form: equal alpha, equal reduced motion.
     let started = Instant::now();
@@ -451,6 +504,160 @@ pub fn reproduce(plan: Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(&
         )
         .unwrap();
     }
+    writeln!(
+        md,
+        "| {} | {} | {:.1} | line-small with half the count and half the band thickness |",
+        thin.preset,
+        thin.runs.len(),
+        thin.wall
+    )
+    .unwrap();
+    for e in &walls {
+        writeln!(
+            md,
+            "| {} | {} | {:.1} | side-small with the changes of its section |",
+            e.preset,
+            e.runs.len(),
+            e.wall
+        )
+        .unwrap();
+    }
     let path = out.join("REPORT.md");
     std::fs::write(&path, md).map_err(|e| Error::io(&path, e))
+}
+
+/// The side view with `rpy` and with `rpy-wall`: a table of the last frame
+/// (front, its speed, head, tail, frontal angle; mean over samples), the
+/// front against time, and both runs' along-slope velocity maps.
+fn wall_section(walls: &[Ensemble], time_factor: f64, out: &Path) -> Result<String> {
+    let mut md = String::new();
+    let a = walls[0].runs[0].radius;
+    let scene = Scene::preset("side-small")?;
+    let flow_time = a / scene.physics.stokes_speed(scene.plane, a);
+    writeln!(
+        md,
+        "## What the slope's hydrodynamics changes (side view)\n\n\
+         The paper ignores the no-slip slope. `rpy-wall` adds its image terms (Swan & Brady, for unequal spheres, `docs/hydrodynamics.md`). \
+         The same side-view triangle, {WALL_COUNT} spheres of side-small's radius in a {:.0} mm right triangle (side-small's area fraction), \
+         `adaptive` at tolerance 1e-2, {:.1} ms ({:.0} flow times a/U0), with `rpy` and with `rpy-wall`; {} sample(s) each, seed k for sample k. Last frame, mean over samples:\n\n\
+         | mobility | front travel / a | front speed / U0 | head height / a | tail length / a | frontal angle (degrees) | wall time per run (s) |\n|---|---|---|---|---|---|---|",
+        WALL_TRIANGLE * 1e3,
+        WALL_T_END * time_factor * 1e3,
+        WALL_T_END * time_factor / flow_time,
+        walls[0].runs.len()
+    )
+    .unwrap();
+    let mut fronts = vec![];
+    for e in walls {
+        let mean = |f: &dyn Fn(&crate::analysis::run::Findings) -> f64| {
+            e.runs.iter().map(f).sum::<f64>() / e.runs.len() as f64
+        };
+        let last = |r: &crate::analysis::run::Findings| *r.side.last().map(|(_, s)| s).expect("side frames");
+        let travel = mean(&|r| (r.front[0].1 - r.front.last().expect("frames").1) / a);
+        let speed = mean(&|r| -r.front.last().expect("frames").2 * flow_time / a);
+        writeln!(
+            md,
+            "| {} | {travel:.0} | {speed:.1} | {:.1} | {:.1} | {:.1} | {:.0} |",
+            e.preset.trim_start_matches("side-wall-"),
+            mean(&|r| last(r).head_height / a),
+            mean(&|r| last(r).tail_length / a),
+            mean(&|r| last(r).frontal_angle_deg),
+            e.wall / e.runs.len() as f64
+        )
+        .unwrap();
+        let r = &e.runs[0];
+        fronts.push(series(
+            e.preset.trim_start_matches("side-wall-").into(),
+            r.front.iter().map(|&(t, y, _)| (t, (r.front[0].1 - y) / a)).collect(),
+            false,
+        ));
+        let name = format!("{}-map_vy.png", e.preset);
+        copy(&e.dirs[0].join("analysis/map_vy.png"), &out.join(&name))?;
+    }
+    plots::chart(
+        &out.join("side-wall-front.png"),
+        "Side view: front travel with and without the slope's hydrodynamics (sample 1)",
+        linear("time (s)"),
+        linear("front travel / a"),
+        &fronts,
+    )?;
+    md.push_str(
+        "\nNear the slope the image terms halve a resting sphere's along-slope mobility (Rotne-Prager-Blake at h = a: 1/2 parallel, 1/4 normal), and every sphere's push on the others falls off faster; the front runs on that bottom layer.\n\n\
+         ![front travel](side-wall-front.png)\n\n\
+         Along-slope velocity relative to the front, last frame, sample 1, `rpy` then `rpy-wall`:\n\n\
+         ![rpy](side-wall-rpy-map_vy.png)\n\n![rpy-wall](side-wall-rpy-wall-map_vy.png)\n\n",
+    );
+    Ok(md)
+}
+
+/// Each run's head count in its last frame.
+fn last_counts(e: &Ensemble) -> Vec<usize> {
+    e.runs
+        .iter()
+        .map(|r| r.heads.last().map_or(0, |(_, h)| h.len()))
+        .collect()
+}
+
+/// Mean width (m) of the heads of the second half of each run's frames.
+fn mean_width(e: &Ensemble) -> f64 {
+    let heads: Vec<&Head> = late_heads(e).collect();
+    heads.iter().map(|h| h.width).sum::<f64>() / heads.len().max(1) as f64
+}
+
+/// Mean head count in the last frame, and per frame (time, mean over runs).
+fn head_counts(e: &Ensemble) -> (f64, Vec<(f64, f64)>) {
+    let last = last_counts(e).iter().sum::<usize>() as f64 / e.runs.len() as f64;
+    let frames = e.runs.iter().map(|r| r.heads.len()).min().unwrap_or(0);
+    let series = (0..frames)
+        .map(|k| {
+            let t = e.runs[0].heads[k].0;
+            let mean = e.runs.iter().map(|r| r.heads[k].1.len()).sum::<usize>() as f64 / e.runs.len() as f64;
+            (t, mean)
+        })
+        .collect();
+    (last, series)
+}
+
+/// The band-thickness test: line-small against a band of the paper's
+/// thickness (10 diameters) at the same area fraction (half the spheres).
+fn thin_band_section(standard: &Ensemble, thin: &Ensemble, out: &Path) -> Result<String> {
+    let a = standard.runs[0].radius;
+    let (n_std, s_std) = head_counts(standard);
+    let (n_thin, s_thin) = head_counts(thin);
+    let peak = |s: &[(f64, f64)]| s.iter().map(|p| p.1).fold(0.0, f64::max);
+    let (peak_std, peak_thin) = (peak(&s_std), peak(&s_thin));
+    let width = |e: &Ensemble| mean_width(e) / a;
+    let mut md = String::new();
+    writeln!(
+        md,
+        "\n**Band thickness.** The same band length, area fraction and run, {} samples each:\n\n\
+         | band | spheres | mean heads, last frame | mean head width / a |\n|---|---|---|---|\n\
+         | 20 diameters (line-small) | {} | {n_std:.1} | {:.1} |\n\
+         | 10 diameters (the paper's) | {} | {n_thin:.1} | {:.1} |\n\n\
+         Halving the thickness changes the head count by a factor {:.2} (paper: 17.6 for the small spheres), and the heads' width with it. \
+         Over time the mean count peaks at {peak_std:.1} and {peak_thin:.1} (thick, thin band){}.\n\n![head count against time](heads-thickness.png)\n",
+        thin.runs.len(),
+        standard.runs[0].spheres,
+        width(standard),
+        thin.runs[0].spheres,
+        width(thin),
+        n_thin / n_std,
+        if n_std < peak_std && n_thin < peak_thin {
+            " and then falls as heads merge, so longer runs would not close the gap"
+        } else {
+            ""
+        }
+    )
+    .unwrap();
+    plots::chart(
+        &out.join("heads-thickness.png"),
+        "Linear starter (small): mean head count against time",
+        linear("time (s)"),
+        linear("heads"),
+        &[
+            series("20 diameters, 2000 spheres".into(), s_std, false),
+            series("10 diameters, 1000 spheres".into(), s_thin, true),
+        ],
+    )?;
+    Ok(md)
 }
