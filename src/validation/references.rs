@@ -233,15 +233,22 @@ fn velocities(path: &Path, plane: Plane, kind: MobilityKind) -> Result<Velocitie
     Ok(Velocities { plane, rows, ours })
 }
 
+/// The plane a reference file's name starts with (`top`, `side`, else 3d).
+fn plane_of(name: &str) -> Plane {
+    if name.starts_with("top") {
+        Plane::Top
+    } else if name.starts_with("side") {
+        Plane::Side
+    } else {
+        Plane::ThreeD
+    }
+}
+
 /// nadare's `rpy` product against pystokes' `mobilityTT` for the forces in
 /// the file: the largest per-sphere |v - v_ref| / |v_ref|.
 pub fn pystokes_case(dir: &Path, name: &str) -> Result<Case> {
     let path = dir.join("pystokes").join(format!("{name}.csv"));
-    let plane = if name.starts_with("top") {
-        Plane::Top
-    } else {
-        Plane::ThreeD
-    };
+    let plane = plane_of(name);
     let v = velocities(&path, plane, MobilityKind::Rpy)?;
     let (n, worst) = (v.rows.len(), v.worst_relative());
     Ok(Case {
@@ -292,11 +299,7 @@ fn pair_difference(v: &Velocities) -> f64 {
 /// difference shrinking as a^2 when the radius is cut tenfold on the same
 /// centres, and bound the finite-size difference itself.
 pub fn pystokes_wall_cases(dir: &Path, name: &str) -> Result<[Case; 2]> {
-    let plane = if name.starts_with("side") {
-        Plane::Side
-    } else {
-        Plane::ThreeD
-    };
+    let plane = plane_of(name);
     let file = |tag: &str| dir.join("pystokes").join(format!("wall-{name}{tag}.csv"));
     let full = velocities(&file(""), plane, MobilityKind::RpyWall)?;
     let small = velocities(&file("-small"), plane, MobilityKind::RpyWall)?;
@@ -336,11 +339,7 @@ pub const SWAN_BRADY_FILES: [&str; 2] = ["side-40", "3d-60"];
 /// each other: the largest per-sphere |v - v_ref| / |v_ref|.
 pub fn swan_brady_case(dir: &Path, name: &str) -> Result<Case> {
     let path = dir.join("swan-brady").join(format!("{name}.csv"));
-    let plane = if name.starts_with("side") {
-        Plane::Side
-    } else {
-        Plane::ThreeD
-    };
+    let plane = plane_of(name);
     let v = velocities(&path, plane, MobilityKind::RpyWall)?;
     let worst = v.worst_relative();
     Ok(Case {
