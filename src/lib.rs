@@ -15,6 +15,8 @@ pub mod integrators;
 pub mod io;
 pub mod mobility;
 pub mod physics;
+pub mod plots;
+pub mod reproduce;
 pub mod scenes;
 pub mod state;
 pub mod system;

@@ -252,34 +252,65 @@ fn validate_quick_writes_a_passing_report_with_plots() {
     }
 }
 
-/// Every preset `run --preset` offers is listed by `nadare presets`, and the
-/// paper's runs hold 2000 spheres of the paper's radius, in the plane their
-/// starter needs, none touching.
+/// Every preset `run --preset` offers is listed by `nadare presets`, with
+/// its reading; the paper's runs hold 2000 spheres of the paper's size read
+/// as a diameter (no suffix) or as a radius (`-radius`), in the plane their
+/// starter needs, none touching; the linear starter's band is 10 particles
+/// thick under the diameter reading (area fraction 0.45), twice that under
+/// the radius reading; every run lasts its stated flow times.
 #[test]
 fn presets_list_the_papers_runs() {
     let out = String::from_utf8(nadare().arg("presets").output().unwrap().stdout).unwrap();
-    for (name, _, _) in nadare::scenes::PRESETS {
-        assert!(out.contains(name), "{name} missing from:\n{out}");
+    for p in nadare::scenes::PRESETS {
+        let line = out.lines().find(|l| l.starts_with(&format!("{} ", p.name)));
+        let line = line.unwrap_or_else(|| panic!("{} missing from:\n{out}", p.name));
+        if let Some(r) = p.reading {
+            assert!(line.contains(r.name()), "{line}");
+        }
     }
-    for (size, a) in [("small", 1e-3), ("medium", 2.5e-3), ("large", 5e-3)] {
-        for (kind, plane) in [
-            ("circle", nadare::state::Plane::Top),
-            ("line", nadare::state::Plane::Top),
-            ("side", nadare::state::Plane::Side),
+    use nadare::scenes::Reading;
+    for (size, s) in [("small", 1.0), ("medium", 2.5), ("large", 5.0)] {
+        for (reading, suffix, a, diameters) in [
+            (Reading::Diameter, "", 0.5e-3 * s, 10.0),
+            (Reading::Radius, "-radius", 1e-3 * s, 20.0),
         ] {
-            let scene = nadare::scenes::Scene::preset(&format!("{kind}-{size}")).unwrap();
-            assert_eq!(scene.initial.len(), 2000);
-            assert_eq!(scene.plane, plane);
-            let mean = scene.initial.radius.iter().sum::<f64>() / 2000.0;
-            assert!((mean / a - 1.0).abs() < 0.01, "{kind}-{size}: mean radius {mean}");
-            assert_eq!(scene.initial_overlap(), 0.0, "{kind}-{size}");
+            for (kind, plane, flow_times) in [
+                ("circle", nadare::state::Plane::Top, 32.0),
+                ("line", nadare::state::Plane::Top, 32.0),
+                ("side", nadare::state::Plane::Side, 36.0),
+            ] {
+                let name = format!("{kind}-{size}{suffix}");
+                let p = nadare::scenes::PRESETS.iter().find(|p| p.name == name).unwrap();
+                assert_eq!(p.reading, Some(reading), "{name}");
+                let scene = nadare::scenes::Scene::preset(&name).unwrap();
+                assert_eq!(scene.initial.len(), 2000);
+                assert_eq!(scene.plane, plane);
+                let mean = scene.initial.radius.iter().sum::<f64>() / 2000.0;
+                assert!((mean / a - 1.0).abs() < 0.01, "{name}: mean radius {mean}");
+                assert_eq!(scene.initial_overlap(), 0.0, "{name}");
+                assert!(
+                    (scene.t_end / scene.flow_time() / flow_times - 1.0).abs() < 1e-12,
+                    "{name}"
+                );
+                assert!(
+                    (scene.output_interval / scene.flow_time() - 1.0).abs() < 1e-12,
+                    "{name}"
+                );
+                if kind == "line" {
+                    let (starter, phi) = scene.starter().unwrap();
+                    let c = &scene.config.initial;
+                    assert_eq!(c.band_thickness, 2.0 * diameters, "{name}: {starter}");
+                    assert!((phi - 0.45).abs() < 0.02, "{name}: area fraction {phi}");
+                }
+            }
         }
     }
 }
 
-/// `analyze` on a short top-view run: one row per frame, a head in every
-/// frame, the maps and their figures; on a folder that is not a run, an
-/// error naming the missing file.
+/// `analyze` on a short top-view run of a 300-sphere disk: one row per
+/// frame, one head in every frame as wide as the disk, the maps and the
+/// figures; on a folder that is not a run, an error naming the missing
+/// file.
 #[test]
 fn analyze_writes_tables_and_figures() {
     let dir = tempfile::tempdir().unwrap();
@@ -304,15 +335,23 @@ fn analyze_writes_tables_and_figures() {
         "vorticity.png",
         "fields.csv",
         "vortices.csv",
+        "heads-last.png",
     ] {
         assert!(an.join(f).is_file(), "{f} missing");
     }
     let front = std::fs::read_to_string(an.join("front.csv")).unwrap();
-    let rows: Vec<&str> = front.lines().skip(1).collect();
-    assert_eq!(rows.len(), 6);
+    assert_eq!(front.lines().skip(1).count(), 6);
+    let heads = std::fs::read_to_string(an.join("heads.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = heads
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    // One head (index 0) per frame, as wide as the 60-radius disk.
+    assert_eq!(rows.len(), 6, "{heads}");
     for r in &rows {
-        let heads: usize = r.rsplit(',').next().unwrap().parse().unwrap();
-        assert!(heads >= 1, "{r}");
+        assert_eq!(r[1], 0.0, "{heads}");
+        assert!((r[3] / 0.06 - 1.0).abs() < 0.15, "width {} m", r[3]);
     }
     let vortices = std::fs::read_to_string(an.join("vortices.csv")).unwrap();
     assert_eq!(vortices.lines().count(), 3, "{vortices}");

@@ -9,7 +9,7 @@ use assert_cmd::Command;
 /// point; a length or time hard-wired anywhere would break it).
 #[test]
 fn runs_with_equal_alpha_collapse_in_reduced_units() {
-    let c = nadare::validation::paper::collapse(5.0).unwrap();
+    let c = nadare::reproduce::collapse(5.0).unwrap();
     assert!((c.alpha[0] / c.alpha[1] - 1.0).abs() < 1e-12, "{:?}", c.alpha);
     assert!(
         (c.stiffness[1] / c.stiffness[0] - 4.0).abs() < 1e-12,
@@ -26,46 +26,74 @@ fn runs_with_equal_alpha_collapse_in_reduced_units() {
     assert!(first - last > 1.0, "front moved {} radii", first - last);
 }
 
+/// `reproduce` on a short plan (the large spheres, one sample, 2 % of each
+/// run): every figure the report links is written, every row of
+/// results.csv is a row of the report's tables, and a second call reuses
+/// the runs instead of running them again.
 #[test]
-fn reproduce_writes_a_report_with_every_figure() {
+fn reproduce_writes_a_report_whose_tables_are_its_results() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("paper");
-    let done = Command::cargo_bin("nadare")
-        .unwrap()
-        .args(["reproduce", "--samples", "1", "--time-factor", "0.02", "--work"])
-        .arg(dir.path().join("runs"))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let reproduce = || {
+        Command::cargo_bin("nadare")
+            .unwrap()
+            .args([
+                "reproduce",
+                "--sizes",
+                "large",
+                "--samples",
+                "1",
+                "--time-factor",
+                "0.02",
+                "--work",
+            ])
+            .arg(dir.path().join("runs"))
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    let done = reproduce();
     assert!(done.status.success(), "{}", String::from_utf8_lossy(&done.stderr));
     let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
-    for figure in [
-        "fig3-map_vx.png",
-        "fig3-map_vy.png",
-        "fig3-vorticity.png",
-        "fig4b.png",
-        "fig5.png",
-        "fig6a.png",
-        "fig6b.png",
-        "fig7b.png",
-        "frontal-angle.png",
-        "heads-thickness.png",
-        "side-wall-front.png",
-        "side-wall-rpy-map_vy.png",
-        "side-wall-rpy-wall-map_vy.png",
-        "collapse.png",
-    ] {
-        assert!(report.contains(figure), "{figure} not in the report");
-        assert!(out.join(figure).is_file(), "{figure} not written");
+    let mut figures = 0;
+    for link in report.split("](").skip(1) {
+        let name = &link[..link.find(')').unwrap()];
+        assert!(out.join(name).is_file(), "{name} is linked but not written");
+        figures += 1;
     }
-    assert!(
-        report.contains("| rpy-wall |"),
-        "no rpy-wall row in the wall comparison"
+    assert!(figures >= 20, "{figures} figures");
+    let mut rows = csv::Reader::from_path(out.join("results.csv")).unwrap();
+    assert_eq!(
+        rows.headers().unwrap().iter().collect::<Vec<_>>(),
+        ["figure", "quantity", "size", "reading", "paper", "ours", "spread", "samples"]
     );
-    for paper in ["17.6", "14.4", "14.6", "60 degrees", "one head"] {
-        assert!(report.contains(paper), "the paper's `{paper}` is not beside ours");
+    let mut n = 0;
+    let mut figs = std::collections::BTreeSet::new();
+    for r in rows.records() {
+        let r = r.unwrap();
+        let line = format!("| {} |", r.iter().skip(1).collect::<Vec<_>>().join(" | "));
+        assert!(report.contains(&line), "results.csv row {line} is not in the report");
+        figs.insert(r[0].to_string());
+        n += 1;
     }
+    assert!(n >= 40, "{n} rows");
+    for f in [
+        "fig3",
+        "fig4b",
+        "fig5",
+        "fig6a",
+        "fig7",
+        "scaling",
+        "side-hydrodynamics",
+    ] {
+        assert!(figs.contains(f), "no {f} rows");
+    }
+    // Again: every run is reused.
+    let again = reproduce();
+    assert!(again.status.success());
+    let log = String::from_utf8_lossy(&again.stderr);
+    assert!(!log.contains(" s)") && log.contains("(reused)"), "{log}");
     let bad = Command::cargo_bin("nadare")
         .unwrap()
         .args(["reproduce", "--time-factor", "2"])
@@ -73,6 +101,12 @@ fn reproduce_writes_a_report_with_every_figure() {
         .unwrap();
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--time-factor"));
+    let bad = Command::cargo_bin("nadare")
+        .unwrap()
+        .args(["reproduce", "--sizes", "huge"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("unknown size `huge`"));
 }
 
 /// A scene in reduced units (sizes in radii, times in flow times a / U0,

@@ -395,7 +395,7 @@ fn an_unknown_preset_lists_the_valid_ones_and_presets_run() {
     );
     assert!(!dir.path().join("out").exists());
     let list = String::from_utf8(nadare().arg("presets").output().unwrap().stdout).unwrap();
-    for (name, _, _) in nadare::scenes::PRESETS {
+    for nadare::scenes::Preset { name, .. } in nadare::scenes::PRESETS {
         assert!(list.contains(name));
         nadare::scenes::Scene::preset(name).unwrap();
     }

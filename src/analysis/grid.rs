@@ -1,6 +1,6 @@
 //! Square-cell grids over two coordinates of the spheres: cell means of a
-//! value (velocity maps), area fractions (the head criterion), and finite
-//! differences on them (vorticity).
+//! value (velocity maps), smoothed area fractions (the head and pile
+//! criteria), and finite differences on them (vorticity).
 
 /// Values on cells of side `h`; cell (ix, iy) covers
 /// [x0 + ix h, x0 + (ix + 1) h) x [y0 + iy h, y0 + (iy + 1) h). Cells with
@@ -74,22 +74,74 @@ impl Grid {
         g
     }
 
-    /// Area fraction: each sphere's cross-section pi a^2 spread over the
-    /// 3 x 3 cells around its centre's cell, per cell area (so a uniform
-    /// packing of area fraction phi reads phi away from its edges).
-    pub fn area_fraction(points: &[(f64, f64)], radius: &[f64], h: f64) -> Grid {
-        let mut g = Grid::covering(points, h, 2.0 * h);
-        g.values.iter_mut().for_each(|v| *v = 0.0);
-        for (&(x, y), a) in points.iter().zip(radius) {
-            let (ix, iy) = g.cell(x, y).expect("the grid covers every point");
-            let share = std::f64::consts::PI * a * a / (9.0 * h * h);
-            for jy in iy - 1..=iy + 1 {
-                for jx in ix - 1..=ix + 1 {
-                    g.values[jy * g.nx + jx] += share;
+    /// The smoothed area fraction of spheres (section disks of `radius`
+    /// centred at `points`): each disk rasterised onto cells of side `h` (4 x
+    /// 4 samples per cell), then averaged over the square window of
+    /// (2 `window` + 1)^2 cells around each cell. With `ground`, the grid
+    /// starts at the second coordinate 0 and the window stops there: below
+    /// it is solid ground, not empty space (the side view's slope).
+    /// Elsewhere the margin holds empty space and counts as zero.
+    pub fn area_fraction(points: &[(f64, f64)], radius: &[f64], h: f64, window: usize, ground: bool) -> Grid {
+        const SAMPLES: usize = 4;
+        let margin = (window + 2) as f64 * h;
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for (&(x, y), &a) in points.iter().zip(radius) {
+            (x0, x1, y0, y1) = (x0.min(x - a), x1.max(x + a), y0.min(y - a), y1.max(y + a));
+        }
+        if points.is_empty() {
+            (x0, x1, y0, y1) = (0.0, 0.0, 0.0, 0.0);
+        }
+        let (x0, y0) = (x0 - margin, if ground { 0.0 } else { y0 - margin });
+        let nx = ((x1 + margin - x0) / h).ceil() as usize + 1;
+        let ny = ((y1 + margin - y0) / h).ceil() as usize + 1;
+        let mut raw = vec![0.0; nx * ny];
+        let step = h / SAMPLES as f64;
+        let weight = 1.0 / (SAMPLES * SAMPLES) as f64;
+        for (&(x, y), &a) in points.iter().zip(radius) {
+            let cell = |v: f64, o: f64| ((v - o) / h).floor().max(0.0) as usize;
+            for iy in cell(y - a, y0)..=cell(y + a, y0).min(ny - 1) {
+                for ix in cell(x - a, x0)..=cell(x + a, x0).min(nx - 1) {
+                    let mut hits = 0;
+                    for sy in 0..SAMPLES {
+                        let py = y0 + iy as f64 * h + (sy as f64 + 0.5) * step - y;
+                        for sx in 0..SAMPLES {
+                            let px = x0 + ix as f64 * h + (sx as f64 + 0.5) * step - x;
+                            hits += usize::from(px * px + py * py <= a * a);
+                        }
+                    }
+                    raw[iy * nx + ix] += hits as f64 * weight;
                 }
             }
         }
-        g
+        // Box average by a summed-area table.
+        let mut sum = vec![0.0; (nx + 1) * (ny + 1)];
+        for iy in 0..ny {
+            for ix in 0..nx {
+                sum[(iy + 1) * (nx + 1) + ix + 1] =
+                    raw[iy * nx + ix] + sum[iy * (nx + 1) + ix + 1] + sum[(iy + 1) * (nx + 1) + ix]
+                        - sum[iy * (nx + 1) + ix];
+            }
+        }
+        let side = (2 * window + 1) as f64;
+        let mut values = vec![0.0; nx * ny];
+        for iy in 0..ny {
+            let (b0, b1) = (iy.saturating_sub(window), (iy + window + 1).min(ny));
+            let rows = if ground { (iy + window + 1 - b0) as f64 } else { side };
+            for ix in 0..nx {
+                let (a0, a1) = (ix.saturating_sub(window), (ix + window + 1).min(nx));
+                let s = sum[b1 * (nx + 1) + a1] - sum[b0 * (nx + 1) + a1] - sum[b1 * (nx + 1) + a0]
+                    + sum[b0 * (nx + 1) + a0];
+                values[iy * nx + ix] = s / (rows * side);
+            }
+        }
+        Grid {
+            x0,
+            y0,
+            h,
+            nx,
+            ny,
+            values,
+        }
     }
 
     /// dv/dx - du/dy of the velocity grids `u`, `v` (same layout) by
@@ -131,14 +183,32 @@ mod tests {
 
     #[test]
     fn area_fraction_of_a_square_lattice() {
-        // Spheres of radius 0.25 on a unit lattice: phi = pi / 16 inside.
+        // Spheres of radius 0.25 on a unit lattice: phi = pi / 16 = 0.196
+        // inside (to the rasterisation's few per cent), 0 well outside.
         let pts: Vec<(f64, f64)> = (0..900)
             .map(|k| ((k % 30) as f64 + 0.5, (k / 30) as f64 + 0.5))
             .collect();
-        let g = Grid::area_fraction(&pts, &vec![0.25; 900], 1.0);
+        // (A window of 5 cells of 0.2: one lattice period.)
+        let g = Grid::area_fraction(&pts, &vec![0.25; 900], 0.2, 2, false);
         let (ix, iy) = g.cell(15.5, 15.5).unwrap();
-        assert!((g.at(ix, iy) - std::f64::consts::PI / 16.0).abs() < 1e-12);
-        let (ex, ey) = g.cell(-1.5, 15.5).unwrap();
+        assert!(
+            (g.at(ix, iy) / (std::f64::consts::PI / 16.0) - 1.0).abs() < 0.03,
+            "{}",
+            g.at(ix, iy)
+        );
+        let (ex, ey) = g.cell(-0.5, 15.5).unwrap();
         assert_eq!(g.at(ex, ey), 0.0);
+        // On the ground, the window stops at it: a row of touching unit
+        // disks resting on it, seen through a window of one period (2.0)
+        // and the strip [0, 2], reads pi / 4.
+        let row: Vec<(f64, f64)> = (0..60).map(|k| (2.0 * k as f64, 1.0)).collect();
+        let g = Grid::area_fraction(&row, &vec![1.0; 60], 0.4, 2, true);
+        let (ix, iy) = g.cell(60.0, 1.0).unwrap();
+        assert_eq!(iy, 2);
+        assert!(
+            (g.at(ix, iy) / (std::f64::consts::PI / 4.0) - 1.0).abs() < 0.03,
+            "{}",
+            g.at(ix, iy)
+        );
     }
 }

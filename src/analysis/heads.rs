@@ -1,10 +1,13 @@
 //! Heads at the front of a top-view avalanche, found from the local area
 //! fraction (the paper's "dense part").
 //!
-//! The criterion, step by step:
-//! 1. Area fraction phi on square cells of side [`CELL`] mean radii, each
-//!    sphere's cross-section spread over the 3 x 3 cells around it
-//!    ([`Grid::area_fraction`]). A cell is dense where phi >= [`DENSE`].
+//! The criterion, step by step (a = mean radius):
+//! 1. Area fraction phi on square cells of side [`CELL`] a: each sphere's
+//!    section rasterised onto the cells and averaged over a square window
+//!    of half-width [`SMOOTH`] a ([`Grid::area_fraction`]), the same field
+//!    as the side view's pile. A cell is dense where phi >= [`DENSE`]: a
+//!    cluster of touching spheres is, a loose stream of spheres a few radii
+//!    apart is not.
 //! 2. The front profile: in each column of cells across the slope (fixed
 //!    x), the lowest dense cell (most downslope) and, from it upslope, the
 //!    unbroken run of dense cells: the dense layer at the front.
@@ -17,17 +20,23 @@
 //!    (the whole run for a lone head).
 //! 4. A head's width is its columns' extent across the slope, its thickness
 //!    the longest dense layer along the slope among its columns, and its
-//!    particle count the spheres whose centres lie in those layers.
+//!    particle count the spheres whose centres lie in those layers. A head
+//!    needs at least [`MIN_SPHERES`] spheres: a sliver of a few spheres that
+//!    happen to touch is not a head.
 
 use super::grid::Grid;
 
 /// Cell side, in mean radii.
-pub const CELL: f64 = 4.0;
+pub const CELL: f64 = 0.5;
+/// Half-width of the smoothing window, in mean radii.
+pub const SMOOTH: f64 = 2.5;
 /// Area fraction from which a cell is dense.
-pub const DENSE: f64 = 0.25;
+pub const DENSE: f64 = 0.3;
 /// How far a tip must stand out downslope from the neighbouring clefts to
 /// be a head of its own, in mean radii.
 pub const PROMINENCE: f64 = 8.0;
+/// The fewest spheres a head holds.
+pub const MIN_SPHERES: usize = 8;
 
 /// One head of a frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,7 +58,7 @@ pub fn heads(position: &[[f64; 3]], radius: &[f64]) -> Vec<Head> {
     }
     let a = radius.iter().sum::<f64>() / radius.len() as f64;
     let pts: Vec<(f64, f64)> = position.iter().map(|p| (p[0], p[1])).collect();
-    let g = Grid::area_fraction(&pts, radius, CELL * a);
+    let g = Grid::area_fraction(&pts, radius, CELL * a, (SMOOTH / CELL).round() as usize, false);
     // Dense layer per column: (lowest dense row, rows in the unbroken run).
     let layer: Vec<Option<(usize, usize)>> = (0..g.nx)
         .map(|ix| {
@@ -71,7 +80,10 @@ pub fn heads(position: &[[f64; 3]], radius: &[f64]) -> Vec<Head> {
         }
         let front: Vec<f64> = (start..ix).map(|k| layer[k].unwrap().0 as f64).collect();
         for (from, to) in split_at_clefts(&front, PROMINENCE / CELL) {
-            out.push(measure(&g, &layer, &pts, start + from, start + to));
+            let head = measure(&g, &layer, &pts, start + from, start + to);
+            if head.count >= MIN_SPHERES {
+                out.push(head);
+            }
         }
     }
     out
@@ -163,6 +175,8 @@ fn measure(g: &Grid, layer: &[Option<(usize, usize)>], pts: &[(f64, f64)], from:
 mod tests {
     use super::*;
 
+    const A: f64 = 1e-3;
+
     #[test]
     fn clefts_split_prominent_tips_only() {
         // Two deep tips and a shallow dimple in the second.
@@ -172,13 +186,31 @@ mod tests {
         assert_eq!(split_at_clefts(&[1.0, 1.0], 1.0), vec![(0, 2)]);
     }
 
+    /// Touching spheres on a hexagonal lattice (2 A apart across the slope,
+    /// sqrt(3) A along it) wherever `inside(x, y)` holds, x and y in radii.
+    fn lattice(nx: i32, ny: i32, inside: impl Fn(f64, f64) -> bool) -> Vec<[f64; 3]> {
+        let mut pos = vec![];
+        for j in 0..ny {
+            for i in 0..nx {
+                let (x, y) = (2.0 * i as f64 + (j % 2) as f64, 3f64.sqrt() * j as f64);
+                if inside(x, y) {
+                    pos.push([x * A, y * A, 0.0]);
+                }
+            }
+        }
+        pos
+    }
+
+    fn find(pos: &[[f64; 3]]) -> Vec<Head> {
+        heads(pos, &vec![A; pos.len()])
+    }
+
     /// Spheres on a lattice forming two dense fingers joined upslope by a
     /// dense band: two heads, with the widths, thicknesses and counts the
     /// lattice implies.
     #[test]
     fn two_fingers_are_two_heads() {
-        let a = 1e-3;
-        let d = 2.2 * a;
+        let d = 2.2 * A;
         let mut pos = vec![];
         for ix in 0..60 {
             for iy in 0..40 {
@@ -189,14 +221,108 @@ mod tests {
                 }
             }
         }
-        let heads = heads(&pos, &vec![a; pos.len()]);
+        let heads = find(&pos);
         assert_eq!(heads.len(), 2, "{heads:?}");
         for h in &heads {
-            // 15 lattice columns of 2.2 a, give or take the cells at the edge.
-            assert!((h.width / (15.0 * d) - 1.0).abs() < 0.4, "{h:?}");
+            // 15 lattice columns of 2.2 a, give or take the smoothing at
+            // the edges.
+            assert!((h.width / (15.0 * d) - 1.0).abs() < 0.25, "{h:?}");
             assert!(h.thickness > 20.0 * d, "{h:?}");
             assert!(h.count > 15 * 20, "{h:?}");
         }
         assert!(heads[0].x < heads[1].x);
+    }
+
+    /// The diameter reading's fingers: compact blobs 10 A across (about 20
+    /// touching spheres), 30 A apart, at the ends of loose streams of single
+    /// spheres 4 A apart: one head per blob, 10 A wide; the streams are not
+    /// dense.
+    #[test]
+    fn separate_fingers_ten_radii_wide() {
+        let mut pos = vec![];
+        for k in 0..6 {
+            let cx = 15.0 + 30.0 * k as f64;
+            let tip = 5.0 * (k % 3) as f64;
+            pos.extend(lattice(120, 12, |x, y| {
+                (x - cx).powi(2) + (y - tip - 5.0).powi(2) <= 16.0
+            }));
+            for s in 0..12 {
+                pos.push([cx * A, (tip + 12.0 + 4.0 * s as f64) * A, 0.0]);
+            }
+        }
+        let heads = find(&pos);
+        assert_eq!(heads.len(), 6, "{heads:?}");
+        for (k, h) in heads.iter().enumerate() {
+            assert!((h.x / A - (15.0 + 30.0 * k as f64)).abs() < 1.0, "{h:?}");
+            assert!((h.width / A - 10.0).abs() < 3.0, "width {} a", h.width / A);
+            assert!((12..=24).contains(&h.count), "{} spheres", h.count);
+        }
+    }
+
+    /// A band whose lagging end has frayed into a sliver of 3 touching
+    /// spheres off to the side: the band is a head, the sliver is not.
+    #[test]
+    fn a_sliver_of_three_spheres_is_not_a_head() {
+        let mut pos = lattice(60, 20, |x, _| x < 100.0);
+        let heads = find(&pos);
+        assert_eq!(heads.len(), 1, "{heads:?}");
+        for k in 0..3 {
+            pos.push([(120.0 + 2.0 * k as f64) * A, 10.0 * A, 0.0]);
+        }
+        let with = find(&pos);
+        assert_eq!(with.len(), 1, "{with:?}");
+        assert_eq!(with[0].count, heads[0].count);
+        assert!((with[0].width - heads[0].width).abs() < 1e-12);
+        // A clump of a dozen is a head of its own.
+        pos.extend(lattice(80, 8, |x, y| (140.0..148.0).contains(&x) && y > 0.5 && y < 6.0));
+        let n = pos.len() - heads[0].count - 3;
+        assert!(n >= MIN_SPHERES, "{n}");
+        assert_eq!(find(&pos).len(), 2);
+    }
+
+    /// Two fingers that touch at the root (a V whose cleft is 20 A deep) are
+    /// two heads; the same V with a cleft shallower than the prominence is
+    /// one, and one just deeper is two.
+    #[test]
+    fn fingers_touching_at_the_root() {
+        let v = |depth: f64| {
+            // Tips at x = 25 and 75 A, the cleft between them at 50 A.
+            lattice(50, 60, move |x, y| {
+                let front = depth * ((x - 50.0).abs() - 25.0).abs() / 25.0;
+                y >= front && (x - 50.0).abs() < 40.0
+            })
+        };
+        assert_eq!(find(&v(20.0)).len(), 2);
+        assert_eq!(
+            find(&v(PROMINENCE + 3.0)).len(),
+            2,
+            "a cleft {} a deep",
+            PROMINENCE + 3.0
+        );
+        assert_eq!(
+            find(&v(PROMINENCE - 3.0)).len(),
+            1,
+            "a cleft {} a deep",
+            PROMINENCE - 3.0
+        );
+    }
+
+    /// The dense threshold: a square lattice of spheres 2.75 A apart (two
+    /// periods to the smoothing window, so its field is uniform) reads
+    /// area fraction 0.415 and is dense; the same lattice with every other
+    /// sphere removed (a checkerboard) reads 0.208 and is not.
+    #[test]
+    fn dense_between_a_lattice_and_its_checkerboard() {
+        let block = |keep: &dyn Fn(usize, usize) -> bool| -> Vec<[f64; 3]> {
+            let d = 2.75 * A;
+            (0..40)
+                .flat_map(|i| (0..40).map(move |j| (i, j)))
+                .filter(|&(i, j)| keep(i, j))
+                .map(|(i, j)| [i as f64 * d, j as f64 * d, 0.0])
+                .collect()
+        };
+        const _: () = assert!(DENSE < 0.415 && DENSE > 0.208);
+        assert_eq!(find(&block(&|_, _| true)).len(), 1);
+        assert!(find(&block(&|i, j| (i + j) % 2 == 0)).is_empty());
     }
 }

@@ -3,7 +3,9 @@
 
 pub mod grid;
 pub mod heads;
+mod pictures;
 pub mod run;
+pub mod side;
 
 use crate::forces::ContactStats;
 

@@ -3,19 +3,24 @@
 //!
 //! Every frame: front (mean y of the 1 % most downslope centres) and its
 //! speed, centroid, spread; in the top view the heads ([`super::heads`]),
-//! in the side view the head-tail structure ([`side_profile`]). The last
-//! frame: velocity maps in the frame moving with the front (the paper's
-//! Fig. 3 for the top view, Fig. 7b for the side view), and in the top view
-//! the vorticity and its vortex pair.
+//! in the side view the pile, head, tail and frontal angle
+//! ([`super::side`]). The top view's last frame: velocity maps in the frame
+//! moving with the front (the paper's Fig. 3), the vorticity and its vortex
+//! pair, and a picture with the heads marked. The side view: pictures of
+//! the pile at true aspect in the frame moving with the front, spheres
+//! coloured by their along-slope velocity relative to the front (the
+//! paper's Fig. 7b), with the outline, head, tail and fitted front drawn.
 
 use super::grid::Grid;
 use super::heads::{self, Head};
+use super::pictures;
+use super::side::{self, Part, SideProfile};
 use super::{centroid_and_front, front_mean};
 use crate::driver::{RunRecord, RECORD, TRAJECTORY};
 use crate::error::{Error, Result};
 use crate::io::lammps;
+use crate::plots::{self, Axis, Series};
 use crate::state::Plane;
-use crate::validation::plots::{self, Axis, Series};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -25,56 +30,11 @@ const MAP_CELL: f64 = 6.0;
 const FRONT_FRACTION: f64 = 0.01;
 
 /// One frame read back from the trajectory.
-struct Frame {
-    time: f64,
-    radius: Vec<f64>,
-    position: Vec<[f64; 3]>,
-    velocity: Vec<[f64; 3]>,
-}
-
-/// The side view's head-tail structure of one frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SideProfile {
-    /// Largest height of the pile's top surface above the slope (m), and
-    /// where along the slope it stands.
-    pub head_height: f64,
-    pub head_y: f64,
-    /// From the head's rear (where the surface falls below half the head
-    /// height upslope of it) to the rearmost sphere (m).
-    pub tail_length: f64,
-    /// Angle of the front face against the slope (degrees): the rise from
-    /// the leading edge to the point ahead of the head top where the
-    /// surface first reaches 90 % of the head height.
-    pub frontal_angle_deg: f64,
-}
-
-/// The top surface z + a on bins of `h` along the slope, and its measures.
-pub fn side_profile(position: &[[f64; 3]], radius: &[f64], h: f64) -> Option<SideProfile> {
-    let y_min = position
-        .iter()
-        .zip(radius)
-        .map(|(p, a)| p[1] - a)
-        .fold(f64::INFINITY, f64::min);
-    let y_max = position.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
-    if !(y_min.is_finite() && y_max.is_finite()) {
-        return None;
-    }
-    let bins = ((y_max - y_min) / h).floor() as usize + 1;
-    let mut top = vec![0.0f64; bins];
-    for (p, a) in position.iter().zip(radius) {
-        let k = (((p[1] - y_min) / h).floor() as usize).min(bins - 1);
-        top[k] = top[k].max(p[2] + a);
-    }
-    let (head, &head_height) = top.iter().enumerate().max_by(|p, q| p.1.total_cmp(q.1))?;
-    let rear = (head..bins).find(|&k| top[k] < 0.5 * head_height).unwrap_or(bins);
-    let rise = (0..=head).find(|&k| top[k] >= 0.9 * head_height).unwrap_or(head);
-    let run = (rise as f64 + 0.5) * h;
-    Some(SideProfile {
-        head_height,
-        head_y: y_min + (head as f64 + 0.5) * h,
-        tail_length: (bins - rear) as f64 * h,
-        frontal_angle_deg: (0.9 * head_height).atan2(run).to_degrees(),
-    })
+pub(crate) struct Frame {
+    pub time: f64,
+    pub radius: Vec<f64>,
+    pub position: Vec<[f64; 3]>,
+    pub velocity: Vec<[f64; 3]>,
 }
 
 fn read_frames(path: &Path) -> Result<Vec<Frame>> {
@@ -105,6 +65,23 @@ fn read_frames(path: &Path) -> Result<Vec<Frame>> {
         .collect()
 }
 
+/// The side view's pile in one frame, with its speeds (m/s, downslope
+/// positive).
+#[derive(Debug, Clone)]
+pub struct SideFrame {
+    pub time: f64,
+    pub pile: SideProfile,
+    /// Of the pile's front (central differences over frames; NaN with one
+    /// frame).
+    pub front_speed: f64,
+    /// Mean along-slope speed of the head's and of the tail's spheres (NaN
+    /// where the part is empty).
+    pub head_speed: f64,
+    pub tail_speed: f64,
+    /// Share of the 5 % fastest spheres that are in the head.
+    pub fastest_in_head: f64,
+}
+
 /// What `analyze` found, frame by frame.
 pub struct Findings {
     pub frames: usize,
@@ -115,8 +92,10 @@ pub struct Findings {
     pub radius: f64,
     /// Time and heads of every frame (top view).
     pub heads: Vec<(f64, Vec<Head>)>,
-    /// Time and head-tail structure of every frame (side view).
-    pub side: Vec<(f64, SideProfile)>,
+    /// The pile of every frame that has one (side view).
+    pub side: Vec<SideFrame>,
+    /// The Stokes speed U0 of one sphere of the mean radius (m/s).
+    pub stokes_speed: f64,
     /// Time, front position (y, m) and front speed (m/s) of every frame.
     pub front: Vec<(f64, f64, f64)>,
 }
@@ -141,33 +120,25 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
     let out = dir.join("analysis");
     std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
     let a = last.radius.iter().sum::<f64>() / last.radius.len() as f64;
+    let stokes_speed = record.scene.physics().stokes_speed(plane, a);
 
-    let fronts: Vec<f64> = frames.iter().map(|f| front_mean(&f.position, FRONT_FRACTION)).collect();
-    let speed = |k: usize| -> f64 {
-        let (i, j) = (k.saturating_sub(1), (k + 1).min(frames.len() - 1));
-        if i == j {
-            return f64::NAN;
-        }
-        (fronts[j] - fronts[i]) / (frames[j].time - frames[i].time)
-    };
-    let mut table = String::from("time,front_y,front_speed,centroid_x,centroid_y,centroid_z,spread_x,spread_y");
-    table.push_str(match plane {
-        Plane::Top => ",heads\n",
-        _ => ",head_height,head_y,tail_length,frontal_angle_deg\n",
-    });
-    let mut head_table = String::from("time,head,x,width,thickness,tip_y,count\n");
-    let (mut count_series, mut angle_series, mut front_series, mut centroid_series) = (vec![], vec![], vec![], vec![]);
-    let (mut all_heads, mut all_side, mut all_front) = (vec![], vec![], vec![]);
+    let fronts: Vec<(f64, f64)> = frames
+        .iter()
+        .map(|f| (f.time, front_mean(&f.position, FRONT_FRACTION)))
+        .collect();
+    let speeds = rates(&fronts);
+    let mut table = String::from("time,front_y,front_speed,centroid_x,centroid_y,centroid_z,spread_x,spread_y\n");
+    let (mut front_series, mut centroid_series) = (vec![], vec![]);
     for (k, f) in frames.iter().enumerate() {
         let (c, _) = centroid_and_front(&f.position);
         let n = f.position.len() as f64;
         let spread = |d: usize| (f.position.iter().map(|p| (p[d] - c[d]).powi(2)).sum::<f64>() / n).sqrt();
-        write!(
+        writeln!(
             table,
             "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
             f.time,
-            fronts[k],
-            speed(k),
+            fronts[k].1,
+            speeds[k],
             c[0],
             c[1],
             c[2],
@@ -175,41 +146,8 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
             spread(1)
         )
         .unwrap();
-        front_series.push((f.time, fronts[k]));
-        all_front.push((f.time, fronts[k], speed(k)));
+        front_series.push(fronts[k]);
         centroid_series.push((f.time, c[1]));
-        match plane {
-            Plane::Top => {
-                let hs: Vec<Head> = heads::heads(&f.position, &f.radius);
-                writeln!(table, ",{}", hs.len()).unwrap();
-                for (i, h) in hs.iter().enumerate() {
-                    writeln!(
-                        head_table,
-                        "{:e},{i},{:e},{:e},{:e},{:e},{}",
-                        f.time, h.x, h.width, h.thickness, h.tip_y, h.count
-                    )
-                    .unwrap();
-                }
-                count_series.push((f.time, hs.len() as f64));
-                all_heads.push((f.time, hs));
-            }
-            _ => {
-                let s = side_profile(&f.position, &f.radius, 2.0 * a);
-                match s {
-                    Some(s) => {
-                        writeln!(
-                            table,
-                            ",{:e},{:e},{:e},{:.3}",
-                            s.head_height, s.head_y, s.tail_length, s.frontal_angle_deg
-                        )
-                        .unwrap();
-                        angle_series.push((f.time, s.frontal_angle_deg));
-                        all_side.push((f.time, s));
-                    }
-                    None => writeln!(table, ",,,,").unwrap(),
-                }
-            }
-        }
     }
     write(&out.join("front.csv"), &table)?;
     plots::chart(
@@ -228,106 +166,240 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
                 label: "front (1 % most downslope)".into(),
                 points: front_series,
                 markers: false,
+                errors: vec![],
             },
             Series {
                 label: "centroid".into(),
                 points: centroid_series,
                 markers: false,
+                errors: vec![],
             },
         ],
     )?;
-
-    // Velocities of the last frame in the frame moving with the front.
-    let v_front = speed(frames.len() - 1);
-    let v_front = if v_front.is_finite() { v_front } else { 0.0 };
-    let y_front = fronts[frames.len() - 1];
-    let h = MAP_CELL * a;
-    match plane {
-        Plane::Top => {
-            write(&out.join("heads.csv"), &head_table)?;
-            plots::chart(
-                &out.join("heads.png"),
-                "Heads at the front",
-                Axis {
-                    label: "time (s)",
-                    log: false,
-                },
-                Axis {
-                    label: "head count",
-                    log: false,
-                },
-                &[Series {
-                    label: "heads".into(),
-                    points: count_series,
-                    markers: true,
-                }],
-            )?;
-            let pts: Vec<(f64, f64)> = last.position.iter().map(|p| (p[0], p[1] - y_front)).collect();
-            let vx: Vec<f64> = last.velocity.iter().map(|v| v[0]).collect();
-            let vy: Vec<f64> = last.velocity.iter().map(|v| v[1] - v_front).collect();
-            let (gx, gy) = (Grid::mean_of(&pts, &vx, h), Grid::mean_of(&pts, &vy, h));
-            let w = Grid::curl(&gx, &gy);
-            let labels = ("x (m)", "y - y_front (m)");
-            plots::heatmap(&out.join("map_vx.png"), "v_x (m/s), last frame", &gx, labels)?;
-            plots::heatmap(&out.join("map_vy.png"), "v_y - v_front (m/s), last frame", &gy, labels)?;
-            plots::heatmap(&out.join("vorticity.png"), "vorticity (1/s), last frame", &w, labels)?;
-            let mut fields = String::from("x,y_rel,vx,vy_rel,vorticity\n");
-            for iy in 0..gx.ny {
-                for ix in 0..gx.nx {
-                    if gx.at(ix, iy).is_finite() {
-                        let (x, y) = gx.centre(ix, iy);
-                        writeln!(
-                            fields,
-                            "{x:e},{y:e},{:e},{:e},{:e}",
-                            gx.at(ix, iy),
-                            gy.at(ix, iy),
-                            w.at(ix, iy)
-                        )
-                        .unwrap();
-                    }
-                }
-            }
-            write(&out.join("fields.csv"), &fields)?;
-            write(&out.join("vortices.csv"), &vortex_pair(&w))?;
-        }
-        _ => {
-            plots::chart(
-                &out.join("frontal_angle.png"),
-                "Frontal angle against the slope",
-                Axis {
-                    label: "time (s)",
-                    log: false,
-                },
-                Axis {
-                    label: "angle (degrees)",
-                    log: false,
-                },
-                &[Series {
-                    label: "frontal angle".into(),
-                    points: angle_series,
-                    markers: true,
-                }],
-            )?;
-            let pts: Vec<(f64, f64)> = last.position.iter().map(|p| (p[1] - y_front, p[2])).collect();
-            let vy: Vec<f64> = last.velocity.iter().map(|v| v[1] - v_front).collect();
-            let g = Grid::mean_of(&pts, &vy, h);
-            plots::heatmap(
-                &out.join("map_vy.png"),
-                "along-slope v_y - v_front (m/s), last frame",
-                &g,
-                ("y - y_front (m)", "z (m)"),
-            )?;
-        }
-    }
-    Ok(Findings {
+    let mut findings = Findings {
         frames: frames.len(),
         spheres: last.position.len(),
-        out,
+        out: out.clone(),
         radius: a,
-        heads: all_heads,
-        side: all_side,
-        front: all_front,
-    })
+        heads: vec![],
+        side: vec![],
+        stokes_speed,
+        front: fronts.iter().zip(&speeds).map(|(&(t, y), &v)| (t, y, v)).collect(),
+    };
+    match plane {
+        Plane::Top => {
+            let v_front = speeds.last().copied().filter(|v| v.is_finite()).unwrap_or(0.0);
+            findings.heads = top_view(&frames, &out, a, stokes_speed, v_front, fronts[frames.len() - 1].1)?;
+        }
+        _ => findings.side = side_view(&frames, &out, a, stokes_speed)?,
+    }
+    Ok(findings)
+}
+
+/// Rates of change of a time series by central differences (one-sided at
+/// the ends, NaN for a single point).
+fn rates(series: &[(f64, f64)]) -> Vec<f64> {
+    (0..series.len())
+        .map(|k| {
+            let (i, j) = (k.saturating_sub(1), (k + 1).min(series.len() - 1));
+            if i == j {
+                return f64::NAN;
+            }
+            (series[j].1 - series[i].1) / (series[j].0 - series[i].0)
+        })
+        .collect()
+}
+
+/// The top view: heads of every frame (heads.csv, heads.png), the last
+/// frame's velocity maps and vortex pair, and its picture with the heads.
+fn top_view(
+    frames: &[Frame],
+    out: &Path,
+    a: f64,
+    u0: f64,
+    v_front: f64,
+    y_front: f64,
+) -> Result<Vec<(f64, Vec<Head>)>> {
+    let mut head_table = String::from("time,head,x,width,thickness,tip_y,count\n");
+    let mut all = vec![];
+    for f in frames {
+        let hs = heads::heads(&f.position, &f.radius);
+        for (i, h) in hs.iter().enumerate() {
+            writeln!(
+                head_table,
+                "{:e},{i},{:e},{:e},{:e},{:e},{}",
+                f.time, h.x, h.width, h.thickness, h.tip_y, h.count
+            )
+            .unwrap();
+        }
+        all.push((f.time, hs));
+    }
+    write(&out.join("heads.csv"), &head_table)?;
+    plots::chart(
+        &out.join("heads.png"),
+        "Heads at the front",
+        Axis {
+            label: "time (s)",
+            log: false,
+        },
+        Axis {
+            label: "head count",
+            log: false,
+        },
+        &[Series {
+            label: "heads".into(),
+            points: all.iter().map(|(t, h)| (*t, h.len() as f64)).collect(),
+            markers: true,
+            errors: vec![],
+        }],
+    )?;
+    let last = frames.last().expect("at least one frame");
+    let h = MAP_CELL * a;
+    let pts: Vec<(f64, f64)> = last.position.iter().map(|p| (p[0], p[1] - y_front)).collect();
+    let vx: Vec<f64> = last.velocity.iter().map(|v| v[0]).collect();
+    let vy: Vec<f64> = last.velocity.iter().map(|v| v[1] - v_front).collect();
+    let (gx, gy) = (Grid::mean_of(&pts, &vx, h), Grid::mean_of(&pts, &vy, h));
+    let w = Grid::curl(&gx, &gy);
+    let labels = ("x (m)", "y - y_front (m)");
+    plots::heatmap(&out.join("map_vx.png"), "v_x (m/s), last frame", &gx, labels)?;
+    plots::heatmap(&out.join("map_vy.png"), "v_y - v_front (m/s), last frame", &gy, labels)?;
+    plots::heatmap(&out.join("vorticity.png"), "vorticity (1/s), last frame", &w, labels)?;
+    let mut fields = String::from("x,y_rel,vx,vy_rel,vorticity\n");
+    for iy in 0..gx.ny {
+        for ix in 0..gx.nx {
+            if gx.at(ix, iy).is_finite() {
+                let (x, y) = gx.centre(ix, iy);
+                writeln!(
+                    fields,
+                    "{x:e},{y:e},{:e},{:e},{:e}",
+                    gx.at(ix, iy),
+                    gy.at(ix, iy),
+                    w.at(ix, iy)
+                )
+                .unwrap();
+            }
+        }
+    }
+    write(&out.join("fields.csv"), &fields)?;
+    write(&out.join("vortices.csv"), &vortex_pair(&w))?;
+    let (_, last_heads) = all.last().expect("at least one frame");
+    pictures::top_heads(&out.join("heads-last.png"), last, last_heads, u0)?;
+    Ok(all)
+}
+
+/// The side view: the pile of every frame (side.csv), the head, tail and
+/// frontal angle against time (side.png, frontal_angle.png), and pictures
+/// of the pile (side-pile.png: whole piles; side-head.png: the heads).
+fn side_view(frames: &[Frame], out: &Path, a: f64, u0: f64) -> Result<Vec<SideFrame>> {
+    let piles: Vec<(usize, SideProfile)> = frames
+        .iter()
+        .enumerate()
+        .filter_map(|(k, f)| side::profile(&f.position, &f.radius).map(|p| (k, p)))
+        .collect();
+    let speeds = rates(
+        &piles
+            .iter()
+            .map(|(k, p)| (frames[*k].time, -p.front_y))
+            .collect::<Vec<_>>(),
+    );
+    let mut all = vec![];
+    for ((k, pile), front_speed) in piles.into_iter().zip(speeds) {
+        let f = &frames[k];
+        let mean_speed = |part: Part| {
+            let v: Vec<f64> = (0..f.position.len())
+                .filter(|&i| pile.parts[i] == part)
+                .map(|i| -f.velocity[i][1])
+                .collect();
+            v.iter().sum::<f64>() / v.len() as f64
+        };
+        let mut order: Vec<usize> = (0..f.position.len()).collect();
+        order.sort_by(|&i, &j| f.velocity[i][1].total_cmp(&f.velocity[j][1]));
+        let fastest = &order[..(f.position.len() / 20).max(1)];
+        let in_head = fastest.iter().filter(|&&i| pile.parts[i] == Part::Head).count();
+        all.push(SideFrame {
+            time: f.time,
+            front_speed,
+            head_speed: mean_speed(Part::Head),
+            tail_speed: mean_speed(Part::Tail),
+            fastest_in_head: in_head as f64 / fastest.len() as f64,
+            pile,
+        });
+    }
+    let n = frames[0].position.len() as f64;
+    let mut table = String::from(
+        "time,pile_front_y,pile_rear_y,front_speed,head_y,head_height,head_prominence,head_length,head_count,\
+         tail_length,tail_count,tail_fraction,tail_thickness,stragglers,angle_fit_deg,angle_chord_deg,\
+         head_speed,tail_speed,fastest_in_head\n",
+    );
+    for s in &all {
+        let p = &s.pile;
+        writeln!(
+            table,
+            "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{},{:.4},{:e},{},{:.3},{:.3},{:e},{:e},{:.3}",
+            s.time,
+            p.front_y,
+            p.rear_y,
+            s.front_speed,
+            p.head_y,
+            p.head_height,
+            p.head_prominence,
+            p.head_length,
+            p.head_count,
+            p.tail_length,
+            p.tail_count,
+            p.tail_count as f64 / n,
+            p.tail_thickness,
+            p.stragglers,
+            p.angle_fit_deg,
+            p.angle_chord_deg,
+            s.head_speed,
+            s.tail_speed,
+            s.fastest_in_head
+        )
+        .unwrap();
+    }
+    write(&out.join("side.csv"), &table)?;
+    let series = |label: &str, f: &dyn Fn(&SideFrame) -> f64| Series {
+        label: label.into(),
+        points: all.iter().map(|s| (s.time, f(s))).collect(),
+        markers: true,
+        errors: vec![],
+    };
+    plots::chart(
+        &out.join("side.png"),
+        "Head and tail (in mean radii)",
+        Axis {
+            label: "time (s)",
+            log: false,
+        },
+        Axis {
+            label: "length / a",
+            log: false,
+        },
+        &[
+            series("head height", &|s| s.pile.head_height / a),
+            series("head length", &|s| s.pile.head_length / a),
+            series("tail length", &|s| s.pile.tail_length / a),
+        ],
+    )?;
+    plots::chart(
+        &out.join("frontal_angle.png"),
+        "Frontal angle against the slope",
+        Axis {
+            label: "time (s)",
+            log: false,
+        },
+        Axis {
+            label: "angle (degrees)",
+            log: false,
+        },
+        &[
+            series("line fit, 15-60 % of the head height", &|s| s.pile.angle_fit_deg),
+            series("chord, front to head top", &|s| s.pile.angle_chord_deg),
+        ],
+    )?;
+    pictures::side_piles(out, frames, &all, u0)?;
+    Ok(all)
 }
 
 /// The strongest cell of each sign of the vorticity and the circulation of
@@ -361,40 +433,4 @@ fn vortex_pair(w: &Grid) -> String {
         }
     }
     s
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A triangle pile with a 60 degree front: height, angle and tail.
-    #[test]
-    fn side_profile_of_a_wedge() {
-        let a = 1e-3;
-        let mut pos = vec![];
-        // Front face rising at 60 degrees to a plateau 40 a high, 200 a long.
-        for iy in 0..300 {
-            let y = iy as f64 * a;
-            let top = if y < 40.0 * a / 60f64.to_radians().tan() {
-                y * 60f64.to_radians().tan()
-            } else if y < 100.0 * a {
-                40.0 * a
-            } else {
-                4.0 * a
-            };
-            let mut z = a;
-            while z + a <= top + 1e-12 {
-                pos.push([0.0, y, z]);
-                z += 2.0 * a;
-            }
-            if top < 2.0 * a {
-                pos.push([0.0, y, a]);
-            }
-        }
-        let radius = vec![a; pos.len()];
-        let s = side_profile(&pos, &radius, 2.0 * a).unwrap();
-        assert!((s.head_height / (40.0 * a) - 1.0).abs() < 0.05, "{s:?}");
-        assert!((s.frontal_angle_deg - 60.0).abs() < 6.0, "{s:?}");
-        assert!((s.tail_length / (200.0 * a) - 1.0).abs() < 0.05, "{s:?}");
-    }
 }

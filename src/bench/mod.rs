@@ -9,9 +9,9 @@ use crate::driver::Simulation;
 use crate::error::{Error, Result};
 use crate::forces::cells::CellList;
 use crate::mobility::{Mobility, MobilityKind};
+use crate::plots::{self, Axis, Series};
 use crate::scenes::{starters, Scene};
 use crate::state::{expand, Plane, State};
-use crate::validation::plots::{self, Axis, Series};
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -285,6 +285,7 @@ pub fn work_precision(
                     label: kind.into(),
                     points: vec![(wall, err)],
                     markers: false,
+                    errors: vec![],
                 }),
             }
         }
@@ -298,6 +299,7 @@ pub fn work_precision(
         label: "0.5 radius".into(),
         points: vec![(0.1, 0.5), (5000.0, 0.5)],
         markers: false,
+        errors: vec![],
     });
     plots::chart(
         &out.join("work-precision.png"),

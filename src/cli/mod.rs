@@ -145,17 +145,26 @@ enum Command {
         reference: Option<PathBuf>,
     },
     /// Run ensembles of the paper's presets and write a report of the
-    /// paper's findings beside ours, with figures, into OUT/REPORT.md.
+    /// paper's findings beside ours, with figures, into OUT/REPORT.md and
+    /// OUT/results.csv.
+    ///
+    /// Both readings of the paper's sizes (as diameters: the presets without
+    /// suffix; as radii: `*-radius`). Finished runs in the work folder with
+    /// the planned scene are reused and stopped ones resumed, so an
+    /// interrupted reproduce loses nothing.
     Reproduce {
-        /// Samples per size of the circular and linear starters.
+        /// Samples per size and reading of the circular and linear starters.
         #[arg(long, default_value_t = 10)]
         samples: usize,
-        /// Samples per size of the side view (slower: `adaptive`).
+        /// Samples per size and reading of the side view (slower: `adaptive`).
         #[arg(long, default_value_t = 1)]
         side_samples: usize,
         /// Fraction of each preset's t_end to run.
         #[arg(long, default_value_t = 1.0, value_name = "F")]
         time_factor: f64,
+        /// The sizes to run, comma separated.
+        #[arg(long, default_value = "small,medium,large", value_name = "LIST")]
+        sizes: String,
         /// Where the runs go.
         #[arg(long, default_value = "reproduce-runs", value_name = "DIR")]
         work: PathBuf,
@@ -205,6 +214,7 @@ pub fn main() -> Result<()> {
             samples,
             side_samples,
             time_factor,
+            sizes,
             work,
             out,
         } => {
@@ -216,12 +226,20 @@ pub fn main() -> Result<()> {
                 time_factor > 0.0 && time_factor <= 1.0,
                 "--time-factor must lie in (0, 1], got {time_factor}"
             );
-            let plan = nadare::validation::paper::Plan {
+            let sizes: Vec<String> = sizes.split(',').map(|s| s.trim().to_string()).collect();
+            for s in &sizes {
+                anyhow::ensure!(
+                    nadare::reproduce::SIZES.iter().any(|(n, _)| n == s),
+                    "--sizes: unknown size `{s}`; valid: small, medium, large"
+                );
+            }
+            let plan = nadare::reproduce::Plan {
                 samples,
                 side_samples,
                 time_factor,
+                sizes,
             };
-            nadare::validation::paper::reproduce(plan, &work, &out, &mut |line| eprintln!("{line}"))?;
+            nadare::reproduce::reproduce(&plan, &work, &out, &mut |line| eprintln!("{line}"))?;
             println!("report in {}", out.join("REPORT.md").display());
             Ok(())
         }
@@ -246,19 +264,19 @@ pub fn main() -> Result<()> {
             anyhow::ensure!(failures.is_empty(), "{} validation cases failed", failures.len());
             Ok(())
         }
-        Command::Presets => {
-            for (name, what, _) in nadare::scenes::PRESETS {
-                println!("{name:20} {what}");
-            }
-            Ok(())
-        }
+        Command::Presets => presets(),
         Command::Analyze { dir } => {
             let f = nadare::analysis::run::analyze(&dir)?;
             let what = match (f.heads.last(), f.side.last()) {
                 (Some((_, h)), _) => format!("{} heads in the last frame", h.len()),
-                (None, Some((_, s))) => format!(
-                    "last frame: head {:.3e} m high, tail {:.3e} m, frontal angle {:.1} degrees",
-                    s.head_height, s.tail_length, s.frontal_angle_deg
+                (None, Some(s)) => format!(
+                    "last frame: head {:.1} a high and {:.0} a long, tail {:.0} a ({} spheres), frontal angle {:.1} degrees (line fit) / {:.1} (chord)",
+                    s.pile.head_height / f.radius,
+                    s.pile.head_length / f.radius,
+                    s.pile.tail_length / f.radius,
+                    s.pile.tail_count,
+                    s.pile.angle_fit_deg,
+                    s.pile.angle_chord_deg
                 ),
                 (None, None) => "no side profile".into(),
             };
@@ -344,6 +362,34 @@ fn run(scene: Option<&Path>, preset: Option<&str>, out: &Path, opts: RunOptions)
     })?;
     bar.finish_and_clear();
     report_run(&report, started, out);
+    Ok(())
+}
+
+/// The built-in scenes and their parameters, one row each.
+fn presets() -> Result<()> {
+    println!(
+        "{:22} {:9} {:>7} {:>5}  {:36} {:>5} {:>8} {:>9} {:>6}  {:10} description",
+        "name", "reading", "a (mm)", "N", "starter", "phi", "alpha", "t_end (s)", "a/U0", "integrator"
+    );
+    for p in nadare::scenes::PRESETS {
+        let scene = Scene::preset(p.name)?;
+        let a = scene.config.initial.radius;
+        let (starter, phi) = scene.starter().unwrap_or_else(|| ("file".into(), f64::NAN));
+        println!(
+            "{:22} {:9} {:>7.3} {:>5}  {:36} {:>5.2} {:>8.2e} {:>9.2e} {:>6.1}  {:10} {}",
+            p.name,
+            p.reading.map_or("-", |r| r.name()),
+            a * 1e3,
+            scene.initial.len(),
+            starter,
+            phi,
+            scene.physics.alpha(a),
+            scene.t_end,
+            scene.t_end / scene.flow_time(),
+            scene.integrator.name,
+            p.summary
+        );
+    }
     Ok(())
 }
 

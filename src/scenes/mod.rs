@@ -20,63 +20,86 @@ pub const DEMO: &str = include_str!("demo.toml");
 /// What errors and headers call the embedded default.
 pub const DEMO_NAME: &str = "<embedded demo scene>";
 
-/// Built-in scenes, by name: `nadare run --preset NAME`.
-pub const PRESETS: &[(&str, &str, &str)] = &[
-    (
-        "demo",
-        "300 spheres sliding in the top view (the default of `nadare run`)",
-        DEMO,
+/// How a preset reads the paper's size "(1 +- 0.05) s x 1e-3 m".
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reading {
+    /// As the diameter (radius 0.5 s mm): the only reading in which the
+    /// paper's band (2000 spheres, 10 particles thick, without contact) is
+    /// possible (area fraction 0.45).
+    Diameter,
+    /// As the radius, as the paper writes it: its band would need area
+    /// fraction 0.9, so the band is twice as thick.
+    Radius,
+}
+
+impl Reading {
+    pub fn name(self) -> &'static str {
+        match self {
+            Reading::Diameter => "diameter",
+            Reading::Radius => "radius",
+        }
+    }
+}
+
+/// A built-in scene: `nadare run --preset NAME`.
+#[derive(Debug, Clone, Copy)]
+pub struct Preset {
+    pub name: &'static str,
+    /// For the paper's runs, how the paper's size is read.
+    pub reading: Option<Reading>,
+    pub summary: &'static str,
+    pub text: &'static str,
+}
+
+macro_rules! paper {
+    ($name:literal, $reading:ident, $summary:literal) => {
+        Preset {
+            name: $name,
+            reading: Some(Reading::$reading),
+            summary: $summary,
+            text: include_str!(concat!($name, ".toml")),
+        }
+    };
+}
+
+/// Built-in scenes, by name. The paper's runs come under both readings of
+/// its sizes: `circle-small` reads them as diameters, `circle-small-radius`
+/// as radii (see [`Reading`]).
+pub const PRESETS: &[Preset] = &[
+    Preset {
+        name: "demo",
+        reading: None,
+        summary: "300 spheres sliding in the top view (the default of `nadare run`)",
+        text: DEMO,
+    },
+    Preset {
+        name: "bench-circle-small",
+        reading: None,
+        summary: "the benchmark: the paper's small circular starter, 2000 spheres of 1 mm, 1 ms",
+        text: include_str!("bench-circle-small.toml"),
+    },
+    paper!("circle-small", Diameter, "paper, circular starter, small spheres"),
+    paper!("circle-medium", Diameter, "paper, circular starter, medium spheres"),
+    paper!("circle-large", Diameter, "paper, circular starter, large spheres"),
+    paper!("line-small", Diameter, "paper, linear starter, small spheres"),
+    paper!("line-medium", Diameter, "paper, linear starter, medium spheres"),
+    paper!("line-large", Diameter, "paper, linear starter, large spheres"),
+    paper!("side-small", Diameter, "paper, side view, small spheres"),
+    paper!("side-medium", Diameter, "paper, side view, medium spheres"),
+    paper!("side-large", Diameter, "paper, side view, large spheres"),
+    paper!("circle-small-radius", Radius, "paper, circular starter, small spheres"),
+    paper!(
+        "circle-medium-radius",
+        Radius,
+        "paper, circular starter, medium spheres"
     ),
-    (
-        "bench-circle-small",
-        "the benchmark: the paper's small circular starter, 2000 spheres, 1 ms",
-        include_str!("bench-circle-small.toml"),
-    ),
-    (
-        "circle-small",
-        "paper, circular starter: 2000 spheres of 1 mm in a disk of 0.065 m, top view, 10 ms",
-        include_str!("circle-small.toml"),
-    ),
-    (
-        "circle-medium",
-        "paper, circular starter: 2000 spheres of 2.5 mm in a disk of 0.17 m, top view, 4 ms",
-        include_str!("circle-medium.toml"),
-    ),
-    (
-        "circle-large",
-        "paper, circular starter: 2000 spheres of 5 mm in a disk of 0.34 m, top view, 2 ms",
-        include_str!("circle-large.toml"),
-    ),
-    (
-        "line-small",
-        "paper, linear starter: 2000 spheres of 1 mm in a band 0.35 m across the slope, top view, 20 ms",
-        include_str!("line-small.toml"),
-    ),
-    (
-        "line-medium",
-        "paper, linear starter: 2000 spheres of 2.5 mm in a band 0.85 m across the slope, top view, 8 ms",
-        include_str!("line-medium.toml"),
-    ),
-    (
-        "line-large",
-        "paper, linear starter: 2000 spheres of 5 mm in a band 1.7 m across the slope, top view, 4 ms",
-        include_str!("line-large.toml"),
-    ),
-    (
-        "side-small",
-        "paper, side view: 2000 spheres of 1 mm in a triangle of 0.18 m on the slope, 8 ms",
-        include_str!("side-small.toml"),
-    ),
-    (
-        "side-medium",
-        "paper, side view: 2000 spheres of 2.5 mm in a triangle of 0.45 m on the slope, 3.2 ms",
-        include_str!("side-medium.toml"),
-    ),
-    (
-        "side-large",
-        "paper, side view: 2000 spheres of 5 mm in a triangle of 0.9 m on the slope, 1.6 ms",
-        include_str!("side-large.toml"),
-    ),
+    paper!("circle-large-radius", Radius, "paper, circular starter, large spheres"),
+    paper!("line-small-radius", Radius, "paper, linear starter, small spheres"),
+    paper!("line-medium-radius", Radius, "paper, linear starter, medium spheres"),
+    paper!("line-large-radius", Radius, "paper, linear starter, large spheres"),
+    paper!("side-small-radius", Radius, "paper, side view, small spheres"),
+    paper!("side-medium-radius", Radius, "paper, side view, medium spheres"),
+    paper!("side-large-radius", Radius, "paper, side view, large spheres"),
 ];
 
 /// A scene file as written, with every default filled in.
@@ -287,6 +310,29 @@ impl Default for RunConfig {
     }
 }
 
+impl SceneConfig {
+    /// The physical parameters the keys give, the spring from
+    /// `contact.stiffness` or `contact.alpha` (values not checked: that is
+    /// [`Scene::from_config`]'s work).
+    pub fn physics(&self) -> Physics {
+        let mut p = Physics {
+            fluid_density: self.fluid.density,
+            viscosity: self.fluid.viscosity,
+            particle_density: self.particles.density,
+            g: self.gravity.g,
+            slope_deg: self.gravity.slope_deg,
+            ..Physics::default()
+        };
+        let a = self.initial.radius;
+        p.stiffness = match (self.contact.stiffness, self.contact.alpha) {
+            (Some(k), _) => k,
+            (None, Some(alpha)) => p.buoyant_weight(a) / (alpha * a),
+            (None, None) => Physics::default().stiffness,
+        };
+        p
+    }
+}
+
 /// A validated scene, ready to run.
 #[derive(Debug, Clone)]
 pub struct Scene {
@@ -325,14 +371,14 @@ impl Scene {
 
     /// A built-in scene; the error lists the valid names.
     pub fn preset(name: &str) -> Result<Scene> {
-        let Some((_, _, text)) = PRESETS.iter().find(|p| p.0 == name) else {
+        let Some(p) = PRESETS.iter().find(|p| p.name == name) else {
             return Err(Error::Unknown {
                 what: "preset",
                 name: name.into(),
-                valid: PRESETS.iter().map(|p| p.0).collect::<Vec<_>>().join(", "),
+                valid: PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", "),
             });
         };
-        Scene::from_toml(text, Path::new(&format!("<preset {name}>")), Path::new("."))
+        Scene::from_toml(p.text, Path::new(&format!("<preset {name}>")), Path::new("."))
     }
 
     /// Parses `text` as a scene; `source` names it in errors, `base` is the
@@ -361,32 +407,19 @@ impl Scene {
                 format!("must lie in [0, 90) degrees, got {}", c.gravity.slope_deg),
             ));
         }
-        let mut physics = Physics {
-            fluid_density: c.fluid.density,
-            viscosity: c.fluid.viscosity,
-            particle_density: c.particles.density,
-            g: c.gravity.g,
-            slope_deg: c.gravity.slope_deg,
-            ..Physics::default()
-        };
-        let a = c.initial.radius;
-        physics.stiffness = match (c.contact.stiffness, c.contact.alpha) {
+        match (c.contact.stiffness, c.contact.alpha) {
             (Some(_), Some(_)) => {
                 return Err(v.invalid(
                     "contact.alpha",
                     "give contact.stiffness or contact.alpha, not both".into(),
                 ))
             }
-            (Some(k), None) => {
-                v.positive("contact.stiffness", k)?;
-                k
-            }
-            (None, Some(alpha)) => {
-                v.positive("contact.alpha", alpha)?;
-                physics.buoyant_weight(a) / (alpha * a)
-            }
-            (None, None) => Physics::default().stiffness,
-        };
+            (Some(k), None) => v.positive("contact.stiffness", k)?,
+            (None, Some(alpha)) => v.positive("contact.alpha", alpha)?,
+            (None, None) => {}
+        }
+        let physics = c.physics();
+        let a = c.initial.radius;
         let plane = c.scene.plane;
         // Reduced units: everything below reads SI.
         let scaled;
@@ -475,6 +508,38 @@ impl Scene {
             warnings,
             config,
         })
+    }
+
+    /// The flow time a / U0 of `initial.radius` (s): the time unit of
+    /// reduced scenes.
+    pub fn flow_time(&self) -> f64 {
+        let a = self.config.initial.radius;
+        a / self.physics.stokes_speed(self.plane, a)
+    }
+
+    /// A random starter's shape and size (SI) and its area fraction (the
+    /// spheres' cross-sections over its area); `None` for a particle file.
+    pub fn starter(&self) -> Option<(String, f64)> {
+        let i = &self.config.initial;
+        let k = if self.config.units.reduced { i.radius } else { 1.0 };
+        let pi = std::f64::consts::PI;
+        let (what, area) = match i.kind.as_str() {
+            "circle" => (
+                format!("disk of radius {:.3} m", i.disk_radius * k),
+                pi * (i.disk_radius * k).powi(2),
+            ),
+            "line" => (
+                format!("band {:.3} m x {:.4} m", i.band_length * k, i.band_thickness * k),
+                i.band_length * i.band_thickness * k * k,
+            ),
+            "triangle" => (
+                format!("triangle {:.3} m x {:.3} m", i.triangle_base * k, i.triangle_height * k),
+                0.5 * i.triangle_base * i.triangle_height * k * k,
+            ),
+            _ => return None,
+        };
+        let sections: f64 = self.initial.radius.iter().map(|r| pi * r * r).sum();
+        Some((what, sections / area))
     }
 
     /// Largest overlap of the initial configuration, in radii.

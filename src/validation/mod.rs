@@ -6,8 +6,6 @@
 pub mod analytic;
 pub mod cloud;
 pub mod convergence;
-pub mod paper;
-pub mod plots;
 pub mod references;
 pub mod report;
 

@@ -1,11 +1,11 @@
 //! `nadare validate`: runs every case, draws the plots and writes
 //! `REPORT.md`.
 
-use super::plots::{self, Axis, Series};
 use super::{analytic, cloud, convergence, references, Bound, Case};
 use crate::error::{Error, Result};
 use crate::integrators::REGISTRY;
 use crate::mobility::MobilityKind;
+use crate::plots::{self, Axis, Series};
 use crate::state::Plane;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -133,6 +133,7 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
                         label: spec.name.into(),
                         points,
                         markers: false,
+                        errors: vec![],
                     });
                 }
             }
@@ -180,6 +181,7 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
                 label: format!("{} (order {:.2})", spec.name, study.order),
                 points: study.dt.iter().cloned().zip(study.error.iter().cloned()).collect(),
                 markers: false,
+                errors: vec![],
             });
         }
         let file = format!("convergence-{}.png", name.replace(' ', "-"));
@@ -224,12 +226,14 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
             label: spec.name.into(),
             points: tolerances.iter().cloned().zip(errors).collect(),
             markers: false,
+            errors: vec![],
         });
     }
     tol_series.push(Series {
         label: "error = tolerance".into(),
         points: tolerances.iter().map(|t| (*t, *t)).collect(),
         markers: false,
+        errors: vec![],
     });
     b.table(cases);
     plots::chart(
@@ -271,6 +275,7 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
                 .map(|(s, e)| (*s as f64, e.max(1e-18)))
                 .collect(),
             markers: true,
+            errors: vec![],
         });
     }
     for name in references::PYSTOKES_FILES {
@@ -321,21 +326,25 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
                 label: "RPY along".into(),
                 points: curve(true),
                 markers: false,
+                errors: vec![],
             },
             Series {
                 label: "exact along".into(),
                 points: rows.iter().map(|r| (r.x, r.exact_along)).collect(),
                 markers: true,
+                errors: vec![],
             },
             Series {
                 label: "RPY broadside".into(),
                 points: curve(false),
                 markers: false,
+                errors: vec![],
             },
             Series {
                 label: "exact broadside".into(),
                 points: rows.iter().map(|r| (r.x, r.exact_broadside)).collect(),
                 markers: true,
+                errors: vec![],
             },
         ],
     )?;
@@ -372,11 +381,13 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
                 label: "nadare (RPY)".into(),
                 points: got,
                 markers: true,
+                errors: vec![],
             },
             Series {
                 label: "1 + 6/5 N a / R".into(),
                 points: theory,
                 markers: false,
+                errors: vec![],
             },
         ],
     )?;

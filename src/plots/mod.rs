@@ -1,4 +1,4 @@
-//! PNG plots for the validation report, drawn with plotters and the DejaVu
+//! PNG plots (charts, maps, pictures of the spheres), drawn with plotters and the DejaVu
 //! Sans font shipped in `assets/fonts/` (no system font libraries needed).
 //! Logarithmic axes are drawn as log10 of the values, and say so.
 
@@ -7,9 +7,11 @@ use plotters::prelude::*;
 use std::path::Path;
 use std::sync::OnceLock;
 
-const FONT: &str = "sans-serif";
+pub mod render;
 
-fn register_font() {
+pub(crate) const FONT: &str = "sans-serif";
+
+pub(crate) fn register_font() {
     static DONE: OnceLock<()> = OnceLock::new();
     DONE.get_or_init(|| {
         plotters::style::register_font(
@@ -39,6 +41,31 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Markers instead of a line.
     pub markers: bool,
+    /// Error bars: the spread (half-length) of each point, or empty.
+    pub errors: Vec<f64>,
+}
+
+impl Series {
+    pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Series {
+        Series {
+            label: label.into(),
+            points,
+            markers: false,
+            errors: vec![],
+        }
+    }
+
+    pub fn markers(label: impl Into<String>, points: Vec<(f64, f64)>) -> Series {
+        Series {
+            markers: true,
+            ..Series::line(label, points)
+        }
+    }
+
+    /// The same series with error bars of these half-lengths.
+    pub fn with_errors(self, errors: Vec<f64>) -> Series {
+        Series { errors, ..self }
+    }
 }
 
 /// Axis description: label, and whether to plot log10 of the values.
@@ -47,7 +74,7 @@ pub struct Axis<'a> {
     pub log: bool,
 }
 
-fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
+pub(crate) fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Runtime(format!("{}: drawing failed: {e}", path.display()))
 }
 
@@ -66,19 +93,38 @@ pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> R
                 .collect()
         })
         .collect();
-    let all = pts.iter().flatten();
+    // Error bars as (x, low, high), in the plotted coordinates.
+    let bars: Vec<Vec<(f64, f64, f64)>> = series
+        .iter()
+        .map(|s| {
+            s.points
+                .iter()
+                .zip(&s.errors)
+                .map(|(&(a, b), &e)| (tx(a), ty(b - e), ty(b + e)))
+                .filter(|(a, lo, hi)| a.is_finite() && lo.is_finite() && hi.is_finite())
+                .collect()
+        })
+        .collect();
+    let all = pts
+        .iter()
+        .flatten()
+        .cloned()
+        .chain(bars.iter().flatten().flat_map(|&(a, lo, hi)| [(a, lo), (a, hi)]));
     let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-    for &(a, b) in all {
+    for (a, b) in all {
         x0 = x0.min(a);
         x1 = x1.max(a);
         y0 = y0.min(b);
         y1 = y1.max(b);
     }
-    // Also catches an empty chart (infinite bounds).
-    if x0 >= x1 || !x0.is_finite() {
+    // An empty chart (infinite bounds) gets the unit range.
+    if !(x0.is_finite() && y0.is_finite()) {
+        (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
+    }
+    if x0 >= x1 {
         (x0, x1) = (x0 - 1.0, x0 + 1.0);
     }
-    if y0 >= y1 || !y0.is_finite() {
+    if y0 >= y1 {
         (y0, y1) = (y0 - 1.0, y0 + 1.0);
     }
     let (px, py) = (0.05 * (x1 - x0), 0.08 * (y1 - y0));
@@ -109,6 +155,12 @@ pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> R
         .map_err(|e| plot_error(path, e))?;
     for (k, (s, p)) in series.iter().zip(&pts).enumerate() {
         let color = COLORS[k % COLORS.len()];
+        c.draw_series(
+            bars[k]
+                .iter()
+                .map(|&(a, lo, hi)| PathElement::new(vec![(a, lo), (a, hi)], color.stroke_width(1))),
+        )
+        .map_err(|e| plot_error(path, e))?;
         let anno = if s.markers {
             c.draw_series(p.iter().map(|&q| Circle::new(q, 4, color.filled())))
         } else {

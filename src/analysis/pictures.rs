@@ -1,0 +1,247 @@
+//! Pictures of a run's frames with what the analysis found drawn on them,
+//! so every number can be checked against what it measures.
+
+use super::heads::Head;
+use super::run::{Frame, SideFrame};
+use super::side::Part;
+use crate::error::Result;
+use crate::plots::render::{self, Disk, Line, Panel, Scale};
+use std::path::Path;
+
+/// Panels per figure.
+const PANELS: usize = 6;
+/// Pixels across.
+const WIDTH: u32 = 1800;
+
+/// Up to [`PANELS`] entries evenly spaced over `0..len`, first and last
+/// included.
+fn spaced(len: usize) -> Vec<usize> {
+    let k = PANELS.min(len);
+    let mut v: Vec<usize> = (0..k).map(|j| j * (len - 1) / (k - 1).max(1)).collect();
+    v.dedup();
+    v
+}
+
+/// The value a sphere's colour shows in the side view: its along-slope
+/// velocity relative to the front, in U0 (negative: faster than the front).
+fn relative_speed(f: &Frame, s: &SideFrame, i: usize, u0: f64) -> f64 {
+    let v_front = if s.front_speed.is_finite() { -s.front_speed } else { 0.0 };
+    (f.velocity[i][1] - v_front) / u0
+}
+
+/// A symmetric range that holds 98 % of `values`.
+fn symmetric(values: impl Iterator<Item = f64>) -> f64 {
+    let mut v: Vec<f64> = values.filter(|x| x.is_finite()).map(f64::abs).collect();
+    if v.is_empty() {
+        return 1.0;
+    }
+    v.sort_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * 0.98) as usize].max(1e-12)
+}
+
+/// The side view's pile in the frame moving with its front (x = y -
+/// front), at true aspect: `side-pile.png` whole, `side-head.png` around
+/// the head, at up to six times. Drawn on the spheres: the outline, the
+/// head (orange) and the tail (purple) as bars under the slope, the fitted
+/// front line (green).
+pub(crate) fn side_piles(out: &Path, frames: &[Frame], piles: &[SideFrame], u0: f64) -> Result<()> {
+    if piles.is_empty() {
+        return Ok(());
+    }
+    let chosen: Vec<(&Frame, &SideFrame)> = spaced(piles.len())
+        .into_iter()
+        .map(|k| {
+            let s = &piles[k];
+            let f = frames
+                .iter()
+                .find(|f| f.time == s.time)
+                .expect("a pile comes from a frame");
+            (f, s)
+        })
+        .collect();
+    let a = chosen[0].0.radius.iter().sum::<f64>() / chosen[0].0.radius.len() as f64;
+    let reach = chosen
+        .iter()
+        .map(|(f, s)| f.position.iter().map(|p| p[1]).fold(f64::MIN, f64::max) - s.pile.front_y)
+        .fold(0.0, f64::max)
+        + 5.0 * a;
+    let top = chosen
+        .iter()
+        .flat_map(|(f, _)| f.position.iter().zip(&f.radius).map(|(p, r)| p[2] + r))
+        .fold(0.0, f64::max)
+        .min(reach / 3.0);
+    let flow = a / u0;
+    // A panel, and the values of the pile's spheres in its window.
+    let panel = |f: &Frame, s: &SideFrame, x: (f64, f64), y: (f64, f64)| -> (Panel, Vec<f64>) {
+        let p = &s.pile;
+        let fy = p.front_y;
+        let all = (0..f.position.len()).map(|i| {
+            let d = Disk {
+                x: f.position[i][1] - fy,
+                y: f.position[i][2],
+                r: f.radius[i],
+                value: relative_speed(f, s, i, u0),
+            };
+            (d, p.parts[i] != Part::Straggler)
+        });
+        let (inside, out): (Vec<(Disk, bool)>, Vec<_>) =
+            all.partition(|(d, _)| (x.0..=x.1).contains(&d.x) && (y.0..=y.1).contains(&d.y));
+        let outside = out.len();
+        let values = inside.iter().filter(|(_, pile)| *pile).map(|(d, _)| d.value).collect();
+        let disks = inside.into_iter().map(|(d, _)| d).collect();
+        let bar = -2.0 * a;
+        let mut lines = vec![
+            Line {
+                label: format!("outline (area fraction {})", super::side::DENSE),
+                points: p.outline.iter().map(|&(yy, h)| (yy - fy, h)).collect(),
+                colour: render::BLACK_LINE,
+                width: 1,
+            },
+            Line {
+                label: "head".into(),
+                points: vec![(0.0, bar), (p.head_rear_y - fy, bar)],
+                colour: render::ORANGE_LINE,
+                width: 5,
+            },
+            Line {
+                label: "tail".into(),
+                points: vec![(p.head_rear_y - fy, bar), (p.rear_y - fy, bar)],
+                colour: render::PURPLE_LINE,
+                width: 5,
+            },
+        ];
+        if p.fit_slope.is_finite() {
+            lines.push(Line {
+                label: "front, line fit".into(),
+                points: [p.fit_z.0, p.fit_z.1]
+                    .iter()
+                    .map(|&z| (p.fit_y0 + p.fit_slope * z - fy, z))
+                    .collect(),
+                colour: render::GREEN_LINE,
+                width: 3,
+            });
+        }
+        let n = f.position.len() as f64;
+        let panel = Panel {
+            title: format!(
+                "t = {:.1} a/U0: head {:.1} a high, {:.0} a long; tail {:.0} a ({:.0} % of spheres, {:.1} a thick); front {:.0} deg (fit), {:.0} deg (chord); {} stragglers{}",
+                f.time / flow,
+                p.head_height / a,
+                p.head_length / a,
+                p.tail_length / a,
+                100.0 * p.tail_count as f64 / n,
+                p.tail_thickness / a,
+                p.angle_fit_deg,
+                p.angle_chord_deg,
+                p.stragglers,
+                if outside > 0 {
+                    format!(" ({outside} outside the window)")
+                } else {
+                    String::new()
+                }
+            ),
+            x,
+            y,
+            disks,
+            lines,
+        };
+        (panel, values)
+    };
+    // Each figure's colours span the pile's spheres it shows once the pile
+    // flows (not the starter's: `skip` panels; nor the stragglers').
+    let scale = |panels: &[(Panel, Vec<f64>)], skip: usize| {
+        let q = symmetric(panels.iter().skip(skip).flat_map(|p| p.1.iter().cloned()));
+        Scale {
+            label: "(v_y - v_front) / U0: blue ahead of the front's speed, red falling behind".into(),
+            lo: -q,
+            hi: q,
+            diverging: true,
+        }
+    };
+    let draw = |name: &str, title: &str, panels: Vec<(Panel, Vec<f64>)>, skip: usize| {
+        let s = scale(&panels, skip);
+        let panels: Vec<Panel> = panels.into_iter().map(|p| p.0).collect();
+        let labels = ("y - y_front (m), along the slope", "z (m)");
+        render::spheres(&out.join(name), title, WIDTH, &panels, &s, labels)
+    };
+    draw(
+        "side-pile.png",
+        "Side view in the frame moving with the front, true aspect",
+        chosen
+            .iter()
+            .map(|(f, s)| panel(f, s, (-10.0 * a, reach), (-4.0 * a, top)))
+            .collect(),
+        1,
+    )?;
+    let later = &chosen[1.min(chosen.len() - 1)..];
+    let length = later.iter().map(|(_, s)| s.pile.head_length).fold(0.0, f64::max) + 60.0 * a;
+    let height = later.iter().map(|(_, s)| s.pile.head_height).fold(0.0, f64::max) * 1.4;
+    draw(
+        "side-head.png",
+        "The head, in the frame moving with the front, true aspect",
+        later
+            .iter()
+            .map(|(f, s)| panel(f, s, (-15.0 * a, length), (-4.0 * a, height)))
+            .collect(),
+        0,
+    )
+}
+
+/// A top-view frame at true aspect, spheres coloured by their downslope
+/// speed, each detected head outlined (its width across, its thickness
+/// along the slope from its tip).
+pub(crate) fn top_heads(path: &Path, f: &Frame, heads: &[Head], u0: f64) -> Result<()> {
+    let a = f.radius.iter().sum::<f64>() / f.radius.len() as f64;
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for p in &f.position {
+        (x0, x1, y0, y1) = (x0.min(p[0]), x1.max(p[0]), y0.min(p[1]), y1.max(p[1]));
+    }
+    let speed: Vec<f64> = f.velocity.iter().map(|v| -v[1] / u0).collect();
+    let (lo, hi) = speed
+        .iter()
+        .fold((f64::MAX, f64::MIN), |m, &v| (m.0.min(v), m.1.max(v)));
+    let lines = heads
+        .iter()
+        .map(|h| {
+            let (l, r, t, b) = (h.x - 0.5 * h.width, h.x + 0.5 * h.width, h.tip_y, h.tip_y + h.thickness);
+            Line {
+                label: format!("detected heads ({})", heads.len()),
+                points: vec![(l, t), (r, t), (r, b), (l, b), (l, t)],
+                colour: render::BLACK_LINE,
+                width: 2,
+            }
+        })
+        .collect();
+    let panel = Panel {
+        title: format!(
+            "t = {:.1} a/U0, {} spheres, {} heads",
+            f.time * u0 / a,
+            f.position.len(),
+            heads.len()
+        ),
+        x: (x0 - 5.0 * a, x1 + 5.0 * a),
+        y: (y0 - 5.0 * a, y1 + 5.0 * a),
+        disks: (0..f.position.len())
+            .map(|i| Disk {
+                x: f.position[i][0],
+                y: f.position[i][1],
+                r: f.radius[i],
+                value: speed[i],
+            })
+            .collect(),
+        lines,
+    };
+    render::spheres(
+        path,
+        "Top view, true aspect: the heads found",
+        WIDTH,
+        &[panel],
+        &Scale {
+            label: "downslope speed -v_y / U0".into(),
+            lo,
+            hi: if hi > lo { hi } else { lo + 1.0 },
+            diverging: false,
+        },
+        ("x (m), across the slope", "y (m), along the slope (downslope is down)"),
+    )
+}

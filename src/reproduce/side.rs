@@ -1,0 +1,296 @@
+//! The side view's sections of the report: the head-tail structure and the
+//! frontal angle (the paper's Fig. 7 and its follow-up's ~60 degrees) under
+//! both readings, and what the slope's own hydrodynamics changes.
+
+use super::results::{table, Row};
+use super::stats::mean_sd;
+use super::{preset_name, Context, Ensemble, READINGS};
+use crate::analysis::run::{Findings, SideFrame};
+use crate::error::Result;
+use crate::plots::Series;
+use crate::scenes::{Reading, Scene};
+use std::fmt::Write as _;
+
+/// The follow-up paper's frontal angle (degrees).
+const PAPER_ANGLE: f64 = 60.0;
+/// The hydrodynamics comparison: a triangle of this many spheres with legs
+/// of this many radii (side-small-radius's area fraction).
+const WALL_COUNT: usize = 500;
+const WALL_TRIANGLE: f64 = 90.0;
+
+fn last(r: &Findings) -> Option<&SideFrame> {
+    r.side.last()
+}
+
+/// A head-tail structure: in the last frame, the head's top lies in the
+/// front half of the pile, and behind it a tail at least as long as the
+/// head and at most half as thick as the head is high.
+pub fn head_tail(s: &SideFrame) -> bool {
+    let p = &s.pile;
+    p.head_y - p.front_y < 0.5 * (p.rear_y - p.front_y)
+        && p.tail_length >= p.head_length
+        && p.tail_thickness <= 0.5 * p.head_height
+}
+
+/// The last frame's measures of an ensemble, as rows: mean and spread over
+/// samples.
+fn rows_of(e: &Ensemble, figure: &'static str, size: &str, reading: &str) -> Vec<Row> {
+    let a = e.radius();
+    let n = e.spheres() as f64;
+    let each = |f: &dyn Fn(&SideFrame) -> f64| -> (f64, f64) {
+        mean_sd(&e.runs.iter().filter_map(last).map(f).collect::<Vec<_>>())
+    };
+    let row = |quantity: &str, paper: Option<f64>, v: (f64, f64)| Row {
+        figure,
+        quantity: quantity.into(),
+        size: size.into(),
+        reading: reading.into(),
+        paper,
+        ours: v.0,
+        spread: v.1,
+        samples: e.runs.len(),
+    };
+    vec![
+        row(
+            "head-tail present (share of samples)",
+            Some(1.0),
+            each(&|s| f64::from(head_tail(s))),
+        ),
+        row("head height / a", None, each(&|s| s.pile.head_height / a)),
+        row("head length / a", None, each(&|s| s.pile.head_length / a)),
+        row("tail length / a", None, each(&|s| s.pile.tail_length / a)),
+        row(
+            "tail fraction of spheres",
+            None,
+            each(&|s| s.pile.tail_count as f64 / n),
+        ),
+        row("tail thickness / a", None, each(&|s| s.pile.tail_thickness / a)),
+        row(
+            "frontal angle, line fit (degrees)",
+            Some(PAPER_ANGLE),
+            each(&|s| s.pile.angle_fit_deg),
+        ),
+        row(
+            "frontal angle, chord (degrees)",
+            Some(PAPER_ANGLE),
+            each(&|s| s.pile.angle_chord_deg),
+        ),
+        row(
+            "share of the 5 % fastest spheres in the head",
+            None,
+            each(&|s| s.fastest_in_head),
+        ),
+    ]
+}
+
+impl Ensemble {
+    fn spheres(&self) -> usize {
+        self.runs.first().map_or(0, |r| r.spheres)
+    }
+
+    /// CPU seconds per flow time of one run (wall time times threads).
+    fn cost_per_flow_time(&self) -> f64 {
+        let flow_times = self.scene.t_end / self.flow_time();
+        self.wall * self.threads as f64 / (self.timed as f64 * flow_times)
+    }
+}
+
+fn angle_series(e: &Ensemble, label: &str) -> [Series; 2] {
+    let flow = e.flow_time();
+    let r = &e.runs[0];
+    let pts = |f: &dyn Fn(&SideFrame) -> f64| r.side.iter().map(|s| (s.time / flow, f(s))).collect();
+    [
+        Series::line(format!("{label}, fit"), pts(&|s| s.pile.angle_fit_deg)),
+        Series::markers(format!("{label}, chord"), pts(&|s| s.pile.angle_chord_deg)),
+    ]
+}
+
+/// The paper's side view under both readings.
+pub fn side_view(ctx: &mut Context) -> Result<String> {
+    let mut md = String::from(
+        "## Side view (Fig. 7)\n\n\
+         The pile is measured from its smoothed area fraction (`src/analysis/side.rs`): its outline, the head as the \
+         most downslope prominent maximum of the outline, the tail behind it to the pile's rear end, spheres outside \
+         the pile counted as stragglers apart. A head-tail structure is counted as present when, in the last frame, \
+         the head's top lies in the front half of the pile and behind it a tail at least as long as the head and at \
+         most half as thick as the head is high. The frontal angle has two definitions: a line fitted to the front \
+         contour between 15 and 60 % of the head's height (`fit`), and the chord from the pile's front on the slope \
+         to the head's top (`chord`); the follow-up paper (arXiv 1302.0572) says only that the angle approaches 60 \
+         degrees from above, without its definition. Values of the last frame, mean and spread over samples:\n\n",
+    );
+    let sizes: Vec<&str> = ctx.plan.sizes().map(|s| s.0).collect();
+    let (mut rows, mut angles, mut costs, mut heights) = (vec![], vec![], vec![], vec![]);
+    let mut pictures = vec![];
+    for reading in READINGS {
+        for &size in &sizes {
+            let name = preset_name("side", size, reading);
+            let e = ctx.preset(&name, ctx.plan.side_samples)?;
+            rows.extend(rows_of(&e, "fig7", size, reading.name()));
+            angles.extend(angle_series(&e, &name));
+            let (flow, a) = (e.flow_time(), e.radius());
+            let r = &e.runs[0];
+            heights.push(Series::line(
+                format!("{name}, head height"),
+                r.side.iter().map(|s| (s.time / flow, s.pile.head_height / a)).collect(),
+            ));
+            heights.push(Series::markers(
+                format!("{name}, tail length / 10"),
+                r.side
+                    .iter()
+                    .map(|s| (s.time / flow, 0.1 * s.pile.tail_length / a))
+                    .collect(),
+            ));
+            if e.timed > 0 {
+                costs.push((name.clone(), e.cost_per_flow_time(), e.scene.physics.alpha(a)));
+            }
+            for f in ["side-pile.png", "side-head.png"] {
+                ctx.copy(&e.dirs[0].join("analysis").join(f), &format!("{name}-{f}"))?;
+            }
+            pictures.push(name);
+        }
+    }
+    md.push_str(&table(&rows));
+    let fits: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.quantity.starts_with("frontal angle, line"))
+        .map(|r| r.ours)
+        .collect();
+    let chords: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.quantity.starts_with("frontal angle, chord"))
+        .map(|r| r.ours)
+        .collect();
+    let gap = |v: &[f64]| mean_sd(&v.iter().map(|x| (x - PAPER_ANGLE).abs()).collect::<Vec<_>>()).0;
+    writeln!(
+        md,
+        "\nAgainst the follow-up's ~60 degrees, the line fit is on average {:.0} degrees away and the chord {:.0}: \
+         the {} is closer. The paper's other side-view findings, the head-tail structure for every size and the \
+         along-slope velocity largest inside the head, are in the rows above and in the pictures below (spheres \
+         coloured by their along-slope velocity relative to the front's: a head moving with the front is grey, the \
+         tail falling behind is red).\n",
+        gap(&fits),
+        gap(&chords),
+        if gap(&fits) <= gap(&chords) {
+            "line fit"
+        } else {
+            "chord"
+        }
+    )
+    .unwrap();
+    if !costs.is_empty() {
+        md.push_str("Cost per flow time of one run (`adaptive` at tolerance 1e-2; CPU seconds: wall time times threads), against alpha:\n\n| preset | alpha | CPU s per flow time |\n|---|---|---|\n");
+        for (name, cost, alpha) in &costs {
+            writeln!(md, "| {name} | {alpha:.2e} | {cost:.1} |").unwrap();
+        }
+        md.push('\n');
+    }
+    ctx.chart(
+        "frontal-angle.png",
+        "Side view: frontal angle against time (sample 1)",
+        "t U0 / a",
+        "angle (degrees)",
+        &angles,
+    )?;
+    ctx.chart(
+        "side-head-tail.png",
+        "Side view: head height and tail length / 10, in radii (sample 1)",
+        "t U0 / a",
+        "radii",
+        &heights,
+    )?;
+    md.push_str("![frontal angle](frontal-angle.png)\n\n![head and tail](side-head-tail.png)\n\n");
+    for name in &pictures {
+        writeln!(
+            md,
+            "{name}, sample 1, in the frame moving with the front at true aspect: the whole pile, then its head.\n\n\
+             ![{name} pile]({name}-side-pile.png)\n\n![{name} head]({name}-side-head.png)\n"
+        )
+        .unwrap();
+    }
+    ctx.rows.extend(rows);
+    Ok(md)
+}
+
+/// The same side-view triangle (smaller, for the cost of `rpy-wall`) with
+/// the paper's hydrodynamics, the slope's images added, and none.
+pub fn hydrodynamics(ctx: &mut Context) -> Result<String> {
+    let base = Scene::preset(&preset_name("side", "small", Reading::Radius))?;
+    let mut md = format!(
+        "## What the slope's hydrodynamics changes (side view)\n\n\
+         The paper ignores the no-slip slope. `rpy-wall` adds its image terms (Swan & Brady, for unequal spheres, \
+         `docs/hydrodynamics.md`); `stokes-drag` drops all hydrodynamic interaction. The side-small-radius triangle \
+         scaled down to {WALL_COUNT} spheres in a right triangle of {WALL_TRIANGLE:.0} radii (its area fraction), \
+         its {} flow times, `adaptive` at tolerance 1e-2, {} sample(s) each. Last frame:\n\n",
+        (base.t_end / base.flow_time() * ctx.plan.time_factor).round(),
+        ctx.plan.side_samples
+    );
+    let (mut rows, mut fronts, mut pictures) = (vec![], vec![], vec![]);
+    for mobility in ["rpy", "rpy-wall", "stokes-drag"] {
+        let mut config = base.config.clone();
+        config.initial.count = WALL_COUNT;
+        config.initial.triangle_base = WALL_TRIANGLE;
+        config.initial.triangle_height = WALL_TRIANGLE;
+        config.hydrodynamics.mobility = mobility.into();
+        let scene = Scene::from_config(config, &base.source, &base.base)?;
+        let name = format!("side-{mobility}");
+        let what = format!("side-small-radius, {WALL_COUNT} spheres in {WALL_TRIANGLE:.0} radii, mobility {mobility}");
+        let e = ctx.ensemble(&name, &scene, ctx.plan.side_samples, &what)?;
+        let (a, flow) = (e.radius(), e.flow_time());
+        let u0 = e.runs[0].stokes_speed;
+        let mut r = rows_of(&e, "side-hydrodynamics", "small", mobility);
+        let travel = |f: &Findings| -> f64 {
+            match (f.side.first(), f.side.last()) {
+                (Some(s0), Some(s1)) => (s0.pile.front_y - s1.pile.front_y) / a,
+                _ => f64::NAN,
+            }
+        };
+        let speed = |f: &Findings| f.side.last().map_or(f64::NAN, |s| s.front_speed / u0);
+        let each = |g: &dyn Fn(&Findings) -> f64| mean_sd(&e.runs.iter().map(g).collect::<Vec<_>>());
+        for (q, v) in [("front travel / a", each(&travel)), ("front speed / U0", each(&speed))] {
+            r.insert(
+                0,
+                Row {
+                    figure: "side-hydrodynamics",
+                    quantity: q.into(),
+                    size: "small".into(),
+                    reading: mobility.into(),
+                    paper: None,
+                    ours: v.0,
+                    spread: v.1,
+                    samples: e.runs.len(),
+                },
+            );
+        }
+        rows.extend(r);
+        let f0 = &e.runs[0];
+        fronts.push(Series::line(
+            mobility,
+            f0.side
+                .iter()
+                .map(|s| (s.time / flow, (f0.side[0].pile.front_y - s.pile.front_y) / a))
+                .collect(),
+        ));
+        ctx.copy(&e.dirs[0].join("analysis/side-head.png"), &format!("{name}-head.png"))?;
+        pictures.push(name);
+    }
+    md.push_str("(The reading column holds the mobility here.)\n\n");
+    md.push_str(&table(&rows));
+    ctx.chart(
+        "side-hydrodynamics-front.png",
+        "Side view: front travel with the paper's, the slope's and no hydrodynamics (sample 1)",
+        "t U0 / a",
+        "front travel / a",
+        &fronts,
+    )?;
+    md.push_str(
+        "\nNear the slope the image terms halve a resting sphere's along-slope mobility (Rotne-Prager-Blake at h = a: \
+         1/2 parallel, 1/4 normal), and every sphere's push on the others falls off faster. Without hydrodynamic \
+         interaction each sphere moves at most at its own Stokes speed.\n\n\
+         ![front travel](side-hydrodynamics-front.png)\n\n",
+    );
+    for name in &pictures {
+        writeln!(md, "![{name}]({name}-head.png)\n").unwrap();
+    }
+    ctx.rows.extend(rows);
+    Ok(md)
+}

@@ -1,0 +1,573 @@
+//! The top view's sections of the report: the circular starter (the
+//! paper's Figs. 3 and 4b), the linear starter (Figs. 5, 6a, 6b) and the
+//! scaling of the head count with the band.
+
+use super::results::{number, table, Row};
+use super::stats::{fit, fit_by_run, mean_sd, Fit};
+use super::{preset_name, Context, Ensemble, READINGS};
+use crate::analysis::heads::Head;
+use crate::analysis::run::Findings;
+use crate::error::Result;
+use crate::plots::Series;
+use crate::scenes::{Reading, Scene};
+use std::fmt::Write as _;
+
+/// The paper's mean head counts of the linear starter (10 samples each).
+const PAPER_HEADS: [f64; 3] = [17.6, 14.4, 14.6];
+
+/// The frames of the second half of a run (the paper measures heads once
+/// they have formed; for a 32 flow-time run, 16 to 32).
+fn late(r: &Findings) -> impl Iterator<Item = &(f64, Vec<Head>)> {
+    let end = r.heads.last().map_or(0.0, |h| h.0);
+    r.heads.iter().filter(move |(t, _)| *t >= 0.5 * end * (1.0 - 1e-12))
+}
+
+fn last_count(r: &Findings) -> f64 {
+    r.heads.last().map_or(0.0, |(_, h)| h.len() as f64)
+}
+
+/// Mean head count over the second half of a run.
+fn late_count(r: &Findings) -> f64 {
+    let counts: Vec<f64> = late(r).map(|(_, h)| h.len() as f64).collect();
+    mean_sd(&counts).0
+}
+
+/// Mean over samples and its spread of a number per run.
+fn per_run(e: &Ensemble, f: impl Fn(&Findings) -> f64) -> (f64, f64) {
+    mean_sd(&e.runs.iter().map(f).collect::<Vec<_>>())
+}
+
+/// The mean head count against time in flow times, with its spread over
+/// samples as error bars.
+fn count_series(e: &Ensemble, label: String) -> Series {
+    let frames = e.runs.iter().map(|r| r.heads.len()).min().unwrap_or(0);
+    let flow = e.flow_time();
+    let (mut points, mut errors) = (vec![], vec![]);
+    for k in 0..frames {
+        let counts: Vec<f64> = e.runs.iter().map(|r| r.heads[k].1.len() as f64).collect();
+        let (m, sd) = mean_sd(&counts);
+        points.push((e.runs[0].heads[k].0 / flow, m));
+        errors.push(sd);
+    }
+    Series::line(label, points).with_errors(errors)
+}
+
+fn row(
+    figure: &'static str,
+    quantity: &str,
+    size: &str,
+    reading: &str,
+    paper: Option<f64>,
+    v: (f64, f64),
+    n: usize,
+) -> Row {
+    Row {
+        figure,
+        quantity: quantity.into(),
+        size: size.into(),
+        reading: reading.into(),
+        paper,
+        ours: v.0,
+        spread: v.1,
+        samples: n,
+    }
+}
+
+/// A fitted line as a series over the x range of `points`, its numbers in
+/// the label.
+fn fit_line(label: &str, f: &Fit, points: &[(f64, f64)]) -> Series {
+    let (x0, x1) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| (m.0.min(p.0), m.1.max(p.0)));
+    Series::line(
+        format!(
+            "{label}: {} (+-{}) x + {} (+-{})",
+            number(f.slope),
+            number(f.slope_se),
+            number(f.intercept),
+            number(f.intercept_se)
+        ),
+        vec![(x0, f.slope * x0 + f.intercept), (x1, f.slope * x1 + f.intercept)],
+    )
+}
+
+/// The circular starter under both readings: one head or several, and the
+/// head's thickness against its width (Fig. 4b); maps of the last frame
+/// (Fig. 3); and a control that separates the dilution of the diameter
+/// reading's disk from its smaller alpha.
+pub fn circle(ctx: &mut Context) -> Result<String> {
+    let mut md = String::from("## Circular starter (Figs. 3, 4b)\n\n");
+    let sizes: Vec<(&str, f64)> = ctx.plan.sizes().collect();
+    let (mut rows, mut counts, mut fig4) = (vec![], vec![], vec![]);
+    let mut first: Option<(String, std::path::PathBuf)> = None;
+    for reading in READINGS {
+        let mut by_run = vec![];
+        for &(size, _) in &sizes {
+            let name = preset_name("circle", size, reading);
+            let e = ctx.preset(&name, ctx.plan.samples)?;
+            let n = e.runs.len();
+            let r = reading.name();
+            rows.push(row(
+                "fig3",
+                "head count (last frame)",
+                size,
+                r,
+                Some(1.0),
+                per_run(&e, last_count),
+                n,
+            ));
+            rows.push(row(
+                "fig3",
+                "share of second-half frames with one head",
+                size,
+                r,
+                Some(1.0),
+                per_run(&e, |f| {
+                    let c: Vec<f64> = late(f).map(|(_, h)| f64::from(h.len() == 1)).collect();
+                    mean_sd(&c).0
+                }),
+                n,
+            ));
+            let a = e.radius();
+            for run in &e.runs {
+                by_run.push(
+                    late(run)
+                        .flat_map(|(_, h)| h.iter().map(|h| (h.width / a, h.thickness / a)))
+                        .collect(),
+                );
+            }
+            counts.push(count_series(&e, name.clone()));
+            ctx.copy(&e.dirs[0].join("analysis/heads-last.png"), &format!("{name}-heads.png"))?;
+            if first.is_none() && reading == Reading::Radius {
+                first = Some((name.clone(), e.dirs[0].join("analysis")));
+            }
+        }
+        let f = fit_by_run(&by_run);
+        let r = reading.name();
+        rows.push(row(
+            "fig4b",
+            "thickness / width slope",
+            "",
+            r,
+            None,
+            (f.slope, f.slope_se),
+            by_run.len(),
+        ));
+        rows.push(row(
+            "fig4b",
+            "thickness intercept / a",
+            "",
+            r,
+            None,
+            (f.intercept, f.intercept_se),
+            by_run.len(),
+        ));
+        let pts: Vec<(f64, f64)> = by_run.concat();
+        let name = format!("fig4b-{r}.png");
+        ctx.chart(
+            &name,
+            &format!("Circular starter, sizes read as {r}s: head thickness against width (second halves)"),
+            "width / a",
+            "thickness / a",
+            &[Series::markers("heads", pts.clone()), fit_line("fit", &f, &pts)],
+        )?;
+        fig4.push((r, name, f));
+    }
+
+    // Control: the diameter reading's spheres in the radius reading's
+    // disk (in radii), so at its area fraction.
+    let control = if let Some(&(size, s)) = sizes.first() {
+        let base = Scene::preset(&preset_name("circle", size, Reading::Diameter))?;
+        let dense = Scene::preset(&preset_name("circle", size, Reading::Radius))?;
+        let mut config = base.config.clone();
+        config.initial.disk_radius = dense.config.initial.disk_radius;
+        let scene = Scene::from_config(config, &base.source, &base.base)?;
+        let name = format!("circle-{size}-dense");
+        let what = format!("circle-{size} in circle-{size}-radius's disk (in radii), s = {s}");
+        let e = ctx.ensemble(&name, &scene, ctx.plan.samples, &what)?;
+        let r = format!("diameter, disk {:.0} a", dense.config.initial.disk_radius);
+        rows.push(row(
+            "fig3",
+            "head count (last frame)",
+            size,
+            &r,
+            Some(1.0),
+            per_run(&e, last_count),
+            e.runs.len(),
+        ));
+        counts.push(count_series(&e, name.clone()));
+        ctx.copy(&e.dirs[0].join("analysis/heads-last.png"), &format!("{name}-heads.png"))?;
+        Some((name, scene.starter().map_or(f64::NAN, |s| s.1)))
+    } else {
+        None
+    };
+    ctx.chart(
+        "circle-heads.png",
+        "Circular starter: head count against time (mean and spread over samples)",
+        "t U0 / a",
+        "heads",
+        &counts,
+    )?;
+    md.push_str(&table(&rows));
+    md.push_str(
+        "\nThe paper reports one head for every size. Under the literal (radius) reading, at area fraction 0.43-0.47, \
+         ours keeps one head. Under the diameter reading the same 2000 spheres fill the paper's disk only to area \
+         fraction 0.11-0.12: the dilute disk does not move as one body; its front breaks into fingers, each a \
+         dense blob at the end of a loose stream, which the criterion counts as heads (the pictures below show \
+         them, with the heads found).",
+    );
+    if let Some((name, phi)) = &control {
+        write!(
+            md,
+            " The control `{name}` puts the diameter reading's spheres (its radius and alpha) in the literal \
+             reading's disk in radii (area fraction {phi:.2}): its row above and its curve in the head count \
+             against time show whether the dilution, rather than alpha, makes the fingers."
+        )
+        .unwrap();
+    }
+    md.push_str("\n\n![head count against time](circle-heads.png)\n\n");
+    for reading in READINGS {
+        for &(size, _) in &sizes {
+            let name = preset_name("circle", size, reading);
+            writeln!(
+                md,
+                "![{name}, sample 1, last frame, heads outlined]({name}-heads.png)\n"
+            )
+            .unwrap();
+        }
+    }
+    if let Some((name, _)) = &control {
+        writeln!(md, "![{name}, sample 1, last frame]({name}-heads.png)\n").unwrap();
+    }
+    md.push_str("**Fig. 4b.** The paper shows one straight line for all sizes and gives no slope. Ours, pooled over sizes, the errors from a bootstrap over runs (a run's frames are not independent):\n\n");
+    for (r, name, f) in &fig4 {
+        if f.points < 3 {
+            writeln!(
+                md,
+                "- {r} reading: too few heads to fit ({}).\n\n![{r}]({name})\n",
+                f.points
+            )
+            .unwrap();
+            continue;
+        }
+        writeln!(
+            md,
+            "- {r} reading: thickness/a = {} (+-{}) width/a + {} (+-{}), r = {:.2} over {} heads.\n\n![{r}]({name})\n",
+            number(f.slope),
+            number(f.slope_se),
+            number(f.intercept),
+            number(f.intercept_se),
+            f.r,
+            f.points
+        )
+        .unwrap();
+    }
+    if let Some((name, dir)) = first {
+        writeln!(
+            md,
+            "**Fig. 3**, {name} sample 1, last frame, in the frame moving with the front:\n"
+        )
+        .unwrap();
+        for (f, what) in [
+            ("map_vx.png", "v_x"),
+            ("map_vy.png", "v_y - v_front"),
+            ("vorticity.png", "vorticity"),
+        ] {
+            ctx.copy(&dir.join(f), &format!("fig3-{f}"))?;
+            writeln!(md, "![{what}](fig3-{f})\n").unwrap();
+        }
+        let vortices = std::fs::read_to_string(dir.join("vortices.csv")).unwrap_or_default();
+        writeln!(
+            md,
+            "The vortex pair of that frame (`vortices.csv`):\n\n```\n{vortices}```\n"
+        )
+        .unwrap();
+    }
+    ctx.rows.extend(rows);
+    Ok(md)
+}
+
+/// The linear starter under both readings: head counts against the
+/// paper's (Fig. 5), particles per head against width (Fig. 6a), mean
+/// width against radius (Fig. 6b).
+pub fn line(ctx: &mut Context) -> Result<String> {
+    let mut md = String::from("## Linear starter (Figs. 5, 6a, 6b)\n\n");
+    let sizes: Vec<(usize, &str)> = super::SIZES
+        .iter()
+        .enumerate()
+        .filter(|(_, (s, _))| ctx.plan.sizes.iter().any(|x| x == s))
+        .map(|(k, (s, _))| (k, *s))
+        .collect();
+    let (mut rows, mut counts, mut fig6a, mut fig6b) = (vec![], vec![], vec![], vec![]);
+    let mut summary = vec![];
+    for reading in READINGS {
+        let (mut by_run, mut widths) = (vec![], vec![]);
+        for &(k, size) in &sizes {
+            let name = preset_name("line", size, reading);
+            let e = ctx.preset(&name, ctx.plan.samples)?;
+            let (n, r, a) = (e.runs.len(), reading.name(), e.radius());
+            let last = per_run(&e, last_count);
+            let window = per_run(&e, late_count);
+            rows.push(row(
+                "fig5",
+                "head count (last frame)",
+                size,
+                r,
+                Some(PAPER_HEADS[k]),
+                last,
+                n,
+            ));
+            rows.push(row(
+                "fig5",
+                "head count (second half)",
+                size,
+                r,
+                Some(PAPER_HEADS[k]),
+                window,
+                n,
+            ));
+            let width = |f: &Findings| {
+                let w: Vec<f64> = late(f).flat_map(|(_, h)| h.iter().map(|h| h.width / a)).collect();
+                mean_sd(&w).0
+            };
+            rows.push(row(
+                "fig6b",
+                "mean head width / a",
+                size,
+                r,
+                None,
+                per_run(&e, width),
+                n,
+            ));
+            for run in &e.runs {
+                by_run.push(
+                    late(run)
+                        .flat_map(|(_, h)| h.iter().map(|h| (h.width / a, h.count as f64)))
+                        .collect(),
+                );
+                widths.push((a * 1e3, width(run) * a * 1e3));
+            }
+            summary.push((r, size, PAPER_HEADS[k], window.0));
+            counts.push(count_series(&e, name.clone()));
+            ctx.copy(&e.dirs[0].join("analysis/heads-last.png"), &format!("{name}-heads.png"))?;
+        }
+        let r = reading.name();
+        let f = fit_by_run(&by_run);
+        rows.push(row(
+            "fig6a",
+            "particles per head: slope per radius of width",
+            "",
+            r,
+            None,
+            (f.slope, f.slope_se),
+            by_run.len(),
+        ));
+        rows.push(row(
+            "fig6a",
+            "particles per head: intercept",
+            "",
+            r,
+            None,
+            (f.intercept, f.intercept_se),
+            by_run.len(),
+        ));
+        let pts = by_run.concat();
+        fig6a.push(Series::markers(format!("{r} reading"), pts.clone()));
+        fig6a.push(fit_line(&format!("{r} fit"), &f, &pts));
+        if sizes.len() > 1 {
+            let g = fit(&widths);
+            rows.push(row(
+                "fig6b",
+                "mean head width against radius: slope",
+                "",
+                r,
+                None,
+                (g.slope, g.slope_se),
+                widths.len(),
+            ));
+            rows.push(row(
+                "fig6b",
+                "mean head width against radius: offset (mm)",
+                "",
+                r,
+                Some(0.0),
+                (g.intercept, g.intercept_se),
+                widths.len(),
+            ));
+            fig6b.push(Series::markers(format!("{r} reading, one run each"), widths.clone()));
+            fig6b.push(fit_line(&format!("{r} fit"), &g, &widths));
+        }
+    }
+    ctx.chart(
+        "line-heads.png",
+        "Linear starter: head count against time (mean and spread over samples)",
+        "t U0 / a",
+        "heads",
+        &counts,
+    )?;
+    ctx.chart(
+        "fig6a.png",
+        "Linear starter: particles per head against head width (second halves)",
+        "width / a",
+        "particles",
+        &fig6a,
+    )?;
+    if !fig6b.is_empty() {
+        ctx.chart(
+            "fig6b.png",
+            "Linear starter: mean head width against radius",
+            "radius (mm)",
+            "mean head width (mm)",
+            &fig6b,
+        )?;
+    }
+    md.push_str(&table(&rows));
+    let t_end = Scene::preset(&preset_name("line", sizes[0].1, Reading::Diameter))?.t_end * ctx.plan.time_factor;
+    let flow = Scene::preset(&preset_name("line", sizes[0].1, Reading::Diameter))?.flow_time();
+    writeln!(
+        md,
+        "\nWhich reading matches the paper's head counts (mean over the second half of each run, {:.0}-{:.0} flow times):\n",
+        0.5 * t_end / flow,
+        t_end / flow
+    )
+    .unwrap();
+    for (r, size, paper, ours) in &summary {
+        writeln!(
+            md,
+            "- {size}, {r} reading: {ours:.1} against {paper} ({:+.0} %)",
+            100.0 * (ours / paper - 1.0)
+        )
+        .unwrap();
+    }
+    md.push_str(
+        "\nFig. 6a: the paper finds particles per head linear in head width; the fits above (slope and intercept, \
+         errors from a bootstrap over runs) say how well ours is. Fig. 6b: the paper finds mean width proportional \
+         to radius, i.e. an offset of zero; ours is proportional where the fitted offset lies within about two \
+         standard errors of zero.\n\n\
+         ![head count against time](line-heads.png)\n\n![particles against width](fig6a.png)\n\n",
+    );
+    if !fig6b.is_empty() {
+        md.push_str("![width against radius](fig6b.png)\n\n");
+    }
+    md.push_str("**Fig. 5**, the last frame of sample 1 of each size, the heads found outlined:\n\n");
+    for reading in READINGS {
+        for &(_, size) in &sizes {
+            let name = preset_name("line", size, reading);
+            writeln!(md, "![{name}]({name}-heads.png)\n").unwrap();
+        }
+    }
+    ctx.rows.extend(rows);
+    Ok(md)
+}
+
+/// The head count against the band's length in radii L/a and the sphere
+/// count N (diameter reading, small spheres, the band's area fraction
+/// kept): the paper lists what sets the head size as an open question.
+pub fn scaling(ctx: &mut Context) -> Result<String> {
+    const SAMPLES: usize = 3;
+    let Some(&(size, _)) = ctx.plan.sizes().collect::<Vec<_>>().first() else {
+        return Ok(String::new());
+    };
+    let base = Scene::preset(&preset_name("line", size, Reading::Diameter))?;
+    let (l0, w0, n0) = (
+        base.config.initial.band_length,
+        base.config.initial.band_thickness,
+        base.config.initial.count,
+    );
+    // (L / L0, N / N0): the band's thickness follows so that the area
+    // fraction stays.
+    let plan = [(0.5, 1.0), (1.0, 1.0), (2.0, 1.0), (1.0, 0.5), (1.0, 2.0)];
+    let mut points = vec![];
+    for (fl, fnn) in plan {
+        let mut config = base.config.clone();
+        config.initial.band_length = l0 * fl;
+        config.initial.count = (n0 as f64 * fnn) as usize;
+        config.initial.band_thickness = w0 * fnn / fl;
+        let scene = Scene::from_config(config, &base.source, &base.base)?;
+        let name = format!("line-{size}-L{:.0}-N{}", l0 * fl, (n0 as f64 * fnn) as usize);
+        let what = format!(
+            "line-{size} with L = {:.0} a, N = {}, band {:.0} a thick",
+            l0 * fl,
+            (n0 as f64 * fnn) as usize,
+            w0 * fnn / fl
+        );
+        // The preset itself is the middle of the plan: reuse its runs.
+        let e = if (fl, fnn) == (1.0, 1.0) {
+            ctx.preset(&preset_name("line", size, Reading::Diameter), SAMPLES)?
+        } else {
+            ctx.ensemble(&name, &scene, SAMPLES, &what)?
+        };
+        for r in &e.runs {
+            points.push((l0 * fl, (n0 as f64 * fnn), late_count(r)));
+        }
+    }
+    // (L/a, N, heads) of each run.
+    type Point = (f64, f64, f64);
+    let log_fit = |pick: &dyn Fn(&Point) -> Option<f64>| {
+        let pts: Vec<(f64, f64)> = points
+            .iter()
+            .filter_map(|p| pick(p).map(|x| (x.ln(), p.2.ln())))
+            .collect();
+        fit(&pts)
+    };
+    let by_l = log_fit(&|p| (p.1 == n0 as f64).then_some(p.0));
+    let by_n = log_fit(&|p| (p.0 == l0).then_some(p.1));
+    let prefactor: Vec<f64> = points.iter().map(|p| p.2 * p.1 / (p.0 * p.0)).collect();
+    let pf = mean_sd(&prefactor);
+    let rows = vec![
+        row(
+            "scaling",
+            &format!("exponent of L/a at N = {n0}"),
+            size,
+            "diameter",
+            None,
+            (by_l.slope, by_l.slope_se),
+            3 * SAMPLES,
+        ),
+        row(
+            "scaling",
+            &format!("exponent of N at L/a = {l0:.0}"),
+            size,
+            "diameter",
+            None,
+            (by_n.slope, by_n.slope_se),
+            3 * SAMPLES,
+        ),
+        row(
+            "scaling",
+            "heads N / (L/a)^2",
+            size,
+            "diameter",
+            None,
+            pf,
+            prefactor.len(),
+        ),
+    ];
+    let mut md = format!(
+        "## What sets the head count (beyond the paper)\n\n\
+         The paper lists what sets the head size as open. The diameter reading's {size} spheres, band length L and \
+         sphere count N varied by 2 each way with the band's area fraction kept (so its thickness is N / L in \
+         proportion), 3 samples each; the head count is the mean over each run's second half. Power-law fits of \
+         the count against L/a at fixed N and against N at fixed L/a (in logarithms; errors: the standard errors \
+         of the fits over the runs):\n\n",
+    );
+    md.push_str(&table(&rows));
+    md.push_str(
+        "\nA count proportional to (L/a)^2 / N (exponents 2 and -1) would mean, at a fixed area fraction, heads \
+         proportional to the band's length over its thickness: a finger spacing set by the band's thickness.\n\n",
+    );
+    let series = vec![Series::markers(
+        "runs",
+        points.iter().map(|p| (p.0 * p.0 / p.1, p.2)).collect(),
+    )];
+    ctx.chart(
+        "scaling.png",
+        "Linear starter: head count against (L/a)^2 / N",
+        "(L/a)^2 / N",
+        "heads (second half)",
+        &series,
+    )?;
+    md.push_str("![scaling](scaling.png)\n\n");
+    ctx.rows.extend(rows);
+    Ok(md)
+}
