@@ -1,40 +1,70 @@
-//! The integrator conformance suite: one template, run for every
-//! integrator. An integrator may drive `run` only if it is in the registry,
-//! and the registry test below fails for any registered integrator that has
-//! no `#[case]` line here. Adding one: a file in `src/integrators/`, its spec
-//! in `REGISTRY`, and one `#[case]` line.
+//! The integrator conformance suite, run for every registered integrator.
+//! An integrator may drive `run` only if it is in the registry, and the
+//! first test below fails for any registered integrator without a line in
+//! [`SUITE`]. Adding one: a file in `src/integrators/`, its spec in
+//! `REGISTRY`, and one line in [`SUITE`]: the settings it is tried at on the
+//! pressed piles, where it must follow a tight reference or, declared unfit
+//! there (`Spec::pressed_piles`), be refused by the scene reader and really
+//! fail.
 
 mod common;
 use common::*;
 use nadare::driver::Simulation;
-use nadare::integrators::{self, REGISTRY};
+use nadare::integrators::{self, Spec, REGISTRY};
 use nadare::mobility::MobilityKind;
 use nadare::scenes::Scene;
 use nadare::state::Plane;
 use nadare::validation::convergence;
-use rstest::rstest;
-use rstest_reuse::{self, *};
 use std::path::Path;
 
-#[template]
-#[rstest]
-#[case::euler("euler")]
-#[case::heun("heun")]
-#[case::adaptive("adaptive")]
-#[case::rosenbrock("rosenbrock")]
-#[case::imex("imex")]
-#[case::mts("mts")]
-fn every_integrator(#[case] name: &str) {}
+/// A step in the pressed piles' own scales.
+#[derive(Debug, Clone, Copy)]
+enum Step {
+    ContactTimes(f64),
+    FlowTimes(f64),
+}
+
+/// Every integrator, with the step (the first trial step of an adaptive
+/// one) and tolerance (radii) it is used at: what the pressed piles try.
+const SUITE: &[(&str, Step, f64)] = &[
+    ("euler", Step::ContactTimes(2.0), 0.0),
+    ("heun", Step::ContactTimes(2.0), 0.0),
+    ("adaptive", Step::ContactTimes(1.0), 1e-2),
+    ("rosenbrock", Step::ContactTimes(1.0), 1e-2),
+    ("imex", Step::ContactTimes(10.0), 0.0),
+    ("mts", Step::FlowTimes(0.01), 1e-2),
+    ("implicit", Step::ContactTimes(1.0), 1e-1),
+];
+
+/// Runs `check` for every registered integrator, naming the one that fails.
+fn for_every(check: impl Fn(&'static Spec)) {
+    for spec in REGISTRY {
+        let done = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| check(spec)));
+        if let Err(e) = done {
+            let what = e
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_default();
+            panic!("{}: {what}", spec.name);
+        }
+    }
+}
 
 #[test]
-fn every_registered_integrator_has_a_case_in_this_suite() {
-    let me = include_str!("conformance.rs");
+fn every_registered_integrator_is_in_the_suite() {
     for spec in REGISTRY {
-        let line = format!("#[case::{0}(\"{0}\")]", spec.name);
         assert!(
-            me.contains(&line),
-            "`{}` is registered but has no `{line}` line in tests/conformance.rs",
+            SUITE.iter().any(|s| s.0 == spec.name),
+            "`{}` is registered but has no line in SUITE (tests/conformance.rs)",
             spec.name
+        );
+    }
+    for s in SUITE {
+        assert!(
+            integrators::find(s.0).is_ok(),
+            "SUITE names `{}`, which is not registered",
+            s.0
         );
     }
 }
@@ -42,71 +72,78 @@ fn every_registered_integrator_has_a_case_in_this_suite() {
 /// Observed order by step halving on both closed-form problems, with
 /// every step capped at dt (an adaptive integrator given an infinite
 /// tolerance takes exactly those).
-#[apply(every_integrator)]
-fn observed_order_is_the_declared_order(#[case] name: &str) {
-    let spec = integrators::find(name).unwrap();
-    for problem in convergence::PROBLEMS {
-        let study = convergence::order_study(spec, problem, &[64.0, 128.0, 256.0]);
-        assert!(
-            study.error.iter().all(|e| *e > 0.0 && e.is_finite()),
-            "{name}: {:?}",
-            study.error
-        );
-        convergence::order_case(&study, spec.order).assert();
-    }
+#[test]
+fn observed_order_is_the_declared_order() {
+    for_every(|spec| {
+        let name = spec.name;
+        for problem in convergence::PROBLEMS {
+            let study = convergence::order_study(spec, problem, &[64.0, 128.0, 256.0]);
+            assert!(
+                study.error.iter().all(|e| *e > 0.0 && e.is_finite()),
+                "{name}: {:?}",
+                study.error
+            );
+            convergence::order_case(&study, spec.order).assert();
+        }
+    });
 }
 
 /// An adaptive integrator's error follows its tolerance with the declared
 /// exponent; a fixed-step one ignores it (same error, to the bit, for
 /// every tolerance).
-#[apply(every_integrator)]
-fn error_follows_the_tolerance_only_if_adaptive(#[case] name: &str) {
-    let spec = integrators::find(name).unwrap();
-    let tolerances = [1e-4, 1e-5, 1e-6, 1e-7];
-    let errors = convergence::tolerance_study(spec, &tolerances);
-    let Some(p) = spec.tolerance_exponent else {
-        assert!(errors[0] > 0.0 && errors[0].is_finite(), "{name}: {errors:?}");
+#[test]
+fn error_follows_the_tolerance_only_if_adaptive() {
+    for_every(|spec| {
+        let name = spec.name;
+        let tolerances = [1e-4, 1e-5, 1e-6, 1e-7];
+        let errors = convergence::tolerance_study(spec, &tolerances);
+        let Some(p) = spec.tolerance_exponent else {
+            assert!(errors[0] > 0.0 && errors[0].is_finite(), "{name}: {errors:?}");
+            assert!(
+                errors.iter().all(|e| e.to_bits() == errors[0].to_bits()),
+                "{name} depends on the tolerance: {errors:?}"
+            );
+            return;
+        };
+        for (e, tol) in errors.iter().zip(tolerances) {
+            assert!(*e <= 10.0 * tol.powf(p), "{name}: error {e:e} at tolerance {tol:e}");
+        }
+        let slope = convergence::tolerance_slope(&tolerances, &errors);
         assert!(
-            errors.iter().all(|e| e.to_bits() == errors[0].to_bits()),
-            "{name} depends on the tolerance: {errors:?}"
+            (slope - p).abs() <= 0.4 * p,
+            "{name}: error ~ tol^{slope:.2}, declared tol^{p} (errors {errors:?})"
         );
-        return;
-    };
-    for (e, tol) in errors.iter().zip(tolerances) {
-        assert!(*e <= 10.0 * tol.powf(p), "{name}: error {e:e} at tolerance {tol:e}");
-    }
-    let slope = convergence::tolerance_slope(&tolerances, &errors);
-    assert!(
-        (slope - p).abs() <= 0.4 * p,
-        "{name}: error ~ tol^{slope:.2}, declared tol^{p} (errors {errors:?})"
-    );
+    });
 }
 
-#[apply(every_integrator)]
-fn elastic_energy_is_monotone(#[case] name: &str) {
-    let p = no_gravity();
-    let a = 1e-3;
-    let pos: Vec<[f64; 3]> = (0..8)
-        .map(|k| {
-            [
-                1.9 * a * (k % 2) as f64,
-                1.9 * a * ((k / 2) % 2) as f64,
-                1.9 * a * (k / 4) as f64,
-            ]
-        })
-        .collect();
-    let radius: Vec<f64> = (0..8).map(|k| a * (0.95 + 0.015 * k as f64)).collect();
-    let (mut sys, mut y) = system(p, Plane::ThreeD, false, MobilityKind::Rpy, &pos, &radius);
-    let e0 = energy(&mut sys, &y);
-    let tau = p.contact_time(a);
-    let mut integ = integrator(name, 0.1 * tau, 1e-6);
-    let mut last = e0;
-    integrate(&mut sys, &mut y, integ.as_mut(), 50.0 * tau, |sys, y| {
-        let e = energy(sys, y);
-        assert!(e <= last, "{name}: energy rose from {last:e} to {e:e}");
-        last = e;
+#[test]
+fn elastic_energy_is_monotone() {
+    for_every(|spec| {
+        let name = spec.name;
+        let p = no_gravity();
+        let a = 1e-3;
+        let pos: Vec<[f64; 3]> = (0..8)
+            .map(|k| {
+                [
+                    1.9 * a * (k % 2) as f64,
+                    1.9 * a * ((k / 2) % 2) as f64,
+                    1.9 * a * (k / 4) as f64,
+                ]
+            })
+            .collect();
+        let radius: Vec<f64> = (0..8).map(|k| a * (0.95 + 0.015 * k as f64)).collect();
+        let (mut sys, mut y) = system(p, Plane::ThreeD, false, MobilityKind::Rpy, &pos, &radius);
+        let e0 = energy(&mut sys, &y);
+        let tau = p.contact_time(a);
+        let mut integ = integrator(name, 0.1 * tau, 1e-6);
+        let mut last = e0;
+        integrate(&mut sys, &mut y, integ.as_mut(), 50.0 * tau, |sys, y| {
+            let e = energy(sys, y);
+            assert!(e <= last, "{name}: energy rose from {last:e} to {e:e}");
+            last = e;
+        });
+        assert!(last < 1e-3 * e0, "{name}: E/E0 = {:e}", last / e0);
     });
-    assert!(last < 1e-3 * e0, "{name}: E/E0 = {:e}", last / e0);
 }
 
 /// A small avalanche with gravity, contacts and RPY: 200 spheres, so the
@@ -125,36 +162,42 @@ fn run_to_end(scene: &Scene) -> (Vec<f64>, nadare::integrators::Stats) {
     (sim.coords, stats)
 }
 
-#[apply(every_integrator)]
-fn two_runs_are_identical(#[case] name: &str) {
-    let scene = avalanche(name);
-    let (a, sa) = run_to_end(&scene);
-    let (b, sb) = run_to_end(&scene);
-    assert!(sa.steps >= 3, "{name}: {sa:?}");
-    assert_eq!(sa, sb);
-    assert!(
-        a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
-        "{name}: runs differ"
-    );
+#[test]
+fn two_runs_are_identical() {
+    for_every(|spec| {
+        let name = spec.name;
+        let scene = avalanche(name);
+        let (a, sa) = run_to_end(&scene);
+        let (b, sb) = run_to_end(&scene);
+        assert!(sa.steps >= 3, "{name}: {sa:?}");
+        assert_eq!(sa, sb);
+        assert!(
+            a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
+            "{name}: runs differ"
+        );
+    });
 }
 
-#[apply(every_integrator)]
-fn one_and_two_threads_are_identical(#[case] name: &str) {
-    let scene = avalanche(name);
-    let on = |threads| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| run_to_end(&scene))
-    };
-    let (a, sa) = on(1);
-    let (b, sb) = on(2);
-    assert_eq!(sa, sb);
-    assert!(
-        a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
-        "{name}: 1 and 2 threads differ"
-    );
+#[test]
+fn one_and_two_threads_are_identical() {
+    for_every(|spec| {
+        let name = spec.name;
+        let scene = avalanche(name);
+        let on = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| run_to_end(&scene))
+        };
+        let (a, sa) = on(1);
+        let (b, sb) = on(2);
+        assert_eq!(sa, sb);
+        assert!(
+            a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
+            "{name}: 1 and 2 threads differ"
+        );
+    });
 }
 
 /// The closed-form problems above have no pair hydrodynamics, so `mts`
@@ -186,4 +229,138 @@ fn mts_outer_step_converges_at_first_order_with_hydrodynamics() {
     let order = (errors[1] / errors[2]).log2();
     assert!(errors[0] > 1e-3, "the frozen far field should matter: {errors:?}");
     assert!((order - 1.0).abs() < 0.1, "order {order:.3}, errors {errors:?}");
+}
+
+/// The pressed piles: spheres resting on the slope and on each other under
+/// hydrodynamic interaction, where the weight of the pile against the
+/// slope's reaction, coupled through the mobility, is the stiff mode.
+/// `(name, plane, mobility)`; each is a loose pile (random placement
+/// without contact) that settles onto the slope and slides, run for
+/// PILE_FLOW_TIMES flow times a/U0.
+const PILES: [(&str, Plane, MobilityKind); 4] = [
+    ("side, rpy", Plane::Side, MobilityKind::Rpy),
+    ("side, rpy-wall", Plane::Side, MobilityKind::RpyWall),
+    ("3d, rpy", Plane::ThreeD, MobilityKind::Rpy),
+    ("3d, rpy-wall", Plane::ThreeD, MobilityKind::RpyWall),
+];
+const PILE_FLOW_TIMES: f64 = 2.0;
+/// The large spheres of the paper (s = 5): the stiffness ratio is small
+/// enough that explicit methods reach the end in seconds.
+const PILE_RADIUS: f64 = 5e-3;
+
+fn pile(plane: Plane) -> (Vec<[f64; 3]>, Vec<f64>) {
+    use nadare::scenes::starters;
+    let a = PILE_RADIUS;
+    match plane {
+        // 80 spheres in a right triangle of 40 radii resting on the slope
+        // (area fraction 0.31).
+        Plane::Side => starters::triangle(80, a, 0.05, 40.0 * a, 40.0 * a, 2).unwrap(),
+        // 80 spheres in a ball of 7 radii resting on the slope.
+        _ => {
+            let (pos, r) = starters::ball(80, a, 0.05, 7.0 * a, [0.0, 0.0, 7.0 * a], 2).unwrap();
+            (pos, r)
+        }
+    }
+}
+
+/// Centroid and front (mean y of the 4 most downslope spheres) of packed
+/// coordinates, in radii.
+fn pile_marks(plane: Plane, y: &[f64], n: usize) -> [f64; 4] {
+    let pos: Vec<[f64; 3]> = (0..n).map(|i| nadare::state::expand(plane, y, n, i)).collect();
+    let (c, _) = nadare::analysis::centroid_and_front(&pos);
+    let front = nadare::analysis::front_mean(&pos, 4.0 / n as f64);
+    [
+        c[0] / PILE_RADIUS,
+        c[1] / PILE_RADIUS,
+        c[2] / PILE_RADIUS,
+        front / PILE_RADIUS,
+    ]
+}
+
+/// The run of an integrator on a pile, marked every tenth of the span.
+fn pile_run(name: &str, dt: f64, tolerance: f64, plane: Plane, kind: MobilityKind) -> Vec<[f64; 4]> {
+    let p = nadare::physics::Physics::default();
+    let (pos, radius) = pile(plane);
+    let (mut sys, mut y) = system(p, plane, true, kind, &pos, &radius);
+    let span = PILE_FLOW_TIMES * PILE_RADIUS / p.stokes_speed(plane, PILE_RADIUS);
+    let mut integ = integrator(name, dt, tolerance);
+    let mut marks = vec![pile_marks(plane, &y, radius.len())];
+    for k in 1..=10 {
+        integrate(&mut sys, &mut y, integ.as_mut(), span / 10.0, |_, _| {});
+        marks.push(pile_marks(plane, &y, radius.len()));
+        let _ = k;
+    }
+    marks
+}
+
+/// Largest deviation of a run's marks from the reference's, in radii: the
+/// centroid's distance and the front's.
+fn pile_error(got: &[[f64; 4]], reference: &[[f64; 4]]) -> f64 {
+    got.iter()
+        .zip(reference)
+        .map(|(g, r)| {
+            let c = ((g[0] - r[0]).powi(2) + (g[1] - r[1]).powi(2) + (g[2] - r[2]).powi(2)).sqrt();
+            c.max((g[3] - r[3]).abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+/// How far an integrator may leave the reference on a pressed pile over
+/// PILE_FLOW_TIMES, in radii (the piles travel 6 to 22 radii). Measured at
+/// the SUITE settings: 0.07 for euler and heun, 0.01-0.03 for adaptive and
+/// rosenbrock, 0.04-0.06 for implicit; unfit: mts 0.36-0.85, imex 0.03-0.15.
+const PILE_BOUND: f64 = 0.1;
+
+/// Every integrator fit for pressed piles follows `adaptive` at 1e-6 radii
+/// on every pile at its SUITE settings; an unfit one is refused by the scene
+/// reader with a message naming a fit one, and, run past the refusal, leaves
+/// the reference on at least one pile (so that the refusal is earned).
+#[test]
+fn pressed_piles_follow_the_reference_or_are_refused() {
+    let p = nadare::physics::Physics::default();
+    let tau = p.contact_time(PILE_RADIUS);
+    let references: Vec<Vec<[f64; 4]>> = PILES
+        .iter()
+        .map(|&(_, plane, kind)| pile_run("adaptive", tau, 1e-6, plane, kind))
+        .collect();
+    for_every(|spec| {
+        let &(_, step, tolerance) = SUITE.iter().find(|s| s.0 == spec.name).expect("in SUITE");
+        let errors: Vec<f64> = PILES
+            .iter()
+            .zip(&references)
+            .map(|(&(_, plane, kind), reference)| {
+                let dt = match step {
+                    Step::ContactTimes(k) => k * tau,
+                    Step::FlowTimes(k) => k * PILE_RADIUS / p.stokes_speed(plane, PILE_RADIUS),
+                };
+                let run = std::panic::catch_unwind(|| pile_run(spec.name, dt, tolerance, plane, kind));
+                run.map_or(f64::INFINITY, |got| pile_error(&got, reference))
+            })
+            .collect();
+        if spec.pressed_piles {
+            for ((what, _, _), e) in PILES.iter().zip(&errors) {
+                assert!(*e <= PILE_BOUND, "{what}: {e:.4} radii from the reference");
+            }
+            return;
+        }
+        let worst = errors.iter().cloned().fold(0.0, f64::max);
+        assert!(
+            worst > PILE_BOUND,
+            "declared unfit for pressed piles, yet within {worst:.4} radii of the reference on all: {errors:?}"
+        );
+        let text = format!("[scene]\nplane = \"side\"\n[initial]\nkind = \"triangle\"\ncount = 50\ntriangle_base = 0.05\ntriangle_height = 0.05\n[integrator]\nkind = \"{}\"\n", spec.name);
+        let refused = Scene::from_toml(&text, Path::new("pile.toml"), Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            refused.contains("integrator.kind") && refused.contains("unfit") && refused.contains("`implicit`"),
+            "{refused}"
+        );
+        // Without hydrodynamic interaction there is nothing to refuse.
+        let drag = text.replace(
+            "[integrator]",
+            "[hydrodynamics]\nmobility = \"stokes-drag\"\n[integrator]",
+        );
+        Scene::from_toml(&drag, Path::new("pile.toml"), Path::new(".")).unwrap();
+    });
 }

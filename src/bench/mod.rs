@@ -153,6 +153,9 @@ pub fn sweep() -> Vec<(&'static str, Option<f64>, Option<f64>)> {
     for (dt, tol) in [(1e-4, 3e-1), (1e-4, 1e-1), (5e-5, 1e-1), (2e-5, 3e-2), (1e-5, 1e-2)] {
         v.push(("mts", Some(dt), Some(tol)));
     }
+    for tol in [3e-1, 1e-1, 3e-2, 1e-2] {
+        v.push(("implicit", Some(1e-6), Some(tol)));
+    }
     v
 }
 

@@ -76,9 +76,20 @@ impl ForceField {
         }
     }
 
-    /// The contacts found by the last call to `evaluate`.
+    /// The contacts found by the last call to `evaluate` (or
+    /// `max_overlap`).
     pub fn pairs(&self) -> &[Pair] {
         &self.pairs
+    }
+
+    /// Buoyant gravity on every sphere, packed like the coordinates.
+    pub fn gravity(&self) -> &[f64] {
+        &self.gravity
+    }
+
+    /// The storage slot of the height above the slope, if the scene has one.
+    pub fn wall_slot(&self) -> Option<usize> {
+        self.wall_slot
     }
 
     /// An upper bound on the spectral radius of D K, the contact springs'

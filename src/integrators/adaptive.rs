@@ -13,6 +13,7 @@ pub const SPEC: Spec = Spec {
     summary: "Bogacki-Shampine 3(2), error per step in sphere radii, PI step control",
     order: 3,
     tolerance_exponent: Some(1.0),
+    pressed_piles: true,
     build: |s: &Settings| Box::new(Adaptive::new(s)),
 };
 

@@ -8,6 +8,7 @@ pub const SPEC: Spec = Spec {
     summary: "forward Euler, fixed step dt, first order",
     order: 1,
     tolerance_exponent: None,
+    pressed_piles: true,
     build: |s| {
         Box::new(Euler {
             dt: s.dt,

@@ -8,6 +8,7 @@ pub const SPEC: Spec = Spec {
     summary: "Heun (explicit trapezoid), fixed step dt, second order",
     order: 2,
     tolerance_exponent: None,
+    pressed_piles: true,
     build: |s: &Settings| {
         Box::new(Heun {
             dt: s.dt,

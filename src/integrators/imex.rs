@@ -29,6 +29,7 @@ pub const SPEC: Spec = Spec {
     summary: "IMEX Euler, contact springs implicit (Newton + CG), hydrodynamics explicit, fixed step dt, first order",
     order: 1,
     tolerance_exponent: None,
+    pressed_piles: false,
     build: |s: &Settings| Box::new(Imex::new(s)),
 };
 

@@ -2,10 +2,10 @@
 //!
 //! Adding one: write a file beside this one with a type implementing
 //! [`Integrator`] and a `pub const SPEC: Spec`, then add the spec to
-//! [`REGISTRY`] and one `#[case]` line to `tests/conformance.rs`. The command
-//! line only offers what is in the registry, and the conformance suite fails
-//! for any registered integrator it does not cover, so nothing reaches `run`
-//! without passing the suite.
+//! [`REGISTRY`] and one line to `SUITE` in `tests/conformance.rs`. The
+//! command line only offers what is in the registry, and the conformance
+//! suite iterates the registry and fails for any integrator without its
+//! line, so nothing reaches `run` without passing the suite.
 
 pub mod adaptive;
 pub mod chebyshev;
@@ -13,7 +13,9 @@ pub mod control;
 pub mod euler;
 pub mod heun;
 pub mod imex;
+pub mod implicit;
 pub mod mts;
+pub mod qp;
 pub mod rosenbrock;
 
 use crate::error::{Error, Result};
@@ -66,6 +68,62 @@ pub trait Problem {
     fn near_stiffness(&mut self, _y: &[f64]) -> Option<f64> {
         None
     }
+    /// The problem as spheres touching through linear springs under a
+    /// mobility, for contact-implicit steps; `None` if it is not one.
+    fn contacts(&mut self) -> Option<&mut dyn Contacts> {
+        None
+    }
+}
+
+/// One contact a contact-implicit step constrains: spheres `i` and `j`, or
+/// sphere `i` and the slope (`j = None`); the unit normal from `j` to `i`
+/// (the slope's +z) in packed coordinates (first `dims` entries), and the
+/// gap |r_ij| - a_i - a_j (or z_i - a_i), negative when they overlap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    pub i: u32,
+    pub j: Option<u32>,
+    pub normal: [f64; 3],
+    pub gap: f64,
+}
+
+impl Contact {
+    /// A key that orders contacts and matches them between steps.
+    pub fn key(&self) -> (u32, u32) {
+        (self.i, self.j.unwrap_or(u32::MAX))
+    }
+}
+
+/// Spheres with linear contact springs of one stiffness k, moved by a
+/// mobility M(y): v = M(y) (F_ext + F_contact(y)).
+pub trait Contacts {
+    /// Spheres, and packed coordinates per sphere.
+    fn shape(&self) -> (usize, usize);
+    /// The springs' compliance 1 / k (m/N).
+    fn compliance(&self) -> f64;
+    /// Fixes the configuration `y` for [`Contacts::mobility`] and
+    /// [`Contacts::diagonal`] (their near pairs are found here).
+    fn prepare(&mut self, y: &[f64]);
+    /// The forces that are not contacts (buoyant gravity), packed.
+    fn external_force(&self, f: &mut [f64]);
+    /// v = M(y) f at the prepared configuration.
+    fn mobility(&mut self, f: &[f64], v: &mut [f64]);
+    /// The contacts of the prepared configuration whose gap is below
+    /// `skin` plus `h` times the relative speed of their spheres under
+    /// velocity `u` (so that a step of `h` at `u` cannot close a gap it
+    /// did not see), in one fixed order.
+    fn candidates(&mut self, u: &[f64], h: f64, skin: f64, out: &mut Vec<Contact>);
+    /// n^T (M_ii + M_jj - M_ij - M_ji) n for each contact at the prepared
+    /// configuration (the diagonal of J M J^T), with the spheres' free-space
+    /// self mobility.
+    fn diagonal(&mut self, contacts: &[Contact], out: &mut Vec<f64>);
+    /// The gaps of `contacts` at `y`.
+    fn gaps(&self, y: &[f64], contacts: &[Contact], out: &mut Vec<f64>);
+    /// The deepest overlap at `y`, in radii of the smaller sphere, of the
+    /// pairs that are not among `contacts`.
+    fn missed(&mut self, y: &[f64], contacts: &[Contact]) -> f64;
+    /// The smallest radius.
+    fn length_scale(&self) -> f64;
 }
 
 /// Internal state a checkpoint keeps, so that a resumed run continues bit
@@ -131,6 +189,11 @@ pub struct Spec {
     /// for a first-order method controlling its error per step (steps ~
     /// tolerance^1/2, each adding its error).
     pub tolerance_exponent: Option<f64>,
+    /// Whether it follows spheres pressed onto the slope under hydrodynamic
+    /// interaction (the pressed-pile cases of the conformance suite hold it
+    /// to a reference there). Scenes with the slope and pair hydrodynamics
+    /// refuse an integrator that does not, naming one that does.
+    pub pressed_piles: bool,
     pub build: fn(&Settings) -> Box<dyn Integrator>,
 }
 
@@ -155,6 +218,7 @@ pub static REGISTRY: &[Spec] = &[
     rosenbrock::SPEC,
     imex::SPEC,
     mts::SPEC,
+    implicit::SPEC,
 ];
 
 /// Looks an integrator up by name; the error lists the valid names.

@@ -24,6 +24,7 @@ pub const SPEC: Spec = Spec {
     summary: "multiple time stepping: far field frozen for dt, adaptive Runge-Kutta-Chebyshev inner steps, first order",
     order: 1,
     tolerance_exponent: Some(0.5),
+    pressed_piles: false,
     build: |s: &Settings| Box::new(Mts::new(s)),
 };
 

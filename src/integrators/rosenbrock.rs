@@ -24,6 +24,7 @@ pub const SPEC: Spec = Spec {
     summary: "Rosenbrock-W ROS2, contact springs linearly implicit, error in sphere radii, PI step control",
     order: 2,
     tolerance_exponent: Some(1.0),
+    pressed_piles: true,
     build: |s: &Settings| Box::new(Rosenbrock::new(s)),
 };
 

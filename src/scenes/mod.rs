@@ -467,6 +467,22 @@ impl Scene {
         }
         let integrator =
             integrators::find(&c.integrator.kind).map_err(|e| v.invalid("integrator.kind", e.to_string()))?;
+        if wall && mobility != MobilityKind::StokesDrag && !integrator.pressed_piles {
+            let fit: Vec<&str> = integrators::REGISTRY
+                .iter()
+                .filter(|s| s.pressed_piles)
+                .map(|s| s.name)
+                .collect();
+            return Err(v.invalid(
+                "integrator.kind",
+                format!(
+                    "`{}` is unfit for spheres pressed onto the slope with hydrodynamic interaction (mobility `{}`): its explicit hydrodynamic share of the contact forces gives wrong motion there without failing; use `implicit` (fast) or another of {}",
+                    integrator.name,
+                    mobility.name(),
+                    fit.join(", ")
+                ),
+            ));
+        }
         if let Some(dt) = c.integrator.dt {
             v.positive("integrator.dt", dt)?;
         }

@@ -1,0 +1,240 @@
+//! The convex quadratic programme of a contact-implicit step:
+//!
+//! ```text
+//! minimise 1/2 l^T A l + q^T l  over  l >= 0,
+//! ```
+//!
+//! A symmetric positive semi-definite and known only through its product.
+//! Its optimality conditions are the contact law: l >= 0, w = A l + q >= 0,
+//! l w = 0 (a contact pushes only while it closes, w its gap after the
+//! step plus its spring's give).
+//!
+//! MPRGP, modified proportioning with reduced gradient projections
+//! (Dostal & Schoberl, Comput. Optim. Appl. 30, 2005): conjugate gradients
+//! on the free contacts while the free part of the gradient dominates,
+//! proportioning steps that free contacts held at zero when it does not,
+//! and projected expansion steps when a conjugate step would leave the
+//! feasible set. It converges at the rate of conjugate gradients on the
+//! active set, where projected gradient methods converge at the rate of
+//! steepest descent. It runs in the variables scaled by the diagonal d of A
+//! (a diagonal scaling keeps the bound a bound), one product per iteration
+//! and one more per expansion.
+
+/// How a solve ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome {
+    /// Products of A taken.
+    pub iterations: usize,
+    /// max_a |min(l_a d_a, w_a)|: how far the contact law is from holding,
+    /// in the units of w (a gap).
+    pub residual: f64,
+    pub converged: bool,
+}
+
+/// The proportioning threshold Gamma: a proportioning step is taken when
+/// the chopped gradient exceeds Gamma times the reduced free gradient.
+const GAMMA: f64 = 1.0;
+
+/// Solves from the warm start `l` (made feasible), stopping when the
+/// residual is at most `tol` or after `max_iter` products. `apply(x, out)`
+/// writes A x.
+pub fn solve(
+    apply: &mut dyn FnMut(&[f64], &mut [f64]),
+    q: &[f64],
+    d: &[f64],
+    l: &mut [f64],
+    tol: f64,
+    max_iter: usize,
+) -> Outcome {
+    let m = q.len();
+    let s: Vec<f64> = d.iter().map(|d| d.sqrt()).collect();
+    // Scaled: x = s l, A~ = S^-1 A S^-1, q~ = q / s; gradient g = w / s.
+    let mut x: Vec<f64> = l.iter().zip(&s).map(|(l, s)| l.max(0.0) * s).collect();
+    let (mut ws, mut out) = (vec![0.0; m], vec![0.0; m]);
+    let mut products = 0;
+    let mut scaled = |v: &[f64], av: &mut [f64], products: &mut usize| {
+        for k in 0..m {
+            ws[k] = v[k] / s[k];
+        }
+        apply(&ws, &mut out);
+        for k in 0..m {
+            av[k] = out[k] / s[k];
+        }
+        *products += 1;
+    };
+    let mut g = vec![0.0; m];
+    scaled(&x, &mut g, &mut products);
+    for k in 0..m {
+        g[k] += q[k] / s[k];
+    }
+    let residual = |x: &[f64], g: &[f64]| {
+        x.iter()
+            .zip(g)
+            .zip(&s)
+            .map(|((x, g), s)| (x * s).min(g * s).abs())
+            .fold(0.0, f64::max)
+    };
+    let objective = |x: &[f64], g: &[f64]| -> f64 {
+        x.iter()
+            .zip(g)
+            .zip(q)
+            .zip(&s)
+            .map(|(((x, g), q), s)| 0.5 * x * (g + q / s))
+            .sum()
+    };
+    let free = |x: &[f64], g: &[f64], out: &mut [f64]| {
+        for k in 0..m {
+            out[k] = if x[k] > 0.0 { g[k] } else { 0.0 };
+        }
+    };
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
+    // The expansion step length: at most 2 / |A~|; A~ has a unit diagonal,
+    // so |A~| >= 1. Halved whenever an expansion would raise the objective.
+    let mut alpha = 1.0;
+    let (mut phi, mut beta, mut p, mut ap, mut trial) =
+        (vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+    free(&x, &g, &mut p);
+    loop {
+        let r = residual(&x, &g);
+        if r <= tol || products >= max_iter || !r.is_finite() {
+            for k in 0..m {
+                l[k] = x[k] / s[k];
+            }
+            return Outcome {
+                iterations: products,
+                residual: r,
+                converged: r <= tol,
+            };
+        }
+        free(&x, &g, &mut phi);
+        for k in 0..m {
+            beta[k] = if x[k] > 0.0 { 0.0 } else { g[k].min(0.0) };
+        }
+        let reduced: f64 = (0..m)
+            .filter(|&k| x[k] > 0.0)
+            .map(|k| (x[k] / alpha).min(g[k]) * g[k])
+            .sum();
+        if dot(&beta, &beta) <= GAMMA * GAMMA * reduced {
+            // Proportional: a conjugate gradient step on the free set.
+            scaled(&p, &mut ap, &mut products);
+            let pap = dot(&p, &ap);
+            if pap <= 0.0 {
+                free(&x, &g, &mut p);
+                continue;
+            }
+            let a_cg = dot(&g, &p) / pap;
+            let a_f = (0..m)
+                .filter(|&k| p[k] > 0.0)
+                .map(|k| x[k] / p[k])
+                .fold(f64::INFINITY, f64::min);
+            if a_cg <= a_f {
+                for k in 0..m {
+                    x[k] -= a_cg * p[k];
+                    g[k] -= a_cg * ap[k];
+                }
+                free(&x, &g, &mut phi);
+                let gamma = dot(&phi, &ap) / pap;
+                for k in 0..m {
+                    p[k] = phi[k] - gamma * p[k];
+                }
+            } else {
+                // Expansion: to the boundary, then a projected step of the
+                // free gradient; shorter while it would not descend.
+                for k in 0..m {
+                    x[k] = (x[k] - a_f * p[k]).max(0.0);
+                    g[k] -= a_f * ap[k];
+                }
+                free(&x, &g, &mut phi);
+                let before = objective(&x, &g);
+                loop {
+                    for k in 0..m {
+                        trial[k] = (x[k] - alpha * phi[k]).max(0.0);
+                    }
+                    scaled(&trial, &mut ap, &mut products);
+                    for k in 0..m {
+                        ap[k] += q[k] / s[k];
+                    }
+                    if objective(&trial, &ap) <= before || alpha < 1e-12 || products >= max_iter {
+                        break;
+                    }
+                    alpha *= 0.5;
+                }
+                x.copy_from_slice(&trial);
+                g.copy_from_slice(&ap);
+                free(&x, &g, &mut p);
+            }
+        } else {
+            // Proportioning: free the contacts held at zero that want to
+            // push, along the chopped gradient.
+            scaled(&beta, &mut ap, &mut products);
+            let bab = dot(&beta, &ap);
+            let a_cg = if bab > 0.0 { dot(&g, &beta) / bab } else { alpha };
+            for k in 0..m {
+                x[k] = (x[k] - a_cg * beta[k]).max(0.0);
+                g[k] -= a_cg * ap[k];
+            }
+            free(&x, &g, &mut p);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 3 x 3 problem whose solution has one active bound: the contact
+    /// law holds at the solution to the tolerance.
+    #[test]
+    fn solves_a_small_problem_with_an_active_bound() {
+        let a = [[4.0, 1.0, 0.5], [1.0, 3.0, 0.2], [0.5, 0.2, 2.0]];
+        let mut apply = |x: &[f64], out: &mut [f64]| {
+            for i in 0..3 {
+                out[i] = (0..3).map(|j| a[i][j] * x[j]).sum();
+            }
+        };
+        // Unconstrained minimum of the first two at l = A^-1 (-q); the
+        // third is pushed to its bound by a positive q.
+        let q = [-5.0, -4.0, 3.0];
+        let d = [4.0, 3.0, 2.0];
+        let mut l = [0.0; 3];
+        let out = solve(&mut apply, &q, &d, &mut l, 1e-12, 200);
+        assert!(out.converged, "{out:?}");
+        // The 2 x 2 system 4 l0 + l1 = 5, l0 + 3 l1 = 4.
+        assert!(
+            (l[0] - 1.0).abs() < 1e-10 && (l[1] - 1.0).abs() < 1e-10 && l[2] == 0.0,
+            "{l:?}"
+        );
+    }
+
+    /// A badly scaled chain (the contacts of a pressed column, light ones
+    /// at the top and heavy ones at the bottom): A = S^1/2 T S^1/2 with T
+    /// tridiagonal (2, -0.9) and S spanning five decades. Scaled by its
+    /// diagonal the problem is T's (condition number 19) and converges in
+    /// a few hundred products; unscaled (condition number ~2e6) it takes
+    /// many more.
+    #[test]
+    fn a_badly_scaled_chain() {
+        let n = 50;
+        let s: Vec<f64> = (0..n).map(|k| 10f64.powf(k as f64 / 10.0)).collect();
+        let mut apply = |x: &[f64], out: &mut [f64]| {
+            for i in 0..n {
+                let mut v = 2.0 * s[i] * x[i];
+                if i > 0 {
+                    v -= 0.9 * (s[i] * s[i - 1]).sqrt() * x[i - 1];
+                }
+                if i + 1 < n {
+                    v -= 0.9 * (s[i] * s[i + 1]).sqrt() * x[i + 1];
+                }
+                out[i] = v;
+            }
+        };
+        let q: Vec<f64> = (0..n).map(|k| -s[k]).collect();
+        let d: Vec<f64> = (0..n).map(|k| 2.0 * s[k]).collect();
+        let mut l = vec![0.0; n];
+        let out = solve(&mut apply, &q, &d, &mut l, 1e-9, 5000);
+        assert!(out.converged && out.iterations < 400, "{out:?}");
+        let mut raw = vec![0.0; n];
+        let unscaled = solve(&mut apply, &q, &vec![1.0; n], &mut raw, 1e-9, 5000);
+        assert!(unscaled.iterations > 3 * out.iterations, "{unscaled:?}");
+    }
+}
