@@ -44,7 +44,8 @@ impl Simulation {
                 scene.mobility,
                 scene.initial.radius.clone(),
             )
-            .with_overlap_limit(scene.max_overlap),
+            .with_overlap_limit(scene.max_overlap)
+            .with_rigid(scene.rigid),
             coords: scene.initial.coords.clone(),
             time: 0.0,
             last_dt: 0.0,

@@ -34,6 +34,10 @@ pub struct System {
     step_pairs: Vec<Pair>,
     step_cells: CellList,
     step_found: Vec<Pair>,
+    /// Hard spheres: no springs; the contact forces are those the last
+    /// contact-implicit step found, which the output then reports.
+    rigid: bool,
+    contact_force: Vec<f64>,
 }
 
 /// Default for [`System::with_overlap_limit`].
@@ -60,7 +64,16 @@ impl System {
             step_pairs: Vec::new(),
             step_cells: CellList::default(),
             step_found: Vec::new(),
+            rigid: false,
+            contact_force: Vec::new(),
         }
+    }
+
+    /// Hard spheres instead of springs (`contact.rigid`): only a
+    /// contact-implicit integrator can drive such a system.
+    pub fn with_rigid(mut self, rigid: bool) -> Self {
+        self.rigid = rigid;
+        self
     }
 
     /// States with an overlap beyond `limit` radii are refused by the
@@ -101,9 +114,16 @@ impl System {
     }
 
     /// Forces and velocities at `coords` (for output): does not count as
-    /// an integrator's evaluation.
+    /// an integrator's evaluation. Hard spheres report the contact forces
+    /// of the last step (none before the first).
     pub fn evaluate(&mut self, coords: &[f64], f: &mut [f64], v: &mut [f64]) -> ContactStats {
         let stats = self.forces.evaluate(&self.radius, coords, f);
+        if self.rigid {
+            f.copy_from_slice(self.forces.gravity());
+            for (f, c) in f.iter_mut().zip(&self.contact_force) {
+                *f += c;
+            }
+        }
         self.mobility
             .apply_with_pairs(self.plane.dims(), &self.radius, coords, f, self.forces.pairs(), v);
         stats
@@ -233,7 +253,18 @@ impl Contacts for System {
     }
 
     fn compliance(&self) -> f64 {
-        1.0 / self.physics.stiffness
+        if self.rigid {
+            0.0
+        } else {
+            1.0 / self.physics.stiffness
+        }
+    }
+
+    fn record(&mut self, contact_force: &[f64]) {
+        if self.rigid {
+            self.contact_force.clear();
+            self.contact_force.extend_from_slice(contact_force);
+        }
     }
 
     fn prepare(&mut self, y: &[f64]) {
@@ -331,6 +362,11 @@ impl Contacts for System {
                 }
             });
         }
+    }
+
+    fn self_mobility(&self, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(self.drag.iter().map(|d| 1.0 / d));
     }
 
     fn gaps(&self, y: &[f64], contacts: &[Contact], out: &mut Vec<f64>) {

@@ -125,6 +125,21 @@ fn bad_input_gets_a_clear_error() {
             &["contact.alpha", "not both"],
         ),
         ("[contact]\nalpha = -1.0\n", None, &["contact.alpha", "positive"]),
+        (
+            "[contact]\nrigid = true\nalpha = 1e-4\n[integrator]\nkind = \"implicit\"\n",
+            None,
+            &["contact.rigid", "not both"],
+        ),
+        (
+            "[contact]\nrigid = true\n",
+            None,
+            &["contact.rigid", "\"implicit\"", "\"adaptive\""],
+        ),
+        (
+            "[scene]\nplane = \"side\"\n[initial]\nkind = \"triangle\"\ncount = 50\n[integrator]\nkind = \"mts\"\n",
+            None,
+            &["integrator.kind", "unfit", "`implicit`"],
+        ),
         ("[gravity]\nslope_deg = 90.0\n", None, &["gravity.slope_deg", "[0, 90)"]),
         ("[fluid]\nviscosity = nan\n", None, &["fluid.viscosity", "finite"]),
         ("[run]\nt_end = -1.0\n", None, &["run.t_end"]),

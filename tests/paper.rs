@@ -130,3 +130,49 @@ fn reduced_units_convert_to_si() {
     let reach = scene.initial.coords.iter().map(|c| c.abs()).fold(0.0, f64::max);
     assert!(reach <= 30.0 * a && reach > 25.0 * a, "the disk is 30 radii: {reach}");
 }
+
+/// Hard spheres are the spring model's limit as alpha = F_g / (k a) falls:
+/// an 80-sphere pile settling onto the slope and sliding (side view, RPY,
+/// `implicit`, 2 flow times) with alpha = 1e-2, 1e-3, 1e-4 comes closer to
+/// the same pile with `contact.rigid` by a factor of at least 4 per decade
+/// (measured: 0.073, 0.0078, 0.0014 radii: nearly in proportion to alpha),
+/// and the hard spheres never overlap beyond the solver's tolerance.
+#[test]
+fn the_spring_model_converges_to_hard_spheres_as_alpha_falls() {
+    use nadare::driver::Simulation;
+    let run = |contact: &str| {
+        let text = format!(
+            "[units]\nreduced = true\n[scene]\nplane = \"side\"\n[contact]\n{contact}\n[initial]\nkind = \"triangle\"\ncount = 80\nradius = 1e-3\nseed = 2\ntriangle_base = 40.0\ntriangle_height = 40.0\n[integrator]\nkind = \"implicit\"\ntolerance = 1e-2\n[run]\nt_end = 2.0\noutput_interval = 0.2\n"
+        );
+        let scene =
+            nadare::scenes::Scene::from_toml(&text, std::path::Path::new("pile"), std::path::Path::new(".")).unwrap();
+        let mut sim = Simulation::new(&scene);
+        let (n, a) = (scene.initial.len(), 1e-3);
+        let mut marks = vec![];
+        let mut overlap: f64 = 0.0;
+        for k in 1..=10 {
+            sim.advance_to(k as f64 * scene.output_interval).unwrap();
+            let obs = sim.observe();
+            overlap = overlap.max(obs.contacts.max_overlap_ratio);
+            let (c, _) = nadare::analysis::centroid_and_front(&obs.position);
+            let front = nadare::analysis::front_mean(&obs.position, 4.0 / n as f64);
+            marks.push([c[1] / a, c[2] / a, front / a]);
+        }
+        (marks, overlap)
+    };
+    let (hard, overlap) = run("rigid = true");
+    assert!(overlap < 1e-3, "hard spheres overlap by {overlap:e} radii");
+    let distance = |alpha: f64| {
+        let (soft, _) = run(&format!("alpha = {alpha:e}"));
+        soft.iter()
+            .zip(&hard)
+            .map(|(s, h)| s.iter().zip(h).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max))
+            .fold(0.0, f64::max)
+    };
+    let d: Vec<f64> = [1e-2, 1e-3, 1e-4].iter().map(|&alpha| distance(alpha)).collect();
+    assert!(d[0] > 0.05, "alpha = 1e-2 should differ from hard spheres: {d:?}");
+    assert!(
+        d[0] > 4.0 * d[1] && d[1] > 4.0 * d[2],
+        "no convergence to hard spheres: {d:?}"
+    );
+}

@@ -118,12 +118,42 @@ fn marked_run(scene: &Scene) -> (std::result::Result<Vec<Marks>, String>, f64, c
     (Ok(out), start.elapsed().as_secs_f64(), sim.stats())
 }
 
-/// The benchmark scene with another integrator and end time.
-fn variant(t_end: f64, kind: &str, dt: Option<f64>, tolerance: Option<f64>) -> Result<Scene> {
-    let base = Scene::preset("bench-circle-small")?;
+/// One run of a sweep: integrator, dt (or first trial step), tolerance.
+pub type Setting = (&'static str, Option<f64>, Option<f64>);
+
+/// A work-precision benchmark: its preset, end time and frames (in the
+/// preset's units: seconds, or flow times for a reduced scene), and the
+/// sweep of (integrator, dt, tolerance) from coarse to fine, dt in the same
+/// units.
+pub struct Benchmark {
+    pub preset: &'static str,
+    pub t_end: f64,
+    pub frames: usize,
+    pub sweep: fn() -> Vec<Setting>,
+}
+
+/// The benchmarks `nadare bench work-precision --scene` runs.
+pub const BENCHMARKS: [Benchmark; 2] = [
+    Benchmark {
+        preset: "bench-circle-small",
+        t_end: 1e-3,
+        frames: 10,
+        sweep: sweep_circle,
+    },
+    Benchmark {
+        preset: "bench-side",
+        t_end: 6.0,
+        frames: 12,
+        sweep: sweep_side,
+    },
+];
+
+/// The benchmark's scene with another integrator and end time.
+fn variant(b: &Benchmark, t_end: f64, kind: &str, dt: Option<f64>, tolerance: Option<f64>) -> Result<Scene> {
+    let base = Scene::preset(b.preset)?;
     let mut config = base.config.clone();
     config.run.t_end = t_end;
-    config.run.output_interval = Some(if t_end >= 1e-3 { 1e-4 } else { t_end / 10.0 });
+    config.run.output_interval = Some(t_end / b.frames as f64);
     config.integrator.kind = kind.into();
     config.integrator.dt = dt;
     if let Some(t) = tolerance {
@@ -132,8 +162,8 @@ fn variant(t_end: f64, kind: &str, dt: Option<f64>, tolerance: Option<f64>) -> R
     Scene::from_config(config, &base.source, &base.base)
 }
 
-/// The sweep: (integrator, dt, tolerance) from coarse to fine.
-pub fn sweep() -> Vec<(&'static str, Option<f64>, Option<f64>)> {
+/// The top-view sweep, in seconds.
+pub fn sweep_circle() -> Vec<Setting> {
     let mut v = vec![];
     for dt in [3e-7, 2.5e-7, 2e-7, 1e-7, 5e-8] {
         v.push(("euler", Some(dt), None));
@@ -159,19 +189,44 @@ pub fn sweep() -> Vec<(&'static str, Option<f64>, Option<f64>)> {
     v
 }
 
+/// The side-view sweep, in flow times (a contact time is 7.7e-5 of one
+/// for these spheres). `imex` and `mts` are listed to show their refusal.
+pub fn sweep_side() -> Vec<Setting> {
+    let tau = 7.7e-5;
+    let mut v = vec![];
+    for k in [3.0, 2.0, 1.0] {
+        v.push(("euler", Some(k * tau), None));
+    }
+    for k in [3.0, 2.0] {
+        v.push(("heun", Some(k * tau), None));
+    }
+    for tol in [1e-1, 1e-2, 1e-3] {
+        v.push(("adaptive", Some(tau), Some(tol)));
+    }
+    for tol in [1e-1, 1e-2] {
+        v.push(("rosenbrock", Some(tau), Some(tol)));
+    }
+    v.push(("imex", Some(10.0 * tau), None));
+    v.push(("mts", Some(0.01), Some(1e-2)));
+    for tol in [3e-1, 2e-1, 1e-1, 3e-2, 1e-2] {
+        v.push(("implicit", Some(tau), Some(tol)));
+    }
+    v
+}
+
 const REFERENCE_TOLERANCE: f64 = 1e-5;
 
 /// Reference marks for `t_end`: read from `benches/reference/` if there,
 /// else computed with `adaptive` at a tolerance of 1e-5 radii (explicit,
 /// its steps far below the stability limit) and written there.
-fn reference(t_end: f64, progress: &mut dyn FnMut(&str)) -> Result<Vec<Marks>> {
+fn reference(b: &Benchmark, t_end: f64, progress: &mut dyn FnMut(&str)) -> Result<Vec<Marks>> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/reference");
     let dir = if dir.is_dir() {
         dir
     } else {
         Path::new("benches/reference").to_path_buf()
     };
-    let path = dir.join(format!("bench-circle-small-{t_end:e}.csv"));
+    let path = dir.join(format!("{}-{t_end:e}.csv", b.preset));
     if let Ok(text) = std::fs::read_to_string(&path) {
         let rows: Option<Vec<Marks>> = text
             .lines()
@@ -194,12 +249,19 @@ fn reference(t_end: f64, progress: &mut dyn FnMut(&str)) -> Result<Vec<Marks>> {
         "computing the reference (adaptive, tolerance {REFERENCE_TOLERANCE}) into {}",
         path.display()
     ));
-    let scene = variant(t_end, "adaptive", Some(1e-8), Some(REFERENCE_TOLERANCE))?;
+    let base = Scene::preset(b.preset)?;
+    let first = 0.1 * base.physics.contact_time(base.config.initial.radius)
+        / if base.config.units.reduced {
+            base.flow_time()
+        } else {
+            1.0
+        };
+    let scene = variant(b, t_end, "adaptive", Some(first), Some(REFERENCE_TOLERANCE))?;
     let (marks, wall, stats) = marked_run(&scene);
     let marks = marks.map_err(Error::Runtime)?;
     let mut text = format!(
-        "# bench-circle-small reference: adaptive at tolerance {REFERENCE_TOLERANCE} radii, {} steps, {} rejected, {wall:.1} s wall\n# made by `nadare bench work-precision`\ntime,centroid_x,centroid_y,centroid_z,front\n",
-        stats.steps, stats.rejected
+        "# {} reference: adaptive at tolerance {REFERENCE_TOLERANCE} radii, {} steps, {} rejected, {wall:.1} s wall\n# made by `nadare bench work-precision --scene {}`\ntime,centroid_x,centroid_y,centroid_z,front\n",
+        b.preset, stats.steps, stats.rejected, b.preset
     );
     for m in &marks {
         writeln!(
@@ -229,19 +291,27 @@ fn deviation(run: &[Marks], reference: &[Marks], a: f64) -> (f64, f64) {
     worst
 }
 
-/// Runs the sweep and writes `work-precision.csv` and `.png` into `out`;
-/// returns the number of runs.
+/// Runs the sweep of the benchmark on `scene` and writes
+/// `work-precision.csv` and `.png` into `out`; returns the number of runs.
 pub fn work_precision(
+    scene: &str,
     t_end: Option<f64>,
     out: &Path,
     only: Option<&[String]>,
     progress: &mut dyn FnMut(&str),
 ) -> Result<usize> {
-    let t_end = t_end.unwrap_or(1e-3);
+    let Some(b) = BENCHMARKS.iter().find(|b| b.preset == scene) else {
+        return Err(Error::Unknown {
+            what: "benchmark scene",
+            name: scene.into(),
+            valid: BENCHMARKS.iter().map(|b| b.preset).collect::<Vec<_>>().join(", "),
+        });
+    };
+    let t_end = t_end.unwrap_or(b.t_end);
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let reference = reference(t_end, progress)?;
+    let reference = reference(b, t_end, progress)?;
     let a = {
-        let s = Scene::preset("bench-circle-small")?;
+        let s = Scene::preset(b.preset)?;
         s.initial.radius.iter().sum::<f64>() / s.initial.len() as f64
     };
     let mut csv = String::from(
@@ -249,12 +319,16 @@ pub fn work_precision(
     );
     let mut series: Vec<Series> = vec![];
     let mut runs = 0;
-    for (kind, dt, tol) in sweep() {
+    for (kind, dt, tol) in (b.sweep)() {
         if only.is_some_and(|o| !o.iter().any(|k| k == kind)) {
             continue;
         }
-        let scene = variant(t_end, kind, dt, tol)?;
-        let (result, wall, stats) = marked_run(&scene);
+        let (result, wall, stats) = match variant(b, t_end, kind, dt, tol) {
+            Ok(scene) => marked_run(&scene),
+            // An integrator the scene refuses (unfit for it): say so.
+            Err(e @ Error::Invalid { .. }) => (Err(format!("refused: {e}")), 0.0, Default::default()),
+            Err(e) => return Err(e),
+        };
         runs += 1;
         let (ec, ef, status) = match &result {
             Ok(m) if m.len() == reference.len() => {
@@ -306,7 +380,7 @@ pub fn work_precision(
     });
     plots::chart(
         &out.join("work-precision.png"),
-        &format!("bench-circle-small, t_end = {t_end:e} s: wall time against error"),
+        &format!("{}, t_end = {t_end:e}: wall time against error", b.preset),
         Axis {
             label: "wall time (s)",
             log: true,
@@ -323,14 +397,17 @@ pub fn work_precision(
 #[cfg(test)]
 mod tests {
     #[test]
-    fn the_sweep_measures_every_registered_integrator() {
-        let sweep = super::sweep();
-        for spec in crate::integrators::REGISTRY {
-            assert!(
-                sweep.iter().any(|s| s.0 == spec.name),
-                "{} is not in the work-precision sweep",
-                spec.name
-            );
+    fn the_sweeps_measure_every_registered_integrator() {
+        for b in super::BENCHMARKS {
+            let sweep = (b.sweep)();
+            for spec in crate::integrators::REGISTRY {
+                assert!(
+                    sweep.iter().any(|s| s.0 == spec.name),
+                    "{} is not in the work-precision sweep of {}",
+                    spec.name,
+                    b.preset
+                );
+            }
         }
     }
 

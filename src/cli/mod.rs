@@ -40,14 +40,18 @@ enum Bench {
         #[arg(long, value_name = "KIND", default_value = "rpy")]
         mobility: String,
     },
-    /// Wall time against error for every integrator on bench-circle-small.
+    /// Wall time against error for every integrator on a benchmark scene.
     ///
-    /// Error: the largest deviation, over frames every 1e-4 s, of the
-    /// centroid and of the front (mean y of the 1 % most downslope spheres)
-    /// from a converged reference run, in mean radii. Writes DIR/work-precision.csv
-    /// and DIR/work-precision.png.
+    /// Error: the largest deviation, over the frames, of the centroid and of
+    /// the front (mean y of the 1 % most downslope spheres) from a converged
+    /// reference run, in mean radii. Writes DIR/work-precision.csv and
+    /// DIR/work-precision.png.
     WorkPrecision {
-        /// Simulated time (default: the scene's 1 ms).
+        /// bench-circle-small (top view, 1 ms) or bench-side (the pressed
+        /// pile, 6 flow times).
+        #[arg(long, default_value = "bench-circle-small", value_name = "NAME")]
+        scene: String,
+        /// Simulated time, in the scene's units (default: its own).
         #[arg(long, value_name = "T")]
         t_end: Option<f64>,
         /// Output folder.
@@ -453,9 +457,14 @@ fn bench(what: Bench) -> Result<()> {
             println!("{rows} rows; table in {}", out.join("stability.csv").display());
             Ok(())
         }
-        Bench::WorkPrecision { t_end, out, only } => {
+        Bench::WorkPrecision {
+            scene,
+            t_end,
+            out,
+            only,
+        } => {
             let only: Option<Vec<String>> = only.map(|s| s.split(',').map(|x| x.trim().to_string()).collect());
-            let rows = bench::work_precision(t_end, &out, only.as_deref(), &mut |line| eprintln!("{line}"))?;
+            let rows = bench::work_precision(&scene, t_end, &out, only.as_deref(), &mut |line| eprintln!("{line}"))?;
             println!("{} runs; table in {}", rows, out.join("work-precision.csv").display());
             Ok(())
         }

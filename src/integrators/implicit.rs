@@ -42,10 +42,12 @@ pub const SPEC: Spec = Spec {
 /// The candidate set's reach beyond the predicted approach, in smallest
 /// radii.
 const SKIN: f64 = 0.1;
-/// The programme is solved to this share of the step's error budget, in
-/// gap, and never looser than this many smallest radii.
-const QP_SHARE: f64 = 1e-2;
-const QP_LOOSEST: f64 = 1e-4;
+/// The programme is solved to this share of the step's error (the last
+/// step's estimate, or the tolerance if smaller), in gap: it is solved
+/// more accurately than the step, whatever the tolerance.
+const QP_SHARE: f64 = 1e-1;
+/// The error the first step's programme is solved against, in radii.
+const FIRST_ERROR: f64 = 1e-2;
 /// Products one programme may take before the step is shrunk.
 const QP_MAX_ITER: usize = 2000;
 /// A missed contact deeper than this share of the tolerance widens the set.
@@ -58,6 +60,8 @@ pub struct Implicit {
     u_prev: Option<Vec<f64>>,
     /// Its contact forces, by contact key, for the next warm start.
     warm: Vec<((u32, u32), f64)>,
+    /// Its error estimate, in radii.
+    last_error: f64,
     stats: Stats,
     // Buffers.
     contacts: Vec<Contact>,
@@ -81,6 +85,7 @@ impl Implicit {
             control: Controller::new(s.dt, 2),
             u_prev: None,
             warm: vec![],
+            last_error: FIRST_ERROR,
             stats: Stats::default(),
             contacts: vec![],
             diag: vec![],
@@ -121,7 +126,12 @@ impl Implicit {
         let (n, dims) = c.shape();
         c.prepare(y);
         c.candidates(&vec![0.0; n * dims], 0.0, 0.0, &mut self.contacts);
-        let k = 1.0 / c.compliance();
+        // Springs as they are (hard spheres: none yet).
+        let k = if c.compliance() > 0.0 {
+            1.0 / c.compliance()
+        } else {
+            0.0
+        };
         let l: Vec<f64> = self.contacts.iter().map(|ct| k * (-ct.gap).max(0.0)).collect();
         let mut f = vec![0.0; n * dims];
         Self::spread(&self.contacts, &l, n, dims, &mut f);
@@ -167,6 +177,7 @@ impl Implicit {
                     .map_or(0.0, |k| self.warm[k].1)
             })
             .collect();
+        let near = Near::new(c, &self.contacts, dims, h, compliance);
         let contacts = &self.contacts;
         let mut f = vec![0.0; n * dims];
         let mut v = vec![0.0; n * dims];
@@ -180,7 +191,7 @@ impl Implicit {
                 *o = h * *o + compliance * x;
             }
         };
-        let tol = (QP_SHARE * self.tolerance).min(QP_LOOSEST) * a;
+        let tol = QP_SHARE * self.tolerance.min(self.last_error).max(1e-12) * a;
         let outcome = if m == 0 {
             qp::Outcome {
                 iterations: 0,
@@ -188,7 +199,16 @@ impl Implicit {
                 converged: true,
             }
         } else {
-            qp::solve(&mut apply, &q, &d, &mut lambda, tol, QP_MAX_ITER)
+            let mut precondition = |free: &[bool], r: &[f64], z: &mut [f64]| near.sweep(free, r, z);
+            qp::solve(
+                &mut apply,
+                Some(&mut precondition),
+                &q,
+                &d,
+                &mut lambda,
+                tol,
+                QP_MAX_ITER,
+            )
         };
         self.stats.evaluations += products;
         // dy = h M (F_ext + J^T l).
@@ -207,6 +227,102 @@ impl Implicit {
             lambda,
             predicted,
             converged: outcome.converged,
+        }
+    }
+}
+
+/// The programme's matrix without the hydrodynamic interaction, P = h J D
+/// J^T + I/k with D the spheres' own mobility: sparse (contacts couple
+/// only through a shared sphere), it holds the stiffness of the contact
+/// network; the interaction adds a few collective modes that conjugate
+/// gradients resolve in a few more iterations. Applied as a symmetric
+/// Gauss-Seidel sweep, the programme's preconditioner.
+struct Near {
+    /// Off-diagonal entries of each row, by column.
+    rows: Vec<Vec<(u32, f64)>>,
+    diag: Vec<f64>,
+}
+
+impl Near {
+    fn new(c: &dyn Contacts, contacts: &[Contact], dims: usize, h: f64, compliance: f64) -> Near {
+        let (n, _) = c.shape();
+        let mut own = vec![];
+        c.self_mobility(&mut own);
+        // Each sphere's contacts, with the sign of their normal on it.
+        let mut touching: Vec<Vec<(u32, f64)>> = vec![vec![]; n];
+        for (k, ct) in contacts.iter().enumerate() {
+            touching[ct.i as usize].push((k as u32, 1.0));
+            if let Some(j) = ct.j {
+                touching[j as usize].push((k as u32, -1.0));
+            }
+        }
+        let m = contacts.len();
+        let mut rows: Vec<Vec<(u32, f64)>> = vec![vec![]; m];
+        let mut diag = vec![compliance; m];
+        for (s, list) in touching.iter().enumerate() {
+            for &(a, sa) in list {
+                for &(b, sb) in list {
+                    let (na, nb) = (&contacts[a as usize].normal, &contacts[b as usize].normal);
+                    let dot: f64 = (0..dims).map(|d| na[d] * nb[d]).sum();
+                    let v = h * sa * sb * dot * own[s];
+                    if a == b {
+                        diag[a as usize] += v;
+                    } else {
+                        rows[a as usize].push((b, v));
+                    }
+                }
+            }
+        }
+        for r in &mut rows {
+            r.sort_unstable_by_key(|e| e.0);
+            r.dedup_by(|later, first| {
+                if later.0 == first.0 {
+                    first.1 += later.1;
+                    true
+                } else {
+                    false
+                }
+            });
+        }
+        Near { rows, diag }
+    }
+
+    /// z = (D + L)^-1 ... the symmetric Gauss-Seidel sweep on the free rows:
+    /// forward (D + L) y = r, backward (D + U) z = D y.
+    fn sweep(&self, free: &[bool], r: &[f64], z: &mut [f64]) {
+        let m = self.diag.len();
+        for a in 0..m {
+            if !free[a] {
+                z[a] = 0.0;
+                continue;
+            }
+            let mut s = r[a];
+            for &(b, v) in &self.rows[a] {
+                let b = b as usize;
+                if b >= a {
+                    break;
+                }
+                if free[b] {
+                    s -= v * z[b];
+                }
+            }
+            z[a] = s / self.diag[a];
+        }
+        for a in (0..m).rev() {
+            if !free[a] {
+                continue;
+            }
+            let mut s = 0.0;
+            for &(b, v) in self.rows[a].iter().rev() {
+                let b = b as usize;
+                if b <= a {
+                    break;
+                }
+                if free[b] {
+                    s += v * z[b];
+                }
+            }
+            z[a] -= s / self.diag[a];
         }
     }
 }
@@ -249,16 +365,23 @@ impl Integrator for Implicit {
             }
             let u_prev = self.u_prev.as_ref().expect("set above");
             let err_vec: Vec<f64> = tried.dy.iter().zip(u_prev).map(|(dy, u)| 0.5 * (dy - h * u)).collect();
-            let err = p.error_norm(&err_vec).max(linearisation) / self.tolerance;
+            let estimate = p.error_norm(&err_vec).max(linearisation);
+            let err = estimate / self.tolerance;
             let physical = tried.converged && p.fault(&candidate) <= p.fault_limit();
             match self.control.judge(h, truncated, err, physical)? {
                 Verdict::Accept => {
+                    let c = p.contacts().expect("checked above");
+                    let (n, dims) = c.shape();
+                    let mut force = vec![0.0; n * dims];
+                    Self::spread(&self.contacts, &tried.lambda, n, dims, &mut force);
+                    c.record(&force);
                     y.copy_from_slice(&candidate);
                     self.u_prev = Some(tried.dy.iter().map(|d| d / h).collect());
                     self.warm.clear();
                     self.warm
                         .extend(self.contacts.iter().zip(&tried.lambda).map(|(c, &l)| (c.key(), l)));
                     self.stats.steps += 1;
+                    self.last_error = estimate;
                     return Ok(h);
                 }
                 Verdict::Retry => self.stats.rejected += 1,
@@ -285,9 +408,11 @@ impl Integrator for Implicit {
                 acc
             },
         );
+        let mut scalars = self.control.scalars();
+        scalars.push(self.last_error);
         Snapshot {
             stats: self.stats,
-            scalars: self.control.scalars(),
+            scalars,
             vectors: match &self.u_prev {
                 Some(u) => vec![u.clone(), keys_i, keys_j, forces],
                 None => vec![],
@@ -296,7 +421,13 @@ impl Integrator for Implicit {
     }
 
     fn restore(&mut self, s: &Snapshot) -> Result<()> {
-        self.control.restore(&s.scalars, "implicit")?;
+        let Some((&last_error, control)) = s.scalars.split_last() else {
+            return Err(Error::Runtime(
+                "the checkpoint does not hold an implicit integrator's state".into(),
+            ));
+        };
+        self.control.restore(control, "implicit")?;
+        self.last_error = last_error;
         self.stats = s.stats;
         match s.vectors.as_slice() {
             [] => {

@@ -99,8 +99,11 @@ impl Contact {
 pub trait Contacts {
     /// Spheres, and packed coordinates per sphere.
     fn shape(&self) -> (usize, usize);
-    /// The springs' compliance 1 / k (m/N).
+    /// The springs' compliance 1 / k (m/N); 0 for hard spheres.
     fn compliance(&self) -> f64;
+    /// The contact forces J^T l of an accepted step, packed (hard spheres
+    /// report them as the state's contact forces).
+    fn record(&mut self, contact_force: &[f64]);
     /// Fixes the configuration `y` for [`Contacts::mobility`] and
     /// [`Contacts::diagonal`] (their near pairs are found here).
     fn prepare(&mut self, y: &[f64]);
@@ -117,6 +120,8 @@ pub trait Contacts {
     /// configuration (the diagonal of J M J^T), with the spheres' free-space
     /// self mobility.
     fn diagonal(&mut self, contacts: &[Contact], out: &mut Vec<f64>);
+    /// Each sphere's own (free-space) mobility 1 / (6 pi mu a_i).
+    fn self_mobility(&self, out: &mut Vec<f64>);
     /// The gaps of `contacts` at `y`.
     fn gaps(&self, y: &[f64], contacts: &[Contact], out: &mut Vec<f64>);
     /// The deepest overlap at `y`, in radii of the smaller sphere, of the

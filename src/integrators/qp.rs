@@ -18,7 +18,9 @@
 //! active set, where projected gradient methods converge at the rate of
 //! steepest descent. It runs in the variables scaled by the diagonal d of A
 //! (a diagonal scaling keeps the bound a bound), one product per iteration
-//! and one more per expansion.
+//! and one more per expansion; the conjugate gradients may be
+//! preconditioned on the free set ("preconditioning in face", Dostal's
+//! book, Optimal Quadratic Programming Algorithms, 2009, 5.11).
 
 /// How a solve ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,11 +37,17 @@ pub struct Outcome {
 /// the chopped gradient exceeds Gamma times the reduced free gradient.
 const GAMMA: f64 = 1.0;
 
+/// An approximate inverse of A on a face: `(free, r, z)` writes into `z`
+/// an approximation of (A restricted to the free entries)^-1 r, zero on
+/// the others. It must be symmetric and positive definite on the face.
+pub type Preconditioner<'a> = &'a mut dyn FnMut(&[bool], &[f64], &mut [f64]);
+
 /// Solves from the warm start `l` (made feasible), stopping when the
 /// residual is at most `tol` or after `max_iter` products. `apply(x, out)`
 /// writes A x.
 pub fn solve(
     apply: &mut dyn FnMut(&[f64], &mut [f64]),
+    mut precondition: Option<Preconditioner>,
     q: &[f64],
     d: &[f64],
     l: &mut [f64],
@@ -93,7 +101,23 @@ pub fn solve(
     let mut alpha = 1.0;
     let (mut phi, mut beta, mut p, mut ap, mut trial) =
         (vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m]);
-    free(&x, &g, &mut p);
+    let (mut mask, mut unscaled, mut z) = (vec![false; m], vec![0.0; m], vec![0.0; m]);
+    // The preconditioned free gradient: in the scaled variables S P^-1 S of
+    // the unscaled preconditioner P; without one, the free gradient.
+    let mut direction = |x: &[f64], g: &[f64], z: &mut [f64]| {
+        free(x, g, z);
+        if let Some(pc) = precondition.as_mut() {
+            for k in 0..m {
+                mask[k] = x[k] > 0.0;
+                unscaled[k] = z[k] * s[k];
+            }
+            pc(&mask, &unscaled, z);
+            for k in 0..m {
+                z[k] *= s[k];
+            }
+        }
+    };
+    direction(&x, &g, &mut p);
     loop {
         let r = residual(&x, &g);
         if r <= tol || products >= max_iter || !r.is_finite() {
@@ -119,7 +143,7 @@ pub fn solve(
             scaled(&p, &mut ap, &mut products);
             let pap = dot(&p, &ap);
             if pap <= 0.0 {
-                free(&x, &g, &mut p);
+                direction(&x, &g, &mut p);
                 continue;
             }
             let a_cg = dot(&g, &p) / pap;
@@ -132,10 +156,10 @@ pub fn solve(
                     x[k] -= a_cg * p[k];
                     g[k] -= a_cg * ap[k];
                 }
-                free(&x, &g, &mut phi);
-                let gamma = dot(&phi, &ap) / pap;
+                direction(&x, &g, &mut z);
+                let gamma = dot(&z, &ap) / pap;
                 for k in 0..m {
-                    p[k] = phi[k] - gamma * p[k];
+                    p[k] = z[k] - gamma * p[k];
                 }
             } else {
                 // Expansion: to the boundary, then a projected step of the
@@ -161,7 +185,7 @@ pub fn solve(
                 }
                 x.copy_from_slice(&trial);
                 g.copy_from_slice(&ap);
-                free(&x, &g, &mut p);
+                direction(&x, &g, &mut p);
             }
         } else {
             // Proportioning: free the contacts held at zero that want to
@@ -173,7 +197,7 @@ pub fn solve(
                 x[k] = (x[k] - a_cg * beta[k]).max(0.0);
                 g[k] -= a_cg * ap[k];
             }
-            free(&x, &g, &mut p);
+            direction(&x, &g, &mut p);
         }
     }
 }
@@ -197,7 +221,7 @@ mod tests {
         let q = [-5.0, -4.0, 3.0];
         let d = [4.0, 3.0, 2.0];
         let mut l = [0.0; 3];
-        let out = solve(&mut apply, &q, &d, &mut l, 1e-12, 200);
+        let out = solve(&mut apply, None, &q, &d, &mut l, 1e-12, 200);
         assert!(out.converged, "{out:?}");
         // The 2 x 2 system 4 l0 + l1 = 5, l0 + 3 l1 = 4.
         assert!(
@@ -231,10 +255,10 @@ mod tests {
         let q: Vec<f64> = (0..n).map(|k| -s[k]).collect();
         let d: Vec<f64> = (0..n).map(|k| 2.0 * s[k]).collect();
         let mut l = vec![0.0; n];
-        let out = solve(&mut apply, &q, &d, &mut l, 1e-9, 5000);
+        let out = solve(&mut apply, None, &q, &d, &mut l, 1e-9, 5000);
         assert!(out.converged && out.iterations < 400, "{out:?}");
         let mut raw = vec![0.0; n];
-        let unscaled = solve(&mut apply, &q, &vec![1.0; n], &mut raw, 1e-9, 5000);
+        let unscaled = solve(&mut apply, None, &q, &vec![1.0; n], &mut raw, 1e-9, 5000);
         assert!(unscaled.iterations > 3 * out.iterations, "{unscaled:?}");
     }
 }

@@ -78,6 +78,12 @@ pub const PRESETS: &[Preset] = &[
         summary: "the benchmark: the paper's small circular starter, 2000 spheres of 1 mm, 1 ms",
         text: include_str!("bench-circle-small.toml"),
     },
+    Preset {
+        name: "bench-side",
+        reading: None,
+        summary: "the side-view benchmark: a pressed pile, 500 spheres of 1 mm in a triangle of 90 radii, 6 flow times",
+        text: include_str!("bench-side.toml"),
+    },
     paper!("circle-small", Diameter, "paper, circular starter, small spheres"),
     paper!("circle-medium", Diameter, "paper, circular starter, medium spheres"),
     paper!("circle-large", Diameter, "paper, circular starter, large spheres"),
@@ -133,7 +139,9 @@ pub struct ParticlesConfig {
 
 /// The contact spring: `stiffness` (N/m), or `alpha` = F_g / (k a), the
 /// model's one dimensionless group, with a = `initial.radius`; one of them
-/// (default: the paper's 10 N/m).
+/// (default: the paper's 10 N/m). Or `rigid = true`: hard spheres, the
+/// spring's limit as alpha falls to zero (no overlap, contact forces from
+/// complementarity; the `implicit` integrator only).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ContactConfig {
@@ -141,6 +149,8 @@ pub struct ContactConfig {
     pub stiffness: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub alpha: Option<f64>,
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub rigid: bool,
 }
 
 /// `reduced = true`: the starter's sizes (and a particle file's positions
@@ -348,6 +358,8 @@ pub struct Scene {
     pub initial: State,
     pub integrator: &'static Spec,
     pub settings: Settings,
+    /// Hard spheres (`contact.rigid`).
+    pub rigid: bool,
     pub t_end: f64,
     pub output_interval: f64,
     pub max_overlap: f64,
@@ -417,6 +429,24 @@ impl Scene {
             (Some(k), None) => v.positive("contact.stiffness", k)?,
             (None, Some(alpha)) => v.positive("contact.alpha", alpha)?,
             (None, None) => {}
+        }
+        if c.contact.rigid {
+            if c.contact.stiffness.is_some() || c.contact.alpha.is_some() {
+                return Err(v.invalid(
+                    "contact.rigid",
+                    "hard spheres have no spring: give contact.rigid or contact.stiffness / contact.alpha, not both"
+                        .into(),
+                ));
+            }
+            if c.integrator.kind != "implicit" {
+                return Err(v.invalid(
+                    "contact.rigid",
+                    format!(
+                        "hard spheres need the contact-implicit integrator: integrator.kind = \"implicit\", not \"{}\"",
+                        c.integrator.kind
+                    ),
+                ));
+            }
         }
         let physics = c.physics();
         let a = c.initial.radius;
@@ -518,6 +548,7 @@ impl Scene {
             initial,
             integrator,
             settings,
+            rigid: c.contact.rigid,
             t_end: c.run.t_end,
             output_interval: c.run.output_interval.unwrap_or(c.run.t_end / 100.0),
             max_overlap: c.run.max_overlap,
