@@ -162,14 +162,28 @@ pub fn solve(
                     p[k] = z[k] - gamma * p[k];
                 }
             } else {
-                // Expansion: to the boundary, then a projected step of the
-                // free gradient; shorter while it would not descend.
+                // Expansion. First the whole conjugate step, projected: it
+                // may drop many contacts at once; kept if it descends below
+                // the boundary point.
                 for k in 0..m {
+                    trial[k] = (x[k] - a_cg * p[k]).max(0.0);
                     x[k] = (x[k] - a_f * p[k]).max(0.0);
                     g[k] -= a_f * ap[k];
                 }
-                free(&x, &g, &mut phi);
                 let before = objective(&x, &g);
+                scaled(&trial, &mut ap, &mut products);
+                for k in 0..m {
+                    ap[k] += q[k] / s[k];
+                }
+                if objective(&trial, &ap) <= before {
+                    x.copy_from_slice(&trial);
+                    g.copy_from_slice(&ap);
+                    direction(&x, &g, &mut p);
+                    continue;
+                }
+                // Else from the boundary, a projected step of the free
+                // gradient; shorter while it would not descend.
+                free(&x, &g, &mut phi);
                 loop {
                     for k in 0..m {
                         trial[k] = (x[k] - alpha * phi[k]).max(0.0);
