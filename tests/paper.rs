@@ -27,9 +27,9 @@ fn runs_with_equal_alpha_collapse_in_reduced_units() {
 }
 
 /// `reproduce` on a short plan (the large spheres, one sample, 2 % of each
-/// run): every figure the report links is written, every row of
-/// results.csv is a row of the report's tables, and a second call reuses
-/// the runs instead of running them again.
+/// run, the side view's cross-check): every figure the report links is
+/// written, every row of results.csv is a row of the report's tables, and a
+/// second call reuses the runs instead of running them again.
 #[test]
 fn reproduce_writes_a_report_whose_tables_are_its_results() {
     let dir = tempfile::tempdir().unwrap();
@@ -40,6 +40,8 @@ fn reproduce_writes_a_report_whose_tables_are_its_results() {
             .args([
                 "reproduce",
                 "--sizes",
+                "large",
+                "--cross-check",
                 "large",
                 "--samples",
                 "1",

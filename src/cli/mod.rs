@@ -169,6 +169,10 @@ enum Command {
         /// The sizes to run, comma separated.
         #[arg(long, default_value = "small,medium,large", value_name = "LIST")]
         sizes: String,
+        /// Also run these sizes' side presets with `adaptive` at 1e-2 and
+        /// compare (comma separated; slow: hours for small spheres).
+        #[arg(long, default_value = "", value_name = "LIST")]
+        cross_check: String,
         /// Where the runs go.
         #[arg(long, default_value = "reproduce-runs", value_name = "DIR")]
         work: PathBuf,
@@ -219,6 +223,7 @@ pub fn main() -> Result<()> {
             side_samples,
             time_factor,
             sizes,
+            cross_check,
             work,
             out,
         } => {
@@ -230,18 +235,26 @@ pub fn main() -> Result<()> {
                 time_factor > 0.0 && time_factor <= 1.0,
                 "--time-factor must lie in (0, 1], got {time_factor}"
             );
-            let sizes: Vec<String> = sizes.split(',').map(|s| s.trim().to_string()).collect();
-            for s in &sizes {
-                anyhow::ensure!(
-                    nadare::reproduce::SIZES.iter().any(|(n, _)| n == s),
-                    "--sizes: unknown size `{s}`; valid: small, medium, large"
-                );
-            }
+            let list = |arg: &str, text: &str| -> Result<Vec<String>> {
+                let v: Vec<String> = text
+                    .split(',')
+                    .map(|s| s.trim().to_string())
+                    .filter(|s| !s.is_empty())
+                    .collect();
+                for s in &v {
+                    anyhow::ensure!(
+                        nadare::reproduce::SIZES.iter().any(|(n, _)| n == s),
+                        "{arg}: unknown size `{s}`; valid: small, medium, large"
+                    );
+                }
+                Ok(v)
+            };
             let plan = nadare::reproduce::Plan {
                 samples,
                 side_samples,
                 time_factor,
-                sizes,
+                sizes: list("--sizes", &sizes)?,
+                cross_check: list("--cross-check", &cross_check)?,
             };
             nadare::reproduce::reproduce(&plan, &work, &out, &mut |line| eprintln!("{line}"))?;
             println!("report in {}", out.join("REPORT.md").display());

@@ -46,6 +46,9 @@ pub struct Plan {
     pub time_factor: f64,
     /// The sizes to run (names from [`SIZES`]).
     pub sizes: Vec<String>,
+    /// The sizes whose side presets are run again with `adaptive` at 1e-2
+    /// to check `implicit` against (slow: hours for the small spheres).
+    pub cross_check: Vec<String>,
 }
 
 impl Plan {
@@ -245,6 +248,8 @@ pub fn reproduce(plan: &Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(
     md.push_str(&top::scaling(&mut ctx)?);
     md.push_str(&side::side_view(&mut ctx)?);
     md.push_str(&side::hydrodynamics(&mut ctx)?);
+    md.push_str(&side::alpha(&mut ctx)?);
+    md.push_str(&side::cross_check(&mut ctx)?);
     md.push_str(&collapse_section(&mut ctx)?);
     md.push_str(&costs(&ctx, started.elapsed().as_secs_f64()));
     results::write(&out.join("results.csv"), &ctx.rows)?;

@@ -178,7 +178,7 @@ pub fn side_view(ctx: &mut Context) -> Result<String> {
     )
     .unwrap();
     if !costs.is_empty() {
-        md.push_str("Cost per flow time of one run (`adaptive` at tolerance 1e-2; CPU seconds: wall time times threads), against alpha:\n\n| preset | alpha | CPU s per flow time |\n|---|---|---|\n");
+        md.push_str("Cost per flow time of one run (`implicit` at tolerance 0.1 radii; CPU seconds: wall time times threads), against alpha:\n\n| preset | alpha | CPU s per flow time |\n|---|---|---|\n");
         for (name, cost, alpha) in &costs {
             writeln!(md, "| {name} | {alpha:.2e} | {cost:.1} |").unwrap();
         }
@@ -220,7 +220,7 @@ pub fn hydrodynamics(ctx: &mut Context) -> Result<String> {
          The paper ignores the no-slip slope. `rpy-wall` adds its image terms (Swan & Brady, for unequal spheres, \
          `docs/hydrodynamics.md`); `stokes-drag` drops all hydrodynamic interaction. The side-small-radius triangle \
          scaled down to {WALL_COUNT} spheres in a right triangle of {WALL_TRIANGLE:.0} radii (its area fraction), \
-         its {} flow times, `adaptive` at tolerance 1e-2, {} sample(s) each. Last frame:\n\n",
+         its {} flow times, `implicit` at tolerance 0.1, {} sample(s) each. Last frame:\n\n",
         (base.t_end / base.flow_time() * ctx.plan.time_factor).round(),
         ctx.plan.side_samples
     );
@@ -292,5 +292,157 @@ pub fn hydrodynamics(ctx: &mut Context) -> Result<String> {
         writeln!(md, "![{name}]({name}-head.png)\n").unwrap();
     }
     ctx.rows.extend(rows);
+    Ok(md)
+}
+
+/// The last frame's measures a cross-check compares: front travel, head
+/// height, head length, tail length (radii), tail fraction, frontal angle
+/// by the fit (degrees).
+fn measures(r: &Findings, a: f64) -> [f64; 6] {
+    let (Some(s0), Some(s1)) = (r.side.first(), r.side.last()) else {
+        return [f64::NAN; 6];
+    };
+    let p = &s1.pile;
+    [
+        (s0.pile.front_y - p.front_y) / a,
+        p.head_height / a,
+        p.head_length / a,
+        p.tail_length / a,
+        p.tail_count as f64 / r.spheres as f64,
+        p.angle_fit_deg,
+    ]
+}
+
+const MEASURES: [&str; 6] = [
+    "front travel / a",
+    "head height / a",
+    "head length / a",
+    "tail length / a",
+    "tail fraction",
+    "frontal angle, fit (degrees)",
+];
+
+/// The side presets' `implicit` runs against `adaptive` at tolerance 1e-2
+/// (the integrator the side view used before `implicit`; its steps held
+/// near the contact time): sample 1 of each, last frame.
+pub fn cross_check(ctx: &mut Context) -> Result<String> {
+    let sizes = ctx.plan.cross_check.clone();
+    if sizes.is_empty() {
+        return Ok(String::new());
+    }
+    let mut md = String::from(
+        "## The side view's integrator, checked\n\n\
+         The side presets run `implicit` (contact-implicit Euler, `docs/model.md`). The same scenes with `adaptive` at \
+         tolerance 1e-2, sample 1, last frame (`implicit` / `adaptive`), and their cost (wall time of one run, its threads):\n\n\
+         | preset | ",
+    );
+    md.push_str(&MEASURES.join(" | "));
+    md.push_str(" | wall (s), implicit / adaptive |\n|---|---|---|---|---|---|---|---|\n");
+    for reading in READINGS {
+        for (size, _) in super::SIZES.iter().filter(|(s, _)| sizes.iter().any(|x| x == s)) {
+            let name = preset_name("side", size, reading);
+            let fast = ctx.preset(&name, 1)?;
+            let base = Scene::preset(&name)?;
+            let mut config = base.config.clone();
+            config.integrator.kind = "adaptive".into();
+            config.integrator.tolerance = 1e-2;
+            config.integrator.dt = None;
+            let scene = Scene::from_config(config, &base.source, &base.base)?;
+            let slow = ctx.ensemble(
+                &format!("{name}-adaptive"),
+                &scene,
+                1,
+                &format!("{name} with adaptive at 1e-2"),
+            )?;
+            let a = fast.radius();
+            let (f, s) = (measures(&fast.runs[0], a), measures(&slow.runs[0], a));
+            let cells: Vec<String> = f.iter().zip(&s).map(|(f, s)| format!("{f:.3} / {s:.3}")).collect();
+            let wall = |e: &Ensemble| {
+                if e.timed > 0 {
+                    format!("{:.0} ({} threads)", e.wall / e.timed as f64, e.threads)
+                } else {
+                    "-".into()
+                }
+            };
+            writeln!(
+                md,
+                "| {name} | {} | {} / {} |",
+                cells.join(" | "),
+                wall(&fast),
+                wall(&slow)
+            )
+            .unwrap();
+        }
+    }
+    md.push('\n');
+    Ok(md)
+}
+
+/// The side view as alpha = F_g / (k a) falls to the hard-sphere limit: the
+/// hydrodynamics section's pile with the paper's spring at several alphas
+/// and with `contact.rigid`.
+pub fn alpha(ctx: &mut Context) -> Result<String> {
+    let base = Scene::preset(&preset_name("side", "small", Reading::Radius))?;
+    let a = base.config.initial.radius;
+    let alphas = [1e-2, 1e-3, base.physics.alpha(a), 1e-5];
+    let mut md = format!(
+        "## The side view against alpha, down to hard spheres\n\n\
+         The model's one parameter is alpha = F_g / (k a); the paper's runs have 1.9e-5 to 1.9e-3. The pile of the \
+         section above ({WALL_COUNT} spheres, `rpy`, `implicit`) with alpha from 1e-2 to 1e-5 and with hard spheres \
+         (`contact.rigid`, the limit alpha -> 0), {} sample(s), last frame:\n\n| contact | ",
+        ctx.plan.side_samples
+    );
+    md.push_str(&MEASURES.join(" | "));
+    md.push_str(" |\n|---|---|---|---|---|---|---|\n");
+    let mut runs = vec![];
+    for alpha in alphas.iter().map(|&x| Some(x)).chain([None]) {
+        let mut config = base.config.clone();
+        config.initial.count = WALL_COUNT;
+        config.initial.triangle_base = WALL_TRIANGLE;
+        config.initial.triangle_height = WALL_TRIANGLE;
+        config.contact.stiffness = None;
+        config.contact.alpha = alpha;
+        config.contact.rigid = alpha.is_none();
+        let scene = Scene::from_config(config, &base.source, &base.base)?;
+        let label = alpha.map_or("hard spheres".to_string(), |x| format!("alpha = {x:.1e}"));
+        let name = alpha.map_or("side-rigid".to_string(), |x| format!("side-alpha-{x:.0e}"));
+        let e = ctx.ensemble(
+            &name,
+            &scene,
+            ctx.plan.side_samples,
+            &format!("the {WALL_COUNT}-sphere pile, {label}"),
+        )?;
+        let m: Vec<[f64; 6]> = e.runs.iter().map(|r| measures(r, a)).collect();
+        let mean: Vec<f64> = (0..6)
+            .map(|k| mean_sd(&m.iter().map(|x| x[k]).collect::<Vec<_>>()).0)
+            .collect();
+        writeln!(
+            md,
+            "| {label} | {} |",
+            mean.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(" | ")
+        )
+        .unwrap();
+        runs.push((label, mean));
+    }
+    let hard = runs.last().map(|r| r.1.clone()).unwrap_or_default();
+    md.push_str(
+        "\nLargest relative difference from hard spheres over these measures (the angle's in degrees over 60):\n\n",
+    );
+    for (label, mean) in &runs[..runs.len() - 1] {
+        let d = mean
+            .iter()
+            .zip(&hard)
+            .enumerate()
+            .map(|(k, (m, h))| {
+                if k == 5 {
+                    (m - h).abs() / 60.0
+                } else {
+                    (m - h).abs() / h.abs().max(1e-9)
+                }
+            })
+            .fold(0.0, f64::max);
+        writeln!(md, "- {label}: {:.1} %", 100.0 * d).unwrap();
+    }
+    md.push('\n');
     Ok(md)
 }
