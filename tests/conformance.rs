@@ -204,7 +204,7 @@ fn one_and_two_threads_are_identical() {
 /// freezes nothing there. Here its outer step is what matters: 30 spheres
 /// sedimenting through each other's flow in 3D (RPY, loose enough never to
 /// touch), against an `adaptive` run at 1e-10 radii. Halving the outer step
-/// halves the error.
+/// halves the error, and the error is as small as it was measured.
 #[test]
 fn mts_outer_step_converges_at_first_order_with_hydrodynamics() {
     use nadare::scenes::starters;
@@ -229,6 +229,9 @@ fn mts_outer_step_converges_at_first_order_with_hydrodynamics() {
     let order = (errors[1] / errors[2]).log2();
     assert!(errors[0] > 1e-3, "the frozen far field should matter: {errors:?}");
     assert!((order - 1.0).abs() < 0.1, "order {order:.3}, errors {errors:?}");
+    // The error's size, not only its order (measured 0.107, 0.053, 0.027
+    // radii; a far field refreshed only every other outer step doubles it).
+    assert!(errors[2] < 0.035, "error {:.4} radii at T/32", errors[2]);
 }
 
 /// The pressed piles: spheres resting on the slope and on each other under
@@ -363,4 +366,50 @@ fn pressed_piles_follow_the_reference_or_are_refused() {
         );
         Scene::from_toml(&drag, Path::new("pile.toml"), Path::new(".")).unwrap();
     });
+}
+
+/// Why `mts` and `imex` fail on pressed piles with `rpy` but not with
+/// `rpy-wall`: both treat a sphere's own drag implicitly (or in fast inner
+/// steps) and the pair hydrodynamics explicitly (frozen), which is stable
+/// only while the pair part of the contact forces' velocity is smaller than
+/// their self part. On the piles settled onto the slope (one flow time of
+/// `adaptive`), with `rpy` the pair share is 3 to 6 times the self share
+/// (the slope's reactions, summed over the pile, push every sphere through
+/// the fluid); with `rpy-wall` the slope's images screen forces normal to
+/// it and the pair share falls below the self share.
+#[test]
+fn the_pair_share_of_contact_forces_explains_the_unfit() {
+    use nadare::mobility::Mobility;
+    let p = nadare::physics::Physics::default();
+    for plane in [Plane::Side, Plane::ThreeD] {
+        let (pos, radius) = pile(plane);
+        let mut shares = vec![];
+        for kind in [MobilityKind::Rpy, MobilityKind::RpyWall] {
+            let (mut sys, mut y) = system(p, plane, true, kind, &pos, &radius);
+            let span = PILE_RADIUS / p.stokes_speed(plane, PILE_RADIUS);
+            let mut integ = integrator("adaptive", p.contact_time(PILE_RADIUS), 1e-4);
+            integrate(&mut sys, &mut y, integ.as_mut(), span, |_, _| {});
+            let dims = plane.dims();
+            let mut total = vec![0.0; y.len()];
+            sys.forces(&y, &mut total);
+            // The contact forces: all forces less gravity (the forces of
+            // the same spheres with the springs switched off).
+            let springless = nadare::physics::Physics { stiffness: 0.0, ..p };
+            let (mut bare, _) = system(springless, plane, true, MobilityKind::StokesDrag, &pos, &radius);
+            let mut gravity = vec![0.0; y.len()];
+            bare.forces(&y, &mut gravity);
+            let contact: Vec<f64> = total.iter().zip(&gravity).map(|(t, g)| t - g).collect();
+            let (mut full, mut own) = (vec![0.0; y.len()], vec![0.0; y.len()]);
+            Mobility::new(kind, p.viscosity).apply(dims, &radius, &y, &contact, &mut full);
+            Mobility::new(MobilityKind::StokesDrag, p.viscosity).apply(dims, &radius, &y, &contact, &mut own);
+            let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let pair: Vec<f64> = full.iter().zip(&own).map(|(f, o)| f - o).collect();
+            shares.push(norm(&pair) / norm(&own));
+        }
+        // Measured: side 3.16 and 0.69, 3d 5.93 and 0.80.
+        assert!(
+            shares[0] > 2.0 && shares[1] < 1.0,
+            "{plane:?}: pair / self share {shares:?} (rpy, rpy-wall)"
+        );
+    }
 }

@@ -273,6 +273,11 @@ mod tests {
         assert_eq!(with.len(), 1, "{with:?}");
         assert_eq!(with[0].count, heads[0].count);
         assert!((with[0].width - heads[0].width).abs() < 1e-12);
+        // A tight clump of five touching spheres is dense but too small.
+        let mut five = pos.clone();
+        five.extend(lattice(80, 2, |x, _| (140.0..145.0).contains(&x)));
+        assert_eq!(five.len(), pos.len() + 5);
+        assert_eq!(find(&five).len(), 1, "five spheres made a head");
         // A clump of a dozen is a head of its own.
         pos.extend(lattice(80, 8, |x, y| (140.0..148.0).contains(&x) && y > 0.5 && y < 6.0));
         let n = pos.len() - heads[0].count - 3;
@@ -281,8 +286,9 @@ mod tests {
     }
 
     /// Two fingers that touch at the root (a V whose cleft is 20 A deep) are
-    /// two heads; the same V with a cleft shallower than the prominence is
-    /// one, and one just deeper is two.
+    /// two heads; the same V with a cleft of 11 A (just more than the 8 A
+    /// prominence) is two, one of 5 A is one. Literal depths, so that a
+    /// changed prominence fails here.
     #[test]
     fn fingers_touching_at_the_root() {
         let v = |depth: f64| {
@@ -293,18 +299,8 @@ mod tests {
             })
         };
         assert_eq!(find(&v(20.0)).len(), 2);
-        assert_eq!(
-            find(&v(PROMINENCE + 3.0)).len(),
-            2,
-            "a cleft {} a deep",
-            PROMINENCE + 3.0
-        );
-        assert_eq!(
-            find(&v(PROMINENCE - 3.0)).len(),
-            1,
-            "a cleft {} a deep",
-            PROMINENCE - 3.0
-        );
+        assert_eq!(find(&v(11.0)).len(), 2, "a cleft 11 a deep");
+        assert_eq!(find(&v(5.0)).len(), 1, "a cleft 5 a deep");
     }
 
     /// The dense threshold: a square lattice of spheres 2.75 A apart (two
@@ -321,7 +317,6 @@ mod tests {
                 .map(|(i, j)| [i as f64 * d, j as f64 * d, 0.0])
                 .collect()
         };
-        const _: () = assert!(DENSE < 0.415 && DENSE > 0.208);
         assert_eq!(find(&block(&|_, _| true)).len(), 1);
         assert!(find(&block(&|i, j| (i + j) % 2 == 0)).is_empty());
     }

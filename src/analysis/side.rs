@@ -12,8 +12,7 @@
 //!    single layer of touching spheres on the slope reads about 0.5, a
 //!    lone sphere on the slope about 0.2 and one above it 0.1.
 //! 2. The dense layer: the cells with phi >= [`DENSE`] connected, through
-//!    dense cells that share a side, to a dense cell within [`BASE`] a of
-//!    the slope (the centres of resting spheres are a above it); the
+//!    dense cells that share a side, to a dense cell on the slope; the
 //!    outline H(y) is where phi falls through [`DENSE`] above the highest
 //!    of them in each column (interpolated between cell centres), 0 where a
 //!    column has none. Columns with H > 0
@@ -43,10 +42,6 @@ pub const CELL: f64 = 0.5;
 pub const SMOOTH: f64 = 2.5;
 /// Area fraction from which a cell belongs to the pile.
 pub const DENSE: f64 = 0.3;
-/// How far above the slope the dense run of a column may start, in mean
-/// radii: the centres of spheres resting on the slope lie one radius above
-/// it, so the lowest cells are only partly covered.
-pub const BASE: f64 = 2.0;
 /// Longest gap in the dense layer that still joins two parts of the pile,
 /// in mean radii.
 pub const GAP: f64 = 8.0;
@@ -129,15 +124,14 @@ impl Field {
 
     /// The outline height of each column: the top of the dense cells
     /// connected (through dense neighbours across a side) to a dense cell
-    /// within `base` cells of the slope, where phi falls through `dense`
-    /// above it; 0 in a column without such cells. Holes inside the pile do
-    /// not cut it.
-    fn outline(&self, dense: f64, base: usize) -> Vec<f64> {
+    /// on the slope, where phi falls through `dense` above it; 0 in a
+    /// column without such cells. Holes inside the pile do not cut it.
+    fn outline(&self, dense: f64) -> Vec<f64> {
         let (ny, nz) = (self.ny, self.nz);
         let mut pile = vec![false; ny * nz];
         let mut stack: Vec<(usize, usize)> = (0..ny)
-            .flat_map(|iy| (0..=base.min(nz - 1)).map(move |iz| (iy, iz)))
-            .filter(|&(iy, iz)| self.at(iy, iz) >= dense)
+            .filter(|&iy| self.at(iy, 0) >= dense)
+            .map(|iy| (iy, 0))
             .collect();
         while let Some((iy, iz)) = stack.pop() {
             if std::mem::replace(&mut pile[iz * ny + iy], true) {
@@ -243,7 +237,7 @@ pub fn profile_with(c: &Criterion, position: &[[f64; 3]], radius: &[f64]) -> Opt
     let a = radius.iter().sum::<f64>() / radius.len() as f64;
     let yz: Vec<(f64, f64)> = position.iter().map(|p| (p[1], p[2])).collect();
     let f = Field::build(&yz, radius, c.cell * a, (c.smooth / c.cell).round() as usize);
-    let height = f.outline(c.dense, (BASE / c.cell).round() as usize);
+    let height = f.outline(c.dense);
     let h = f.h;
 
     // Segments of the dense layer joined across short gaps; keep the one of
@@ -537,6 +531,27 @@ mod tests {
         assert!((s.head_height / A - 25.0).abs() < 2.0, "{}", s.head_height / A);
         assert!(s.head_y > 20.0 * A && s.head_y < 60.0 * A, "{}", s.head_y / A);
         assert!(s.head_rear_y < 70.0 * A, "{}", s.head_rear_y / A);
+    }
+
+    /// Late in a run the head is small: 9 radii high, 5 above a tail two
+    /// layers thick, with a 13-radius remnant far behind. The head is still
+    /// the small front maximum (its prominence, 5 radii, is at least the 4
+    /// radii asked and a quarter of the pile's height), not the remnant.
+    #[test]
+    fn a_small_head_ahead_of_a_higher_remnant() {
+        let pos = pile(0.0, 600.0 * A, |y| {
+            let y = y / A;
+            A * if y < 30.0 {
+                10.0
+            } else if y < 450.0 {
+                2.0 + 3f64.sqrt()
+            } else {
+                14.0
+            }
+        });
+        let s = measure(&pos);
+        assert!(s.head_y < 40.0 * A, "head at {} a", s.head_y / A);
+        assert!((s.head_height / A - 9.0).abs() < 1.5, "head {} a", s.head_height / A);
     }
 
     /// Two spheres ahead of the pile are dense but far: they are not the
