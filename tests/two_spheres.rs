@@ -37,16 +37,28 @@ fn rpy_is_continuous_across_branches() {
     }
 }
 
+/// `rp-paper` is the paper's eq. (4), written out here from its own
+/// constants: u_i(j) = 1/(8 pi mu r) [I + rr/r^2] F_j + a^2/(12 pi mu r^3)
+/// [I - 3 rr/r^2] F_j, so M_ij = A I + B rr with mu A = 1/(8 pi r) +
+/// a^2/(12 pi r^3) and mu B r^2 = 1/(8 pi r) - a^2/(4 pi r^3); at every
+/// distance, touching or not. `rpy` equals it for separated equal spheres
+/// (and differs once they overlap).
 #[test]
-fn rp_paper_equals_rpy_for_separated_spheres() {
-    for (a1, a2) in [(1.0f64, 1.0f64), (1.0, 0.5)] {
-        // Separations in units of the contact distance a1 + a2.
-        for x in [1.0001, 1.5, 5.0] {
-            let r2 = (x * (a1 + a2)).powi(2);
-            assert_eq!(
-                nadare::mobility::kernels::rpy(a1, a2, r2),
-                nadare::mobility::kernels::rp_paper(a1, a2, r2)
-            );
+fn rp_paper_is_the_papers_equation_and_rpy_agrees_apart() {
+    let a = 1.3e-3;
+    for x in [0.6, 1.0, 1.0001, 1.5, 5.0, 40.0] {
+        let r = x * 2.0 * a;
+        let want_a = 1.0 / (8.0 * PI * r) + a * a / (12.0 * PI * r.powi(3));
+        let want_br2 = 1.0 / (8.0 * PI * r) - a * a / (4.0 * PI * r.powi(3));
+        let (ka, kb) = nadare::mobility::kernels::rp_paper(a, a, r * r);
+        assert!((ka / want_a - 1.0).abs() < 1e-14, "A at r = {x} contact distances");
+        assert!((kb * r * r / want_br2 - 1.0).abs() < 1e-12, "B at r = {x} contact distances");
+        let (ra, rb) = nadare::mobility::kernels::rpy(a, a, r * r);
+        if x >= 1.0 {
+            // (At contact the branches meet.)
+            assert!((ra / want_a - 1.0).abs() < 1e-12 && (rb * r * r / want_br2 - 1.0).abs() < 1e-10, "rpy at {x}");
+        } else {
+            assert!((ra - ka).abs() > 1e-3 * ka.abs(), "rpy should take its overlap branch at {x}");
         }
     }
 }

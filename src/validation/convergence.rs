@@ -7,6 +7,7 @@ use crate::mobility::MobilityKind;
 use crate::physics::Physics;
 use crate::state::Plane;
 use crate::system::System;
+use std::f64::consts::PI;
 
 /// A system, its start, its end time, and the exact state at any time.
 pub struct Exact {
@@ -26,7 +27,8 @@ pub fn separating_pair() -> Exact {
     };
     let (a1, a2) = (1.0e-3, 0.8e-3);
     let d0 = 0.2e-3;
-    let (g1, g2) = (p.drag(a1), p.drag(a2));
+    // Stokes drag 6 pi mu a from the raw constants, not nadare's helpers.
+    let (g1, g2) = (6.0 * PI * p.viscosity * a1, 6.0 * PI * p.viscosity * a2);
     let lambda = p.stiffness * (1.0 / g1 + 1.0 / g2);
     let x2 = a1 + a2 - d0;
     let (system, y0) = System::at(
@@ -54,8 +56,10 @@ pub fn separating_pair() -> Exact {
 /// its height relaxes exponentially to z_eq = a - F_g cos(theta) / k.
 pub fn sphere_on_the_slope() -> Exact {
     let p = Physics::default();
-    let a = 1e-3;
-    let (w, g, th) = (p.buoyant_weight(a), p.drag(a), p.slope_deg.to_radians());
+    let a: f64 = 1e-3;
+    // Buoyant weight and drag from the raw constants, not nadare's helpers.
+    let w = 4.0 / 3.0 * PI * a.powi(3) * p.g * (p.particle_density - p.fluid_density);
+    let (g, th) = (6.0 * PI * p.viscosity * a, p.slope_deg.to_radians());
     let z_eq = a - w * th.cos() / p.stiffness;
     let z0 = 0.9 * a;
     let (system, y0) = System::at(p, Plane::ThreeD, true, MobilityKind::Rpy, &[[0.0, 0.0, z0]], &[a]);
