@@ -288,10 +288,10 @@ fn pile_run(name: &str, dt: f64, tolerance: f64, plane: Plane, kind: MobilityKin
     let span = PILE_FLOW_TIMES * PILE_RADIUS / p.stokes_speed(plane, PILE_RADIUS);
     let mut integ = integrator(name, dt, tolerance);
     let mut marks = vec![pile_marks(plane, &y, radius.len())];
-    for k in 1..=10 {
-        integrate(&mut sys, &mut y, integ.as_mut(), span / 10.0, |_, _| {});
+    for _ in 0..10 {
+        // A healthy run takes at most 270 steps per tenth (the reference).
+        integrate_at_most(&mut sys, &mut y, integ.as_mut(), span / 10.0, 5_000, |_, _| {});
         marks.push(pile_marks(plane, &y, radius.len()));
-        let _ = k;
     }
     marks
 }

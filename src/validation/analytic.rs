@@ -262,6 +262,10 @@ pub struct Relaxation {
 }
 
 /// Relaxes [`overlapping_cluster`] without gravity for 400 contact times.
+/// Steps a relaxation run may take: about five times the most any
+/// integrator takes (`rosenbrock` in 3D with RPY, 213481).
+const RELAXATION_MAX_STEPS: usize = 1_000_000;
+
 pub fn relaxation(spec: &Spec, kind: MobilityKind, plane: Plane) -> Relaxation {
     let physics = Physics {
         g: 0.0,
@@ -286,6 +290,12 @@ pub fn relaxation(spec: &Spec, kind: MobilityKind, plane: Plane) -> Relaxation {
         final_ratio: 1.0,
     };
     while t_end - t > 1e-12 * t_end {
+        // A broken mobility can shrink the steps without end: a cap turns
+        // that hang into a failure.
+        if out.time.len() > RELAXATION_MAX_STEPS {
+            out.worst_rise = f64::INFINITY;
+            break;
+        }
         match integ.advance(&mut sys, &mut y, t_end - t) {
             Ok(h) => t += h,
             Err(_) => {

@@ -39,12 +39,28 @@ pub fn integrate(
     y: &mut [f64],
     integ: &mut dyn Integrator,
     t_end: f64,
+    each: impl FnMut(&mut System, &[f64]),
+) {
+    integrate_at_most(sys, y, integ, t_end, 5_000_000, each)
+}
+
+/// As [`integrate`], panicking after `max_steps` steps: a broken model can
+/// shrink an adaptive step without end, and a test must fail, not hang.
+pub fn integrate_at_most(
+    sys: &mut System,
+    y: &mut [f64],
+    integ: &mut dyn Integrator,
+    t_end: f64,
+    max_steps: usize,
     mut each: impl FnMut(&mut System, &[f64]),
 ) {
     let mut t = 0.0;
+    let mut steps = 0;
     while t_end - t > 1e-12 * t_end {
         let h = integ.advance(sys, y, t_end - t).expect("step");
         t += h;
+        steps += 1;
+        assert!(steps <= max_steps, "{steps} steps and only at t = {t:e} of {t_end:e}");
         each(sys, y);
     }
 }
