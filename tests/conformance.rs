@@ -234,66 +234,111 @@ fn mts_outer_step_converges_at_first_order_with_hydrodynamics() {
     assert!(errors[2] < 0.035, "error {:.4} radii at T/32", errors[2]);
 }
 
-/// The pressed piles: spheres resting on the slope and on each other under
+/// A pressed pile: spheres resting on the slope and on each other under
 /// hydrodynamic interaction, where the weight of the pile against the
-/// slope's reaction, coupled through the mobility, is the stiff mode.
-/// `(name, plane, mobility)`; each is a loose pile (random placement
-/// without contact) that settles onto the slope and slides, run for
-/// PILE_FLOW_TIMES flow times a/U0.
-const PILES: [(&str, Plane, MobilityKind); 4] = [
-    ("side, rpy", Plane::Side, MobilityKind::Rpy),
-    ("side, rpy-wall", Plane::Side, MobilityKind::RpyWall),
-    ("3d, rpy", Plane::ThreeD, MobilityKind::Rpy),
-    ("3d, rpy-wall", Plane::ThreeD, MobilityKind::RpyWall),
+/// slope's reaction, coupled through the mobility, is the stiff mode. Each
+/// is a loose pile (random placement without contact, seed 2) that settles
+/// onto the slope and slides, run for PILE_FLOW_TIMES flow times a/U0.
+struct Pile {
+    name: &'static str,
+    plane: Plane,
+    mobility: MobilityKind,
+    spheres: usize,
+    /// Sphere radius (m): the paper's large spheres (5 mm) keep the
+    /// stiffness ratio small enough for explicit methods to finish in
+    /// seconds; the small ones (1 mm) are 25 times stiffer.
+    radius: f64,
+    /// The triangle's legs (side view) or the ball's radius (3d), in radii.
+    size: f64,
+}
+
+const PILES: [Pile; 5] = [
+    Pile {
+        name: "side, rpy",
+        plane: Plane::Side,
+        mobility: MobilityKind::Rpy,
+        spheres: 80,
+        radius: 5e-3,
+        size: 40.0,
+    },
+    Pile {
+        name: "side, rpy-wall",
+        plane: Plane::Side,
+        mobility: MobilityKind::RpyWall,
+        spheres: 80,
+        radius: 5e-3,
+        size: 40.0,
+    },
+    Pile {
+        name: "3d, rpy",
+        plane: Plane::ThreeD,
+        mobility: MobilityKind::Rpy,
+        spheres: 80,
+        radius: 5e-3,
+        size: 7.0,
+    },
+    Pile {
+        name: "3d, rpy-wall",
+        plane: Plane::ThreeD,
+        mobility: MobilityKind::RpyWall,
+        spheres: 80,
+        radius: 5e-3,
+        size: 7.0,
+    },
+    // Larger and stiffer: where rosenbrock's explicit hydrodynamic share
+    // of the contact forces shows (0.30 radii off the front in 2 flow
+    // times, while it is within 0.04 on the piles above).
+    Pile {
+        name: "side, rpy, 200 small spheres",
+        plane: Plane::Side,
+        mobility: MobilityKind::Rpy,
+        spheres: 200,
+        radius: 1e-3,
+        size: 57.0,
+    },
 ];
 const PILE_FLOW_TIMES: f64 = 2.0;
-/// The large spheres of the paper (s = 5): the stiffness ratio is small
-/// enough that explicit methods reach the end in seconds.
-const PILE_RADIUS: f64 = 5e-3;
 
-fn pile(plane: Plane) -> (Vec<[f64; 3]>, Vec<f64>) {
-    use nadare::scenes::starters;
-    let a = PILE_RADIUS;
-    match plane {
-        // 80 spheres in a right triangle of 40 radii resting on the slope
-        // (area fraction 0.31).
-        Plane::Side => starters::triangle(80, a, 0.05, 40.0 * a, 40.0 * a, 2).unwrap(),
-        // 80 spheres in a ball of 7 radii resting on the slope.
-        _ => {
-            let (pos, r) = starters::ball(80, a, 0.05, 7.0 * a, [0.0, 0.0, 7.0 * a], 2).unwrap();
-            (pos, r)
+impl Pile {
+    fn start(&self) -> (Vec<[f64; 3]>, Vec<f64>) {
+        use nadare::scenes::starters;
+        let (n, a, s) = (self.spheres, self.radius, self.size);
+        match self.plane {
+            Plane::Side => starters::triangle(n, a, 0.05, s * a, s * a, 2).unwrap(),
+            _ => starters::ball(n, a, 0.05, s * a, [0.0, 0.0, s * a], 2).unwrap(),
         }
     }
-}
 
-/// Centroid and front (mean y of the 4 most downslope spheres) of packed
-/// coordinates, in radii.
-fn pile_marks(plane: Plane, y: &[f64], n: usize) -> [f64; 4] {
-    let pos: Vec<[f64; 3]> = (0..n).map(|i| nadare::state::expand(plane, y, n, i)).collect();
-    let (c, _) = nadare::analysis::centroid_and_front(&pos);
-    let front = nadare::analysis::front_mean(&pos, 4.0 / n as f64);
-    [
-        c[0] / PILE_RADIUS,
-        c[1] / PILE_RADIUS,
-        c[2] / PILE_RADIUS,
-        front / PILE_RADIUS,
-    ]
-}
-
-/// The run of an integrator on a pile, marked every tenth of the span.
-fn pile_run(name: &str, dt: f64, tolerance: f64, plane: Plane, kind: MobilityKind) -> Vec<[f64; 4]> {
-    let p = nadare::physics::Physics::default();
-    let (pos, radius) = pile(plane);
-    let (mut sys, mut y) = system(p, plane, true, kind, &pos, &radius);
-    let span = PILE_FLOW_TIMES * PILE_RADIUS / p.stokes_speed(plane, PILE_RADIUS);
-    let mut integ = integrator(name, dt, tolerance);
-    let mut marks = vec![pile_marks(plane, &y, radius.len())];
-    for _ in 0..10 {
-        // A healthy run takes at most 270 steps per tenth (the reference).
-        integrate_at_most(&mut sys, &mut y, integ.as_mut(), span / 10.0, 5_000, |_, _| {});
-        marks.push(pile_marks(plane, &y, radius.len()));
+    fn flow_time(&self, p: &nadare::physics::Physics) -> f64 {
+        self.radius / p.stokes_speed(self.plane, self.radius)
     }
-    marks
+
+    /// Centroid and front (mean y of the 4 most downslope spheres) of
+    /// packed coordinates, in radii.
+    fn marks(&self, y: &[f64], n: usize) -> [f64; 4] {
+        let pos: Vec<[f64; 3]> = (0..n).map(|i| nadare::state::expand(self.plane, y, n, i)).collect();
+        let (c, _) = nadare::analysis::centroid_and_front(&pos);
+        let front = nadare::analysis::front_mean(&pos, 4.0 / n as f64);
+        let a = self.radius;
+        [c[0] / a, c[1] / a, c[2] / a, front / a]
+    }
+
+    /// The run of an integrator on the pile, marked every tenth of the span.
+    fn run(&self, name: &str, dt: f64, tolerance: f64) -> Vec<[f64; 4]> {
+        let p = nadare::physics::Physics::default();
+        let (pos, radius) = self.start();
+        let (mut sys, mut y) = system(p, self.plane, true, self.mobility, &pos, &radius);
+        let span = PILE_FLOW_TIMES * self.flow_time(&p);
+        let mut integ = integrator(name, dt, tolerance);
+        let mut marks = vec![self.marks(&y, radius.len())];
+        for _ in 0..10 {
+            // A healthy run takes at most ~1300 steps per tenth (euler at 2
+            // contact times on the small spheres).
+            integrate_at_most(&mut sys, &mut y, integ.as_mut(), span / 10.0, 20_000, |_, _| {});
+            marks.push(self.marks(&y, radius.len()));
+        }
+        marks
+    }
 }
 
 /// Largest deviation of a run's marks from the reference's, in radii: the
@@ -310,8 +355,9 @@ fn pile_error(got: &[[f64; 4]], reference: &[[f64; 4]]) -> f64 {
 
 /// How far an integrator may leave the reference on a pressed pile over
 /// PILE_FLOW_TIMES, in radii (the piles travel 6 to 22 radii). Measured at
-/// the SUITE settings: 0.07 for euler and heun, 0.01-0.03 for adaptive and
-/// rosenbrock, 0.04-0.06 for implicit; unfit: mts 0.36-0.85, imex 0.03-0.15.
+/// the SUITE settings, worst over the piles: euler 0.068, heun 0.044,
+/// adaptive 0.011, implicit 0.064; unfit: rosenbrock 0.137 (on the small
+/// spheres), imex 0.149, mts 1.67.
 const PILE_BOUND: f64 = 0.1;
 
 /// Every integrator fit for pressed piles follows `adaptive` at 1e-6 radii
@@ -321,28 +367,27 @@ const PILE_BOUND: f64 = 0.1;
 #[test]
 fn pressed_piles_follow_the_reference_or_are_refused() {
     let p = nadare::physics::Physics::default();
-    let tau = p.contact_time(PILE_RADIUS);
     let references: Vec<Vec<[f64; 4]>> = PILES
         .iter()
-        .map(|&(_, plane, kind)| pile_run("adaptive", tau, 1e-6, plane, kind))
+        .map(|pile| pile.run("adaptive", p.contact_time(pile.radius), 1e-6))
         .collect();
     for_every(|spec| {
         let &(_, step, tolerance) = SUITE.iter().find(|s| s.0 == spec.name).expect("in SUITE");
         let errors: Vec<f64> = PILES
             .iter()
             .zip(&references)
-            .map(|(&(_, plane, kind), reference)| {
+            .map(|(pile, reference)| {
                 let dt = match step {
-                    Step::ContactTimes(k) => k * tau,
-                    Step::FlowTimes(k) => k * PILE_RADIUS / p.stokes_speed(plane, PILE_RADIUS),
+                    Step::ContactTimes(k) => k * p.contact_time(pile.radius),
+                    Step::FlowTimes(k) => k * pile.flow_time(&p),
                 };
-                let run = std::panic::catch_unwind(|| pile_run(spec.name, dt, tolerance, plane, kind));
+                let run = std::panic::catch_unwind(|| pile.run(spec.name, dt, tolerance));
                 run.map_or(f64::INFINITY, |got| pile_error(&got, reference))
             })
             .collect();
         if spec.pressed_piles {
-            for ((what, _, _), e) in PILES.iter().zip(&errors) {
-                assert!(*e <= PILE_BOUND, "{what}: {e:.4} radii from the reference");
+            for (pile, e) in PILES.iter().zip(&errors) {
+                assert!(*e <= PILE_BOUND, "{}: {e:.4} radii from the reference", pile.name);
             }
             return;
         }
@@ -381,13 +426,14 @@ fn pressed_piles_follow_the_reference_or_are_refused() {
 fn the_pair_share_of_contact_forces_explains_the_unfit() {
     use nadare::mobility::Mobility;
     let p = nadare::physics::Physics::default();
-    for plane in [Plane::Side, Plane::ThreeD] {
-        let (pos, radius) = pile(plane);
+    for pile in [&PILES[0], &PILES[2]] {
+        let plane = pile.plane;
+        let (pos, radius) = pile.start();
         let mut shares = vec![];
         for kind in [MobilityKind::Rpy, MobilityKind::RpyWall] {
             let (mut sys, mut y) = system(p, plane, true, kind, &pos, &radius);
-            let span = PILE_RADIUS / p.stokes_speed(plane, PILE_RADIUS);
-            let mut integ = integrator("adaptive", p.contact_time(PILE_RADIUS), 1e-4);
+            let span = pile.flow_time(&p);
+            let mut integ = integrator("adaptive", p.contact_time(pile.radius), 1e-4);
             integrate(&mut sys, &mut y, integ.as_mut(), span, |_, _| {});
             let dims = plane.dims();
             let mut total = vec![0.0; y.len()];

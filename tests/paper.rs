@@ -42,7 +42,7 @@ fn reproduce_writes_a_report_whose_tables_are_its_results() {
                 "--sizes",
                 "large",
                 "--cross-check",
-                "large",
+                "side-large-radius",
                 "--samples",
                 "1",
                 "--time-factor",

@@ -52,13 +52,22 @@ fn rp_paper_is_the_papers_equation_and_rpy_agrees_apart() {
         let want_br2 = 1.0 / (8.0 * PI * r) - a * a / (4.0 * PI * r.powi(3));
         let (ka, kb) = nadare::mobility::kernels::rp_paper(a, a, r * r);
         assert!((ka / want_a - 1.0).abs() < 1e-14, "A at r = {x} contact distances");
-        assert!((kb * r * r / want_br2 - 1.0).abs() < 1e-12, "B at r = {x} contact distances");
+        assert!(
+            (kb * r * r / want_br2 - 1.0).abs() < 1e-12,
+            "B at r = {x} contact distances"
+        );
         let (ra, rb) = nadare::mobility::kernels::rpy(a, a, r * r);
         if x >= 1.0 {
             // (At contact the branches meet.)
-            assert!((ra / want_a - 1.0).abs() < 1e-12 && (rb * r * r / want_br2 - 1.0).abs() < 1e-10, "rpy at {x}");
+            assert!(
+                (ra / want_a - 1.0).abs() < 1e-12 && (rb * r * r / want_br2 - 1.0).abs() < 1e-10,
+                "rpy at {x}"
+            );
         } else {
-            assert!((ra - ka).abs() > 1e-3 * ka.abs(), "rpy should take its overlap branch at {x}");
+            assert!(
+                (ra - ka).abs() > 1e-3 * ka.abs(),
+                "rpy should take its overlap branch at {x}"
+            );
         }
     }
 }

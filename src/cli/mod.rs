@@ -169,8 +169,8 @@ enum Command {
         /// The sizes to run, comma separated.
         #[arg(long, default_value = "small,medium,large", value_name = "LIST")]
         sizes: String,
-        /// Also run these sizes' side presets with `adaptive` at 1e-2 and
-        /// compare (comma separated; slow: hours for small spheres).
+        /// Also run these side presets with `adaptive` at 1e-2 and compare
+        /// (comma separated; slow: hours for small spheres).
         #[arg(long, default_value = "", value_name = "LIST")]
         cross_check: String,
         /// Where the runs go.
@@ -254,7 +254,20 @@ pub fn main() -> Result<()> {
                 side_samples,
                 time_factor,
                 sizes: list("--sizes", &sizes)?,
-                cross_check: list("--cross-check", &cross_check)?,
+                cross_check: {
+                    let v: Vec<String> = cross_check
+                        .split(',')
+                        .map(|s| s.trim().to_string())
+                        .filter(|s| !s.is_empty())
+                        .collect();
+                    for p in &v {
+                        anyhow::ensure!(
+                            p.starts_with("side-") && nadare::scenes::PRESETS.iter().any(|q| q.name == p),
+                            "--cross-check: `{p}` is not a side preset (side-small, side-large-radius, ...)"
+                        );
+                    }
+                    v
+                },
             };
             nadare::reproduce::reproduce(&plan, &work, &out, &mut |line| eprintln!("{line}"))?;
             println!("report in {}", out.join("REPORT.md").display());

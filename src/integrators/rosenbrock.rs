@@ -13,7 +13,12 @@
 //! problem's `prepare_stiff`/`solve_stiff`), while hydrodynamic
 //! interactions stay explicit. Two evaluations per step. The error estimate
 //! is the difference from the first-order solution y_n + h k1, in sphere
-//! radii, controlled like `adaptive`'s.
+//! radii, controlled like `adaptive`'s. Unfit for many spheres pressed onto
+//! the slope with hydrodynamic interaction: there the explicit hydrodynamic
+//! share of the contact forces outweighs their self share, and the error
+//! estimate does not see the bias (bench-side, 500 spheres: its front 1.8
+//! radii behind at tolerance 1e-2 and at 1e-1 alike; the conformance
+//! suite's 200-sphere pile: 0.14).
 
 use super::control::{Controller, Verdict};
 use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats};
@@ -24,7 +29,7 @@ pub const SPEC: Spec = Spec {
     summary: "Rosenbrock-W ROS2, contact springs linearly implicit, error in sphere radii, PI step control",
     order: 2,
     tolerance_exponent: Some(1.0),
-    pressed_piles: true,
+    pressed_piles: false,
     build: |s: &Settings| Box::new(Rosenbrock::new(s)),
 };
 

@@ -326,8 +326,8 @@ const MEASURES: [&str; 6] = [
 /// (the integrator the side view used before `implicit`; its steps held
 /// near the contact time): sample 1 of each, last frame.
 pub fn cross_check(ctx: &mut Context) -> Result<String> {
-    let sizes = ctx.plan.cross_check.clone();
-    if sizes.is_empty() {
+    let presets = ctx.plan.cross_check.clone();
+    if presets.is_empty() {
         return Ok(String::new());
     }
     let mut md = String::from(
@@ -338,11 +338,11 @@ pub fn cross_check(ctx: &mut Context) -> Result<String> {
     );
     md.push_str(&MEASURES.join(" | "));
     md.push_str(" | wall (s), implicit / adaptive |\n|---|---|---|---|---|---|---|---|\n");
-    for reading in READINGS {
-        for (size, _) in super::SIZES.iter().filter(|(s, _)| sizes.iter().any(|x| x == s)) {
-            let name = preset_name("side", size, reading);
-            let fast = ctx.preset(&name, 1)?;
-            let base = Scene::preset(&name)?;
+    {
+        for name in &presets {
+            let name = name.as_str();
+            let fast = ctx.preset(name, 1)?;
+            let base = Scene::preset(name)?;
             let mut config = base.config.clone();
             config.integrator.kind = "adaptive".into();
             config.integrator.tolerance = 1e-2;

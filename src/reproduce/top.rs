@@ -37,6 +37,12 @@ fn per_run(e: &Ensemble, f: impl Fn(&Findings) -> f64) -> (f64, f64) {
     mean_sd(&e.runs.iter().map(f).collect::<Vec<_>>())
 }
 
+/// The first time (in the series' units) the mean head count rose above
+/// 1.5, if it did.
+fn split_time(s: &Series) -> Option<f64> {
+    s.points.iter().find(|p| p.1 > 1.5).map(|p| p.0)
+}
+
 /// The mean head count against time in flow times, with its spread over
 /// samples as error bars.
 fn count_series(e: &Ensemble, label: String) -> Series {
@@ -100,6 +106,9 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
     let sizes: Vec<(&str, f64)> = ctx.plan.sizes().collect();
     let (mut rows, mut counts, mut fig4) = (vec![], vec![], vec![]);
     let mut first: Option<(String, std::path::PathBuf)> = None;
+    // (ensemble, mean heads in the last frame, when the mean count first
+    // passed 1.5, area fraction)
+    let mut facts: Vec<(String, f64, Option<f64>, f64)> = vec![];
     for reading in READINGS {
         let mut by_run = vec![];
         for &(size, _) in &sizes {
@@ -136,7 +145,14 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
                         .collect(),
                 );
             }
-            counts.push(count_series(&e, name.clone()));
+            let series = count_series(&e, name.clone());
+            facts.push((
+                name.clone(),
+                per_run(&e, last_count).0,
+                split_time(&series),
+                e.scene.starter().map_or(f64::NAN, |s| s.1),
+            ));
+            counts.push(series);
             ctx.copy(&e.dirs[0].join("analysis/heads-last.png"), &format!("{name}-heads.png"))?;
             if first.is_none() && reading == Reading::Radius {
                 first = Some((name.clone(), e.dirs[0].join("analysis")));
@@ -195,9 +211,12 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
             per_run(&e, last_count),
             e.runs.len(),
         ));
-        counts.push(count_series(&e, name.clone()));
+        let series = count_series(&e, name.clone());
+        let phi = scene.starter().map_or(f64::NAN, |s| s.1);
+        facts.push((name.clone(), per_run(&e, last_count).0, split_time(&series), phi));
+        counts.push(series);
         ctx.copy(&e.dirs[0].join("analysis/heads-last.png"), &format!("{name}-heads.png"))?;
-        Some((name, scene.starter().map_or(f64::NAN, |s| s.1)))
+        Some((name, phi))
     } else {
         None
     };
@@ -209,21 +228,33 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
         &counts,
     )?;
     md.push_str(&table(&rows));
-    md.push_str(
-        "\nThe paper reports one head for every size. Under the literal (radius) reading, at area fraction 0.43-0.47, \
-         ours keeps one head. Under the diameter reading the same 2000 spheres fill the paper's disk only to area \
-         fraction 0.11-0.12: the dilute disk does not move as one body; its front breaks into fingers, each a \
-         dense blob at the end of a loose stream, which the criterion counts as heads (the pictures below show \
-         them, with the heads found).",
-    );
+    md.push_str("\nThe paper reports one head for every size. Ours, by ensemble (mean heads in the last frame; when the mean count first rose above 1.5):\n\n");
+    for (name, last, split, phi) in &facts {
+        let when = match split {
+            Some(t) => format!("split into several heads by {t:.0} flow times"),
+            None => "one head throughout".into(),
+        };
+        writeln!(md, "- `{name}` (area fraction {phi:.2}): {last:.1} heads; {when}").unwrap();
+    }
     if let Some((name, phi)) = &control {
-        write!(
-            md,
-            " The control `{name}` puts the diameter reading's spheres (its radius and alpha) in the literal \
-             reading's disk in radii (area fraction {phi:.2}): its row above and its curve in the head count \
-             against time show whether the dilution, rather than alpha, makes the fingers."
-        )
-        .unwrap();
+        let dense = facts.iter().find(|f| &f.0 == name);
+        let dilute = facts.iter().find(|f| f.0 == name.trim_end_matches("-dense"));
+        if let (Some(d), Some(l)) = (dense, dilute) {
+            writeln!(
+                md,
+                "\nThe control `{name}` is the diameter reading's scene (its radius and alpha) in the literal reading's disk in radii (area fraction {phi:.2}); it {} where `{}` at area fraction {:.2} {}. So {}.",
+                if d.2.is_none() { "keeps one head" } else { "splits as well" },
+                l.0,
+                l.3,
+                if l.2.is_none() { "keeps one too" } else { "splits" },
+                if d.2.is_none() && l.2.is_some() {
+                    "the dilution of the paper's disk under the diameter reading, not its smaller alpha, makes the fingers: the diameter reading, right for the band, leaves the disk too dilute to move as one body"
+                } else {
+                    "the dilution alone does not decide it"
+                }
+            )
+            .unwrap();
+        }
     }
     md.push_str("\n\n![head count against time](circle-heads.png)\n\n");
     for reading in READINGS {
@@ -300,6 +331,7 @@ pub fn line(ctx: &mut Context) -> Result<String> {
         .collect();
     let (mut rows, mut counts, mut fig6a, mut fig6b) = (vec![], vec![], vec![], vec![]);
     let mut summary = vec![];
+    let mut proportional = vec![];
     for reading in READINGS {
         let (mut by_run, mut widths) = (vec![], vec![]);
         for &(k, size) in &sizes {
@@ -394,6 +426,7 @@ pub fn line(ctx: &mut Context) -> Result<String> {
                 (g.intercept, g.intercept_se),
                 widths.len(),
             ));
+            proportional.push((r, g));
             fig6b.push(Series::markers(format!("{r} reading, one run each"), widths.clone()));
             fig6b.push(fit_line(&format!("{r} fit"), &g, &widths));
         }
@@ -440,12 +473,26 @@ pub fn line(ctx: &mut Context) -> Result<String> {
         .unwrap();
     }
     md.push_str(
-        "\nFig. 6a: the paper finds particles per head linear in head width; the fits above (slope and intercept, \
-         errors from a bootstrap over runs) say how well ours is. Fig. 6b: the paper finds mean width proportional \
-         to radius, i.e. an offset of zero; ours is proportional where the fitted offset lies within about two \
-         standard errors of zero.\n\n\
-         ![head count against time](line-heads.png)\n\n![particles against width](fig6a.png)\n\n",
+        "\nFig. 6a: the paper finds particles per head linear in head width; the fits above give slope and \
+         intercept with errors from a bootstrap over runs. Fig. 6b: the paper finds mean width proportional to \
+         radius, i.e. an offset of zero:\n\n",
     );
+    for (r, g) in &proportional {
+        writeln!(
+            md,
+            "- {r} reading: mean width = {} a + {} mm (+-{} mm): {}",
+            number(g.slope),
+            number(g.intercept),
+            number(g.intercept_se),
+            if g.intercept.abs() <= 2.0 * g.intercept_se {
+                "an offset consistent with zero, so proportional"
+            } else {
+                "an offset more than two standard errors from zero, so not proportional"
+            }
+        )
+        .unwrap();
+    }
+    md.push_str("\n![head count against time](line-heads.png)\n\n![particles against width](fig6a.png)\n\n");
     if !fig6b.is_empty() {
         md.push_str("![width against radius](fig6b.png)\n\n");
     }
@@ -552,10 +599,21 @@ pub fn scaling(ctx: &mut Context) -> Result<String> {
          of the fits over the runs):\n\n",
     );
     md.push_str(&table(&rows));
-    md.push_str(
-        "\nA count proportional to (L/a)^2 / N (exponents 2 and -1) would mean, at a fixed area fraction, heads \
-         proportional to the band's length over its thickness: a finger spacing set by the band's thickness.\n\n",
-    );
+    let within = |f: &Fit, want: f64| (f.slope - want).abs() <= 2.0 * f.slope_se;
+    writeln!(
+        md,
+        "\nA count proportional to (L/a)^2 / N (exponents 2 and -1: at a fixed area fraction, heads proportional to the \
+         band's length over its thickness, a finger spacing set by the thickness) is {} by these runs: the exponents \
+         are {} +- {} and {} +- {}. Over the factor of 4 in each variable tried here, heads go as (L/a)^{} N^{}.\n",
+        if within(&by_l, 2.0) && within(&by_n, -1.0) { "consistent with" } else { "not supported" },
+        number(by_l.slope),
+        number(by_l.slope_se),
+        number(by_n.slope),
+        number(by_n.slope_se),
+        number(by_l.slope),
+        number(by_n.slope)
+    )
+    .unwrap();
     let series = vec![Series::markers(
         "runs",
         points.iter().map(|p| (p.0 * p.0 / p.1, p.2)).collect(),
