@@ -17,7 +17,8 @@
 //!    a run with no such tip is one head. A cleft is the profile's highest
 //!    point between two heads; a head spans the columns around its tip
 //!    whose front lies below half the height of the lower cleft beside it
-//!    (the whole run for a lone head).
+//!    (at the run's ends, where there is no cleft, within one prominence of
+//!    its tip: the columns beyond are a finger's stem or the band's edge).
 //! 4. A head's width is its columns' extent across the slope, its thickness
 //!    the longest dense layer along the slope among its columns, and its
 //!    particle count the spheres whose centres lie in those layers. A head
@@ -49,6 +50,9 @@ pub struct Head {
     pub tip_y: f64,
     pub thickness: f64,
     pub count: usize,
+    /// What was measured, column by column: the column's centre across the
+    /// slope, and the front and back of its dense layer along it.
+    pub columns: Vec<(f64, f64, f64)>,
 }
 
 /// The heads of one top-view frame, ordered across the slope.
@@ -129,7 +133,7 @@ fn split_at_clefts(front: &[f64], prominence: f64) -> Vec<(usize, usize)> {
         }
     }
     // Each head: the columns around its tip whose front lies below half the
-    // height of the lower cleft beside it (all of its run if it has none).
+    // height of the lower cleft beside it.
     let clefts: Vec<f64> = tips
         .windows(2)
         .map(|w| front[w[0]..=w[1]].iter().cloned().fold(f64::MIN, f64::max))
@@ -139,7 +143,14 @@ fn split_at_clefts(front: &[f64], prominence: f64) -> Vec<(usize, usize)> {
         .map(|(k, &t)| {
             let left = k.checked_sub(1).map(|j| clefts[j]);
             let right = clefts.get(k).copied();
-            let cleft = left.into_iter().chain(right).fold(f64::INFINITY, f64::min);
+            // A side with no cleft (the run's end) counts as a cleft twice
+            // the prominence deep, so a lone head stops where its front
+            // lies a prominence behind its tip: further columns of the run
+            // are the stem of a finger or the band's edge.
+            let open = front[t] + 2.0 * prominence;
+            let cleft = [left.unwrap_or(open), right.unwrap_or(open)]
+                .into_iter()
+                .fold(f64::INFINITY, f64::min);
             let level = front[t] + 0.5 * (cleft - front[t]);
             let from = (0..t).rev().take_while(|&j| front[j] <= level).last().unwrap_or(t);
             let to = (t..n).take_while(|&j| front[j] <= level).last().unwrap() + 1;
@@ -168,6 +179,16 @@ fn measure(g: &Grid, layer: &[Option<(usize, usize)>], pts: &[(f64, f64)], from:
         tip_y: g.y0 + tip as f64 * g.h,
         thickness: thick as f64 * g.h,
         count,
+        columns: (from..to)
+            .filter_map(|ix| {
+                let (lo, len) = layer[ix]?;
+                Some((
+                    g.x0 + (ix as f64 + 0.5) * g.h,
+                    g.y0 + lo as f64 * g.h,
+                    g.y0 + (lo + len) as f64 * g.h,
+                ))
+            })
+            .collect(),
     }
 }
 
@@ -181,8 +202,14 @@ mod tests {
     fn clefts_split_prominent_tips_only() {
         // Two deep tips and a shallow dimple in the second.
         let front = [5.0, 3.0, 0.0, 3.0, 6.0, 2.0, 1.0, 1.5, 1.0, 4.0];
-        assert_eq!(split_at_clefts(&front, 2.0), vec![(1, 4), (5, 9)]);
-        assert_eq!(split_at_clefts(&front, 5.5), vec![(0, 10)]);
+        // The first head's open side (the run's start) is cut at one
+        // prominence behind its tip, its cleft side at half the cleft.
+        assert_eq!(split_at_clefts(&front, 2.0), vec![(2, 3), (5, 9)]);
+        // One head: it ends where the front lies a prominence behind its tip.
+        assert_eq!(split_at_clefts(&front, 5.5), vec![(0, 4)]);
+        // A lone head whose run goes on up a finger's stem: the stem's
+        // columns, 30 rows behind, are not the head.
+        assert_eq!(split_at_clefts(&[2.0, 0.0, 1.0, 3.0, 30.0, 31.0], 4.0), vec![(0, 4)]);
         assert_eq!(split_at_clefts(&[1.0, 1.0], 1.0), vec![(0, 2)]);
     }
 

@@ -187,46 +187,61 @@ pub(crate) fn side_piles(out: &Path, frames: &[Frame], piles: &[SideFrame], u0: 
     )
 }
 
-/// A top-view frame at true aspect, spheres coloured by their downslope
-/// speed, each detected head outlined (its width across, its thickness
-/// along the slope from its tip).
+/// A top-view frame's front region at true aspect (from the front to 30
+/// radii behind the deepest head's dense layer), spheres coloured by their
+/// downslope speed, and each detected head's measured dense layer outlined
+/// column by column (its front and back along the slope, over its width).
 pub(crate) fn top_heads(path: &Path, f: &Frame, heads: &[Head], u0: f64) -> Result<()> {
     let a = f.radius.iter().sum::<f64>() / f.radius.len() as f64;
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    let (mut x0, mut x1, mut y0) = (f64::MAX, f64::MIN, f64::MAX);
     for p in &f.position {
-        (x0, x1, y0, y1) = (x0.min(p[0]), x1.max(p[0]), y0.min(p[1]), y1.max(p[1]));
+        (x0, x1, y0) = (x0.min(p[0]), x1.max(p[0]), y0.min(p[1]));
     }
-    let speed: Vec<f64> = f.velocity.iter().map(|v| -v[1] / u0).collect();
+    let deepest = heads
+        .iter()
+        .flat_map(|h| h.columns.iter().map(|c| c.2))
+        .fold(y0 + 30.0 * a, f64::max);
+    let y1 = deepest + 30.0 * a;
+    let inside: Vec<usize> = (0..f.position.len()).filter(|&i| f.position[i][1] <= y1).collect();
+    let speed: Vec<f64> = inside.iter().map(|&i| -f.velocity[i][1] / u0).collect();
     let (lo, hi) = speed
         .iter()
         .fold((f64::MAX, f64::MIN), |m, &v| (m.0.min(v), m.1.max(v)));
     let lines = heads
         .iter()
         .map(|h| {
-            let (l, r, t, b) = (h.x - 0.5 * h.width, h.x + 0.5 * h.width, h.tip_y, h.tip_y + h.thickness);
+            let mut points: Vec<(f64, f64)> = h.columns.iter().map(|c| (c.0, c.1)).collect();
+            points.extend(h.columns.iter().rev().map(|c| (c.0, c.2)));
+            if let Some(&p) = points.first() {
+                points.push(p);
+            }
             Line {
-                label: format!("detected heads ({})", heads.len()),
-                points: vec![(l, t), (r, t), (r, b), (l, b), (l, t)],
+                label: format!("the heads' dense layers, as measured ({})", heads.len()),
+                points,
                 colour: render::BLACK_LINE,
                 width: 2,
             }
         })
         .collect();
+    let outside = f.position.len() - inside.len();
     let panel = Panel {
         title: format!(
-            "t = {:.1} a/U0, {} spheres, {} heads",
+            "t = {:.1} a/U0, {} head{}; the front region, {} spheres further upslope not drawn",
             f.time * u0 / a,
-            f.position.len(),
-            heads.len()
+            heads.len(),
+            if heads.len() == 1 { "" } else { "s" },
+            outside
         ),
         x: (x0 - 5.0 * a, x1 + 5.0 * a),
-        y: (y0 - 5.0 * a, y1 + 5.0 * a),
-        disks: (0..f.position.len())
-            .map(|i| Disk {
+        y: (y0 - 5.0 * a, y1),
+        disks: inside
+            .iter()
+            .zip(&speed)
+            .map(|(&i, &v)| Disk {
                 x: f.position[i][0],
                 y: f.position[i][1],
                 r: f.radius[i],
-                value: speed[i],
+                value: v,
             })
             .collect(),
         lines,

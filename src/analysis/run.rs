@@ -24,8 +24,10 @@ use crate::state::Plane;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// Cell side of the velocity maps, in mean radii.
+/// Smallest cell side of the velocity maps, in mean radii...
 const MAP_CELL: f64 = 6.0;
+/// ...grown so that cells hold about this many spheres on average.
+const MAP_SPHERES: f64 = 4.0;
 /// Fraction of spheres that makes the front.
 const FRONT_FRACTION: f64 = 0.01;
 
@@ -254,17 +256,68 @@ fn top_view(
         }],
     )?;
     let last = frames.last().expect("at least one frame");
-    let h = MAP_CELL * a;
-    let pts: Vec<(f64, f64)> = last.position.iter().map(|p| (p[0], p[1] - y_front)).collect();
-    let vx: Vec<f64> = last.velocity.iter().map(|v| v[0]).collect();
-    let vy: Vec<f64> = last.velocity.iter().map(|v| v[1] - v_front).collect();
+    // The maps cover the front region: from the front upslope three times
+    // the avalanche's width across (the head and what feeds it).
+    let (x_lo, x_hi) = last
+        .position
+        .iter()
+        .fold((f64::MAX, f64::MIN), |m, p| (m.0.min(p[0]), m.1.max(p[0])));
+    let reach = 3.0 * (x_hi - x_lo);
+    let near: Vec<usize> = (0..last.position.len())
+        .filter(|&i| last.position[i][1] - y_front <= reach)
+        .collect();
+    let pts: Vec<(f64, f64)> = near
+        .iter()
+        .map(|&i| (last.position[i][0], last.position[i][1] - y_front))
+        .collect();
+    // Cells holding about MAP_SPHERES spheres where the region is dense on
+    // average, so that its interior has no empty stripes.
+    let area: f64 = near
+        .iter()
+        .map(|&i| std::f64::consts::PI * last.radius[i].powi(2))
+        .sum();
+    let occupied = Grid::mean_of(&pts, &vec![0.0; pts.len()], MAP_CELL * a);
+    let cells = occupied.values.iter().filter(|v| v.is_finite()).count().max(1) as f64;
+    let phi = area / (cells * (MAP_CELL * a).powi(2));
+    let h = (MAP_CELL * a).max(a * (MAP_SPHERES * std::f64::consts::PI / phi).sqrt());
+    let vx: Vec<f64> = near.iter().map(|&i| last.velocity[i][0] / u0).collect();
+    let vy: Vec<f64> = near.iter().map(|&i| (last.velocity[i][1] - v_front) / u0).collect();
     let (gx, gy) = (Grid::mean_of(&pts, &vx, h), Grid::mean_of(&pts, &vy, h));
-    let w = Grid::curl(&gx, &gy);
-    let labels = ("x (m)", "y - y_front (m)");
-    plots::heatmap(&out.join("map_vx.png"), "v_x (m/s), last frame", &gx, labels)?;
-    plots::heatmap(&out.join("map_vy.png"), "v_y - v_front (m/s), last frame", &gy, labels)?;
-    plots::heatmap(&out.join("vorticity.png"), "vorticity (1/s), last frame", &w, labels)?;
-    let mut fields = String::from("x,y_rel,vx,vy_rel,vorticity\n");
+    // The curl of velocities in U0 over lengths in m, in U0 / m; times a,
+    // in U0 / a for the map, times U0 in 1/s for the vortex pair's table.
+    let curl = Grid::curl(&gx, &gy);
+    let mut w = curl.clone();
+    w.values.iter_mut().for_each(|v| *v *= a);
+    let mut per_second = curl;
+    per_second.values.iter_mut().for_each(|v| *v *= u0);
+    let labels = ("x (m), across the slope", "y - y_front (m), upslope");
+    let window = format!(
+        "last frame, the front and {:.0} a behind, cells of {:.1} a",
+        reach / a,
+        h / a
+    );
+    plots::heatmap(
+        &out.join("map_vx.png"),
+        &format!("v_x, {window}"),
+        &gx,
+        labels,
+        "v_x / U0 (red: +x)",
+    )?;
+    plots::heatmap(
+        &out.join("map_vy.png"),
+        &format!("v_y - v_front, {window}"),
+        &gy,
+        labels,
+        "(v_y - v_front) / U0 (red: upslope of the front's motion, blue: downslope)",
+    )?;
+    plots::heatmap(
+        &out.join("vorticity.png"),
+        &format!("vorticity, {window}"),
+        &w,
+        labels,
+        "vorticity a / U0 (red: anticlockwise); white also where a neighbour cell is empty",
+    )?;
+    let mut fields = String::from("x,y_rel,vx_over_u0,vy_rel_over_u0,vorticity_a_over_u0\n");
     for iy in 0..gx.ny {
         for ix in 0..gx.nx {
             if gx.at(ix, iy).is_finite() {
@@ -281,7 +334,7 @@ fn top_view(
         }
     }
     write(&out.join("fields.csv"), &fields)?;
-    write(&out.join("vortices.csv"), &vortex_pair(&w))?;
+    write(&out.join("vortices.csv"), &vortex_pair(&per_second))?;
     let (_, last_heads) = all.last().expect("at least one frame");
     pictures::top_heads(&out.join("heads-last.png"), last, last_heads, u0)?;
     Ok(all)

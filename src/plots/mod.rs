@@ -24,7 +24,9 @@ pub(crate) fn register_font() {
     });
 }
 
-const COLORS: [RGBColor; 8] = [
+/// Twelve distinguishable colours (the Tableau palette and four darker
+/// ones), so a chart of up to twelve series repeats none.
+const COLORS: [RGBColor; 12] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
@@ -33,7 +35,16 @@ const COLORS: [RGBColor; 8] = [
     RGBColor(140, 86, 75),
     RGBColor(227, 119, 194),
     RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+    RGBColor(0, 0, 0),
+    RGBColor(120, 60, 0),
 ];
+
+/// Width of a chart's plotting area and of its legend beside it (px): the
+/// legend sits outside the data.
+const CHART_PLOT: u32 = 900;
+const CHART_LEGEND: u32 = 380;
 
 /// One curve or set of markers.
 pub struct Series {
@@ -128,8 +139,9 @@ pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> R
         (y0, y1) = (y0 - 1.0, y0 + 1.0);
     }
     let (px, py) = (0.05 * (x1 - x0), 0.08 * (y1 - y0));
-    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
+    let root = BitMapBackend::new(path, (CHART_PLOT + CHART_LEGEND, 600)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+    let (root, legend) = root.split_horizontally(CHART_PLOT);
     let xl = if x.log {
         format!("log10 {}", x.label)
     } else {
@@ -161,23 +173,54 @@ pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> R
                 .map(|&(a, lo, hi)| PathElement::new(vec![(a, lo), (a, hi)], color.stroke_width(1))),
         )
         .map_err(|e| plot_error(path, e))?;
-        let anno = if s.markers {
+        if s.markers {
             c.draw_series(p.iter().map(|&q| Circle::new(q, 4, color.filled())))
         } else {
             c.draw_series(LineSeries::new(p.iter().cloned(), color.stroke_width(2)))
         }
         .map_err(|e| plot_error(path, e))?;
-        anno.label(s.label.clone())
-            .legend(move |(lx, ly)| Rectangle::new([(lx, ly - 5), (lx + 16, ly + 5)], color.filled()));
     }
-    c.configure_series_labels()
-        .label_font((FONT, 15))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(|e| plot_error(path, e))?;
+    // The legend, outside the data: a marker or a line, and the label
+    // (long labels wrapped at the panel's width).
+    let mut row = 60;
+    for (k, s) in series.iter().enumerate() {
+        let color = COLORS[k % COLORS.len()];
+        let mid = row + 8;
+        if s.markers {
+            legend
+                .draw(&Circle::new((22, mid), 4, color.filled()))
+                .map_err(|e| plot_error(path, e))?;
+        } else {
+            legend
+                .draw(&PathElement::new(vec![(10, mid), (34, mid)], color.stroke_width(3)))
+                .map_err(|e| plot_error(path, e))?;
+        }
+        for line in wrap(&s.label, 44) {
+            legend
+                .draw(&Text::new(line, (42, row), (FONT, 14)))
+                .map_err(|e| plot_error(path, e))?;
+            row += 18;
+        }
+        row += 6;
+    }
     root.present().map_err(|e| plot_error(path, e))
+}
+
+/// Splits `text` into lines of at most `width` characters at spaces.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split(' ') {
+        let last = lines.last_mut().expect("one line at least");
+        if !last.is_empty() && last.len() + 1 + word.len() > width {
+            lines.push(word.to_string());
+        } else {
+            if !last.is_empty() {
+                last.push(' ');
+            }
+            last.push_str(word);
+        }
+    }
+    lines
 }
 
 /// A row-major grid of scatter panels sharing the square range
@@ -218,53 +261,68 @@ pub fn panels(
     root.present().map_err(|e| plot_error(path, e))
 }
 
-/// A map of a grid's values in a diverging palette symmetric about zero
-/// (blue negative, red positive, white zero; grey where there is no data),
-/// with the scale in the title.
-pub fn heatmap(path: &Path, title: &str, grid: &crate::analysis::grid::Grid, labels: (&str, &str)) -> Result<()> {
+/// A map of a grid's values at true aspect (a metre as long across as up,
+/// the whole fitted into about 900 x 1100 pixels), in the diverging
+/// cool-warm palette symmetric about zero over the range that holds 98 % of
+/// the cells, with a colour bar labelled `unit`; white cells hold no
+/// spheres.
+pub fn heatmap(
+    path: &Path,
+    title: &str,
+    grid: &crate::analysis::grid::Grid,
+    labels: (&str, &str),
+    unit: &str,
+) -> Result<()> {
     register_font();
-    let scale = grid
-        .values
-        .iter()
-        .filter(|v| v.is_finite())
-        .fold(0.0f64, |m, v| m.max(v.abs()));
-    let scale = if scale > 0.0 { scale } else { 1.0 };
+    let mut magnitudes: Vec<f64> = grid.values.iter().filter(|v| v.is_finite()).map(|v| v.abs()).collect();
+    magnitudes.sort_by(f64::total_cmp);
+    let scale = magnitudes
+        .get((magnitudes.len().saturating_sub(1) as f64 * 0.98) as usize)
+        .copied()
+        .filter(|&q| q > 0.0)
+        .unwrap_or(1.0);
+    let palette = render::Scale {
+        label: format!("{unit}; white: no spheres in the cell"),
+        lo: -scale,
+        hi: scale,
+        diverging: true,
+    };
     let (x0, y0) = (grid.x0, grid.y0);
     let (x1, y1) = (x0 + grid.nx as f64 * grid.h, y0 + grid.ny as f64 * grid.h);
-    let aspect = (y1 - y0) / (x1 - x0);
-    let w = 900u32;
-    let hgt = ((w as f64 - 100.0) * aspect + 120.0).clamp(300.0, 1400.0) as u32;
-    let root = BitMapBackend::new(path, (w, hgt)).into_drawing_area();
+    let px = (900.0 / (x1 - x0)).min(1100.0 / (y1 - y0));
+    let (pw, ph) = (((x1 - x0) * px).round() as u32, ((y1 - y0) * px).round() as u32);
+    let (left, right, top, bottom) = (80u32, 30u32, 50u32, 130u32);
+    let w = (pw + left + right).max(600);
+    let root = BitMapBackend::new(path, (w, ph + top + bottom)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
-    let mut c = ChartBuilder::on(&root)
-        .caption(format!("{title} (colour scale +-{scale:.3e})"), (FONT, 20))
-        .margin(15)
+    let (head, rest) = root.split_vertically(top);
+    head.titled(title, (FONT, 16)).map_err(|e| plot_error(path, e))?;
+    let (map, bar) = rest.split_vertically(ph + 45);
+    let (map, _) = map.split_horizontally(pw + left + right);
+    let mut c = ChartBuilder::on(&map)
+        .margin_right(right)
         .x_label_area_size(45)
-        .y_label_area_size(70)
+        .y_label_area_size(left)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| plot_error(path, e))?;
     c.configure_mesh()
         .x_desc(labels.0)
         .y_desc(labels.1)
-        .label_style((FONT, 14))
+        .label_style((FONT, 13))
+        .x_labels(5)
         .disable_mesh()
         .draw()
         .map_err(|e| plot_error(path, e))?;
-    let colour = |v: f64| -> RGBColor {
-        if !v.is_finite() {
-            return RGBColor(220, 220, 220);
-        }
-        let t = (v / scale).clamp(-1.0, 1.0);
-        let fade = |c: u8| (255.0 - (255.0 - c as f64) * t.abs()) as u8;
-        let (r, g, b) = if t >= 0.0 { (214, 39, 40) } else { (31, 119, 180) };
-        RGBColor(fade(r), fade(g), fade(b))
-    };
     c.draw_series((0..grid.ny).flat_map(|iy| {
+        let palette = &palette;
         (0..grid.nx).map(move |ix| {
             let (cx, cy) = (x0 + ix as f64 * grid.h, y0 + iy as f64 * grid.h);
-            Rectangle::new([(cx, cy), (cx + grid.h, cy + grid.h)], colour(grid.at(ix, iy)).filled())
+            let v = grid.at(ix, iy);
+            let colour = if v.is_finite() { palette.colour(v) } else { WHITE };
+            Rectangle::new([(cx, cy), (cx + grid.h, cy + grid.h)], colour.filled())
         })
     }))
     .map_err(|e| plot_error(path, e))?;
+    render::colour_bar(&bar, path, &palette, left as i32, (w - right) as i32)?;
     root.present().map_err(|e| plot_error(path, e))
 }

@@ -175,25 +175,37 @@ pub fn spheres(
         leg.draw(&Text::new(label.clone(), (x + 38, y - 8), (FONT, 15)))
             .map_err(|e| plot_error(path, e))?;
     }
-    let (x0, x1) = (LEFT as i32, (width - RIGHT) as i32);
+    colour_bar(&bar, path, scale, LEFT as i32, (width - RIGHT) as i32)?;
+    root.present().map_err(|e| plot_error(path, e))
+}
+
+/// A horizontal colour bar of `scale` from pixel x0 to x1 of `area`, with
+/// five ticks and its label below.
+pub fn colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    path: &Path,
+    scale: &Scale,
+    x0: i32,
+    x1: i32,
+) -> Result<()> {
     for x in x0..x1 {
         let t = (x - x0) as f64 / (x1 - x0) as f64;
         let v = scale.lo + t * (scale.hi - scale.lo);
-        bar.draw(&Rectangle::new([(x, 8), (x + 1, 28)], scale.colour(v).filled()))
+        area.draw(&Rectangle::new([(x, 8), (x + 1, 28)], scale.colour(v).filled()))
             .map_err(|e| plot_error(path, e))?;
     }
-    bar.draw(&Rectangle::new([(x0, 8), (x1, 28)], BLACK.stroke_width(1)))
+    area.draw(&Rectangle::new([(x0, 8), (x1, 28)], BLACK.stroke_width(1)))
         .map_err(|e| plot_error(path, e))?;
     for k in 0..=4 {
         let t = k as f64 / 4.0;
         let x = x0 + ((x1 - x0) as f64 * t) as i32;
         let v = scale.lo + t * (scale.hi - scale.lo);
-        bar.draw(&PathElement::new(vec![(x, 28), (x, 33)], BLACK))
+        area.draw(&PathElement::new(vec![(x, 28), (x, 33)], BLACK))
             .map_err(|e| plot_error(path, e))?;
-        bar.draw(&Text::new(format!("{v:.3}"), (x - 18, 35), (FONT, 13)))
+        area.draw(&Text::new(format!("{v:.3}"), (x - 18, 35), (FONT, 13)))
             .map_err(|e| plot_error(path, e))?;
     }
-    bar.draw(&Text::new(scale.label.clone(), ((x0 + x1) / 2 - 100, 52), (FONT, 15)))
+    area.draw(&Text::new(scale.label.clone(), (x0, 55), (FONT, 15)))
         .map_err(|e| plot_error(path, e))?;
-    root.present().map_err(|e| plot_error(path, e))
+    Ok(())
 }

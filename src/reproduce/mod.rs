@@ -226,6 +226,17 @@ impl Context<'_> {
             series,
         )
     }
+
+    /// A chart of `series` on logarithmic axes (both).
+    pub fn log_chart(&self, name: &str, title: &str, x: &str, y: &str, series: &[Series]) -> Result<()> {
+        plots::chart(
+            &self.out.join(name),
+            title,
+            Axis { label: x, log: true },
+            Axis { label: y, log: true },
+            series,
+        )
+    }
 }
 
 /// Runs the ensembles in `work` and writes the report, its figures and
@@ -272,7 +283,13 @@ fn intro(plan: &Plan) -> String {
         "Samples per size and reading: {} (circular and linear starters; the paper used 10), {} (side view). \
          Each run covers {} of its preset's t_end, with a frame every flow time a/U0 (U0: the Stokes speed of one \
          sphere of the mean radius).\n",
-        plan.samples, plan.side_samples, plan.time_factor
+        plan.samples,
+        plan.side_samples,
+        if plan.time_factor == 1.0 {
+            "all".to_string()
+        } else {
+            format!("a fraction {} ", plan.time_factor)
+        }
     )
     .unwrap();
     md

@@ -2,7 +2,7 @@
 //! frontal angle (the paper's Fig. 7 and its follow-up's ~60 degrees) under
 //! both readings, and what the slope's own hydrodynamics changes.
 
-use super::results::{table, Row};
+use super::results::{number, table, Row};
 use super::stats::mean_sd;
 use super::{preset_name, Context, Ensemble, READINGS};
 use crate::analysis::run::{Findings, SideFrame};
@@ -150,6 +150,24 @@ pub fn side_view(ctx: &mut Context) -> Result<String> {
         }
     }
     md.push_str(&table(&rows));
+    // The two readings can name the same scene (the diameter reading's
+    // large spheres are the radius reading's medium ones): say so, so that
+    // equal rows are not read as agreement.
+    let scenes: Vec<(String, Scene)> = pictures
+        .iter()
+        .map(|n| Ok((n.clone(), Scene::preset(n)?)))
+        .collect::<Result<_>>()?;
+    for (k, (a, sa)) in scenes.iter().enumerate() {
+        for (b, sb) in &scenes[k + 1..] {
+            if sa.config == sb.config {
+                writeln!(
+                    md,
+                    "\n`{a}` and `{b}` are the same scene (the same radius, count, starter, physics and seeds), so their rows are the same runs twice, not two results."
+                )
+                .unwrap();
+            }
+        }
+    }
     let fits: Vec<f64> = rows
         .iter()
         .filter(|r| r.quantity.starts_with("frontal angle, line"))
@@ -285,7 +303,7 @@ pub fn hydrodynamics(ctx: &mut Context) -> Result<String> {
     md.push_str(
         "\nNear the slope the image terms halve a resting sphere's along-slope mobility (Rotne-Prager-Blake at h = a: \
          1/2 parallel, 1/4 normal), and every sphere's push on the others falls off faster. Without hydrodynamic \
-         interaction each sphere moves at most at its own Stokes speed.\n\n\
+         interaction no sphere is carried by the flow the others make: the pile only slumps under its contacts.\n\n\
          ![front travel](side-hydrodynamics-front.png)\n\n",
     );
     for name in &pictures {
@@ -338,9 +356,18 @@ pub fn cross_check(ctx: &mut Context) -> Result<String> {
     );
     md.push_str(&MEASURES.join(" | "));
     md.push_str(" | wall (s), implicit / adaptive |\n|---|---|---|---|---|---|---|---|\n");
+    // Per measure: the largest implicit-adaptive difference, and the
+    // largest spread of the implicit samples, to judge the one by the other.
+    let (mut gaps, mut spreads) = (vec![0.0f64; MEASURES.len()], vec![0.0f64; MEASURES.len()]);
     {
         for name in &presets {
             let name = name.as_str();
+            let samples = ctx.preset(name, ctx.plan.side_samples)?;
+            let per_sample: Vec<[f64; 6]> = samples.runs.iter().map(|r| measures(r, samples.radius())).collect();
+            for (m, spread) in spreads.iter_mut().enumerate() {
+                let v: Vec<f64> = per_sample.iter().map(|x| x[m]).collect();
+                *spread = spread.max(mean_sd(&v).1);
+            }
             let fast = ctx.preset(name, 1)?;
             let base = Scene::preset(name)?;
             let mut config = base.config.clone();
@@ -356,6 +383,9 @@ pub fn cross_check(ctx: &mut Context) -> Result<String> {
             )?;
             let a = fast.radius();
             let (f, s) = (measures(&fast.runs[0], a), measures(&slow.runs[0], a));
+            for (m, gap) in gaps.iter_mut().enumerate() {
+                *gap = gap.max((f[m] - s[m]).abs());
+            }
             let cells: Vec<String> = f.iter().zip(&s).map(|(f, s)| format!("{f:.3} / {s:.3}")).collect();
             let wall = |e: &Ensemble| {
                 if e.timed > 0 {
@@ -373,6 +403,25 @@ pub fn cross_check(ctx: &mut Context) -> Result<String> {
             )
             .unwrap();
         }
+    }
+    md.push_str(&format!(
+        "\nThe largest difference between the two integrators over these presets, against the largest spread \
+         (standard deviation) of the `implicit` runs over their {} samples, measure by measure:\n\n",
+        ctx.plan.side_samples
+    ));
+    for ((m, gap), spread) in MEASURES.iter().zip(&gaps).zip(&spreads) {
+        writeln!(
+            md,
+            "- {m}: {} against {} ({})",
+            number(*gap),
+            number(*spread),
+            if gap <= &(2.0 * spread) {
+                "within two spreads: the integrators agree as well as samples do"
+            } else {
+                "beyond two spreads: the integrator changes it"
+            }
+        )
+        .unwrap();
     }
     md.push('\n');
     Ok(md)

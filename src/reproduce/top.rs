@@ -182,7 +182,7 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
         let name = format!("fig4b-{r}.png");
         ctx.chart(
             &name,
-            &format!("Circular starter, sizes read as {r}s: head thickness against width (second halves)"),
+            &format!("Circular starter, {r} reading: head thickness against width (second halves)"),
             "width / a",
             "thickness / a",
             &[Series::markers("heads", pts.clone()), fit_line("fit", &f, &pts)],
@@ -283,13 +283,15 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
         }
         writeln!(
             md,
-            "- {r} reading: thickness/a = {} (+-{}) width/a + {} (+-{}), r = {:.2} over {} heads.\n\n![{r}]({name})\n",
+            "- {r} reading: thickness/a = {} (+-{}) width/a + {} (+-{}), r = {:.2} over {} heads: the line accounts for {:.0} % of the thickness's variance{}.\n\n![{r}]({name})\n",
             number(f.slope),
             number(f.slope_se),
             number(f.intercept),
             number(f.intercept_se),
             f.r,
-            f.points
+            f.points,
+            100.0 * f.r * f.r,
+            if f.r.abs() < 0.5 { ", so thickness and width are only weakly related, not one straight line" } else { "" }
         )
         .unwrap();
     }
@@ -426,7 +428,10 @@ pub fn line(ctx: &mut Context) -> Result<String> {
                 (g.intercept, g.intercept_se),
                 widths.len(),
             ));
-            proportional.push((r, g));
+            // The smallest mean width fitted: the scale the offset is
+            // judged against.
+            let least = widths.iter().map(|w| w.1).fold(f64::INFINITY, f64::min);
+            proportional.push((r, g, least));
             fig6b.push(Series::markers(format!("{r} reading, one run each"), widths.clone()));
             fig6b.push(fit_line(&format!("{r} fit"), &g, &widths));
         }
@@ -477,18 +482,28 @@ pub fn line(ctx: &mut Context) -> Result<String> {
          intercept with errors from a bootstrap over runs. Fig. 6b: the paper finds mean width proportional to \
          radius, i.e. an offset of zero:\n\n",
     );
-    for (r, g) in &proportional {
+    for (r, g, least) in &proportional {
+        let verdict = if g.intercept.abs() > 2.0 * g.intercept_se {
+            "an offset more than two standard errors from zero, so not proportional".to_string()
+        } else if 2.0 * g.intercept_se > 0.25 * least {
+            format!(
+                "an offset consistent with zero, but two standard errors are {:.0} % of the smallest width measured ({} mm): too loose a test to call it proportional",
+                100.0 * 2.0 * g.intercept_se / least,
+                number(*least)
+            )
+        } else {
+            format!(
+                "an offset consistent with zero to within {:.0} % of the smallest width measured ({} mm), so proportional",
+                100.0 * 2.0 * g.intercept_se / least,
+                number(*least)
+            )
+        };
         writeln!(
             md,
-            "- {r} reading: mean width = {} a + {} mm (+-{} mm): {}",
+            "- {r} reading: mean width = {} a + {} mm (+-{} mm): {verdict}",
             number(g.slope),
             number(g.intercept),
             number(g.intercept_se),
-            if g.intercept.abs() <= 2.0 * g.intercept_se {
-                "an offset consistent with zero, so proportional"
-            } else {
-                "an offset more than two standard errors from zero, so not proportional"
-            }
         )
         .unwrap();
     }
@@ -614,18 +629,58 @@ pub fn scaling(ctx: &mut Context) -> Result<String> {
         number(by_n.slope)
     )
     .unwrap();
-    let series = vec![Series::markers(
-        "runs",
-        points.iter().map(|p| (p.0 * p.0 / p.1, p.2)).collect(),
-    )];
-    ctx.chart(
-        "scaling.png",
-        "Linear starter: head count against (L/a)^2 / N",
-        "(L/a)^2 / N",
+    // The mean count of each point of the plan, so a reader sees where a
+    // power law holds and where it does not.
+    md.push_str("\n| L / a | N | heads (mean +- sd over runs) |\n|---|---|---|\n");
+    for &(fl, fnn) in &plan {
+        let (l, n) = (l0 * fl, n0 as f64 * fnn);
+        let counts: Vec<f64> = points.iter().filter(|p| p.0 == l && p.1 == n).map(|p| p.2).collect();
+        let (m, sd) = mean_sd(&counts);
+        writeln!(md, "| {l:.0} | {n:.0} | {} +- {} |", number(m), number(sd)).unwrap();
+    }
+    let power = |label: String, f: &Fit, pts: &[(f64, f64)]| {
+        let (x0, x1) = pts
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| (m.0.min(p.0), m.1.max(p.0)));
+        Series::line(
+            label,
+            vec![
+                (x0, (f.intercept + f.slope * x0.ln()).exp()),
+                (x1, (f.intercept + f.slope * x1.ln()).exp()),
+            ],
+        )
+    };
+    let at_n: Vec<(f64, f64)> = points.iter().filter(|p| p.1 == n0 as f64).map(|p| (p.0, p.2)).collect();
+    let at_l: Vec<(f64, f64)> = points.iter().filter(|p| p.0 == l0).map(|p| (p.1, p.2)).collect();
+    ctx.log_chart(
+        "scaling-length.png",
+        &format!("Linear starter ({size}, diameter reading): head count against band length, N = {n0}"),
+        "L / a",
         "heads (second half)",
-        &series,
+        &[
+            Series::markers("runs", at_n.clone()),
+            power(
+                format!("fit: (L/a)^{} (+-{})", number(by_l.slope), number(by_l.slope_se)),
+                &by_l,
+                &at_n,
+            ),
+        ],
     )?;
-    md.push_str("![scaling](scaling.png)\n\n");
+    ctx.log_chart(
+        "scaling-count.png",
+        &format!("Linear starter ({size}, diameter reading): head count against sphere count, L = {l0:.0} a"),
+        "N",
+        "heads (second half)",
+        &[
+            Series::markers("runs", at_l.clone()),
+            power(
+                format!("fit: N^{} (+-{})", number(by_n.slope), number(by_n.slope_se)),
+                &by_n,
+                &at_l,
+            ),
+        ],
+    )?;
+    md.push_str("\n![scaling with length](scaling-length.png)\n\n![scaling with count](scaling-count.png)\n\n");
     ctx.rows.extend(rows);
     Ok(md)
 }
