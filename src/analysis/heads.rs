@@ -17,10 +17,12 @@
 //!    a run with no such tip is one head. A cleft is the profile's highest
 //!    point between two heads; a head spans the columns around its tip
 //!    whose front lies below half the height of the lower cleft beside it
-//!    (at the run's ends, where there is no cleft, within one prominence of
-//!    its tip: the columns beyond are a finger's stem or the band's edge).
+//!    (towards a run's end, where there is no cleft, up to the first step
+//!    back of more than the prominence between neighbouring columns: the
+//!    columns beyond are a finger's stem or the band's edge).
 //! 4. A head's width is its columns' extent across the slope, its thickness
-//!    the longest dense layer along the slope among its columns, and its
+//!    the median of its columns' dense layers along the slope (a median, so
+//!    that a stem or a rim one column wide does not set it), and its
 //!    particle count the spheres whose centres lie in those layers. A head
 //!    needs at least [`MIN_SPHERES`] spheres: a sliver of a few spheres that
 //!    happen to touch is not a head.
@@ -143,28 +145,32 @@ fn split_at_clefts(front: &[f64], prominence: f64) -> Vec<(usize, usize)> {
         .map(|(k, &t)| {
             let left = k.checked_sub(1).map(|j| clefts[j]);
             let right = clefts.get(k).copied();
-            // A side with no cleft (the run's end) counts as a cleft twice
-            // the prominence deep, so a lone head stops where its front
-            // lies a prominence behind its tip: further columns of the run
-            // are the stem of a finger or the band's edge.
-            let open = front[t] + 2.0 * prominence;
-            let cleft = [left.unwrap_or(open), right.unwrap_or(open)]
-                .into_iter()
-                .fold(f64::INFINITY, f64::min);
+            let cleft = left.into_iter().chain(right).fold(f64::INFINITY, f64::min);
             let level = front[t] + 0.5 * (cleft - front[t]);
-            let from = (0..t).rev().take_while(|&j| front[j] <= level).last().unwrap_or(t);
-            let to = (t..n).take_while(|&j| front[j] <= level).last().unwrap() + 1;
+            // Towards a side with no cleft (the run's end) the head goes on
+            // until the front jumps back by more than the prominence from
+            // one column to the next: beyond such a step the run is the
+            // stem of a finger or the band's edge, not the head's rounded
+            // side.
+            let step_ok = |j: usize, k: usize, open: bool| !open || (front[j] - front[k]).abs() <= prominence;
+            let mut from = t;
+            while from > 0 && front[from - 1] <= level && step_ok(from - 1, from, left.is_none()) {
+                from -= 1;
+            }
+            let mut to = t + 1;
+            while to < n && front[to] <= level && step_ok(to, to - 1, right.is_none()) {
+                to += 1;
+            }
             (from, to)
         })
         .collect()
 }
 
 fn measure(g: &Grid, layer: &[Option<(usize, usize)>], pts: &[(f64, f64)], from: usize, to: usize) -> Head {
-    let (mut tip, mut thick) = (usize::MAX, 0);
-    for l in layer[from..to].iter().flatten() {
-        tip = tip.min(l.0);
-        thick = thick.max(l.1);
-    }
+    let tip = layer[from..to].iter().flatten().map(|l| l.0).min().unwrap_or(0);
+    let mut lengths: Vec<usize> = layer[from..to].iter().flatten().map(|l| l.1).collect();
+    lengths.sort_unstable();
+    let thick = lengths.get(lengths.len() / 2).copied().unwrap_or(0);
     let count = pts
         .iter()
         .filter(|&&(x, y)| {
@@ -202,14 +208,19 @@ mod tests {
     fn clefts_split_prominent_tips_only() {
         // Two deep tips and a shallow dimple in the second.
         let front = [5.0, 3.0, 0.0, 3.0, 6.0, 2.0, 1.0, 1.5, 1.0, 4.0];
-        // The first head's open side (the run's start) is cut at one
-        // prominence behind its tip, its cleft side at half the cleft.
-        assert_eq!(split_at_clefts(&front, 2.0), vec![(2, 3), (5, 9)]);
-        // One head: it ends where the front lies a prominence behind its tip.
-        assert_eq!(split_at_clefts(&front, 5.5), vec![(0, 4)]);
+        // The first head's open side stops at a step back of more than the
+        // prominence (0 -> 3 is 3: beyond 2, within 3).
+        assert_eq!(split_at_clefts(&front, 2.0), vec![(2, 4), (5, 9)]);
+        assert_eq!(split_at_clefts(&front, 3.0), vec![(1, 4), (5, 9)]);
+        assert_eq!(split_at_clefts(&front, 5.5), vec![(0, 10)]);
         // A lone head whose run goes on up a finger's stem: the stem's
-        // columns, 30 rows behind, are not the head.
+        // columns, 27 rows behind their neighbour, are not the head; a
+        // rounded side that rises by smaller steps is.
         assert_eq!(split_at_clefts(&[2.0, 0.0, 1.0, 3.0, 30.0, 31.0], 4.0), vec![(0, 4)]);
+        assert_eq!(
+            split_at_clefts(&[12.0, 9.0, 5.0, 2.0, 0.0, 1.0, 3.0, 6.0, 9.0, 12.0], 4.0),
+            vec![(0, 10)]
+        );
         assert_eq!(split_at_clefts(&[1.0, 1.0], 1.0), vec![(0, 2)]);
     }
 
@@ -284,6 +295,22 @@ mod tests {
             assert!((h.width / A - 10.0).abs() < 3.0, "width {} a", h.width / A);
             assert!((12..=24).contains(&h.count), "{} spheres", h.count);
         }
+    }
+
+    /// A blob 16 A across and 8 A along the slope with a stem of touching
+    /// spheres 4 A wide running 40 A upslope from its middle: the head's
+    /// thickness is the blob's, not the stem's.
+    #[test]
+    fn a_stem_does_not_set_the_thickness() {
+        let pos = lattice(40, 60, |x, y| {
+            let blob = (x - 20.0).abs() <= 8.0 && y <= 8.0;
+            let stem = (x - 20.0).abs() <= 2.0 && y <= 48.0;
+            blob || stem
+        });
+        let heads = find(&pos);
+        assert_eq!(heads.len(), 1, "{heads:?}");
+        let t = heads[0].thickness / A;
+        assert!((6.0..14.0).contains(&t), "thickness {t} a");
     }
 
     /// A band whose lagging end has frayed into a sliver of 3 touching

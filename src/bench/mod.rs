@@ -372,9 +372,15 @@ pub fn work_precision(
     for s in &mut series {
         s.points.sort_by(|p, q| p.0.total_cmp(&q.0));
     }
+    // The target line across the runs' wall times only.
+    let (t0, t1) = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .fold((f64::INFINITY, 0.0f64), |m, t| (m.0.min(t), m.1.max(t)));
+    let (t0, t1) = if t1 > t0 { (t0, t1) } else { (0.1, 5000.0) };
     series.push(Series {
         label: "0.5 radius".into(),
-        points: vec![(0.1, 0.5), (5000.0, 0.5)],
+        points: vec![(t0, 0.5), (t1, 0.5)],
         markers: false,
         errors: vec![],
     });

@@ -137,13 +137,22 @@ pub fn spheres(
         // The panel's own width at the common scale, left-aligned.
         let w = ((p.x.1 - p.x.0) * px).round() as u32 + LEFT + RIGHT;
         let (area, _) = area.split_horizontally(w.min(width));
-        let mut c = ChartBuilder::on(&area)
-            .caption(&p.title, (FONT, 16))
-            .margin_right(RIGHT)
-            .x_label_area_size(X_LABELS - 10)
-            .y_label_area_size(LEFT)
-            .build_cartesian_2d(p.x.0..p.x.1, p.y.0..p.y.1)
-            .map_err(|e| plot_error(path, e))?;
+        let build = |y1: f64| {
+            ChartBuilder::on(&area)
+                .caption(&p.title, (FONT, 16))
+                .margin_right(RIGHT)
+                .x_label_area_size(X_LABELS - 10)
+                .y_label_area_size(LEFT)
+                .build_cartesian_2d(p.x.0..p.x.1, p.y.0..y1)
+                .map_err(|e| plot_error(path, e))
+        };
+        // The caption and labels take what they take: the plotting area's
+        // pixels set the ranges, so that a metre is as many pixels up as
+        // across (true aspect), the range extended upwards to fill it.
+        let probe = build(p.y.1)?;
+        let (pw, ph) = probe.plotting_area().dim_in_pixel();
+        let across = pw as f64 / (p.x.1 - p.x.0);
+        let mut c = build(p.y.0 + ph as f64 / across)?;
         c.configure_mesh()
             .disable_mesh()
             .x_desc(labels.0)

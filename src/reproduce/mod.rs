@@ -187,7 +187,10 @@ impl Context<'_> {
             e.dirs.push(dir);
             (self.progress)(&format!("{name} sample {}/{samples} ({status})", k + 1));
         }
-        self.ran.push((
+        // An ensemble asked for again (a section reading sample 1 of one
+        // run before) is listed, and its cost counted, once: with the most
+        // samples asked for.
+        let entry = (
             e.name.clone(),
             samples,
             e.wall,
@@ -195,7 +198,12 @@ impl Context<'_> {
             e.reused,
             e.threads,
             e.what.clone(),
-        ));
+        );
+        match self.ran.iter_mut().find(|r| r.0 == e.name) {
+            Some(r) if r.1 < samples => *r = entry,
+            Some(_) => {}
+            None => self.ran.push(entry),
+        }
         Ok(e)
     }
 

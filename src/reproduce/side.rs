@@ -121,12 +121,20 @@ pub fn side_view(ctx: &mut Context) -> Result<String> {
     let sizes: Vec<&str> = ctx.plan.sizes().map(|s| s.0).collect();
     let (mut rows, mut angles, mut costs, mut heights) = (vec![], vec![], vec![], vec![]);
     let mut pictures = vec![];
+    let mut trend: Vec<(f64, f64)> = vec![];
     for reading in READINGS {
         for &size in &sizes {
             let name = preset_name("side", size, reading);
             let e = ctx.preset(&name, ctx.plan.side_samples)?;
             rows.extend(rows_of(&e, "fig7", size, reading.name()));
             angles.extend(angle_series(&e, &name));
+            // The line-fit angle at three quarters of each run and at its
+            // end: is it still moving?
+            for run in &e.runs {
+                if let (Some(q), Some(z)) = (run.side.get(3 * run.side.len() / 4), run.side.last()) {
+                    trend.push((q.pile.angle_fit_deg, z.pile.angle_fit_deg));
+                }
+            }
             let (flow, a) = (e.flow_time(), e.radius());
             let r = &e.runs[0];
             heights.push(Series::line(
@@ -195,6 +203,20 @@ pub fn side_view(ctx: &mut Context) -> Result<String> {
         }
     )
     .unwrap();
+    let (q, z): (Vec<f64>, Vec<f64>) = trend.iter().cloned().unzip();
+    let ((qm, qs), (zm, zs)) = (mean_sd(&q), mean_sd(&z));
+    writeln!(
+        md,
+        "\nNeither definition reaches the follow-up's ~60 degrees. Over all side runs the line-fit angle is \
+         {qm:.1} +- {qs:.1} degrees at three quarters of the runs and {zm:.1} +- {zs:.1} at their end: {}, and from \
+         below, where the follow-up has it approach 60 degrees from above.\n",
+        if zm - qm > 2.0 * ((qs * qs + zs * zs) / q.len().max(1) as f64).sqrt() {
+            "still rising at the end of the runs"
+        } else {
+            "within the spread of where it was, so not clearly still moving"
+        }
+    )
+    .unwrap();
     if !costs.is_empty() {
         md.push_str("Cost per flow time of one run (`implicit` at tolerance 0.1 radii; CPU seconds: wall time times threads), against alpha:\n\n| preset | alpha | CPU s per flow time |\n|---|---|---|\n");
         for (name, cost, alpha) in &costs {
@@ -238,7 +260,7 @@ pub fn hydrodynamics(ctx: &mut Context) -> Result<String> {
          The paper ignores the no-slip slope. `rpy-wall` adds its image terms (Swan & Brady, for unequal spheres, \
          `docs/hydrodynamics.md`); `stokes-drag` drops all hydrodynamic interaction. The side-small-radius triangle \
          scaled down to {WALL_COUNT} spheres in a right triangle of {WALL_TRIANGLE:.0} radii (its area fraction), \
-         its {} flow times, `implicit` at tolerance 0.1, {} sample(s) each. Last frame:\n\n",
+         its {} flow times, `implicit` at tolerance 0.1, {} samples each. Last frame:\n\n",
         (base.t_end / base.flow_time() * ctx.plan.time_factor).round(),
         ctx.plan.side_samples
     );
@@ -389,7 +411,12 @@ pub fn cross_check(ctx: &mut Context) -> Result<String> {
             let cells: Vec<String> = f.iter().zip(&s).map(|(f, s)| format!("{f:.3} / {s:.3}")).collect();
             let wall = |e: &Ensemble| {
                 if e.timed > 0 {
-                    format!("{:.0} ({} threads)", e.wall / e.timed as f64, e.threads)
+                    format!(
+                        "{:.0} ({} thread{})",
+                        e.wall / e.timed as f64,
+                        e.threads,
+                        if e.threads == 1 { "" } else { "s" }
+                    )
                 } else {
                     "-".into()
                 }
@@ -438,7 +465,7 @@ pub fn alpha(ctx: &mut Context) -> Result<String> {
         "## The side view against alpha, down to hard spheres\n\n\
          The model's one parameter is alpha = F_g / (k a); the paper's runs have 1.9e-5 to 1.9e-3. The pile of the \
          section above ({WALL_COUNT} spheres, `rpy`, `implicit`) with alpha from 1e-2 to 1e-5 and with hard spheres \
-         (`contact.rigid`, the limit alpha -> 0), {} sample(s), last frame:\n\n| contact | ",
+         (`contact.rigid`, the limit alpha -> 0), {} samples, last frame:\n\n| contact | ",
         ctx.plan.side_samples
     );
     md.push_str(&MEASURES.join(" | "));

@@ -334,6 +334,7 @@ pub fn line(ctx: &mut Context) -> Result<String> {
     let (mut rows, mut counts, mut fig6a, mut fig6b) = (vec![], vec![], vec![], vec![]);
     let mut summary = vec![];
     let mut proportional = vec![];
+    let mut linear = vec![];
     for reading in READINGS {
         let (mut by_run, mut widths) = (vec![], vec![]);
         for &(k, size) in &sizes {
@@ -381,7 +382,10 @@ pub fn line(ctx: &mut Context) -> Result<String> {
                 );
                 widths.push((a * 1e3, width(run) * a * 1e3));
             }
-            summary.push((r, size, PAPER_HEADS[k], window.0));
+            let start = per_run(&e, |f: &Findings| {
+                late(f).next().map_or(f64::NAN, |(_, h)| h.len() as f64)
+            });
+            summary.push((r, size, PAPER_HEADS[k], window.0, last.0, start.0));
             counts.push(count_series(&e, name.clone()));
             ctx.copy(&e.dirs[0].join("analysis/heads-last.png"), &format!("{name}-heads.png"))?;
         }
@@ -408,6 +412,7 @@ pub fn line(ctx: &mut Context) -> Result<String> {
         let pts = by_run.concat();
         fig6a.push(Series::markers(format!("{r} reading"), pts.clone()));
         fig6a.push(fit_line(&format!("{r} fit"), &f, &pts));
+        linear.push((r, f.r, f.points));
         if sizes.len() > 1 {
             let g = fit(&widths);
             rows.push(row(
@@ -469,19 +474,43 @@ pub fn line(ctx: &mut Context) -> Result<String> {
         t_end / flow
     )
     .unwrap();
-    for (r, size, paper, ours) in &summary {
+    for (r, size, paper, ours, last, start) in &summary {
         writeln!(
             md,
-            "- {size}, {r} reading: {ours:.1} against {paper} ({:+.0} %)",
-            100.0 * (ours / paper - 1.0)
+            "- {size}, {r} reading: {ours:.1} against {paper} ({:+.0} %); the mean count {} from {start:.1} at the window's start to {last:.1} in the last frame ({:+.0} % from the paper's)",
+            100.0 * (ours / paper - 1.0),
+            if last < start { "falls" } else { "rises" },
+            100.0 * (last / paper - 1.0)
         )
         .unwrap();
     }
+    // The largest departure of each reading from the paper's counts, over
+    // sizes and over both ways of taking the count.
+    let worst = |reading: &str| {
+        summary
+            .iter()
+            .filter(|s| s.0 == reading)
+            .flat_map(|s| [s.3 / s.2, s.4 / s.2])
+            .fold((f64::INFINITY, 0.0f64), |m, q| (m.0.min(q), m.1.max(q)))
+    };
+    let (d, l) = (worst(Reading::Diameter.name()), worst(Reading::Radius.name()));
+    writeln!(
+        md,
+        "\nThe counts still change as heads merge or split, so the number compared depends on when it is taken; the paper does \
+         not say when its counts were taken. Over both ways, the diameter reading's counts are {:.2} to {:.2} times \
+         the paper's, the radius reading's {:.2} to {:.2} times.",
+        d.0, d.1, l.0, l.1
+    )
+    .unwrap();
     md.push_str(
         "\nFig. 6a: the paper finds particles per head linear in head width; the fits above give slope and \
-         intercept with errors from a bootstrap over runs. Fig. 6b: the paper finds mean width proportional to \
-         radius, i.e. an offset of zero:\n\n",
+         intercept with errors from a bootstrap over runs, and the correlation of the heads' counts with their \
+         widths is:\n\n",
     );
+    for (r, corr, points) in &linear {
+        writeln!(md, "- {r} reading: r = {corr:.2} over {points} heads").unwrap();
+    }
+    md.push_str("\nFig. 6b: the paper finds mean width proportional to radius, i.e. an offset of zero:\n\n");
     for (r, g, least) in &proportional {
         let verdict = if g.intercept.abs() > 2.0 * g.intercept_se {
             "an offset more than two standard errors from zero, so not proportional".to_string()
@@ -500,9 +529,10 @@ pub fn line(ctx: &mut Context) -> Result<String> {
         };
         writeln!(
             md,
-            "- {r} reading: mean width = {} a + {} mm (+-{} mm): {verdict}",
+            "- {r} reading: mean width = {} a {} {} mm (+-{} mm): {verdict}",
             number(g.slope),
-            number(g.intercept),
+            if g.intercept < 0.0 { "-" } else { "+" },
+            number(g.intercept.abs()),
             number(g.intercept_se),
         )
         .unwrap();
@@ -619,24 +649,54 @@ pub fn scaling(ctx: &mut Context) -> Result<String> {
         md,
         "\nA count proportional to (L/a)^2 / N (exponents 2 and -1: at a fixed area fraction, heads proportional to the \
          band's length over its thickness, a finger spacing set by the thickness) is {} by these runs: the exponents \
-         are {} +- {} and {} +- {}. Over the factor of 4 in each variable tried here, heads go as (L/a)^{} N^{}.\n",
+         are {} +- {} and {} +- {}.\n",
         if within(&by_l, 2.0) && within(&by_n, -1.0) { "consistent with" } else { "not supported" },
         number(by_l.slope),
         number(by_l.slope_se),
         number(by_n.slope),
         number(by_n.slope_se),
-        number(by_l.slope),
-        number(by_n.slope)
     )
     .unwrap();
     // The mean count of each point of the plan, so a reader sees where a
     // power law holds and where it does not.
-    md.push_str("\n| L / a | N | heads (mean +- sd over runs) |\n|---|---|---|\n");
+    md.push_str(
+        "\n| L / a | N | band thickness / a | heads (mean +- sd over runs) | band length per head / a |\n|---|---|---|---|---|\n",
+    );
+    let mut at = vec![];
     for &(fl, fnn) in &plan {
         let (l, n) = (l0 * fl, n0 as f64 * fnn);
         let counts: Vec<f64> = points.iter().filter(|p| p.0 == l && p.1 == n).map(|p| p.2).collect();
         let (m, sd) = mean_sd(&counts);
-        writeln!(md, "| {l:.0} | {n:.0} | {} +- {} |", number(m), number(sd)).unwrap();
+        writeln!(
+            md,
+            "| {l:.0} | {n:.0} | {:.0} | {} +- {} | {:.0} |",
+            w0 * fnn / fl,
+            number(m),
+            number(sd),
+            l / m
+        )
+        .unwrap();
+        ctx.rows.push(row(
+            "scaling",
+            &format!("heads (second half) at L/a = {l:.0}, N = {n:.0}"),
+            size,
+            "diameter",
+            None,
+            (m, sd),
+            counts.len(),
+        ));
+        at.push((l, n, m));
+    }
+    // At fixed L, is the count monotonic in N? A power law needs it.
+    let mut by_count: Vec<(f64, f64)> = at.iter().filter(|p| p.0 == l0).map(|p| (p.1, p.2)).collect();
+    by_count.sort_by(|p, q| p.0.total_cmp(&q.0));
+    let monotonic = by_count.windows(2).all(|w| w[1].1 <= w[0].1) || by_count.windows(2).all(|w| w[1].1 >= w[0].1);
+    if !monotonic {
+        md.push_str(
+            "\nAt a fixed band length the count is not monotonic in N (above), so no power law in N describes it and \
+             the fitted exponent of N only averages over a curved dependence; the spacing of the heads (band length \
+             per head, above) is the more direct measure.\n",
+        );
     }
     let power = |label: String, f: &Fit, pts: &[(f64, f64)]| {
         let (x0, x1) = pts
