@@ -659,24 +659,16 @@ pub fn scaling(ctx: &mut Context) -> Result<String> {
     .unwrap();
     // The mean count of each point of the plan, so a reader sees where a
     // power law holds and where it does not.
-    md.push_str(
-        "\n| L / a | N | band thickness / a | heads (mean +- sd over runs) | band length per head / a |\n|---|---|---|---|---|\n",
-    );
+    let mut spacing =
+        String::from("\n| L / a | N | band thickness / a | band length per head / a |\n|---|---|---|---|\n");
+    let mut point_rows = vec![];
     let mut at = vec![];
     for &(fl, fnn) in &plan {
         let (l, n) = (l0 * fl, n0 as f64 * fnn);
         let counts: Vec<f64> = points.iter().filter(|p| p.0 == l && p.1 == n).map(|p| p.2).collect();
         let (m, sd) = mean_sd(&counts);
-        writeln!(
-            md,
-            "| {l:.0} | {n:.0} | {:.0} | {} +- {} | {:.0} |",
-            w0 * fnn / fl,
-            number(m),
-            number(sd),
-            l / m
-        )
-        .unwrap();
-        ctx.rows.push(row(
+        writeln!(spacing, "| {l:.0} | {n:.0} | {:.0} | {:.0} |", w0 * fnn / fl, l / m).unwrap();
+        point_rows.push(row(
             "scaling",
             &format!("heads (second half) at L/a = {l:.0}, N = {n:.0}"),
             size,
@@ -687,6 +679,10 @@ pub fn scaling(ctx: &mut Context) -> Result<String> {
         ));
         at.push((l, n, m));
     }
+    md.push_str("\nThe count at each point of the plan, and the heads' spacing:\n\n");
+    md.push_str(&table(&point_rows));
+    md.push_str(&spacing);
+    ctx.rows.extend(point_rows);
     // At fixed L, is the count monotonic in N? A power law needs it.
     let mut by_count: Vec<(f64, f64)> = at.iter().filter(|p| p.0 == l0).map(|p| (p.1, p.2)).collect();
     by_count.sort_by(|p, q| p.0.total_cmp(&q.0));
