@@ -142,7 +142,11 @@ fn elastic_energy_is_monotone() {
             assert!(e <= last, "{name}: energy rose from {last:e} to {e:e}");
             last = e;
         });
-        assert!(last < 1e-3 * e0, "{name}: E/E0 = {:e}", last / e0);
+        // 50 contact times relax the cluster's springs to E/E0 of 1e-14
+        // (euler, heun, mts at a tenth of a contact time) up to 1.5e-10
+        // (rosenbrock at 1e-6); a relaxation half as fast would leave
+        // about 1e-7.
+        assert!(last < 1e-8 * e0, "{name}: E/E0 = {:e}", last / e0);
     });
 }
 

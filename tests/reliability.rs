@@ -226,20 +226,6 @@ fn euler_just_below_and_just_above_its_stability_limit() {
 
 #[test]
 fn stiffness_times_100_and_five_percent_initial_overlaps() {
-    // k x 100 with the default step (a tenth of the new contact time).
-    let (dir, scene) = pile("euler", "[contact]\nstiffness = 1000.0\n[run]\nt_end = 2e-5\n");
-    let out = dir.path().join("out");
-    let o = run(&[], &scene, &out);
-    assert!(ends_correctly_or_clearly(&o, &out), "{}", stderr(&o));
-    // k x 100 with the old step: far too long, must stop clearly.
-    let (dir, scene) = pile(
-        "heun",
-        "dt = 5e-9\n[contact]\nstiffness = 1000.0\n[run]\nt_end = 2e-5\n",
-    );
-    let out = dir.path().join("out");
-    let o = run(&[], &scene, &out);
-    ends_correctly_or_clearly(&o, &out);
-
     // 5 % of 100 spheres start overlapping by 0.2 radii.
     let mut rows = String::from("x,y,z,radius\n");
     for i in 0..100 {
@@ -271,6 +257,31 @@ fn stiffness_times_100_and_five_percent_initial_overlaps() {
         assert!(first > 0.19, "the overlaps were there: {first}");
         assert!(worst_overlap(&out) <= first, "{integrator}: overlaps grew");
     }
+
+    // The same overlapping spheres with k x 100 (contact time 3.4e-10 s)
+    // and the default step, a tenth of the new contact time: they push
+    // apart. (A step beyond the stability limit is held by
+    // euler_just_below_and_just_above_its_stability_limit, on a sphere
+    // pressed onto the slope: free overlapping pairs overshoot apart in
+    // one step and never oscillate.)
+    let (dir, scene) = scene_dir(
+        "[initial]\nkind = \"file\"\npath = \"particles.csv\"\n[integrator]\nkind = \"heun\"\n[contact]\nstiffness = 1000.0\n[run]\nt_end = 2e-8\n",
+        Some(&rows),
+    );
+    let out = dir.path().join("out");
+    let o = run(&["--allow-overlap"], &scene, &out);
+    assert!(ends_correctly_or_clearly(&o, &out), "{}", stderr(&o));
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let last: f64 = summary
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .nth(8)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(last < 0.01, "k x 100: the overlaps stayed ({last} radii at the end)");
 }
 
 const LONG_RUN: &str =

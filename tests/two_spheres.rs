@@ -136,3 +136,25 @@ fn docs_table_of_rpy_against_exact_hydrodynamics_is_current() {
     assert!((along - 0.048).abs() < 0.001, "along at contact {along}");
     assert!((broad - 0.030).abs() < 0.002, "broadside at contact {broad}");
 }
+
+/// A sphere dropped from 20 radii onto one resting on the slope lands on it
+/// and stays there: contacts that form long after the start are found (a
+/// neighbour list built once, never rebuilt, lets it fall through).
+#[test]
+fn a_sphere_dropped_onto_another_lands_on_it() {
+    let p = Physics::default();
+    let a = 1e-3;
+    let pos = [[0.0, 0.0, a], [0.0, 0.0, 21.0 * a]];
+    let (mut sys, mut y) = system(p, Plane::Side, true, MobilityKind::StokesDrag, &pos, &[a, a]);
+    let u0 = p.buoyant_weight(a) / p.drag(a);
+    // Falling 19 radii at U0 cos(slope) takes 27 flow times; run 40.
+    let mut integ = integrator("adaptive", 0.1 * p.contact_time(a), 1e-4);
+    let mut closest = f64::INFINITY;
+    integrate(&mut sys, &mut y, integ.as_mut(), 40.0 * a / u0, |_, y| {
+        // Packed as (y0, y1, z0, z1).
+        closest = closest.min(((y[1] - y[0]).powi(2) + (y[3] - y[2]).powi(2)).sqrt());
+    });
+    let gap = ((y[1] - y[0]).powi(2) + (y[3] - y[2]).powi(2)).sqrt() / a;
+    assert!(closest > 1.99 * a, "came within {} radii", closest / a);
+    assert!((gap - 2.0).abs() < 0.01, "ends {gap} radii apart, not resting on it");
+}

@@ -426,9 +426,9 @@ fn collapse_section(ctx: &mut Context) -> Result<String> {
     )?;
     Ok(format!(
         "## Dimensionless form\n\nThe model has one parameter, alpha = F_g / (k a). Two 300-sphere circular starters, \
-         radius 1 mm with k = {:.0} N/m and radius 2 mm with k = {:.0} N/m (alpha = {:.4e} and {:.4e}), same seed, \
-         `euler` at one contact time, {flow_times:.0} flow times a/U0: the largest difference of any sphere's position, \
-         in radii, at the end is {:.2e} ({wall:.1} s). With a factor of 2 every quantity changes by a power of two, \
+         radius 1 mm with k = {:.0} N/m and radius 2 mm with k = {:.0} N/m (alphas {:.4e} and {:.4e}: the same), same \
+         seed, `euler` at one contact time, {flow_times:.0} flow times a/U0: the largest difference of any sphere's \
+         position, in radii, at the end is {:.2e} (the two runs took {wall:.1} s of wall time). With a factor of 2 every quantity changes by a power of two, \
          which is exact in floating point, so the agreement is to the bit; any length or time hard-wired into the \
          forces, the mobility, the contact search or the integrators would break it. Their fronts in radii against \
          time in flow times lie on one curve:\n\n![collapse](collapse.png)\n\n",

@@ -234,7 +234,11 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
             Some(t) => format!("split into several heads by {t:.0} flow times"),
             None => "one head throughout".into(),
         };
-        writeln!(md, "- `{name}` (area fraction {phi:.2}): {last:.1} heads; {when}").unwrap();
+        writeln!(
+            md,
+            "- `{name}` (area fraction {phi:.2}): a mean of {last:.1} heads; {when}"
+        )
+        .unwrap();
     }
     if let Some((name, phi)) = &control {
         let dense = facts.iter().find(|f| &f.0 == name);
