@@ -32,6 +32,41 @@ fn the_lammps_scenes_exercise_contacts_and_the_slope() {
     assert!(last.iter().any(|p| p[2] < 1.1e-3), "nothing rests on the slope");
 }
 
+/// The pressed pile holds the springs for the whole run: in every LAMMPS
+/// frame at least 90 % of its spheres touch another sphere (the other
+/// cases barely touch: 2 of side-cluster's 240 leave free fall, 22 of
+/// top-disk's 2000 ever touch).
+#[test]
+fn the_pressed_lammps_pile_stays_in_contact() {
+    let dir = references::default_dir();
+    let c = references::compare_lammps(&dir, "side-pile").unwrap();
+    let a: f64 = 1e-3;
+    for (step, xs) in c.steps.iter().zip(&c.lammps_x) {
+        let touching = (0..xs.len())
+            .filter(|&i| {
+                (0..xs.len()).any(|j| {
+                    let d2: f64 = (0..3).map(|d| (xs[i][d] - xs[j][d]).powi(2)).sum();
+                    j != i && d2 < (2.0 * a).powi(2)
+                })
+            })
+            .count();
+        assert!(
+            touching as f64 >= 0.9 * xs.len() as f64,
+            "step {step}: {touching} of {} spheres in contact",
+            xs.len()
+        );
+    }
+    // The springs carry the pile's weight: it is squeezed (by 0.035 radii
+    // in LAMMPS's last frame) while it slides (0.26 radii).
+    let (first, last) = (&c.lammps_x[0], c.lammps_x.last().unwrap());
+    let height = |xs: &[[f64; 3]]| {
+        xs.iter().map(|p| p[2]).fold(f64::MIN, f64::max) - xs.iter().map(|p| p[2]).fold(f64::MAX, f64::min)
+    };
+    let squeezed = (height(first) - height(last)) / a;
+    assert!(squeezed > 0.01, "the pile was not squeezed ({squeezed} radii)");
+    assert!((first[0][1] - last[0][1]) / a > 0.1, "the pile did not slide");
+}
+
 #[test]
 fn rpy_matches_pystokes_to_1e_10() {
     let dir = references::default_dir();

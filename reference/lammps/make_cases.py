@@ -126,6 +126,15 @@ def main():
 
     write_case("top-disk", place(rng, radii, in_disk), "top", False, True, 5e-9, 10000, 2000,
                "2000 spheres of three radii in a disk of 0.065 m slide in the top view.")
+    # 4. A pile pressed onto the slope: 150 touching spheres on a triangular
+    # lattice (rows of 18 down to 7), in contact with each other and the
+    # slope from the first step to the last, so the springs carry the run.
+    spheres = []
+    for k in range(12):
+        for j in range(18 - k):
+            spheres.append(((0.0, (2 * j + k) * a, a + k * math.sqrt(3.0) * a), a))
+    write_case("side-pile", spheres, "side", True, True, 5e-9, 20000, 2000,
+               "150 touching spheres on a triangular lattice pressed onto the slope by their weight, sliding.")
 
 
 if __name__ == "__main__":

@@ -13,7 +13,7 @@ mkdir -p "$top/.mpishim"
 ln -sf "$(dpkg -L libmpich12 | grep 'libmpich.so.12$')" "$top/.mpishim/libmpi.so.12"
 lmp="$(ls "$top"/.venv-lammps/lib/python3.*/site-packages/lammps/lmp)"
 python3 "$here/make_cases.py"
-for case in pair side-cluster top-disk; do
+for case in pair side-cluster top-disk side-pile; do
   (cd "$here/$case" && LD_LIBRARY_PATH="$top/.mpishim" "$lmp" -in deck.in -log log.lammps -screen none)
   echo "$case: $(grep -c 'ITEM: TIMESTEP' "$here/$case/dump.lammpstrj") frames"
 done

@@ -32,7 +32,7 @@ impl std::fmt::Display for Bound {
         match self {
             Bound::AtMost(b) => write!(f, "<= {b:.3e}"),
             Bound::AtLeast(b) => write!(f, ">= {b:.3e}"),
-            Bound::Within { target, tolerance } => write!(f, "{target} +- {tolerance}"),
+            Bound::Within { target, tolerance } => write!(f, "{target:.4e} +- {tolerance:.1e}"),
         }
     }
 }

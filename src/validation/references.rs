@@ -26,7 +26,7 @@ pub fn default_dir() -> PathBuf {
     }
 }
 
-pub const LAMMPS_CASES: [&str; 3] = ["pair", "side-cluster", "top-disk"];
+pub const LAMMPS_CASES: [&str; 4] = ["pair", "side-cluster", "top-disk", "side-pile"];
 
 /// nadare's `euler` with `stokes-drag` against one LAMMPS case, frame by
 /// frame: the largest position difference over the radius, per frame.
@@ -390,8 +390,12 @@ pub fn wall_self_cases(dir: &Path) -> Result<[Case; 3]> {
             (p - rp).abs().max((n - rn).abs())
         })
         .fold(0.0, f64::max);
-    let (h, _, exact_par, _, exact_nor) = rows[0];
+    let (h, rpb_par, exact_par, rpb_nor, exact_nor) = rows[0];
     let (par, nor) = wall_self_mobility(h);
+    // The targets come from the table alone: the tabulated Rotne-Prager-
+    // Blake value over the exact one, within what rounding both to four
+    // decimals allows.
+    let rounding = |rpb: f64, exact: f64| 0.5e-4 * (1.0 / exact + rpb / (exact * exact));
     let truth = "reference/exact/wall_self.csv (Faxen series parallel, Brenner 1961 normal)";
     Ok([
         Case {
@@ -412,8 +416,8 @@ pub fn wall_self_cases(dir: &Path) -> Result<[Case; 3]> {
             measured: par / exact_par - 1.0,
             unit: "relative",
             bound: Bound::Within {
-                target: 0.283,
-                tolerance: 0.002,
+                target: rpb_par / exact_par - 1.0,
+                tolerance: rounding(rpb_par, exact_par),
             },
         },
         Case {
@@ -423,8 +427,8 @@ pub fn wall_self_cases(dir: &Path) -> Result<[Case; 3]> {
             measured: nor / exact_nor - 1.0,
             unit: "relative",
             bound: Bound::Within {
-                target: 2.153,
-                tolerance: 0.005,
+                target: rpb_nor / exact_nor - 1.0,
+                tolerance: rounding(rpb_nor, exact_nor),
             },
         },
     ])

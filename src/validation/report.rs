@@ -266,13 +266,25 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
         if case == "pair" {
             cases.extend(references::lammps_pair_closed_form(&c));
         }
+        // A difference of exactly zero has no logarithm: such frames are
+        // drawn at the floor FLOOR and the legend says so.
+        const FLOOR: f64 = 1e-18;
+        let zeros = c.error.iter().filter(|&&e| e == 0.0).count();
+        let label = match zeros {
+            0 => case.to_string(),
+            z if z == c.error.len() => format!("{case}: identical in every frame (drawn at {FLOOR:e})"),
+            z => format!(
+                "{case}: identical in {z} of {} frames (drawn at {FLOOR:e})",
+                c.error.len()
+            ),
+        };
         series.push(Series {
-            label: case.into(),
+            label,
             points: c
                 .steps
                 .iter()
                 .zip(&c.error)
-                .map(|(s, e)| (*s as f64, e.max(1e-18)))
+                .map(|(s, e)| (*s as f64, e.max(FLOOR)))
                 .collect(),
             markers: true,
             errors: vec![],
