@@ -185,6 +185,22 @@ pub const SUMMARY: &str = "summary.csv";
 pub const FINAL: &str = "final.csv";
 pub const CHECKPOINT: &str = "checkpoint.bin";
 pub const LAST_GOOD: &str = "last_good.csv";
+/// The initial and final states as LAMMPS data files (`read_data`).
+pub const INITIAL_DATA: &str = "initial.data";
+pub const FINAL_DATA: &str = "final.data";
+
+/// Writes the state as a LAMMPS data file `name` in `dir`.
+fn write_data(dir: &Path, name: &str, what: &str, scene: &Scene, radius: &[f64], position: &[[f64; 3]]) -> Result<()> {
+    let path = dir.join(name);
+    let mut text = Vec::new();
+    let title = format!(
+        "nadare {}: {what} of {}",
+        env!("CARGO_PKG_VERSION"),
+        scene.source.display()
+    );
+    lammps::write_data(&mut text, &title, radius, position, scene.physics.particle_density).expect("writing to memory");
+    std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
+}
 
 /// Frames after the initial one; the tolerance keeps t_end = 10 intervals
 /// from becoming 11 by rounding.
@@ -193,7 +209,8 @@ fn frame_count(scene: &Scene) -> u64 {
 }
 
 /// Runs a scene to its end in `out_dir`: `run.toml`, `trajectory.lammpstrj`,
-/// `summary.csv`, `final.csv` and, if asked, `checkpoint.bin`. `on_frame`
+/// `summary.csv`, `final.csv`, `initial.data` and `final.data` (LAMMPS data
+/// files) and, if asked, `checkpoint.bin`. `on_frame`
 /// sees each summary row (for a progress display). Input errors are found
 /// before anything is written.
 pub fn run(scene: &Scene, out_dir: &Path, opts: RunOptions, on_frame: impl FnMut(&Summary)) -> Result<RunReport> {
@@ -229,6 +246,15 @@ pub fn run(scene: &Scene, out_dir: &Path, opts: RunOptions, on_frame: impl FnMut
     let _ = std::fs::remove_file(out_dir.join(CHECKPOINT));
     let mut out = Outputs::create(out_dir)?;
     out.write(Outputs::SUMMARY, format!("{}\n", tables::SUMMARY_HEADER).as_bytes())?;
+    let start: Vec<[f64; 3]> = (0..scene.initial.len()).map(|i| scene.initial.position(i)).collect();
+    write_data(
+        out_dir,
+        INITIAL_DATA,
+        "the initial state",
+        scene,
+        &scene.initial.radius,
+        &start,
+    )?;
     let mut sim = Simulation::new(scene);
     drive(scene, &mut sim, &mut out, 0, opts, on_frame)
 }
@@ -327,6 +353,14 @@ fn drive(
     let mut text = Vec::new();
     tables::write_positions(&mut text, &sim.system.radius, &obs.position).expect("writing to memory");
     std::fs::write(&final_path, text).map_err(|e| Error::io(&final_path, e))?;
+    write_data(
+        &out.dir,
+        FINAL_DATA,
+        "the final state",
+        scene,
+        &sim.system.radius,
+        &obs.position,
+    )?;
     Ok(RunReport {
         stats: sim.stats(),
         frames: (frames + 1) as usize,

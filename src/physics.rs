@@ -79,3 +79,25 @@ impl Physics {
         self.buoyant_weight(a) / (self.stiffness * a)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The derived scales from the paper's numbers written out: a 1 mm
+    /// sphere of 20 kg/m^3 in air of 1.2 kg/m^3 and 1.82e-5 Pa s, k = 10 N/m.
+    #[test]
+    fn derived_scales_from_the_raw_numbers() {
+        let p = Physics::default();
+        let a = 1e-3;
+        let weight = 4.0 / 3.0 * PI * 1e-9 * 9.81 * (20.0 - 1.2);
+        let drag = 6.0 * PI * 1.82e-5 * 1e-3;
+        let close = |got: f64, want: f64| (got / want - 1.0).abs() < 1e-12;
+        assert!(close(p.buoyant_weight(a), weight));
+        assert!(close(p.drag(a), drag));
+        assert!(close(p.contact_time(a), drag / 10.0));
+        assert!(close(p.alpha(a), weight / (10.0 * 1e-3)));
+        // The number the docs quote.
+        assert!((p.alpha(a) - 7.7253e-5).abs() < 1e-9, "alpha = {:e}", p.alpha(a));
+    }
+}

@@ -108,3 +108,34 @@ fn rpy_wall_self_terms_are_rotne_prager_blake_and_deviate_from_exact_as_known() 
         case.assert();
     }
 }
+
+/// The LAMMPS data file nadare writes for every run (`initial.data`,
+/// `final.data`): our writer reproduces the committed file that LAMMPS
+/// read (reference/lammps/read-data), and what LAMMPS read back is the
+/// spheres exactly: radii and positions to the bit, masses from the
+/// diameter and density.
+#[test]
+fn lammps_reads_the_data_file_nadare_writes() {
+    let dir = references::default_dir().join("lammps");
+    let (pos, radius) = nadare::io::particles::read(&dir.join("side-cluster/particles.csv")).unwrap();
+    let density = nadare::physics::Physics::default().particle_density;
+    let committed = std::fs::read_to_string(dir.join("read-data/nadare.data")).unwrap();
+    let title = committed.lines().next().unwrap();
+    let mut ours = Vec::new();
+    nadare::io::lammps::write_data(&mut ours, title, &radius, &pos, density).unwrap();
+    assert_eq!(String::from_utf8(ours).unwrap(), committed, "the writer changed");
+
+    let path = dir.join("read-data/dump.lammpstrj");
+    let frames = nadare::io::lammps::read_dump(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
+    let f = &frames[0];
+    let col = |name: &str| f.column(name).unwrap();
+    assert_eq!(f.rows.len(), radius.len());
+    for (i, row) in f.rows.iter().enumerate() {
+        assert_eq!(row[col("radius")], radius[i], "sphere {}", i + 1);
+        for (d, axis) in ["x", "y", "z"].iter().enumerate() {
+            assert_eq!(row[col(axis)], pos[i][d], "sphere {} {axis}", i + 1);
+        }
+        let mass = 4.0 / 3.0 * std::f64::consts::PI * radius[i].powi(3) * density;
+        assert!((row[col("mass")] / mass - 1.0).abs() < 1e-14, "sphere {} mass", i + 1);
+    }
+}

@@ -17,3 +17,9 @@ for case in pair side-cluster top-disk side-pile; do
   (cd "$here/$case" && LD_LIBRARY_PATH="$top/.mpishim" "$lmp" -in deck.in -log log.lammps -screen none)
   echo "$case: $(grep -c 'ITEM: TIMESTEP' "$here/$case/dump.lammpstrj") frames"
 done
+# nadare writes a data file (one step of read-data/scene.toml) and LAMMPS
+# reads it back.
+(cd "$here/read-data" && cargo run --release --quiet --manifest-path "$top/Cargo.toml" -- run scene.toml --allow-overlap --out "$here/read-data/run" >/dev/null \
+  && cp run/initial.data nadare.data && rm -rf run \
+  && LD_LIBRARY_PATH="$top/.mpishim" "$lmp" -in deck.in -log log.lammps -screen none)
+echo "read-data: $(grep -c '^[0-9]' "$here/read-data/dump.lammpstrj") rows"

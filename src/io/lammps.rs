@@ -44,6 +44,41 @@ pub fn write_frame(out: &mut impl Write, f: &Frame) -> std::io::Result<()> {
     Ok(())
 }
 
+/// Writes spheres as a LAMMPS data file for `atom_style sphere` (`read_data`
+/// gets the radii, which a dump cannot give it): one atom type, each atom's
+/// diameter and mass density, and a box around the spheres with a margin
+/// of the largest radius.
+pub fn write_data(
+    out: &mut impl Write,
+    title: &str,
+    radius: &[f64],
+    position: &[[f64; 3]],
+    density: f64,
+) -> std::io::Result<()> {
+    let n = radius.len();
+    let a_max = radius.iter().cloned().fold(0.0, f64::max);
+    writeln!(out, "{title}\n\n{n} atoms\n1 atom types\n")?;
+    for (d, axis) in ["x", "y", "z"].iter().enumerate() {
+        let lo = position.iter().map(|p| p[d]).fold(f64::INFINITY, f64::min) - a_max;
+        let hi = position.iter().map(|p| p[d]).fold(f64::NEG_INFINITY, f64::max) + a_max;
+        writeln!(out, "{} {} {axis}lo {axis}hi", fmt17(lo), fmt17(hi))?;
+    }
+    writeln!(out, "\nAtoms # sphere\n")?;
+    for (i, (a, p)) in radius.iter().zip(position).enumerate() {
+        writeln!(
+            out,
+            "{} 1 {} {} {} {} {}",
+            i + 1,
+            fmt17(2.0 * a),
+            fmt17(density),
+            fmt17(p[0]),
+            fmt17(p[1]),
+            fmt17(p[2])
+        )?;
+    }
+    Ok(())
+}
+
 /// One frame read back from a dump: its step, its time (when the dump has
 /// `ITEM: TIME`), the column names and the rows, sorted by id.
 #[derive(Debug, Clone, PartialEq)]
