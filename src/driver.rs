@@ -165,6 +165,28 @@ pub struct RunRecord {
     pub options: RunOptions,
     /// The scene as parsed, every default filled in.
     pub scene: SceneConfig,
+    /// The scales the scene implies (written for the reader; `resume`
+    /// recomputes them).
+    #[serde(default)]
+    pub derived: Derived,
+}
+
+/// The scene's derived scales, SI, at the spheres' mean radius a.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Derived {
+    /// The mean radius a (m) the scales are taken at.
+    pub radius: f64,
+    /// The contact spring k (N/m), given or from contact.alpha.
+    pub stiffness: f64,
+    /// alpha = F_g / (k a), the model's one dimensionless group.
+    pub alpha: f64,
+    /// U0 (m/s): one sphere's Stokes speed under the plane's gravity.
+    pub stokes_speed: f64,
+    /// a / U0 (s), the time unit of the reduced scenes.
+    pub flow_time: f64,
+    /// 6 pi mu a / k (s), the stiff scale.
+    pub contact_time: f64,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -235,6 +257,18 @@ pub fn run(scene: &Scene, out_dir: &Path, opts: RunOptions, on_frame: impl FnMut
         },
         options: opts,
         scene: scene.config.clone(),
+        derived: {
+            let p = &scene.physics;
+            let a = scene.initial.radius.iter().sum::<f64>() / scene.initial.len().max(1) as f64;
+            Derived {
+                radius: a,
+                stiffness: p.stiffness,
+                alpha: p.alpha(a),
+                stokes_speed: p.stokes_speed(scene.plane, a),
+                flow_time: a / p.stokes_speed(scene.plane, a),
+                contact_time: p.contact_time(a),
+            }
+        },
     };
     let record_path = out_dir.join(RECORD);
     let text = toml::to_string(&record).expect("a run record serialises");

@@ -191,6 +191,12 @@ fn bad_input_gets_a_clear_error() {
         (
             "[initial]\ncount = 5000\ndisk_radius = 0.01\n",
             None,
+            &["initial.count", "would cover 50.04", "jams"],
+        ),
+        // Below the refusal at 0.6, above what the placement reaches.
+        (
+            "[initial]\ncount = 58\ndisk_radius = 0.01\n",
+            None,
             &["initial.count", "could place only"],
         ),
         (

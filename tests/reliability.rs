@@ -408,6 +408,45 @@ fn an_unknown_preset_lists_the_valid_ones_and_presets_run() {
     let list = String::from_utf8(nadare().arg("presets").output().unwrap().stdout).unwrap();
     for nadare::scenes::Preset { name, .. } in nadare::scenes::PRESETS {
         assert!(list.contains(name));
-        nadare::scenes::Scene::preset(name).unwrap();
+        let scene = nadare::scenes::Scene::preset(name).unwrap();
+        assert!(scene.warnings.is_empty(), "{name}: {:?}", scene.warnings);
     }
+}
+
+/// Impossible input is refused before any work, naming the key: a count
+/// the disk cannot hold (it took 28 s and 7.8 GB to fail in the
+/// placement), a fixed step that would need 1e297 steps; a fixed step
+/// longer than the output interval runs, with a warning that it is cut.
+#[test]
+fn impossible_input_is_refused_at_once() {
+    for (text, key) in [
+        ("[initial]\ncount = 1000000000\n", "initial.count"),
+        ("[integrator]\nkind = \"euler\"\ndt = 1e-300\n", "integrator.dt"),
+    ] {
+        let (dir, scene) = scene_dir(text, None);
+        let started = std::time::Instant::now();
+        let o = run(&[], &scene, &dir.path().join("out"));
+        let err = stderr(&o);
+        assert!(!o.status.success(), "{text}: ran");
+        assert!(
+            err.contains(key) && err.contains("scene.toml") && !err.contains("panicked"),
+            "{err}"
+        );
+        assert!(
+            started.elapsed().as_secs_f64() < 5.0,
+            "{text}: refused only after {:?}",
+            started.elapsed()
+        );
+    }
+    let (dir, scene) = scene_dir(
+        "[initial]\ncount = 20\ndisk_radius = 0.01\n[integrator]\nkind = \"euler\"\ndt = 2e-8\n[run]\nt_end = 1e-7\noutput_interval = 1e-8\n",
+        None,
+    );
+    let o = run(&[], &scene, &dir.path().join("out"));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("integrator.dt") && stderr(&o).contains("cut"),
+        "{}",
+        stderr(&o)
+    );
 }

@@ -141,8 +141,9 @@ enum Command {
         /// A smaller run that finishes within a few minutes on 2 cores.
         #[arg(long)]
         quick: bool,
-        /// Output folder.
-        #[arg(long, default_value = "validation", value_name = "DIR")]
+        /// Output folder; a fresh one by default, so the committed report
+        /// (`--out validation`) is only rewritten when asked for.
+        #[arg(long, default_value = "validate-out", value_name = "DIR")]
         out: PathBuf,
         /// Folder with the reference data (default: the source tree's reference/).
         #[arg(long, value_name = "DIR")]

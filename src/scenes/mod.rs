@@ -210,6 +210,13 @@ pub struct InitialConfig {
     pub triangle_height: f64,
 }
 
+/// The most steps a fixed-step run may need (1e12: weeks of run time even
+/// for a few spheres).
+const MAX_FIXED_STEPS: f64 = 1e12;
+
+/// The largest area fraction a random starter is asked to fill.
+const CROWDED: f64 = 0.6;
+
 /// The random starters: name, plane, and what they fill.
 const STARTERS: &[(&str, Plane, &str)] = &[
     ("circle", Plane::Top, "a top-view disk"),
@@ -538,6 +545,28 @@ impl Scene {
             dt: c.integrator.dt.unwrap_or(0.1 * physics.contact_time(a_min)),
             tolerance: c.integrator.tolerance,
         };
+        let output_interval = c.run.output_interval.unwrap_or(c.run.t_end / 100.0);
+        if !integrator.adaptive() {
+            // A fixed step is taken as given: say when it cannot finish, and
+            // when frames cut it.
+            let steps = c.run.t_end / settings.dt;
+            if steps > MAX_FIXED_STEPS {
+                return Err(v.invalid(
+                    "integrator.dt",
+                    format!(
+                        "dt = {:e} s needs {steps:.1e} steps to reach t_end = {:e} s (more than {MAX_FIXED_STEPS:e})",
+                        settings.dt, c.run.t_end
+                    ),
+                ));
+            }
+            if settings.dt > output_interval {
+                warnings.push(format!(
+                    "{}: integrator.dt = {:e} s is longer than run.output_interval = {output_interval:e} s: the steps are cut to the output interval",
+                    source.display(),
+                    settings.dt
+                ));
+            }
+        }
         Ok(Scene {
             source: source.to_path_buf(),
             base: base.to_path_buf(),
@@ -550,7 +579,7 @@ impl Scene {
             settings,
             rigid: c.contact.rigid,
             t_end: c.run.t_end,
-            output_interval: c.run.output_interval.unwrap_or(c.run.t_end / 100.0),
+            output_interval,
             max_overlap: c.run.max_overlap,
             warnings,
             config,
@@ -648,20 +677,46 @@ fn initial_state(
                 ));
             }
             let (n, a, poly, seed) = (c.count, c.radius, c.polydispersity, c.seed);
+            // Random placement without contact jams near an area fraction of
+            // 0.55 (random sequential addition of disks: 0.547); a count
+            // that would cover far more is refused now, not after the
+            // placement has tried for minutes.
+            let crowded = |area: f64| -> Result<()> {
+                // Mean section of radii uniform in a (1 +- poly).
+                let fraction = n as f64 * std::f64::consts::PI * a * a * (1.0 + poly * poly / 3.0) / area;
+                if fraction > CROWDED {
+                    return Err(v.invalid(
+                        "initial.count",
+                        format!(
+                            "{n} spheres of radius {a:e} m would cover {fraction:.2} of the {kind} starter's area; random placement without contact jams near 0.55: give fewer spheres or a larger starter"
+                        ),
+                    ));
+                }
+                Ok(())
+            };
             let placed = match kind {
                 "circle" => {
                     v.positive("initial.disk_radius", c.disk_radius)?;
+                    crowded(std::f64::consts::PI * c.disk_radius * c.disk_radius)?;
                     starters::disk(n, a, poly, c.disk_radius, seed)
                 }
                 "line" => {
                     v.positive("initial.band_length", c.band_length)?;
                     v.positive("initial.band_thickness", c.band_thickness)?;
+                    crowded(c.band_length * c.band_thickness)?;
                     starters::band(n, a, poly, c.band_length, c.band_thickness, seed)
                 }
-                _ => {
+                "triangle" => {
                     v.positive("initial.triangle_base", c.triangle_base)?;
                     v.positive("initial.triangle_height", c.triangle_height)?;
+                    crowded(0.5 * c.triangle_base * c.triangle_height)?;
                     starters::triangle(n, a, poly, c.triangle_base, c.triangle_height, seed)
+                }
+                other => {
+                    return Err(v.invalid(
+                        "initial.kind",
+                        format!("starter `{other}` is listed but has no placement (a bug in nadare)"),
+                    ))
                 }
             };
             let (positions, radius) = placed.map_err(|m| v.invalid("initial.count", m))?;
