@@ -210,11 +210,9 @@ pub fn main() -> Result<()> {
         ),
         Command::Resume { dir } => {
             let started = Instant::now();
-            let bar = progress_bar();
-            let report = driver::resume(&dir, |row| {
-                bar.set_message(format!("t = {:.3e} s, dt = {:.2e} s", row.time, row.dt));
-            })?;
-            bar.finish_and_clear();
+            let mut progress = Progress::new();
+            let report = driver::resume(&dir, |row| progress.update(row.time, None, row.dt))?;
+            progress.finish();
             report_run(&report, started, &dir);
             Ok(())
         }
@@ -340,6 +338,49 @@ fn load(scene: Option<&Path>, preset: Option<&str>) -> Result<Scene> {
     Ok(scene)
 }
 
+/// A run's progress: a bar on a terminal; otherwise (a batch job, a log
+/// file) a line on stderr every [`Progress::EVERY`] seconds.
+struct Progress {
+    bar: ProgressBar,
+    terminal: bool,
+    started: Instant,
+    last: Instant,
+}
+
+impl Progress {
+    const EVERY: f64 = 10.0;
+
+    fn new() -> Progress {
+        let now = Instant::now();
+        Progress {
+            bar: progress_bar(),
+            terminal: std::io::stderr().is_terminal(),
+            started: now,
+            last: now,
+        }
+    }
+
+    /// At simulated time `t` of `t_end` (when known), with step `dt`.
+    fn update(&mut self, t: f64, t_end: Option<f64>, dt: f64) {
+        if let Some(end) = t_end {
+            self.bar.set_position((1000.0 * t / end) as u64);
+        }
+        self.bar.set_message(format!("t = {t:.3e} s, dt = {dt:.2e} s"));
+        if !self.terminal && self.last.elapsed().as_secs_f64() >= Self::EVERY {
+            self.last = Instant::now();
+            let share = t_end.map_or(String::new(), |end| format!("{:.0} %: ", 100.0 * t / end));
+            eprintln!(
+                "progress: {share}t = {t:.3e} s, dt = {dt:.2e} s, {:.0} s elapsed",
+                self.started.elapsed().as_secs_f64()
+            );
+        }
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
 /// A progress bar on a terminal, hidden otherwise.
 fn progress_bar() -> ProgressBar {
     let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
@@ -385,13 +426,12 @@ fn run(scene: Option<&Path>, preset: Option<&str>, out: &Path, opts: RunOptions)
         scene.t_end,
         scene.physics.alpha(a),
     );
-    let bar = progress_bar();
+    let mut progress = Progress::new();
     let started = Instant::now();
     let report = driver::run(&scene, out, opts, |row| {
-        bar.set_position((1000.0 * row.time / scene.t_end) as u64);
-        bar.set_message(format!("t = {:.3e} s, dt = {:.2e} s", row.time, row.dt));
+        progress.update(row.time, Some(scene.t_end), row.dt)
     })?;
-    bar.finish_and_clear();
+    progress.finish();
     report_run(&report, started, out);
     Ok(())
 }
