@@ -377,6 +377,21 @@ fn analyze_writes_tables_and_figures() {
     let vortices = std::fs::read_to_string(an.join("vortices.csv")).unwrap();
     assert_eq!(vortices.lines().count(), 3, "{vortices}");
 
+    // A trajectory cut in the middle of its last frame: the complete
+    // frames are analysed and the cut one is named.
+    let traj = out.join("trajectory.lammpstrj");
+    let text = std::fs::read_to_string(&traj).unwrap();
+    std::fs::write(&traj, &text[..text.len() - 500]).unwrap();
+    let cut = nadare().arg("analyze").arg(&out).output().unwrap();
+    let err = String::from_utf8_lossy(&cut.stderr);
+    assert!(cut.status.success(), "{err}");
+    assert!(
+        err.contains("incomplete") && err.contains("trajectory.lammpstrj"),
+        "{err}"
+    );
+    let heads = std::fs::read_to_string(an.join("heads.csv")).unwrap();
+    assert_eq!(heads.lines().skip(1).count(), 5, "{heads}");
+
     let bad = nadare().arg("analyze").arg(dir.path()).output().unwrap();
     assert!(!bad.status.success());
     let err = String::from_utf8(bad.stderr).unwrap();

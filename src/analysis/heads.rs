@@ -293,6 +293,15 @@ mod tests {
         for (k, h) in heads.iter().enumerate() {
             assert!((h.x / A - (15.0 + 30.0 * k as f64)).abs() < 1.0, "{h:?}");
             assert!((h.width / A - 10.0).abs() < 3.0, "width {} a", h.width / A);
+            // The blob's lowest spheres sit 1 A above its tip row, their
+            // edge at the tip: the dense front lies within a radius of it
+            // (measured 0.27 to 0.73 A).
+            let tip = 5.0 * (k % 3) as f64;
+            assert!(
+                (h.tip_y / A - tip).abs() < 1.0,
+                "tip at {} a, blob's edge at {tip} a",
+                h.tip_y / A
+            );
             assert!((12..=24).contains(&h.count), "{} spheres", h.count);
         }
     }

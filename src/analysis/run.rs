@@ -39,9 +39,11 @@ pub(crate) struct Frame {
     pub velocity: Vec<[f64; 3]>,
 }
 
-fn read_frames(path: &Path) -> Result<Vec<Frame>> {
+/// The trajectory's complete frames, and a note if a cut-short last one
+/// was left out.
+fn read_frames(path: &Path) -> Result<(Vec<Frame>, Option<String>)> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let dump = lammps::read_dump(&text, path)?;
+    let (dump, skipped) = lammps::read_dump_complete(&text, path)?;
     let column = |f: &lammps::DumpFrame, name: &str| {
         f.column(name).ok_or_else(|| Error::Parse {
             path: path.into(),
@@ -64,7 +66,8 @@ fn read_frames(path: &Path) -> Result<Vec<Frame>> {
                 velocity: f.rows.iter().map(|r| [r[c[4]], r[c[5]], r[c[6]]]).collect(),
             })
         })
-        .collect()
+        .collect::<Result<Vec<_>>>()
+        .map(|frames| (frames, skipped))
 }
 
 /// The side view's pile in one frame, with its speeds (m/s, downslope
@@ -100,6 +103,9 @@ pub struct Findings {
     pub stokes_speed: f64,
     /// Time, front position (y, m) and front speed (m/s) of every frame.
     pub front: Vec<(f64, f64, f64)>,
+    /// What was left out of the trajectory (a cut-short last frame), if
+    /// anything.
+    pub skipped: Option<String>,
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
@@ -115,7 +121,7 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
         message: e.to_string(),
     })?;
     let plane = record.scene.scene.plane;
-    let frames = read_frames(&dir.join(TRAJECTORY))?;
+    let (frames, skipped) = read_frames(&dir.join(TRAJECTORY))?;
     let Some(last) = frames.last() else {
         return Err(Error::Runtime(format!("{}: no frames", dir.join(TRAJECTORY).display())));
     };
@@ -187,6 +193,7 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
         side: vec![],
         stokes_speed,
         front: fronts.iter().zip(&speeds).map(|(&(t, y), &v)| (t, y, v)).collect(),
+        skipped,
     };
     match plane {
         Plane::Top => {

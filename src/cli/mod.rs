@@ -296,6 +296,9 @@ pub fn main() -> Result<()> {
         Command::Presets => presets(),
         Command::Analyze { dir } => {
             let f = nadare::analysis::run::analyze(&dir)?;
+            if let Some(note) = &f.skipped {
+                eprintln!("warning: {note}");
+            }
             let what = match (f.heads.last(), f.side.last()) {
                 (Some((_, h)), _) => format!("{} heads in the last frame", h.len()),
                 (None, Some(s)) => format!(

@@ -169,6 +169,36 @@ pub fn read_dump(text: &str, path: &std::path::Path) -> crate::Result<Vec<DumpFr
     Ok(frames)
 }
 
+/// As [`read_dump`], but a last frame cut short (a run killed while
+/// writing, a copy still under way) is left out instead of failing the
+/// whole file: the complete frames, and a note of what was left out. A
+/// fault in any earlier frame is still an error.
+pub fn read_dump_complete(text: &str, path: &std::path::Path) -> crate::Result<(Vec<DumpFrame>, Option<String>)> {
+    let error = match read_dump(text, path) {
+        Ok(frames) => return Ok((frames, None)),
+        Err(e) => e,
+    };
+    // Our frames begin with ITEM: TIME, LAMMPS's with ITEM: TIMESTEP.
+    let start = text
+        .rfind("ITEM: TIME\n")
+        .or_else(|| text.rfind("ITEM: TIMESTEP"))
+        .filter(|&k| k > 0);
+    let Some(start) = start else { return Err(error) };
+    match read_dump(&text[..start], path) {
+        Ok(frames) if !frames.is_empty() => {
+            let line = text[..start].lines().count() + 1;
+            Ok((
+                frames,
+                Some(format!(
+                    "{}: the last frame (from line {line}) is incomplete ({error}); it is left out",
+                    path.display()
+                )),
+            ))
+        }
+        _ => Err(error),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -200,5 +230,16 @@ mod tests {
             std::path::Path::new("t")
         )
         .is_err());
+
+        // Cut in the last frame: the first is kept and the cut is named;
+        // a fault in the first frame stays an error.
+        let whole = std::str::from_utf8(&text).unwrap();
+        let p = std::path::Path::new("t");
+        let (kept, note) = read_dump_complete(&whole[..whole.len() - 30], p).unwrap();
+        assert_eq!(kept.len(), 1);
+        assert!(note.unwrap().contains("incomplete"));
+        assert_eq!(read_dump_complete(whole, p).unwrap().1, None);
+        let broken = whole.replacen("1.0000000000000000e-3", "x", 1);
+        assert!(read_dump_complete(&broken, p).is_err());
     }
 }
