@@ -377,6 +377,27 @@ fn analyze_writes_tables_and_figures() {
     let vortices = std::fs::read_to_string(an.join("vortices.csv")).unwrap();
     assert_eq!(vortices.lines().count(), 3, "{vortices}");
 
+    // Pictures of the run: two snapshots and the animation of all frames.
+    let drawn = nadare()
+        .args(["render", "--frames", "0,-1", "--animate", "--moving"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(drawn.status.success(), "{}", String::from_utf8_lossy(&drawn.stderr));
+    let r = out.join("render");
+    for f in ["frame-0000.png", "frame-0005.png"] {
+        let png = std::fs::read(r.join(f)).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "{f}");
+    }
+    let gif = std::fs::read(r.join("animation.gif")).unwrap();
+    assert_eq!(&gif[..6], b"GIF89a");
+    // One graphic control block per frame: all 6 frames are in it.
+    assert_eq!(gif.windows(3).filter(|w| w == b"\x21\xf9\x04").count(), 6);
+    let beyond = nadare().args(["render", "--frames", "9"]).arg(&out).output().unwrap();
+    assert!(!beyond.status.success());
+    let err = String::from_utf8_lossy(&beyond.stderr);
+    assert!(err.contains("frame 9") && !err.contains("panicked"), "{err}");
+
     // A trajectory cut in the middle of its last frame: the complete
     // frames are analysed and the cut one is named.
     let traj = out.join("trajectory.lammpstrj");

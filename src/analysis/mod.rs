@@ -4,6 +4,7 @@
 pub mod grid;
 pub mod heads;
 mod pictures;
+pub mod render;
 pub mod run;
 pub mod side;
 

@@ -41,7 +41,7 @@ pub(crate) struct Frame {
 
 /// The trajectory's complete frames, and a note if a cut-short last one
 /// was left out.
-fn read_frames(path: &Path) -> Result<(Vec<Frame>, Option<String>)> {
+pub(crate) fn read_frames(path: &Path) -> Result<(Vec<Frame>, Option<String>)> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     let (dump, skipped) = lammps::read_dump_complete(&text, path)?;
     let column = |f: &lammps::DumpFrame, name: &str| {

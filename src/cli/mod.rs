@@ -127,6 +127,23 @@ enum Command {
         /// The folder `nadare run` wrote.
         dir: PathBuf,
     },
+    /// Pictures of a run: chosen frames as PNG snapshots and the whole run
+    /// as an animated GIF, spheres to scale at true aspect, coloured by
+    /// speed. Writes into DIR/render.
+    Render {
+        /// The folder `nadare run` wrote.
+        dir: PathBuf,
+        /// Frames to draw, comma separated (0 the first, -1 the last;
+        /// default: first, middle, last).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        frames: Vec<i64>,
+        /// In the frame moving with the front.
+        #[arg(long)]
+        moving: bool,
+        /// Also write the whole run as animation.gif.
+        #[arg(long)]
+        animate: bool,
+    },
     /// Measure speed: the pair sum, or run time against error.
     Bench {
         #[command(subcommand)]
@@ -294,6 +311,26 @@ pub fn main() -> Result<()> {
             Ok(())
         }
         Command::Presets => presets(),
+        Command::Render {
+            dir,
+            frames,
+            moving,
+            animate,
+        } => {
+            let opts = nadare::analysis::render::Options {
+                frames,
+                moving,
+                animate,
+            };
+            let r = nadare::analysis::render::render(&dir, &opts)?;
+            if let Some(note) = &r.skipped {
+                eprintln!("warning: {note}");
+            }
+            for p in &r.pictures {
+                println!("{}", p.display());
+            }
+            Ok(())
+        }
         Command::Analyze { dir } => {
             let f = nadare::analysis::run::analyze(&dir)?;
             if let Some(note) = &f.skipped {

@@ -101,18 +101,16 @@ const CAPTION: u32 = 30;
 const X_LABELS: u32 = 45;
 const BAR: u32 = 70;
 
-/// Draws `panels` stacked, `width` pixels wide, all at the scale that makes
-/// the widest one fit, with a legend of the lines and a colour bar below.
-/// `labels` name the axes.
-pub fn spheres(
-    path: &Path,
-    title: &str,
-    width: u32,
-    panels: &[Panel],
-    scale: &Scale,
-    labels: (&str, &str),
-) -> Result<()> {
-    register_font();
+/// The pixel layout of stacked panels: each panel's height, the legend's
+/// entries and the figure's total height.
+struct Layout {
+    px: f64,
+    heights: Vec<u32>,
+    legend: Vec<(String, RGBColor)>,
+    total: u32,
+}
+
+fn layout(width: u32, panels: &[Panel]) -> Layout {
     let plot_w = (width - LEFT - RIGHT) as f64;
     let metres = panels.iter().map(|p| p.x.1 - p.x.0).fold(0.0, f64::max);
     let px = plot_w / metres;
@@ -127,11 +125,76 @@ pub fn spheres(
         }
     }
     let total = 40 + heights.iter().sum::<u32>() + BAR + 30 * legend.len().div_ceil(3) as u32;
-    let root = BitMapBackend::new(path, (width, total)).into_drawing_area();
+    Layout {
+        px,
+        heights,
+        legend,
+        total,
+    }
+}
+
+/// Draws `panels` stacked, `width` pixels wide, all at the scale that makes
+/// the widest one fit, with a legend of the lines and a colour bar below.
+/// `labels` name the axes.
+pub fn spheres(
+    path: &Path,
+    title: &str,
+    width: u32,
+    panels: &[Panel],
+    scale: &Scale,
+    labels: (&str, &str),
+) -> Result<()> {
+    register_font();
+    let l = layout(width, panels);
+    let root = BitMapBackend::new(path, (width, l.total)).into_drawing_area();
+    draw(&root, path, title, width, panels, scale, labels, &l)?;
+    root.present().map_err(|e| plot_error(path, e))
+}
+
+/// An animated GIF of `frames`, each a set of panels as [`spheres`] draws
+/// them; every frame must have the first one's panel extents (the figure's
+/// size is fixed). `delay_ms` between frames.
+pub fn animation(
+    path: &Path,
+    title: &str,
+    width: u32,
+    frames: &[Vec<Panel>],
+    scale: &Scale,
+    labels: (&str, &str),
+    delay_ms: u32,
+) -> Result<()> {
+    register_font();
+    let Some(first) = frames.first() else {
+        return Err(plot_error(path, "no frames to animate"));
+    };
+    let l = layout(width, first);
+    let root = BitMapBackend::gif(path, (width, l.total), delay_ms)
+        .map_err(|e| plot_error(path, e))?
+        .into_drawing_area();
+    for panels in frames {
+        draw(&root, path, title, width, panels, scale, labels, &l)?;
+        root.present().map_err(|e| plot_error(path, e))?;
+    }
+    Ok(())
+}
+
+/// Draws one figure of [`spheres`] onto `root`.
+#[allow(clippy::too_many_arguments)]
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    path: &Path,
+    title: &str,
+    width: u32,
+    panels: &[Panel],
+    scale: &Scale,
+    labels: (&str, &str),
+    l: &Layout,
+) -> Result<()> {
+    let (px, heights, legend) = (l.px, &l.heights, &l.legend);
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
     let (head, mut rest) = root.split_vertically(40);
     head.titled(title, (FONT, 22)).map_err(|e| plot_error(path, e))?;
-    for (p, &hgt) in panels.iter().zip(&heights) {
+    for (p, &hgt) in panels.iter().zip(heights) {
         let (area, below) = rest.split_vertically(hgt);
         rest = below;
         // The panel's own width at the common scale, left-aligned.
@@ -184,8 +247,7 @@ pub fn spheres(
         leg.draw(&Text::new(label.clone(), (x + 38, y - 8), (FONT, 15)))
             .map_err(|e| plot_error(path, e))?;
     }
-    colour_bar(&bar, path, scale, LEFT as i32, (width - RIGHT) as i32)?;
-    root.present().map_err(|e| plot_error(path, e))
+    colour_bar(&bar, path, scale, LEFT as i32, (width - RIGHT) as i32)
 }
 
 /// A horizontal colour bar of `scale` from pixel x0 to x1 of `area`, with

@@ -545,6 +545,22 @@ pub fn line(ctx: &mut Context) -> Result<String> {
     if !fig6b.is_empty() {
         md.push_str("![width against radius](fig6b.png)\n\n");
     }
+    // The run itself, as `nadare render` draws it: the small diameter
+    // reading's sample 1 at its start, middle and end.
+    let name = preset_name("line", sizes[0].1, Reading::Diameter);
+    let e = ctx.preset(&name, 1)?;
+    let drawn = crate::analysis::render::render(&e.dirs[0], &crate::analysis::render::Options::default())?;
+    md.push_str(&format!(
+        "**The run**, `{name}` sample 1 at its start, middle and end (`nadare render`, spheres to scale, coloured by speed):\n\n"
+    ));
+    for p in &drawn.pictures {
+        let stem = p
+            .file_stem()
+            .map_or("frame".into(), |s| s.to_string_lossy().into_owned());
+        let file = format!("{name}-render-{stem}.png");
+        ctx.copy(p, &file)?;
+        writeln!(md, "![{name}, {stem}]({file})\n").unwrap();
+    }
     md.push_str("**Fig. 5**, the last frame of sample 1 of each size, the heads found outlined:\n\n");
     for reading in READINGS {
         for &(_, size) in &sizes {
