@@ -463,3 +463,48 @@ fn the_pair_share_of_contact_forces_explains_the_unfit() {
         );
     }
 }
+
+/// A checkpoint taken between steps and restored into a fresh integrator
+/// and a fresh system continues to the same bits as the run that never
+/// stopped (what `nadare resume` relies on), for every integrator.
+#[test]
+fn snapshot_and_restore_continue_bit_for_bit() {
+    for_every(|spec| {
+        let name = spec.name;
+        let p = nadare::physics::Physics::default();
+        let a = 1e-3;
+        let pos: Vec<[f64; 3]> = (0..12)
+            .map(|k| {
+                [
+                    2.05 * a * (k % 3) as f64,
+                    2.05 * a * ((k / 3) % 2) as f64,
+                    2.05 * a * (k / 6) as f64,
+                ]
+            })
+            .collect();
+        let radius: Vec<f64> = (0..12).map(|k| a * (0.95 + 0.01 * k as f64)).collect();
+        let dt = 0.5 * p.contact_time(a);
+        let steps = |sys: &mut nadare::system::System, y: &mut Vec<f64>, integ: &mut dyn integrators::Integrator| {
+            for _ in 0..20 {
+                integ.advance(sys, y, f64::INFINITY).expect("step");
+            }
+        };
+        let (mut sys, mut y) = system(p, Plane::ThreeD, false, MobilityKind::Rpy, &pos, &radius);
+        let mut first = integrator(name, dt, 1e-3);
+        steps(&mut sys, &mut y, first.as_mut());
+        let (snap, mid) = (first.snapshot(), y.clone());
+        steps(&mut sys, &mut y, first.as_mut());
+
+        let (mut fresh, _) = system(p, Plane::ThreeD, false, MobilityKind::Rpy, &pos, &radius);
+        let mut again = integrator(name, dt, 1e-3);
+        again.restore(&snap).expect("restore");
+        let mut z = mid;
+        steps(&mut fresh, &mut z, again.as_mut());
+        assert!(
+            y == z,
+            "{name}: the restored run differs by {:e}",
+            y.iter().zip(&z).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max)
+        );
+        assert_eq!(first.stats().steps, again.stats().steps, "{name}: step counts");
+    });
+}
