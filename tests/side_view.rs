@@ -76,6 +76,7 @@ fn analyze_finds_the_head_at_the_front_despite_stragglers() {
         },
         options: RunOptions::default(),
         scene: config,
+        derived: Default::default(),
     };
     std::fs::write(dir.path().join(RECORD), toml::to_string(&record).unwrap()).unwrap();
     // Two frames, the second moved 10 radii downslope.
