@@ -506,5 +506,10 @@ fn snapshot_and_restore_continue_bit_for_bit() {
             y.iter().zip(&z).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max)
         );
         assert_eq!(first.stats().steps, again.stats().steps, "{name}: step counts");
+        // The counts themselves: 40 steps, each with at least one force
+        // evaluation and (measured) at most a few dozen.
+        let s = first.stats();
+        assert_eq!(s.steps, 40, "{name}: {s:?}");
+        assert!((s.steps..=1000 * s.steps).contains(&s.evaluations), "{name}: {s:?}");
     });
 }
