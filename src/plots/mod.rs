@@ -207,7 +207,7 @@ pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> R
 }
 
 /// Splits `text` into lines of at most `width` characters at spaces.
-fn wrap(text: &str, width: usize) -> Vec<String> {
+pub(crate) fn wrap(text: &str, width: usize) -> Vec<String> {
     let mut lines = vec![String::new()];
     for word in text.split(' ') {
         let last = lines.last_mut().expect("one line at least");
@@ -291,7 +291,7 @@ pub fn heatmap(
     let (x1, y1) = (x0 + grid.nx as f64 * grid.h, y0 + grid.ny as f64 * grid.h);
     let px = (900.0 / (x1 - x0)).min(1100.0 / (y1 - y0));
     let (pw, ph) = (((x1 - x0) * px).round() as u32, ((y1 - y0) * px).round() as u32);
-    let (left, right, top, bottom) = (80u32, 30u32, 50u32, 130u32);
+    let (left, right, top, bottom) = (80u32, 30u32, 50u32, 150u32);
     let w = (pw + left + right).max(600);
     let root = BitMapBackend::new(path, (w, ph + top + bottom)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;

@@ -99,7 +99,7 @@ const LEFT: u32 = 80;
 const RIGHT: u32 = 20;
 const CAPTION: u32 = 30;
 const X_LABELS: u32 = 45;
-const BAR: u32 = 70;
+const BAR: u32 = 90;
 
 /// The pixel layout of stacked panels: each panel's height, the legend's
 /// entries and the figure's total height.
@@ -276,7 +276,12 @@ pub fn colour_bar<DB: DrawingBackend>(
         area.draw(&Text::new(format!("{v:.3}"), (x - 18, 35), (FONT, 13)))
             .map_err(|e| plot_error(path, e))?;
     }
-    area.draw(&Text::new(scale.label.clone(), (x0, 55), (FONT, 15)))
-        .map_err(|e| plot_error(path, e))?;
+    // The label under the bar, wrapped to its width (about 7.5 px a
+    // character at this size).
+    let per_line = ((x1 - x0) as f64 / 7.5).max(20.0) as usize;
+    for (k, line) in super::wrap(&scale.label, per_line).into_iter().enumerate() {
+        area.draw(&Text::new(line, (x0, 52 + 18 * k as i32), (FONT, 15)))
+            .map_err(|e| plot_error(path, e))?;
+    }
     Ok(())
 }

@@ -105,7 +105,7 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
     let mut md = String::from("## Circular starter (Figs. 3, 4b)\n\n");
     let sizes: Vec<(&str, f64)> = ctx.plan.sizes().collect();
     let (mut rows, mut counts, mut fig4) = (vec![], vec![], vec![]);
-    let mut first: Option<(String, std::path::PathBuf)> = None;
+    let mut first: Option<(String, std::path::PathBuf, (f64, f64))> = None;
     // (ensemble, mean heads in the last frame, when the mean count first
     // passed 1.5, area fraction)
     let mut facts: Vec<(String, f64, Option<f64>, f64)> = vec![];
@@ -155,7 +155,11 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
             counts.push(series);
             ctx.copy(&e.dirs[0].join("analysis/heads-last.png"), &format!("{name}-heads.png"))?;
             if first.is_none() && reading == Reading::Radius {
-                first = Some((name.clone(), e.dirs[0].join("analysis")));
+                first = Some((
+                    name.clone(),
+                    e.dirs[0].join("analysis"),
+                    (e.radius(), e.radius() / e.flow_time()),
+                ));
             }
         }
         let f = fit_by_run(&by_run);
@@ -299,7 +303,7 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
         )
         .unwrap();
     }
-    if let Some((name, dir)) = first {
+    if let Some((name, dir, first_scale)) = first {
         writeln!(
             md,
             "**Fig. 3**, {name} sample 1, last frame, in the frame moving with the front:\n"
@@ -313,12 +317,29 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
             ctx.copy(&dir.join(f), &format!("fig3-{f}"))?;
             writeln!(md, "![{what}](fig3-{f})\n").unwrap();
         }
+        // vortices.csv in SI (sign, x, y_rel (m), peak vorticity (1/s),
+        // circulation (m^2/s)), shown in the maps' reduced units.
         let vortices = std::fs::read_to_string(dir.join("vortices.csv")).unwrap_or_default();
-        writeln!(
-            md,
-            "The vortex pair of that frame (`vortices.csv`):\n\n```\n{vortices}```\n"
-        )
-        .unwrap();
+        let (a, u0) = (first_scale.0, first_scale.1);
+        md.push_str(
+            "The vortex pair of that frame (`vortices.csv`, in SI there), where the vorticity map peaks on either side:\n\n\
+             | sign | x / a | (y - y_front) / a | peak vorticity a / U0 | circulation / (a U0) |\n|---|---|---|---|---|\n",
+        );
+        for line in vortices.lines().skip(1) {
+            let v: Vec<&str> = line.split(',').collect();
+            let num = |k: usize| v.get(k).and_then(|x| x.parse::<f64>().ok()).unwrap_or(f64::NAN);
+            writeln!(
+                md,
+                "| {} | {:.1} | {:.1} | {:.3} | {:.2} |",
+                v.first().unwrap_or(&"?"),
+                num(1) / a,
+                num(2) / a,
+                num(3) * a / u0,
+                num(4) / (a * u0)
+            )
+            .unwrap();
+        }
+        md.push('\n');
     }
     ctx.rows.extend(rows);
     Ok(md)
