@@ -513,3 +513,34 @@ fn snapshot_and_restore_continue_bit_for_bit() {
         assert!((s.steps..=1000 * s.steps).contains(&s.evaluations), "{name}: {s:?}");
     });
 }
+
+/// mts's Runge-Kutta-Chebyshev stages (more than one per inner step, which
+/// only steps of several contact times take) against a tight reference:
+/// 20 overlapping spheres in the top view push apart over 50 contact times
+/// with `stokes-drag`, so the inner steps are the whole problem (no frozen
+/// far field), mts's outer step the whole span. (With `rpy` the frozen far
+/// field costs 0.04 radii per contact time of outer step here, the
+/// documented first-order error.)
+#[test]
+fn mts_chebyshev_stages_follow_the_reference() {
+    let p = no_gravity();
+    let a = 1e-3;
+    let pos: Vec<[f64; 3]> = (0..20)
+        .map(|k| [1.8 * a * (k % 5) as f64, 1.8 * a * (k / 5) as f64, 0.0])
+        .collect();
+    let radius: Vec<f64> = (0..20).map(|k| a * (0.95 + 0.005 * k as f64)).collect();
+    let tau = p.contact_time(a);
+    let span = 50.0 * tau;
+    let run = |name: &str, dt: f64, tol: f64| {
+        let (mut sys, mut y) = system(p, Plane::Top, false, MobilityKind::StokesDrag, &pos, &radius);
+        let mut integ = integrator(name, dt, tol);
+        integrate(&mut sys, &mut y, integ.as_mut(), span, |_, _| {});
+        (y, integ.stats())
+    };
+    let (reference, _) = run("adaptive", 0.01 * tau, 1e-8);
+    let (y, stats) = run("mts", span, 1e-3);
+    let err = y.iter().zip(&reference).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max) / a;
+    assert!(stats.substeps > 0, "{stats:?}");
+    // Measured 3.1e-5 radii (2.4e-5 with outer steps of one contact time).
+    assert!(err < 1e-3, "mts is {err:e} radii from the reference ({stats:?})");
+}

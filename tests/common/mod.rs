@@ -60,7 +60,11 @@ pub fn integrate_at_most(
         let h = integ.advance(sys, y, t_end - t).expect("step");
         // A step must move time on and not past the end: a broken one
         // fails here at once instead of running to the step cap.
-        assert!(h > 0.0 && h <= (t_end - t) * (1.0 + 1e-12), "a step of {h:e} with {:e} to go", t_end - t);
+        assert!(
+            h > 0.0 && h <= (t_end - t) * (1.0 + 1e-12),
+            "a step of {h:e} with {:e} to go",
+            t_end - t
+        );
         t += h;
         steps += 1;
         assert!(steps <= max_steps, "{steps} steps and only at t = {t:e} of {t_end:e}");
