@@ -243,3 +243,74 @@ mod avx512 {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The portable lanes (used where the CPU has no AVX-512, so never on
+    /// this project's machines unless called directly) against the
+    /// Rotne-Prager-Yamakawa far field written out, pair by pair, and
+    /// against the AVX-512 kernel where there is one.
+    #[test]
+    fn portable_lanes_are_the_far_field() {
+        for dims in [2usize, 3] {
+            let n = 21; // not a multiple of the lanes: padding is exercised
+            let radius: Vec<f64> = (0..n).map(|i| 1.0 + 0.02 * i as f64).collect();
+            // Spheres 3 apart on a skewed lattice: every pair is far.
+            let mut coords = vec![0.0; dims * n];
+            for i in 0..n {
+                coords[i] = 3.0 * (i % 5) as f64 + 0.3 * (i / 5) as f64;
+                coords[n + i] = 3.0 * (i / 5) as f64;
+                if dims == 3 {
+                    coords[2 * n + i] = 0.7 * (i % 3) as f64;
+                }
+            }
+            let forces: Vec<f64> = (0..dims * n).map(|k| ((k * 7919) % 13) as f64 - 6.0).collect();
+            let mut pad = Padded::default();
+            pad.load(dims, &radius, &coords, &forces);
+            let mut rows = vec![[0.0; 3]; n];
+            if dims == 2 {
+                far_rows::<2>(&pad, 0, &mut rows);
+            } else {
+                far_rows::<3>(&pad, 0, &mut rows);
+            }
+            for i in 0..n {
+                let mut want = [0.0; 3];
+                for j in (0..n).filter(|&j| j != i) {
+                    let dx: Vec<f64> = (0..dims).map(|d| coords[d * n + i] - coords[d * n + j]).collect();
+                    let r2: f64 = dx.iter().map(|x| x * x).sum();
+                    let r = r2.sqrt();
+                    let s = radius[i].powi(2) + radius[j].powi(2);
+                    let a = (1.0 + s / (3.0 * r2)) / (8.0 * PI * r);
+                    let b = (1.0 - s / r2) / (8.0 * PI * r * r2);
+                    let rf: f64 = (0..dims).map(|d| dx[d] * forces[d * n + j]).sum();
+                    for d in 0..dims {
+                        want[d] += a * forces[d * n + j] + b * rf * dx[d];
+                    }
+                }
+                for d in 0..dims {
+                    assert!(
+                        (rows[i][d] - want[d]).abs() <= 1e-13 * want[d].abs().max(1.0),
+                        "{dims}d row {i}: {rows:?}"
+                    );
+                }
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx512f") {
+                    let mut fast = vec![[0.0; 3]; n];
+                    // SAFETY: the CPU has AVX-512F, checked just above.
+                    unsafe {
+                        if dims == 2 {
+                            avx512::far_rows::<2>(&pad, 0, &mut fast)
+                        } else {
+                            avx512::far_rows::<3>(&pad, 0, &mut fast)
+                        }
+                    }
+                    for d in 0..dims {
+                        assert!((fast[i][d] - want[d]).abs() <= 1e-12 * want[d].abs().max(1.0));
+                    }
+                }
+            }
+        }
+    }
+}
