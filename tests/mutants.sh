@@ -6,7 +6,7 @@
 #
 #   tests/mutants.sh            every mutant (about 2600: days on 2 cores)
 #   tests/mutants.sh 0/40       a round-robin sample of one in 40 (66 mutants,
-#                               about 70 minutes on 2 cores)
+#                               2 hours on 2 cores shared with other work)
 #   OUT=dir tests/mutants.sh    results in dir/mutants.out (default: target/)
 #
 # Needs cargo-mutants (cargo install cargo-mutants --locked; measured with

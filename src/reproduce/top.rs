@@ -87,10 +87,11 @@ fn fit_line(label: &str, f: &Fit, points: &[(f64, f64)]) -> Series {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| (m.0.min(p.0), m.1.max(p.0)));
     Series::line(
         format!(
-            "{label}: {} (+-{}) x + {} (+-{})",
+            "{label}: {} (+-{}) x {} {} (+-{})",
             number(f.slope),
             number(f.slope_se),
-            number(f.intercept),
+            if f.intercept < 0.0 { "-" } else { "+" },
+            number(f.intercept.abs()),
             number(f.intercept_se)
         ),
         vec![(x0, f.slope * x0 + f.intercept), (x1, f.slope * x1 + f.intercept)],
@@ -473,6 +474,12 @@ pub fn line(ctx: &mut Context) -> Result<String> {
         "heads",
         &counts,
     )?;
+    // The radius reading's many wide heads first, so the diameter
+    // reading's narrow ones are drawn over them, not hidden.
+    let mut fig6a = fig6a;
+    if fig6a.len() == 4 {
+        fig6a.rotate_left(2);
+    }
     ctx.chart(
         "fig6a.png",
         "Linear starter: particles per head against head width (second halves)",
