@@ -476,7 +476,6 @@ pub fn line(ctx: &mut Context) -> Result<String> {
     )?;
     // The radius reading's many wide heads first, so the diameter
     // reading's narrow ones are drawn over them, not hidden.
-    let mut fig6a = fig6a;
     if fig6a.len() == 4 {
         fig6a.rotate_left(2);
     }
