@@ -49,8 +49,11 @@ pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
     })?;
     let plane = record.scene.scene.plane;
     let (frames, skipped) = read_frames(&dir.join(TRAJECTORY))?;
-    if frames.is_empty() {
-        return Err(Error::Runtime(format!("{}: no frames", dir.join(TRAJECTORY).display())));
+    if frames.is_empty() || frames.iter().any(|f| f.radius.is_empty()) {
+        return Err(Error::Runtime(format!(
+            "{}: no frames, or a frame without spheres",
+            dir.join(TRAJECTORY).display()
+        )));
     }
     let n = frames.len() as i64;
     let chosen: Vec<usize> = if opts.frames.is_empty() {
