@@ -169,14 +169,19 @@ fn a_runaway_fixed_step_stops_cleanly_and_adaptive_recovers() {
     assert!(last[8].parse::<f64>().unwrap() < 0.25);
 }
 
-/// Largest overlap ratio over all frames of a finished run.
-fn worst_overlap(out: &Path) -> f64 {
+/// The largest overlap ratio of every frame of a finished run.
+fn overlaps(out: &Path) -> Vec<f64> {
     let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     summary
         .lines()
         .skip(1)
         .map(|l| l.split(',').nth(8).unwrap().parse::<f64>().unwrap())
-        .fold(0.0, f64::max)
+        .collect()
+}
+
+/// Largest overlap ratio over all frames of a finished run.
+fn worst_overlap(out: &Path) -> f64 {
+    overlaps(out).into_iter().fold(0.0, f64::max)
 }
 
 /// Either the run finishes with bounded overlaps and finite numbers, or it
@@ -244,16 +249,7 @@ fn stiffness_times_100_and_five_percent_initial_overlaps() {
         );
         let o = run(&["--allow-overlap"], &scene, &out);
         assert!(ends_correctly_or_clearly(&o, &out), "{integrator}: {}", stderr(&o));
-        let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
-        let first: f64 = summary
-            .lines()
-            .nth(1)
-            .unwrap()
-            .split(',')
-            .nth(8)
-            .unwrap()
-            .parse()
-            .unwrap();
+        let first = overlaps(&out)[0];
         assert!(first > 0.19, "the overlaps were there: {first}");
         assert!(worst_overlap(&out) <= first, "{integrator}: overlaps grew");
     }
@@ -271,16 +267,7 @@ fn stiffness_times_100_and_five_percent_initial_overlaps() {
     let out = dir.path().join("out");
     let o = run(&["--allow-overlap"], &scene, &out);
     assert!(ends_correctly_or_clearly(&o, &out), "{}", stderr(&o));
-    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
-    let last: f64 = summary
-        .lines()
-        .last()
-        .unwrap()
-        .split(',')
-        .nth(8)
-        .unwrap()
-        .parse()
-        .unwrap();
+    let last = *overlaps(&out).last().unwrap();
     assert!(last < 0.01, "k x 100: the overlaps stayed ({last} radii at the end)");
 }
 

@@ -4,8 +4,8 @@
 //! front. The view follows the plane: the slope seen from above (x across,
 //! y along) for `top` and `3d`, from the side (y along, z up) for `side`.
 
-use super::run::{read_frames, Frame};
-use crate::driver::{RunRecord, RECORD, TRAJECTORY};
+use super::run::{read_frames, read_record, Frame};
+use crate::driver::TRAJECTORY;
 use crate::error::{Error, Result};
 use crate::plots::render::{self, Disk, Panel, Scale};
 use crate::state::Plane;
@@ -41,12 +41,7 @@ const GIF_DELAY: u32 = 150;
 
 /// Renders the run in `dir` into `dir/render/`.
 pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
-    let record_path = dir.join(RECORD);
-    let text = std::fs::read_to_string(&record_path).map_err(|e| Error::io(&record_path, e))?;
-    let record: RunRecord = toml::from_str(&text).map_err(|e| Error::Parse {
-        path: record_path.clone(),
-        message: e.to_string(),
-    })?;
+    let record = read_record(dir)?;
     let plane = record.scene.scene.plane;
     let (frames, skipped) = read_frames(&dir.join(TRAJECTORY))?;
     if frames.is_empty() || frames.iter().any(|f| f.radius.is_empty()) {

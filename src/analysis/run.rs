@@ -112,14 +112,19 @@ fn write(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).map_err(|e| Error::io(path, e))
 }
 
-/// Analyses the run in `dir` into `dir/analysis/`.
-pub fn analyze(dir: &Path) -> Result<Findings> {
+/// The record (`run.toml`) of the run in `dir`.
+pub(crate) fn read_record(dir: &Path) -> Result<RunRecord> {
     let record_path = dir.join(RECORD);
     let text = std::fs::read_to_string(&record_path).map_err(|e| Error::io(&record_path, e))?;
-    let record: RunRecord = toml::from_str(&text).map_err(|e| Error::Parse {
+    toml::from_str(&text).map_err(|e| Error::Parse {
         path: record_path.clone(),
         message: e.to_string(),
-    })?;
+    })
+}
+
+/// Analyses the run in `dir` into `dir/analysis/`.
+pub fn analyze(dir: &Path) -> Result<Findings> {
+    let record = read_record(dir)?;
     let plane = record.scene.scene.plane;
     let (frames, skipped) = read_frames(&dir.join(TRAJECTORY))?;
     let Some(last) = frames.last() else {
