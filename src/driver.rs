@@ -1,19 +1,16 @@
 //! Drives a scene: the integrator advances the state, and at each output
 //! time the frame is measured and written.
 
-use crate::analysis::Summary;
 use crate::error::{Error, Result};
-use crate::forces::ContactStats;
 use crate::integrators::{Integrator, Stats};
 use crate::io::checkpoint::Checkpoint;
-use crate::io::{lammps, tables};
-use crate::scenes::{Scene, SceneConfig};
+use crate::measures::{Observation, Summary};
+use crate::rundir::outputs::{self, Checkpoints, FinalState, Frame, Lengths, Output, SummaryTable, Trajectory};
+use crate::rundir::{self, Derived, RunInfo, RunOptions, RunRecord, CHECKPOINT, LAST_GOOD};
+use crate::scenes::Scene;
 use crate::state::expand;
 use crate::system::System;
-use serde::{Deserialize, Serialize};
-use std::fs::{File, OpenOptions};
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A scene in motion.
 pub struct Simulation {
@@ -24,14 +21,6 @@ pub struct Simulation {
     /// Last accepted step (s).
     pub last_dt: f64,
     integrator: Box<dyn Integrator>,
-}
-
-/// Forces and velocities of one configuration, as full 3D vectors.
-pub struct Observation {
-    pub position: Vec<[f64; 3]>,
-    pub force: Vec<[f64; 3]>,
-    pub velocity: Vec<[f64; 3]>,
-    pub contacts: ContactStats,
 }
 
 impl Simulation {
@@ -112,6 +101,20 @@ impl Simulation {
         }
     }
 
+    fn frame<'a>(&'a self, index: u64, last: bool, summary: &'a Summary, observation: &'a Observation) -> Frame<'a> {
+        Frame {
+            index,
+            last,
+            summary,
+            observation,
+            radius: &self.system.radius,
+            coords: &self.coords,
+            time: self.time,
+            last_dt: self.last_dt,
+            integrator: self.integrator.as_ref(),
+        }
+    }
+
     pub fn summary(&self, obs: &Observation) -> Summary {
         let stats = self.stats();
         Summary::new(
@@ -133,101 +136,56 @@ pub struct RunReport {
     pub last: Summary,
 }
 
-/// How a run is carried out (not part of the physics).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RunOptions {
-    /// Run even if the initial spheres overlap by more than
-    /// [`INITIAL_OVERLAP_LIMIT`].
-    pub allow_overlap: bool,
-    /// Write a checkpoint every this many frames (0: never).
-    pub checkpoint_every: u64,
-}
-
-impl Default for RunOptions {
-    fn default() -> Self {
-        RunOptions {
-            allow_overlap: false,
-            checkpoint_every: 1,
-        }
-    }
-}
-
 /// Initial overlaps beyond this (in radii) need `allow_overlap`: the paper's
 /// starters never touch, so a deeper overlap is most likely a mistake.
 pub const INITIAL_OVERLAP_LIMIT: f64 = 0.01;
-
-/// `run.toml`: how the output in a folder was made, and what `resume` reads.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RunRecord {
-    pub nadare: RunInfo,
-    pub options: RunOptions,
-    /// The scene as parsed, every default filled in.
-    pub scene: SceneConfig,
-    /// The scales the scene implies (written for the reader; `resume`
-    /// recomputes them).
-    #[serde(default)]
-    pub derived: Derived,
-}
-
-/// The scene's derived scales, SI, at the spheres' mean radius a.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Derived {
-    /// The mean radius a (m) the scales are taken at.
-    pub radius: f64,
-    /// The contact spring k (N/m), given or from contact.alpha.
-    pub stiffness: f64,
-    /// alpha = F_g / (k a), the model's one dimensionless group.
-    pub alpha: f64,
-    /// U0 (m/s): one sphere's Stokes speed under the plane's gravity.
-    pub stokes_speed: f64,
-    /// a / U0 (s), the time unit of the reduced scenes.
-    pub flow_time: f64,
-    /// 6 pi mu a / k (s), the stiff scale.
-    pub contact_time: f64,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RunInfo {
-    pub version: String,
-    pub threads: usize,
-    /// The scene file (or the embedded demo's name).
-    pub source: PathBuf,
-    /// The folder the scene's particle file is relative to.
-    pub base: PathBuf,
-    pub seed: u64,
-}
-
-pub const RECORD: &str = "run.toml";
-pub const TRAJECTORY: &str = "trajectory.lammpstrj";
-pub const SUMMARY: &str = "summary.csv";
-pub const FINAL: &str = "final.csv";
-pub const CHECKPOINT: &str = "checkpoint.bin";
-pub const LAST_GOOD: &str = "last_good.csv";
-/// The initial and final states as LAMMPS data files (`read_data`).
-pub const INITIAL_DATA: &str = "initial.data";
-pub const FINAL_DATA: &str = "final.data";
-
-/// Writes the state as a LAMMPS data file `name` in `dir`.
-fn write_data(dir: &Path, name: &str, what: &str, scene: &Scene, radius: &[f64], position: &[[f64; 3]]) -> Result<()> {
-    let path = dir.join(name);
-    let mut text = Vec::new();
-    let title = format!(
-        "nadare {}: {what} of {}",
-        env!("CARGO_PKG_VERSION"),
-        scene.source.display()
-    );
-    lammps::write_data(&mut text, &title, radius, position, scene.physics.particle_density).expect("writing to memory");
-    std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
-}
 
 /// Frames after the initial one; the tolerance keeps t_end = 10 intervals
 /// from becoming 11 by rounding.
 fn frame_count(scene: &Scene) -> u64 {
     (scene.t_end / scene.output_interval * (1.0 - 1e-12)).ceil() as u64
+}
+
+fn record(scene: &Scene, opts: RunOptions) -> RunRecord {
+    let p = &scene.physics;
+    let a = scene.initial.radius.iter().sum::<f64>() / scene.initial.len().max(1) as f64;
+    RunRecord {
+        nadare: RunInfo {
+            version: env!("CARGO_PKG_VERSION").into(),
+            threads: rayon::current_num_threads(),
+            source: scene.source.clone(),
+            base: std::path::absolute(&scene.base).unwrap_or_else(|_| scene.base.clone()),
+            seed: scene.config.initial.seed,
+        },
+        options: opts,
+        scene: scene.config.clone(),
+        derived: Derived {
+            radius: a,
+            stiffness: p.stiffness,
+            alpha: p.alpha(a),
+            stokes_speed: p.stokes_speed(scene.plane, a),
+            flow_time: a / p.stokes_speed(scene.plane, a),
+            contact_time: p.contact_time(a),
+        },
+    }
+}
+
+/// The outputs of a run in `dir`, in the order they are written: the
+/// growing files first, so the checkpoint sees their lengths.
+fn outputs(
+    scene: &Scene,
+    dir: &Path,
+    growing: [Box<dyn Output>; 2],
+    checkpoint_every: u64,
+    fresh: bool,
+) -> Vec<Box<dyn Output>> {
+    let [trajectory, summary] = growing;
+    vec![
+        trajectory,
+        summary,
+        Box::new(Checkpoints::new(dir, checkpoint_every, fresh)),
+        Box::new(FinalState::new(dir, &scene.source, scene.physics.particle_density)),
+    ]
 }
 
 /// Runs a scene to its end in `out_dir`: `run.toml`, `trajectory.lammpstrj`,
@@ -247,62 +205,29 @@ pub fn run(scene: &Scene, out_dir: &Path, opts: RunOptions, on_frame: impl FnMut
         });
     }
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
-    let record = RunRecord {
-        nadare: RunInfo {
-            version: env!("CARGO_PKG_VERSION").into(),
-            threads: rayon::current_num_threads(),
-            source: scene.source.clone(),
-            base: std::path::absolute(&scene.base).unwrap_or_else(|_| scene.base.clone()),
-            seed: scene.config.initial.seed,
-        },
-        options: opts,
-        scene: scene.config.clone(),
-        derived: {
-            let p = &scene.physics;
-            let a = scene.initial.radius.iter().sum::<f64>() / scene.initial.len().max(1) as f64;
-            Derived {
-                radius: a,
-                stiffness: p.stiffness,
-                alpha: p.alpha(a),
-                stokes_speed: p.stokes_speed(scene.plane, a),
-                flow_time: a / p.stokes_speed(scene.plane, a),
-                contact_time: p.contact_time(a),
-            }
-        },
-    };
-    let record_path = out_dir.join(RECORD);
-    let text = toml::to_string(&record).expect("a run record serialises");
-    std::fs::write(
-        &record_path,
-        format!("# How this output was made; `nadare resume` reads it.\n{text}"),
-    )
-    .map_err(|e| Error::io(&record_path, e))?;
-    let _ = std::fs::remove_file(out_dir.join(CHECKPOINT));
-    let mut out = Outputs::create(out_dir)?;
-    out.write(Outputs::SUMMARY, format!("{}\n", tables::SUMMARY_HEADER).as_bytes())?;
+    rundir::write_record(out_dir, &record(scene, opts))?;
+    let growing: [Box<dyn Output>; 2] = [
+        Box::new(Trajectory::create(out_dir)?),
+        Box::new(SummaryTable::create(out_dir)?),
+    ];
+    let mut outs = outputs(scene, out_dir, growing, opts.checkpoint_every, true);
     let start: Vec<[f64; 3]> = (0..scene.initial.len()).map(|i| scene.initial.position(i)).collect();
-    write_data(
+    outputs::write_initial_data(
         out_dir,
-        INITIAL_DATA,
-        "the initial state",
-        scene,
+        &scene.source,
         &scene.initial.radius,
         &start,
+        scene.physics.particle_density,
     )?;
     let mut sim = Simulation::new(scene);
-    drive(scene, &mut sim, &mut out, 0, opts, on_frame)
+    drive(scene, &mut sim, out_dir, &mut outs, 0, on_frame)
 }
 
 /// Continues the run in `out_dir` from its last checkpoint. The files are
 /// cut back to that checkpoint, so the result is the same, bit for bit, as
 /// a run that was never stopped.
 pub fn resume(out_dir: &Path, on_frame: impl FnMut(&Summary)) -> Result<RunReport> {
-    let record_path = out_dir.join(RECORD);
-    let text = std::fs::read_to_string(&record_path).map_err(|e| Error::io(&record_path, e))?;
-    let record: RunRecord = toml::from_str(&text).map_err(|e| Error::Parse {
-        path: record_path.clone(),
-        message: e.to_string().trim_end().to_string(),
-    })?;
+    let record = rundir::read_record(out_dir)?;
     let scene = Scene::from_config(record.scene, &record.nadare.source, &record.nadare.base)?;
     let checkpoint_path = out_dir.join(CHECKPOINT);
     if !checkpoint_path.exists() {
@@ -314,17 +239,21 @@ pub fn resume(out_dir: &Path, on_frame: impl FnMut(&Summary)) -> Result<RunRepor
     let c = Checkpoint::read(&checkpoint_path)?;
     let mut sim = Simulation::new(&scene);
     sim.restore(&c)?;
-    let mut out = Outputs::reopen(out_dir, c.trajectory_len, c.summary_len)?;
-    drive(&scene, &mut sim, &mut out, c.frame + 1, record.options, on_frame)
+    let growing: [Box<dyn Output>; 2] = [
+        Box::new(Trajectory::reopen(out_dir, c.trajectory_len)?),
+        Box::new(SummaryTable::reopen(out_dir, c.summary_len)?),
+    ];
+    let mut outs = outputs(&scene, out_dir, growing, record.options.checkpoint_every, false);
+    drive(&scene, &mut sim, out_dir, &mut outs, c.frame + 1, on_frame)
 }
 
 /// The frame loop shared by `run` and `resume`.
 fn drive(
     scene: &Scene,
     sim: &mut Simulation,
-    out: &mut Outputs,
+    dir: &Path,
+    outs: &mut [Box<dyn Output>],
     first: u64,
-    opts: RunOptions,
     mut on_frame: impl FnMut(&Summary),
 ) -> Result<RunReport> {
     let frames = frame_count(scene);
@@ -332,11 +261,9 @@ fn drive(
     for k in first..=frames {
         let t = (k as f64 * scene.output_interval).min(scene.t_end);
         if let Err(e) = sim.advance_to(t) {
-            let obs = sim.observe();
-            let path = out.dir.join(LAST_GOOD);
-            let mut text = Vec::new();
-            tables::write_positions(&mut text, &sim.system.radius, &obs.position).expect("writing to memory");
-            std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
+            let path = dir.join(LAST_GOOD);
+            let position = sim.observe().position;
+            outputs::write_positions_file(&path, &sim.system.radius, &position)?;
             return Err(Error::Runtime(format!(
                 "{e}; the last good state (t = {:e} s) is in {}",
                 sim.time,
@@ -345,32 +272,11 @@ fn drive(
         }
         let obs = sim.observe();
         let row = sim.summary(&obs);
-        // Each frame goes out in one write, so no crash leaves half of one.
-        let mut frame = Vec::new();
-        let view = lammps::Frame {
-            step: row.step,
-            time: row.time,
-            radius: &sim.system.radius,
-            position: &obs.position,
-            velocity: &obs.velocity,
-            force: &obs.force,
-        };
-        lammps::write_frame(&mut frame, &view).expect("writing to memory");
-        out.write(Outputs::TRAJECTORY, &frame)?;
-        let mut line = Vec::new();
-        tables::write_summary_row(&mut line, &row).expect("writing to memory");
-        out.write(Outputs::SUMMARY, &line)?;
-        if opts.checkpoint_every > 0 && (k % opts.checkpoint_every == 0 || k == frames) {
-            Checkpoint {
-                frame: k,
-                time: sim.time,
-                last_dt: sim.last_dt,
-                coords: sim.coords.clone(),
-                integrator: sim.integrator.snapshot(),
-                trajectory_len: out.len[Outputs::TRAJECTORY],
-                summary_len: out.len[Outputs::SUMMARY],
-            }
-            .write_atomic(&out.dir.join(CHECKPOINT))?;
+        let frame = sim.frame(k, k == frames, &row, &obs);
+        let mut lengths = Lengths::new();
+        for out in outs.iter_mut() {
+            out.frame(&frame, &lengths)?;
+            lengths.extend(out.length());
         }
         on_frame(&row);
         last = Some((row, obs));
@@ -383,77 +289,13 @@ fn drive(
             (sim.summary(&obs), obs)
         }
     };
-    let final_path = out.dir.join(FINAL);
-    let mut text = Vec::new();
-    tables::write_positions(&mut text, &sim.system.radius, &obs.position).expect("writing to memory");
-    std::fs::write(&final_path, text).map_err(|e| Error::io(&final_path, e))?;
-    write_data(
-        &out.dir,
-        FINAL_DATA,
-        "the final state",
-        scene,
-        &sim.system.radius,
-        &obs.position,
-    )?;
+    let frame = sim.frame(frames, true, &last, &obs);
+    for out in outs.iter_mut() {
+        out.finish(&frame)?;
+    }
     Ok(RunReport {
         stats: sim.stats(),
         frames: (frames + 1) as usize,
         last,
     })
-}
-
-/// The growing output files, with their lengths.
-struct Outputs {
-    dir: PathBuf,
-    files: [(PathBuf, File); 2],
-    len: [u64; 2],
-}
-
-impl Outputs {
-    const TRAJECTORY: usize = 0;
-    const SUMMARY: usize = 1;
-
-    fn create(dir: &Path) -> Result<Outputs> {
-        let open = |name: &str| {
-            let path = dir.join(name);
-            File::create(&path)
-                .map(|f| (path.clone(), f))
-                .map_err(|e| Error::io(&path, e))
-        };
-        Ok(Outputs {
-            dir: dir.into(),
-            files: [open(TRAJECTORY)?, open(SUMMARY)?],
-            len: [0, 0],
-        })
-    }
-
-    /// Opens the files for appending, cut back to the given lengths.
-    fn reopen(dir: &Path, trajectory_len: u64, summary_len: u64) -> Result<Outputs> {
-        let open = |name: &str, len: u64| {
-            let path = dir.join(name);
-            let io = |e| Error::io(&path, e);
-            let f = OpenOptions::new().append(true).open(&path).map_err(io)?;
-            let have = f.metadata().map_err(io)?.len();
-            if have < len {
-                return Err(Error::Runtime(format!(
-                    "{}: {have} bytes, but the checkpoint was taken at {len}: the output was changed since",
-                    path.display()
-                )));
-            }
-            f.set_len(len).map_err(io)?;
-            Ok((path, f))
-        };
-        Ok(Outputs {
-            dir: dir.into(),
-            files: [open(TRAJECTORY, trajectory_len)?, open(SUMMARY, summary_len)?],
-            len: [trajectory_len, summary_len],
-        })
-    }
-
-    fn write(&mut self, which: usize, bytes: &[u8]) -> Result<()> {
-        let (path, f) = &mut self.files[which];
-        f.write_all(bytes).map_err(|e| Error::io(&*path, e))?;
-        self.len[which] += bytes.len() as u64;
-        Ok(())
-    }
 }

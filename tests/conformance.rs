@@ -321,8 +321,8 @@ impl Pile {
     /// packed coordinates, in radii.
     fn marks(&self, y: &[f64], n: usize) -> [f64; 4] {
         let pos: Vec<[f64; 3]> = (0..n).map(|i| nadare::state::expand(self.plane, y, n, i)).collect();
-        let (c, _) = nadare::analysis::centroid_and_front(&pos);
-        let front = nadare::analysis::front_mean(&pos, 4.0 / n as f64);
+        let (c, _) = nadare::measures::centroid_and_front(&pos);
+        let front = nadare::measures::front_mean(&pos, 4.0 / n as f64);
         let a = self.radius;
         [c[0] / a, c[1] / a, c[2] / a, front / a]
     }

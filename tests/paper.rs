@@ -156,8 +156,8 @@ fn the_spring_model_converges_to_hard_spheres_as_alpha_falls() {
             sim.advance_to(k as f64 * scene.output_interval).unwrap();
             let obs = sim.observe();
             overlap = overlap.max(obs.contacts.max_overlap_ratio);
-            let (c, _) = nadare::analysis::centroid_and_front(&obs.position);
-            let front = nadare::analysis::front_mean(&obs.position, 4.0 / n as f64);
+            let (c, _) = nadare::measures::centroid_and_front(&obs.position);
+            let front = nadare::measures::front_mean(&obs.position, 4.0 / n as f64);
             marks.push([c[1] / a, c[2] / a, front / a]);
         }
         (marks, overlap)

@@ -6,7 +6,7 @@
 //! with its true angle, and the stragglers counted apart.
 
 use assert_cmd::Command;
-use nadare::driver::{RunInfo, RunOptions, RunRecord, RECORD, TRAJECTORY};
+use nadare::rundir::{RunInfo, RunOptions, RunRecord, RECORD, TRAJECTORY};
 use nadare::scenes::SceneConfig;
 use nadare::state::Plane;
 

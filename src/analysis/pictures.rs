@@ -1,10 +1,10 @@
 //! Pictures of a run's frames with what the analysis found drawn on them,
 //! so every number can be checked against what it measures.
 
-use super::heads::Head;
 use super::run::{Frame, SideFrame};
-use super::side::Part;
 use crate::error::Result;
+use crate::measures::heads::Head;
+use crate::measures::side::Part;
 use crate::plots::render::{self, Disk, Line, Panel, Scale};
 use std::path::Path;
 
@@ -92,7 +92,7 @@ pub(crate) fn side_piles(out: &Path, frames: &[Frame], piles: &[SideFrame], u0: 
         let bar = -2.0 * a;
         let mut lines = vec![
             Line {
-                label: format!("outline (area fraction {})", super::side::DENSE),
+                label: format!("outline (area fraction {})", crate::measures::side::DENSE),
                 points: p.outline.iter().map(|&(yy, h)| (yy - fy, h)).collect(),
                 colour: render::BLACK_LINE,
                 width: 1,

@@ -4,10 +4,10 @@
 //! front. The view follows the plane: the slope seen from above (x across,
 //! y along) for `top` and `3d`, from the side (y along, z up) for `side`.
 
-use super::run::{read_frames, read_record, Frame};
-use crate::driver::TRAJECTORY;
+use super::run::{read_frames, Frame};
 use crate::error::{Error, Result};
 use crate::plots::render::{self, Disk, Panel, Scale};
+use crate::rundir::{read_record, TRAJECTORY};
 use crate::state::Plane;
 use std::path::{Path, PathBuf};
 

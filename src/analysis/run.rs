@@ -2,24 +2,24 @@
 //! its output folder, as CSV tables and PNG figures in `DIR/analysis/`.
 //!
 //! Every frame: front (mean y of the 1 % most downslope centres) and its
-//! speed, centroid, spread; in the top view the heads ([`super::heads`]),
+//! speed, centroid, spread; in the top view the heads ([`crate::measures::heads`]),
 //! in the side view the pile, head, tail and frontal angle
-//! ([`super::side`]). The top view's last frame: velocity maps in the frame
+//! ([`crate::measures::side`]). The top view's last frame: velocity maps in the frame
 //! moving with the front (the paper's Fig. 3), the vorticity and its vortex
 //! pair, and a picture with the heads marked. The side view: pictures of
 //! the pile at true aspect in the frame moving with the front, spheres
 //! coloured by their along-slope velocity relative to the front (the
 //! paper's Fig. 7b), with the outline, head, tail and fitted front drawn.
 
-use super::grid::Grid;
-use super::heads::{self, Head};
 use super::pictures;
-use super::side::{self, Part, SideProfile};
-use super::{centroid_and_front, front_mean};
-use crate::driver::{RunRecord, RECORD, TRAJECTORY};
 use crate::error::{Error, Result};
 use crate::io::lammps;
+use crate::measures::grid::Grid;
+use crate::measures::heads::{self, Head};
+use crate::measures::side::{self, Part, SideProfile};
+use crate::measures::{centroid_and_front, front_mean};
 use crate::plots::{self, Axis, Series};
+use crate::rundir::{read_record, TRAJECTORY};
 use crate::state::Plane;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -110,16 +110,6 @@ pub struct Findings {
 
 fn write(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).map_err(|e| Error::io(path, e))
-}
-
-/// The record (`run.toml`) of the run in `dir`.
-pub(crate) fn read_record(dir: &Path) -> Result<RunRecord> {
-    let record_path = dir.join(RECORD);
-    let text = std::fs::read_to_string(&record_path).map_err(|e| Error::io(&record_path, e))?;
-    toml::from_str(&text).map_err(|e| Error::Parse {
-        path: record_path.clone(),
-        message: e.to_string(),
-    })
 }
 
 /// Analyses the run in `dir` into `dir/analysis/`.

@@ -4,10 +4,10 @@
 
 pub mod stability;
 
-use crate::analysis::front_mean;
 use crate::driver::Simulation;
 use crate::error::{Error, Result};
 use crate::forces::cells::CellList;
+use crate::measures::front_mean;
 use crate::mobility::{Mobility, MobilityKind};
 use crate::plots::{self, Axis, Series};
 use crate::scenes::{starters, Scene};
@@ -94,7 +94,7 @@ struct Marks {
 fn marks(sim: &Simulation) -> Marks {
     let n = sim.system.len();
     let pos: Vec<[f64; 3]> = (0..n).map(|i| expand(sim.system.plane, &sim.coords, n, i)).collect();
-    let (centroid, _) = crate::analysis::centroid_and_front(&pos);
+    let (centroid, _) = crate::measures::centroid_and_front(&pos);
     Marks {
         time: sim.time,
         centroid,

@@ -3,9 +3,10 @@
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use nadare::driver::{self, RunOptions, RunReport, Simulation, INITIAL_OVERLAP_LIMIT};
+use nadare::driver::{self, RunReport, Simulation, INITIAL_OVERLAP_LIMIT};
 use nadare::integrators::REGISTRY;
 use nadare::io::tables;
+use nadare::rundir::RunOptions;
 use nadare::scenes::Scene;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};

@@ -1,30 +1,9 @@
-//! CSV tables: the per-frame summary, the final configuration, and the
-//! one-evaluation velocity table.
+//! CSV tables: a configuration (readable again as a particle file) and the
+//! one-evaluation velocity table. The per-frame summary is a run output
+//! (`rundir::outputs`).
 
 use super::fmt17;
-use crate::analysis::Summary;
 use std::io::Write;
-
-pub const SUMMARY_HEADER: &str =
-    "time,step,dt,rejected,centroid_x,centroid_y,centroid_z,front_y,max_overlap_ratio,elastic_energy,evaluations";
-
-pub fn write_summary_row(out: &mut impl Write, s: &Summary) -> std::io::Result<()> {
-    writeln!(
-        out,
-        "{},{},{},{},{},{},{},{},{},{},{}",
-        fmt17(s.time),
-        s.step,
-        fmt17(s.dt),
-        s.rejected,
-        fmt17(s.centroid[0]),
-        fmt17(s.centroid[1]),
-        fmt17(s.centroid[2]),
-        fmt17(s.front_y),
-        fmt17(s.max_overlap_ratio),
-        fmt17(s.elastic_energy),
-        s.evaluations
-    )
-}
 
 /// `id,x,y,z,radius`: readable again as a particle file.
 pub fn write_positions(out: &mut impl Write, radius: &[f64], position: &[[f64; 3]]) -> std::io::Result<()> {

@@ -269,7 +269,7 @@ pub fn panels(
 pub fn heatmap(
     path: &Path,
     title: &str,
-    grid: &crate::analysis::grid::Grid,
+    grid: &crate::measures::grid::Grid,
     labels: (&str, &str),
     unit: &str,
 ) -> Result<()> {

@@ -17,9 +17,10 @@ mod side;
 mod top;
 
 use crate::analysis::run::{analyze, Findings};
-use crate::driver::{self, RunOptions, RunRecord, CHECKPOINT, FINAL, RECORD};
+use crate::driver;
 use crate::error::{Error, Result};
 use crate::plots::{self, Axis, Series};
+use crate::rundir::{RunOptions, RunRecord, CHECKPOINT, FINAL, RECORD};
 use crate::scenes::{Reading, Scene, SceneConfig, PRESETS};
 use results::Row;
 use std::fmt::Write as _;
@@ -388,7 +389,7 @@ pub fn collapse(flow_times: f64) -> Result<Collapse> {
             let pos: Vec<[f64; 3]> = (0..n)
                 .map(|i| crate::state::expand(scene.plane, &sim.coords, n, i))
                 .collect();
-            c.fronts[k].push((sim.time / flow, crate::analysis::front_mean(&pos, 0.01) / radius));
+            c.fronts[k].push((sim.time / flow, crate::measures::front_mean(&pos, 0.01) / radius));
         }
         reduced[k] = sim.coords.iter().map(|x| x / radius).collect();
     }

@@ -5,9 +5,9 @@
 use super::results::{number, table, Row};
 use super::stats::{fit, fit_by_run, mean_sd, Fit};
 use super::{preset_name, Context, Ensemble, READINGS};
-use crate::analysis::heads::Head;
 use crate::analysis::run::Findings;
 use crate::error::Result;
+use crate::measures::heads::Head;
 use crate::plots::Series;
 use crate::scenes::{Reading, Scene};
 use std::fmt::Write as _;
