@@ -2,8 +2,8 @@
 //! the top view (2 free coordinates) and in 3D; throughput in pairs/s.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use nadare::forces::cells::CellList;
 use nadare::mobility::{Mobility, MobilityKind};
+use nadare::neighbours::CellList;
 use nadare::scenes::starters;
 use nadare::state::{Plane, State};
 use std::hint::black_box;

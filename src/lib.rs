@@ -15,6 +15,7 @@ pub mod integrators;
 pub mod io;
 pub mod measures;
 pub mod mobility;
+pub mod neighbours;
 pub mod physics;
 pub mod plots;
 pub mod reproduce;

@@ -1,10 +1,10 @@
 //! The right-hand side dr/dt = M(r) F(r): forces, then mobility.
 
-use crate::forces::cells::{CellList, Pair};
 use crate::forces::stiffness::Stiffness;
 use crate::forces::{ContactStats, ForceField};
 use crate::integrators::{Contact, Contacts, Problem};
 use crate::mobility::{Mobility, MobilityKind};
+use crate::neighbours::{CellList, Neighbours, Pair};
 use crate::physics::Physics;
 use crate::state::separation;
 use crate::state::Plane;
@@ -17,6 +17,7 @@ pub struct System {
     pub plane: Plane,
     pub wall: bool,
     pub radius: Vec<f64>,
+    neighbours: Neighbours,
     forces: ForceField,
     mobility: Mobility,
     force_buf: Vec<f64>,
@@ -49,6 +50,7 @@ impl System {
         assert!(wall || !mobility.needs_wall(), "rpy-wall needs a scene with the slope");
         let drag = radius.iter().map(|&a| physics.drag(a)).collect();
         System {
+            neighbours: Neighbours::new(plane.dims(), &radius),
             forces: ForceField::new(&physics, plane, wall, &radius),
             mobility: Mobility::new(mobility, physics.viscosity),
             force_buf: vec![0.0; plane.dims() * radius.len()],
@@ -110,14 +112,16 @@ impl System {
 
     /// Forces at `coords` into `f`, with the contact measures.
     pub fn forces(&mut self, coords: &[f64], f: &mut [f64]) -> ContactStats {
-        self.forces.evaluate(&self.radius, coords, f)
+        let pairs = self.neighbours.touching(&self.radius, coords);
+        self.forces.evaluate(&self.radius, coords, pairs, f)
     }
 
     /// Forces and velocities at `coords` (for output): does not count as
     /// an integrator's evaluation. Hard spheres report the contact forces
     /// of the last step (none before the first).
     pub fn evaluate(&mut self, coords: &[f64], f: &mut [f64], v: &mut [f64]) -> ContactStats {
-        let stats = self.forces.evaluate(&self.radius, coords, f);
+        let pairs = self.neighbours.touching(&self.radius, coords);
+        let stats = self.forces.evaluate(&self.radius, coords, pairs, f);
         if self.rigid {
             f.copy_from_slice(self.forces.gravity());
             for (f, c) in f.iter_mut().zip(&self.contact_force) {
@@ -125,22 +129,17 @@ impl System {
             }
         }
         self.mobility
-            .apply_with_pairs(self.plane.dims(), &self.radius, coords, f, self.forces.pairs(), v);
+            .apply_with_pairs(self.plane.dims(), &self.radius, coords, f, pairs, v);
         stats
     }
 }
 
 impl Problem for System {
     fn velocity(&mut self, coords: &[f64], v: &mut [f64]) -> f64 {
-        let stats = self.forces.evaluate(&self.radius, coords, &mut self.force_buf);
-        self.mobility.apply_with_pairs(
-            self.plane.dims(),
-            &self.radius,
-            coords,
-            &self.force_buf,
-            self.forces.pairs(),
-            v,
-        );
+        let pairs = self.neighbours.touching(&self.radius, coords);
+        let stats = self.forces.evaluate(&self.radius, coords, pairs, &mut self.force_buf);
+        self.mobility
+            .apply_with_pairs(self.plane.dims(), &self.radius, coords, &self.force_buf, pairs, v);
         if coords.iter().all(|c| c.is_finite()) {
             stats.max_overlap_ratio
         } else {
@@ -167,7 +166,8 @@ impl Problem for System {
     }
 
     fn near_velocity(&mut self, coords: &[f64], v: &mut [f64]) -> f64 {
-        let stats = self.forces.evaluate(&self.radius, coords, &mut self.force_buf);
+        let pairs = self.neighbours.touching(&self.radius, coords);
+        let stats = self.forces.evaluate(&self.radius, coords, pairs, &mut self.force_buf);
         let n = self.radius.len();
         for d in 0..self.plane.dims() {
             let range = d * n..(d + 1) * n;
@@ -188,11 +188,16 @@ impl Problem for System {
     }
 
     fn near_stiffness(&mut self, coords: &[f64]) -> Option<f64> {
-        Some(self.forces.stiffness_bound(&self.radius, &self.drag, coords))
+        let pairs = self.neighbours.touching(&self.radius, coords);
+        Some(self.forces.stiffness_bound(&self.radius, &self.drag, pairs))
     }
 
     fn fault(&mut self, coords: &[f64]) -> f64 {
-        self.forces.max_overlap(&self.radius, coords)
+        if !coords.iter().all(|c| c.is_finite()) {
+            return f64::INFINITY;
+        }
+        let pairs = self.neighbours.touching(&self.radius, coords);
+        self.forces.max_overlap(&self.radius, coords, pairs)
     }
 
     fn fault_limit(&self) -> f64 {
@@ -202,7 +207,8 @@ impl Problem for System {
     /// All forces through the spheres' own drag, D F(y): it holds the
     /// contact springs, the stiff part.
     fn stiff_velocity(&mut self, y: &[f64], out: &mut [f64]) {
-        self.forces.evaluate(&self.radius, y, out);
+        let pairs = self.neighbours.touching(&self.radius, y);
+        self.forces.evaluate(&self.radius, y, pairs, out);
         let n = self.radius.len();
         for (k, v) in out.iter_mut().enumerate() {
             *v /= self.drag[k % n];
@@ -211,8 +217,9 @@ impl Problem for System {
 
     /// The contact springs through the spheres' own drag: the stiff part.
     fn prepare_stiff(&mut self, y: &[f64]) {
+        let pairs = self.neighbours.touching(&self.radius, y);
         self.forces
-            .prepare_stiffness(&self.radius, &self.drag, y, &mut self.stiffness);
+            .prepare_stiffness(&self.radius, &self.drag, y, pairs, &mut self.stiffness);
     }
 
     fn solve_stiff(&mut self, c: f64, b: &[f64], x: &mut [f64], rtol: f64) -> crate::Result<()> {
@@ -271,9 +278,9 @@ impl Contacts for System {
         self.step_y.clear();
         self.step_y.extend_from_slice(y);
         // The touching pairs of y, for the mobility's near field.
-        self.forces.max_overlap(&self.radius, y);
+        let pairs = self.neighbours.touching(&self.radius, y);
         self.step_pairs.clear();
-        self.step_pairs.extend_from_slice(self.forces.pairs());
+        self.step_pairs.extend_from_slice(pairs);
     }
 
     fn external_force(&self, f: &mut [f64]) {

@@ -130,7 +130,7 @@ fn fast_kernel_equals_the_plain_sum() {
             let worst = fast.iter().zip(&plain).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / scale;
             assert!(worst <= 1e-12, "{kind:?} {dims}D: {worst:e}");
             let mut near = vec![];
-            nadare::forces::cells::CellList::default().contacts(dims, &state.coords, &radius, 0.0, &mut near);
+            nadare::neighbours::CellList::default().contacts(dims, &state.coords, &radius, 0.0, &mut near);
             assert!(near.len() > 100, "{dims}D: only {} overlapping pairs", near.len());
         }
     }

@@ -6,9 +6,9 @@ pub mod stability;
 
 use crate::driver::Simulation;
 use crate::error::{Error, Result};
-use crate::forces::cells::CellList;
 use crate::measures::front_mean;
 use crate::mobility::{Mobility, MobilityKind};
+use crate::neighbours::CellList;
 use crate::plots::{self, Axis, Series};
 use crate::scenes::{starters, Scene};
 use crate::state::{expand, Plane, State};

@@ -2,15 +2,11 @@
 //! the slope's contact spring. Reads positions, writes forces; knows nothing
 //! of the fluid.
 
-pub mod cells;
 pub mod stiffness;
 
+use crate::neighbours::Pair;
 use crate::physics::Physics;
-use crate::state::{moved_apart, separation, Plane};
-use cells::{CellList, Pair};
-
-/// Verlet skin, in units of the smallest radius.
-const SKIN: f64 = 0.4;
+use crate::state::{separation, Plane};
 
 /// Contact measures of one configuration, found while computing forces.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -31,18 +27,6 @@ pub struct ForceField {
     wall_slot: Option<usize>,
     /// Constant gravity, packed like the coordinates.
     gravity: Vec<f64>,
-    cells: CellList,
-    pairs: Vec<Pair>,
-    /// The coordinates `pairs` was found for: a state checked by
-    /// [`ForceField::max_overlap`] and then evaluated is searched once.
-    pairs_at: Vec<f64>,
-    /// Verlet list: every pair within `skin` of touching at `built_at`.
-    /// While no sphere has moved `skin / 2` since (after the common motion
-    /// is taken out, see [`moved_apart`]), every overlapping pair is among
-    /// them, so only they are tested.
-    candidates: Vec<Pair>,
-    built_at: Vec<f64>,
-    skin: f64,
     /// Scratch space, per sphere.
     scratch: Vec<f64>,
 }
@@ -66,20 +50,8 @@ impl ForceField {
             stiffness: physics.stiffness,
             wall_slot: if wall { plane.slot(2) } else { None },
             gravity,
-            cells: CellList::default(),
-            pairs: Vec::new(),
-            pairs_at: Vec::new(),
-            candidates: Vec::new(),
-            built_at: Vec::new(),
-            skin: SKIN * radius.iter().cloned().fold(f64::INFINITY, f64::min),
             scratch: Vec::new(),
         }
-    }
-
-    /// The contacts found by the last call to `evaluate` (or
-    /// `max_overlap`).
-    pub fn pairs(&self) -> &[Pair] {
-        &self.pairs
     }
 
     /// Buoyant gravity on every sphere, packed like the coordinates.
@@ -95,16 +67,15 @@ impl ForceField {
     /// An upper bound on the spectral radius of D K, the contact springs'
     /// stiffness K through the spheres' own mobility D = 1 / drag, at
     /// `coords`: block Gershgorin on the similar symmetric D^1/2 K D^1/2,
-    /// over the touching pairs and the slope. The springs' tangential part,
+    /// over the touching `pairs` and the slope. The springs' tangential part,
     /// smaller by the overlap ratio, is covered by a 5 % margin; a contact
     /// made during a step is not, and shows as that step's error.
-    pub fn stiffness_bound(&mut self, radius: &[f64], drag: &[f64], coords: &[f64]) -> f64 {
-        self.find_pairs(radius, coords);
+    pub fn stiffness_bound(&mut self, radius: &[f64], drag: &[f64], pairs: &[Pair]) -> f64 {
         let n = radius.len();
         let k = self.stiffness;
         self.scratch.clear();
         self.scratch.resize(n, 0.0);
-        for p in &self.pairs {
+        for p in pairs {
             let (i, j) = (p.i as usize, p.j as usize);
             let off = k / (drag[i] * drag[j]).sqrt();
             self.scratch[i] += k / drag[i] + off;
@@ -117,60 +88,26 @@ impl ForceField {
         1.05 * worst
     }
 
-    /// Records the contact stiffness at `coords` for linearly implicit steps.
-    pub fn prepare_stiffness(&mut self, radius: &[f64], drag: &[f64], coords: &[f64], out: &mut stiffness::Stiffness) {
-        self.find_pairs(radius, coords);
-        out.prepare(
-            self.dims,
-            self.stiffness,
-            self.wall_slot,
-            drag,
-            radius,
-            coords,
-            &self.pairs,
-        );
+    /// Records the contact stiffness at `coords`, with its touching `pairs`,
+    /// for linearly implicit steps.
+    pub fn prepare_stiffness(
+        &self,
+        radius: &[f64],
+        drag: &[f64],
+        coords: &[f64],
+        pairs: &[Pair],
+        out: &mut stiffness::Stiffness,
+    ) {
+        out.prepare(self.dims, self.stiffness, self.wall_slot, drag, radius, coords, pairs);
     }
 
-    fn find_pairs(&mut self, radius: &[f64], coords: &[f64]) {
-        if self.pairs_at == coords {
-            return;
-        }
-        let n = radius.len();
-        let dims = self.dims;
-        if moved_apart(dims, coords, &self.built_at, n, 0.5 * self.skin, &mut self.scratch) {
-            self.cells
-                .contacts(dims, coords, radius, self.skin, &mut self.candidates);
-            // One order for a given set of pairs, whatever the positions the
-            // list was built at: forces then do not depend on when it was.
-            self.candidates.sort_unstable_by_key(|p| (p.i, p.j));
-            self.built_at.clear();
-            self.built_at.extend_from_slice(coords);
-        }
-        // The same test, in the same arithmetic, as a fresh cell search.
-        self.pairs.clear();
-        for p in &self.candidates {
-            let (i, j) = (p.i as usize, p.j as usize);
-            let (_, r2) = separation(dims, coords, n, i, j);
-            let reach = radius[i] + radius[j];
-            if r2 < reach * reach {
-                self.pairs.push(*p);
-            }
-        }
-        self.pairs_at.clear();
-        self.pairs_at.extend_from_slice(coords);
-    }
-
-    /// Largest overlap ratio at `coords` (sphere pairs and slope), infinite
-    /// when a coordinate is not finite.
-    pub fn max_overlap(&mut self, radius: &[f64], coords: &[f64]) -> f64 {
-        if !coords.iter().all(|c| c.is_finite()) {
-            return f64::INFINITY;
-        }
-        self.find_pairs(radius, coords);
+    /// Largest overlap ratio at `coords` (the touching `pairs` and the
+    /// slope).
+    pub fn max_overlap(&self, radius: &[f64], coords: &[f64], pairs: &[Pair]) -> f64 {
         let n = radius.len();
         let dims = self.dims;
         let mut worst: f64 = 0.0;
-        for p in &self.pairs {
+        for p in pairs {
             let (i, j) = (p.i as usize, p.j as usize);
             let (_, r2) = separation(dims, coords, n, i, j);
             worst = worst.max((radius[i] + radius[j] - r2.sqrt()) / radius[i].min(radius[j]));
@@ -183,16 +120,16 @@ impl ForceField {
         worst
     }
 
-    /// Total force on every sphere at `coords`, written to `out` (packed).
-    pub fn evaluate(&mut self, radius: &[f64], coords: &[f64], out: &mut [f64]) -> ContactStats {
+    /// Total force on every sphere at `coords`, with its touching `pairs`,
+    /// written to `out` (packed).
+    pub fn evaluate(&self, radius: &[f64], coords: &[f64], pairs: &[Pair], out: &mut [f64]) -> ContactStats {
         let n = radius.len();
         let dims = self.dims;
         out.copy_from_slice(&self.gravity);
         let mut stats = ContactStats::default();
         let k = self.stiffness;
 
-        self.find_pairs(radius, coords);
-        for p in &self.pairs {
+        for p in pairs {
             let (i, j) = (p.i as usize, p.j as usize);
             let (dx, r2) = separation(dims, coords, n, i, j);
             let r = r2.sqrt();
@@ -220,41 +157,5 @@ impl ForceField {
             }
         }
         stats
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use rand::{Rng, SeedableRng};
-    use rand_chacha::ChaCha8Rng;
-
-    /// As spheres move, a little or a lot, the Verlet list's contacts are
-    /// exactly a fresh search's.
-    #[test]
-    fn the_verlet_list_finds_exactly_the_fresh_contacts() {
-        let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let n = 300;
-        let radius: Vec<f64> = (0..n).map(|_| rng.random_range(0.9e-3..1.1e-3)).collect();
-        let mut coords: Vec<f64> = (0..2 * n).map(|_| rng.random_range(0.0..0.03)).collect();
-        let mut field = ForceField::new(&Physics::default(), Plane::Top, false, &radius);
-        let mut f = vec![0.0; 2 * n];
-        let mut rebuilt = 0;
-        for step in 0..200 {
-            let scale = if step % 50 == 49 { 1e-3 } else { 2e-6 };
-            coords.iter_mut().for_each(|c| *c += rng.random_range(-scale..scale));
-            let before = field.built_at.clone();
-            field.evaluate(&radius, &coords, &mut f);
-            rebuilt += (field.built_at != before) as usize;
-            let mut fresh = vec![];
-            CellList::default().contacts(2, &coords, &radius, 0.0, &mut fresh);
-            let key = |p: &Pair| (p.i, p.j);
-            let mut got: Vec<_> = field.pairs().iter().map(key).collect();
-            let mut want: Vec<_> = fresh.iter().map(key).collect();
-            got.sort();
-            want.sort();
-            assert_eq!(got, want, "step {step}");
-        }
-        assert!((4..100).contains(&rebuilt), "rebuilt {rebuilt} times in 200 steps");
     }
 }

@@ -17,8 +17,8 @@
 // The solver walks several index-parallel arrays at once.
 #![allow(clippy::needless_range_loop)]
 
-use super::cells::Pair;
 use crate::error::{Error, Result};
+use crate::neighbours::Pair;
 
 #[derive(Debug, Clone, Default)]
 pub struct Stiffness {
@@ -213,7 +213,7 @@ impl Stiffness {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::forces::cells::CellList;
+    use crate::neighbours::CellList;
 
     /// The solve inverts the operator it was built from, and leaves the
     /// spheres out of contact alone.

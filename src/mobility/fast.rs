@@ -13,7 +13,7 @@
 //! not depend on the thread count.
 
 use super::MobilityKind;
-use crate::forces::cells::Pair;
+use crate::neighbours::Pair;
 use rayon::prelude::*;
 use std::f64::consts::PI;
 

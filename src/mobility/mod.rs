@@ -12,7 +12,7 @@ pub mod kernels;
 pub mod wall;
 
 use crate::error::{Error, Result};
-use crate::forces::cells::{CellList, Pair};
+use crate::neighbours::{CellList, Pair};
 use rayon::prelude::*;
 use std::f64::consts::PI;
 

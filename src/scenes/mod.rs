@@ -620,8 +620,14 @@ impl Scene {
 
     /// Largest overlap of the initial configuration, in radii.
     pub fn initial_overlap(&self) -> f64 {
-        crate::forces::ForceField::new(&self.physics, self.plane, self.wall, &self.initial.radius)
-            .max_overlap(&self.initial.radius, &self.initial.coords)
+        let (radius, coords) = (&self.initial.radius, &self.initial.coords);
+        if !coords.iter().all(|c| c.is_finite()) {
+            return f64::INFINITY;
+        }
+        let pairs = crate::neighbours::Neighbours::new(self.plane.dims(), radius)
+            .touching(radius, coords)
+            .to_vec();
+        crate::forces::ForceField::new(&self.physics, self.plane, self.wall, radius).max_overlap(radius, coords, &pairs)
     }
 }
 
