@@ -155,10 +155,18 @@ fn record(scene: &Scene, opts: RunOptions) -> RunRecord {
             threads: rayon::current_num_threads(),
             source: scene.source.clone(),
             base: std::path::absolute(&scene.base).unwrap_or_else(|_| scene.base.clone()),
-            seed: scene.config.initial.seed,
+            seed: scene.config.initial.random().map(|r| r.seed),
         },
         options: opts,
-        scene: scene.config.clone(),
+        scene: {
+            // Every default filled in: the spring too, when neither it nor
+            // alpha was given.
+            let mut c = scene.config.clone();
+            if c.contact.stiffness.is_none() && c.contact.alpha.is_none() && !c.contact.rigid {
+                c.contact.stiffness = Some(p.stiffness);
+            }
+            c
+        },
         derived: Derived {
             radius: a,
             stiffness: p.stiffness,

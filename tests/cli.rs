@@ -152,7 +152,12 @@ fn bad_input_gets_a_clear_error() {
         (
             "[hydrodynamics]\nmobility = \"lattice\"\n",
             None,
-            &["hydrodynamics.mobility", "rpy, rpy-wall, rp-paper, stokes-drag"],
+            // The parser's message shows the line, which names the key.
+            &[
+                "scene.toml",
+                "mobility = \"lattice\"",
+                "rpy, rpy-wall, rp-paper, stokes-drag",
+            ],
         ),
         ("[scene]\nplane = \"top\"\nwall = true\n", None, &["scene.wall"]),
         (
@@ -218,6 +223,20 @@ fn bad_input_gets_a_clear_error() {
             "[hydrodynamics]\nmobility = \"rpy-wall\"\n",
             None,
             &["hydrodynamics.mobility", "needs the slope"],
+        ),
+        (
+            "[initial]\nkind = \"circle\"\nband_length = 0.3\n",
+            None,
+            &[
+                "scene.toml",
+                "initial.band_length belongs to the line starter",
+                "initial.kind = \"circle\"",
+            ],
+        ),
+        (
+            "[initial]\nkind = \"file\"\n",
+            None,
+            &["scene.toml", "initial.path is required"],
         ),
         (
             "[initial]\nkind = \"spiral\"\n",
@@ -319,8 +338,11 @@ fn presets_list_the_papers_runs() {
                 );
                 if kind == "line" {
                     let (starter, phi) = scene.starter().unwrap();
-                    let c = &scene.config.initial;
-                    assert_eq!(c.band_thickness, 2.0 * diameters, "{name}: {starter}");
+                    let shape = scene.config.initial.random().unwrap().shape;
+                    let nadare::scenes::Shape::Line { band_thickness, .. } = shape else {
+                        panic!("{name}: {shape:?}")
+                    };
+                    assert_eq!(band_thickness, 2.0 * diameters, "{name}: {starter}");
                     assert!((phi - 0.45).abs() < 0.02, "{name}: area fraction {phi}");
                 }
             }

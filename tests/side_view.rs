@@ -65,14 +65,14 @@ fn analyze_finds_the_head_at_the_front_despite_stragglers() {
     let n = pos.len();
     let mut config = SceneConfig::default();
     config.scene.plane = Plane::Side;
-    config.initial.kind = "triangle".into();
+    config.initial.set_random(n, nadare::scenes::initial::DEFAULTS[2]);
     let record = RunRecord {
         nadare: RunInfo {
             version: "synthetic".into(),
             threads: 1,
             source: "synthetic".into(),
             base: ".".into(),
-            seed: 1,
+            seed: Some(1),
         },
         options: RunOptions::default(),
         scene: config,

@@ -78,6 +78,27 @@ impl MobilityKind {
 }
 
 /// Rows per parallel task of the plain sum.
+/// By name, as scene files and the command line write it.
+impl serde::Serialize for MobilityKind {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for MobilityKind {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        MobilityKind::from_name(&name).map_err(serde::de::Error::custom)
+    }
+}
+
+impl std::str::FromStr for MobilityKind {
+    type Err = Error;
+    fn from_str(name: &str) -> Result<Self> {
+        MobilityKind::from_name(name)
+    }
+}
+
 const ROWS_PER_TASK: usize = 32;
 
 /// A mobility with its scratch space.

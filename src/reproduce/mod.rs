@@ -27,6 +27,10 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// The paper's presets place their spheres at random (a preset that did
+/// not would be a bug here, not an input error).
+const PAPER_PRESETS_ARE_RANDOM: &str = "the paper's presets are random starters";
+
 /// The paper's sizes: name and s.
 pub const SIZES: [(&str, f64); 3] = [("small", 1.0), ("medium", 2.5), ("large", 5.0)];
 /// The readings, the paper's presumed one first.
@@ -152,7 +156,7 @@ impl Context<'_> {
         };
         for k in 0..samples {
             let mut config = base.config.clone();
-            config.initial.seed = 1 + k as u64;
+            config.initial.random_mut().expect(PAPER_PRESETS_ARE_RANDOM).seed = 1 + k as u64;
             config.run.t_end *= self.plan.time_factor;
             config.run.output_interval = config.run.output_interval.map(|d| d * self.plan.time_factor);
             let dir = self.work.join(format!("{name}-{}", k + 1));

@@ -7,8 +7,9 @@ use super::stats::mean_sd;
 use super::{preset_name, Context, Ensemble, READINGS};
 use crate::analysis::run::{Findings, SideFrame};
 use crate::error::Result;
+use crate::mobility::MobilityKind;
 use crate::plots::Series;
-use crate::scenes::{Reading, Scene};
+use crate::scenes::{Reading, Scene, Shape};
 use std::fmt::Write as _;
 
 /// The follow-up paper's frontal angle (degrees).
@@ -17,6 +18,10 @@ const PAPER_ANGLE: f64 = 60.0;
 /// of this many radii (side-small-radius's area fraction).
 const WALL_COUNT: usize = 500;
 const WALL_TRIANGLE: f64 = 90.0;
+const WALL_SHAPE: Shape = Shape::Triangle {
+    triangle_base: WALL_TRIANGLE,
+    triangle_height: WALL_TRIANGLE,
+};
 
 fn last(r: &Findings) -> Option<&SideFrame> {
     r.side.last()
@@ -265,12 +270,11 @@ pub fn hydrodynamics(ctx: &mut Context) -> Result<String> {
         ctx.plan.side_samples
     );
     let (mut rows, mut fronts, mut pictures) = (vec![], vec![], vec![]);
-    for mobility in ["rpy", "rpy-wall", "stokes-drag"] {
+    for kind in [MobilityKind::Rpy, MobilityKind::RpyWall, MobilityKind::StokesDrag] {
+        let mobility = kind.name();
         let mut config = base.config.clone();
-        config.initial.count = WALL_COUNT;
-        config.initial.triangle_base = WALL_TRIANGLE;
-        config.initial.triangle_height = WALL_TRIANGLE;
-        config.hydrodynamics.mobility = mobility.into();
+        config.initial.set_random(WALL_COUNT, WALL_SHAPE);
+        config.hydrodynamics.mobility = kind;
         let scene = Scene::from_config(config, &base.source, &base.base)?;
         let name = format!("side-{mobility}");
         let what = format!("side-small-radius, {WALL_COUNT} spheres in {WALL_TRIANGLE:.0} radii, mobility {mobility}");
@@ -473,9 +477,7 @@ pub fn alpha(ctx: &mut Context) -> Result<String> {
     let mut runs = vec![];
     for alpha in alphas.iter().map(|&x| Some(x)).chain([None]) {
         let mut config = base.config.clone();
-        config.initial.count = WALL_COUNT;
-        config.initial.triangle_base = WALL_TRIANGLE;
-        config.initial.triangle_height = WALL_TRIANGLE;
+        config.initial.set_random(WALL_COUNT, WALL_SHAPE);
         config.contact.stiffness = None;
         config.contact.alpha = alpha;
         config.contact.rigid = alpha.is_none();

@@ -4,12 +4,12 @@
 
 use super::results::{number, table, Row};
 use super::stats::{fit, fit_by_run, mean_sd, Fit};
-use super::{preset_name, Context, Ensemble, READINGS};
+use super::{preset_name, Context, Ensemble, PAPER_PRESETS_ARE_RANDOM, READINGS};
 use crate::analysis::run::Findings;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::measures::heads::Head;
 use crate::plots::Series;
-use crate::scenes::{Reading, Scene};
+use crate::scenes::{Reading, Scene, Shape};
 use std::fmt::Write as _;
 
 /// The paper's mean head counts of the linear starter (10 samples each).
@@ -201,12 +201,13 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
         let base = Scene::preset(&preset_name("circle", size, Reading::Diameter))?;
         let dense = Scene::preset(&preset_name("circle", size, Reading::Radius))?;
         let mut config = base.config.clone();
-        config.initial.disk_radius = dense.config.initial.disk_radius;
+        let dense_disk = dense.config.initial.random().expect(PAPER_PRESETS_ARE_RANDOM).shape;
+        config.initial.random_mut().expect(PAPER_PRESETS_ARE_RANDOM).shape = dense_disk;
         let scene = Scene::from_config(config, &base.source, &base.base)?;
         let name = format!("circle-{size}-dense");
         let what = format!("circle-{size} in circle-{size}-radius's disk (in radii), s = {s}");
         let e = ctx.ensemble(&name, &scene, ctx.plan.samples, &what)?;
-        let r = format!("diameter, disk {:.0} a", dense.config.initial.disk_radius);
+        let r = format!("diameter, disk {:.0} a", dense_disk.sizes()[0].1);
         rows.push(row(
             "fig3",
             "head count (last frame)",
@@ -608,20 +609,28 @@ pub fn scaling(ctx: &mut Context) -> Result<String> {
         return Ok(String::new());
     };
     let base = Scene::preset(&preset_name("line", size, Reading::Diameter))?;
-    let (l0, w0, n0) = (
-        base.config.initial.band_length,
-        base.config.initial.band_thickness,
-        base.config.initial.count,
-    );
+    let band = base.config.initial.random().expect(PAPER_PRESETS_ARE_RANDOM);
+    let Shape::Line {
+        band_length: l0,
+        band_thickness: w0,
+    } = band.shape
+    else {
+        return Err(Error::Runtime(format!("{}: not a band", base.source.display())));
+    };
+    let n0 = band.count;
     // (L / L0, N / N0): the band's thickness follows so that the area
     // fraction stays.
     let plan = [(0.5, 1.0), (1.0, 1.0), (2.0, 1.0), (1.0, 0.5), (1.0, 2.0)];
     let mut points = vec![];
     for (fl, fnn) in plan {
         let mut config = base.config.clone();
-        config.initial.band_length = l0 * fl;
-        config.initial.count = (n0 as f64 * fnn) as usize;
-        config.initial.band_thickness = w0 * fnn / fl;
+        config.initial.set_random(
+            (n0 as f64 * fnn) as usize,
+            Shape::Line {
+                band_length: l0 * fl,
+                band_thickness: w0 * fnn / fl,
+            },
+        );
         let scene = Scene::from_config(config, &base.source, &base.base)?;
         let name = format!("line-{size}-L{:.0}-N{}", l0 * fl, (n0 as f64 * fnn) as usize);
         let what = format!(

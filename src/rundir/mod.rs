@@ -79,7 +79,9 @@ pub struct RunInfo {
     pub source: PathBuf,
     /// The folder the scene's particle file is relative to.
     pub base: PathBuf,
-    pub seed: u64,
+    /// The random starter's seed (none for a particle file).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
 }
 
 /// Writes `run.toml` in `dir`.

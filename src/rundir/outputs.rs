@@ -189,7 +189,7 @@ impl Checkpoints {
 
 impl Output for Checkpoints {
     fn frame(&mut self, f: &Frame, lengths: &Lengths) -> Result<()> {
-        if self.every == 0 || !(f.index % self.every == 0 || f.last) {
+        if self.every == 0 || !(f.index.is_multiple_of(self.every) || f.last) {
             return Ok(());
         }
         let len = |name| lengths.iter().find(|(n, _)| *n == name).map_or(0, |(_, l)| *l);

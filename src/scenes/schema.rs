@@ -1,0 +1,193 @@
+//! The scene file's schema: one struct per TOML table, every key with a
+//! default (the paper's values), unknown keys refused by serde. `[initial]`
+//! is typed by its starter (`initial.rs`).
+
+use super::initial::InitialConfig;
+use crate::mobility::MobilityKind;
+use crate::physics::Physics;
+use crate::state::Plane;
+use serde::{Deserialize, Serialize};
+
+/// A scene file as written, with every default filled in.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SceneConfig {
+    pub fluid: FluidConfig,
+    pub particles: ParticlesConfig,
+    pub contact: ContactConfig,
+    pub gravity: GravityConfig,
+    pub units: UnitsConfig,
+    pub scene: PlaneConfig,
+    pub hydrodynamics: HydrodynamicsConfig,
+    pub initial: InitialConfig,
+    pub integrator: IntegratorConfig,
+    pub run: RunConfig,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FluidConfig {
+    pub density: f64,
+    pub viscosity: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ParticlesConfig {
+    pub density: f64,
+}
+
+/// The contact spring: `stiffness` (N/m), or `alpha` = F_g / (k a), the
+/// model's one dimensionless group, with a = `initial.radius`; one of them
+/// (default: the paper's 10 N/m). Or `rigid = true`: hard spheres, the
+/// spring's limit as alpha falls to zero (no overlap, contact forces from
+/// complementarity; the `implicit` integrator only).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContactConfig {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<f64>,
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub rigid: bool,
+}
+
+/// `reduced = true`: the starter's sizes (and a particle file's positions
+/// and radii) are in units of `initial.radius` (which stays in metres),
+/// times (`run.t_end`, `run.output_interval`, `integrator.dt`) in flow
+/// times a / U0, U0 the Stokes speed of one sphere of radius a under the
+/// plane's gravity.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct UnitsConfig {
+    pub reduced: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GravityConfig {
+    pub g: f64,
+    pub slope_deg: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlaneConfig {
+    pub plane: Plane,
+    /// Slope contact at z = 0; defaults to true in `side` and `3d`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall: Option<bool>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HydrodynamicsConfig {
+    pub mobility: MobilityKind,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IntegratorConfig {
+    pub kind: String,
+    /// Fixed step (s); the adaptive integrator's first trial step. Default:
+    /// a tenth of the contact time 6 pi mu a_min / k.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dt: Option<f64>,
+    /// Adaptive local error tolerance, in sphere radii.
+    pub tolerance: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunConfig {
+    pub t_end: f64,
+    /// Time between output frames (s); default t_end / 100.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub output_interval: Option<f64>,
+    /// Largest overlap, in radii, a step may produce: beyond it a fixed-step
+    /// run stops and the adaptive integrator shrinks its step.
+    pub max_overlap: f64,
+}
+
+impl Default for FluidConfig {
+    fn default() -> Self {
+        let p = Physics::default();
+        FluidConfig {
+            density: p.fluid_density,
+            viscosity: p.viscosity,
+        }
+    }
+}
+impl Default for ParticlesConfig {
+    fn default() -> Self {
+        ParticlesConfig {
+            density: Physics::default().particle_density,
+        }
+    }
+}
+impl Default for GravityConfig {
+    fn default() -> Self {
+        let p = Physics::default();
+        GravityConfig {
+            g: p.g,
+            slope_deg: p.slope_deg,
+        }
+    }
+}
+impl Default for PlaneConfig {
+    fn default() -> Self {
+        PlaneConfig {
+            plane: Plane::Top,
+            wall: None,
+        }
+    }
+}
+impl Default for HydrodynamicsConfig {
+    fn default() -> Self {
+        HydrodynamicsConfig {
+            mobility: MobilityKind::Rpy,
+        }
+    }
+}
+impl Default for IntegratorConfig {
+    fn default() -> Self {
+        IntegratorConfig {
+            kind: "adaptive".into(),
+            dt: None,
+            tolerance: 1e-3,
+        }
+    }
+}
+impl Default for RunConfig {
+    fn default() -> Self {
+        RunConfig {
+            t_end: 1e-3,
+            output_interval: None,
+            max_overlap: crate::system::DEFAULT_OVERLAP_LIMIT,
+        }
+    }
+}
+
+impl SceneConfig {
+    /// The physical parameters the keys give, the spring from
+    /// `contact.stiffness` or `contact.alpha` (values not checked: that is
+    /// [`super::Scene::from_config`]'s work).
+    pub fn physics(&self) -> Physics {
+        let mut p = Physics {
+            fluid_density: self.fluid.density,
+            viscosity: self.fluid.viscosity,
+            particle_density: self.particles.density,
+            g: self.gravity.g,
+            slope_deg: self.gravity.slope_deg,
+            ..Physics::default()
+        };
+        let a = self.initial.radius;
+        p.stiffness = match (self.contact.stiffness, self.contact.alpha) {
+            (Some(k), _) => k,
+            (None, Some(alpha)) => p.buoyant_weight(a) / (alpha * a),
+            (None, None) => Physics::default().stiffness,
+        };
+        p
+    }
+}
