@@ -46,10 +46,15 @@ impl Simulation {
         self.integrator.stats()
     }
 
-    /// Continues from a checkpoint of the same scene.
-    pub fn restore(&mut self, c: &Checkpoint) -> Result<()> {
+    /// Continues from a checkpoint of the same scene (read from `path`,
+    /// which errors name).
+    pub fn restore(&mut self, c: &Checkpoint, path: &Path) -> Result<()> {
+        let misfit = |message| Error::Checkpoint {
+            path: path.into(),
+            message,
+        };
         if c.coords.len() != self.coords.len() {
-            return Err(Error::Runtime(format!(
+            return Err(misfit(format!(
                 "the checkpoint holds {} coordinates, the scene {}",
                 c.coords.len(),
                 self.coords.len()
@@ -58,7 +63,7 @@ impl Simulation {
         self.coords.clone_from(&c.coords);
         self.time = c.time;
         self.last_dt = c.last_dt;
-        self.integrator.restore(&c.integrator)
+        self.integrator.restore(&c.integrator).map_err(misfit)
     }
 
     /// Steps until `t`, landing on it exactly.
@@ -72,12 +77,11 @@ impl Simulation {
             let h = self
                 .integrator
                 .advance(&mut self.system, &mut self.coords, remaining)
-                .map_err(|e| {
-                    Error::Runtime(format!(
-                        "at t = {:e} s, step {}: {e}",
-                        self.time,
-                        self.stats().steps + 1
-                    ))
+                .map_err(|source| Error::Stopped {
+                    time: self.time,
+                    step: self.stats().steps + 1,
+                    source,
+                    last_good: None,
                 })?;
             self.last_dt = h;
             self.time = if h >= remaining { t } else { self.time + h };
@@ -158,15 +162,7 @@ fn record(scene: &Scene, opts: RunOptions) -> RunRecord {
             seed: scene.config.initial.random().map(|r| r.seed),
         },
         options: opts,
-        scene: {
-            // Every default filled in: the spring too, when neither it nor
-            // alpha was given.
-            let mut c = scene.config.clone();
-            if c.contact.stiffness.is_none() && c.contact.alpha.is_none() && !c.contact.rigid {
-                c.contact.stiffness = Some(p.stiffness);
-            }
-            c
-        },
+        scene: scene.config.clone(),
         derived: Derived {
             radius: a,
             stiffness: p.stiffness,
@@ -239,14 +235,14 @@ pub fn resume(out_dir: &Path, on_frame: impl FnMut(&Summary)) -> Result<RunRepor
     let scene = Scene::from_config(record.scene, &record.nadare.source, &record.nadare.base)?;
     let checkpoint_path = out_dir.join(CHECKPOINT);
     if !checkpoint_path.exists() {
-        return Err(Error::Runtime(format!(
-            "{}: no checkpoint: the run stopped before its first one; start it again with `nadare run`",
-            checkpoint_path.display()
-        )));
+        return Err(Error::Checkpoint {
+            path: checkpoint_path,
+            message: "no checkpoint: the run stopped before its first one; start it again with `nadare run`".into(),
+        });
     }
     let c = Checkpoint::read(&checkpoint_path)?;
     let mut sim = Simulation::new(&scene);
-    sim.restore(&c)?;
+    sim.restore(&c, &checkpoint_path)?;
     let growing: [Box<dyn Output>; 2] = [
         Box::new(Trajectory::reopen(out_dir, c.trajectory_len)?),
         Box::new(SummaryTable::reopen(out_dir, c.summary_len)?),
@@ -268,15 +264,14 @@ fn drive(
     let mut last = None;
     for k in first..=frames {
         let t = (k as f64 * scene.output_interval).min(scene.t_end);
-        if let Err(e) = sim.advance_to(t) {
+        if let Err(mut e) = sim.advance_to(t) {
             let path = dir.join(LAST_GOOD);
             let position = sim.observe().position;
             outputs::write_positions_file(&path, &sim.system.radius, &position)?;
-            return Err(Error::Runtime(format!(
-                "{e}; the last good state (t = {:e} s) is in {}",
-                sim.time,
-                path.display()
-            )));
+            if let Error::Stopped { last_good, .. } = &mut e {
+                *last_good = Some(path);
+            }
+            return Err(e);
         }
         let obs = sim.observe();
         let row = sim.summary(&obs);

@@ -30,7 +30,31 @@ pub enum Error {
         name: String,
         valid: String,
     },
-    /// A run stopped because the state became unphysical.
+    /// A run stopped: its integrator could not take a step at `time`
+    /// (`step` counts from 1). The last good state is in `last_good` when
+    /// it could be written.
+    #[error("at t = {time:e} s, step {step}: {source}{}", last_good.as_ref().map(|p| format!("; the last good state is in {}", p.display())).unwrap_or_default())]
+    Stopped {
+        time: f64,
+        step: u64,
+        source: crate::integrators::StepError,
+        last_good: Option<PathBuf>,
+    },
+    /// A checkpoint that does not fit the run it is to continue.
+    #[error("{}: {message}", path.display())]
+    Checkpoint { path: PathBuf, message: String },
+    /// A file nadare reads back (a trajectory, a reference dump) whose
+    /// content is not what the reader needs.
+    #[error("{}: {message}", path.display())]
+    Data { path: PathBuf, message: String },
+    /// A command-line option with a value it cannot take.
+    #[error("{option}: {message}")]
+    Option { option: &'static str, message: String },
+    /// A figure could not be drawn.
+    #[error("{}: drawing failed: {message}", path.display())]
+    Plot { path: PathBuf, message: String },
+    /// Something failed that no input can fix (a bug in nadare, or a
+    /// benchmark's own reference run).
     #[error("{0}")]
     Runtime(String),
 }

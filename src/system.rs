@@ -2,7 +2,7 @@
 
 use crate::forces::stiffness::Stiffness;
 use crate::forces::{ContactStats, ForceField};
-use crate::integrators::{Contact, Contacts, Problem};
+use crate::integrators::{Contact, Contacts, Problem, StepError};
 use crate::mobility::{Mobility, MobilityKind};
 use crate::neighbours::{CellList, Neighbours, Pair};
 use crate::physics::Physics;
@@ -222,8 +222,14 @@ impl Problem for System {
             .prepare_stiffness(&self.radius, &self.drag, y, pairs, &mut self.stiffness);
     }
 
-    fn solve_stiff(&mut self, c: f64, b: &[f64], x: &mut [f64], rtol: f64) -> crate::Result<()> {
-        self.stiffness.solve(c, b, x, rtol)
+    fn solve_stiff(&mut self, c: f64, b: &[f64], x: &mut [f64], rtol: f64) -> Result<(), StepError> {
+        self.stiffness
+            .solve(c, b, x, rtol)
+            .map_err(|e| StepError::NotConverged {
+                what: "the implicit contact solve",
+                iterations: e.iterations,
+                hint: "",
+            })
     }
 
     /// A tenth of the shortest contact time 6 pi mu a / k.

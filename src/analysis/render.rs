@@ -45,10 +45,10 @@ pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
     let plane = record.scene.scene.plane;
     let (frames, skipped) = read_frames(&dir.join(TRAJECTORY))?;
     if frames.is_empty() || frames.iter().any(|f| f.radius.is_empty()) {
-        return Err(Error::Runtime(format!(
-            "{}: no frames, or a frame without spheres",
-            dir.join(TRAJECTORY).display()
-        )));
+        return Err(Error::Data {
+            path: dir.join(TRAJECTORY),
+            message: "no frames, or a frame without spheres".into(),
+        });
     }
     let n = frames.len() as i64;
     let chosen: Vec<usize> = if opts.frames.is_empty() {
@@ -61,11 +61,10 @@ pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
                 if (0..n).contains(&i) {
                     Ok(i as usize)
                 } else {
-                    Err(Error::Runtime(format!(
-                        "--frames: frame {k} is outside 0..{} of {}",
-                        n - 1,
-                        dir.display()
-                    )))
+                    Err(Error::Option {
+                        option: "--frames",
+                        message: format!("frame {k} is outside 0..{} of {}", n - 1, dir.display()),
+                    })
                 }
             })
             .collect::<Result<_>>()?

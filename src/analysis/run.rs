@@ -118,7 +118,10 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
     let plane = record.scene.scene.plane;
     let (frames, skipped) = read_frames(&dir.join(TRAJECTORY))?;
     let Some(last) = frames.last() else {
-        return Err(Error::Runtime(format!("{}: no frames", dir.join(TRAJECTORY).display())));
+        return Err(Error::Data {
+            path: dir.join(TRAJECTORY),
+            message: "no frames".into(),
+        });
     };
     let out = dir.join("analysis");
     std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;

@@ -17,7 +17,6 @@
 // The solver walks several index-parallel arrays at once.
 #![allow(clippy::needless_range_loop)]
 
-use crate::error::{Error, Result};
 use crate::neighbours::Pair;
 
 #[derive(Debug, Clone, Default)]
@@ -118,7 +117,7 @@ impl Stiffness {
 
     /// Solves (I + c D K) x = b (packed layout), to a residual of `rtol`
     /// times that of x = 0.
-    pub fn solve(&mut self, c: f64, b: &[f64], x: &mut [f64], rtol: f64) -> Result<()> {
+    pub fn solve(&mut self, c: f64, b: &[f64], x: &mut [f64], rtol: f64) -> Result<(), NotConverged> {
         x.copy_from_slice(b);
         let (m, n, dims) = (self.active.len(), self.n, self.dims);
         if m == 0 {
@@ -197,9 +196,7 @@ impl Stiffness {
         }
         self.q = q;
         if !converged {
-            return Err(Error::Runtime(format!(
-                "the implicit contact solve did not converge in {max_iter} iterations"
-            )));
+            return Err(NotConverged { iterations: max_iter });
         }
         for d in 0..dims {
             for (l, &i) in self.active.iter().enumerate() {
@@ -208,6 +205,12 @@ impl Stiffness {
         }
         Ok(())
     }
+}
+
+/// The linear solve did not reach its tolerance in `iterations`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NotConverged {
+    pub iterations: usize,
 }
 
 #[cfg(test)]

@@ -5,8 +5,7 @@
 //! and its last stage is reused as the next step's first (FSAL).
 
 use super::control::{Controller, Verdict};
-use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats};
-use crate::error::{Error, Result};
+use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepResult};
 
 pub const SPEC: Spec = Spec {
     name: "adaptive",
@@ -42,8 +41,16 @@ impl Adaptive {
     }
 }
 
+/// What a checkpoint keeps: the controller, and the last step's end state
+/// with its velocity (first same as last).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Saved {
+    control: super::control::ControlState,
+    fsal: Option<(Vec<f64>, Vec<f64>)>,
+}
+
 impl Integrator for Adaptive {
-    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64> {
+    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> StepResult {
         let n = y.len();
         for b in self.k.iter_mut().chain([&mut self.stage, &mut self.err]) {
             b.resize(n, 0.0);
@@ -106,29 +113,21 @@ impl Integrator for Adaptive {
     }
 
     fn snapshot(&self) -> Snapshot {
-        let vectors = match &self.fsal_state {
-            Some(y) => vec![y.clone(), self.k[0].clone()],
-            None => vec![],
+        let saved = Saved {
+            control: self.control.state(),
+            fsal: self.fsal_state.clone().map(|y| (y, self.k[0].clone())),
         };
-        Snapshot {
-            stats: self.stats,
-            scalars: self.control.scalars(),
-            vectors,
-        }
+        Snapshot::with(self.stats, &saved)
     }
 
-    fn restore(&mut self, s: &Snapshot) -> Result<()> {
-        if !matches!(s.vectors.len(), 0 | 2) {
-            return Err(Error::Runtime(
-                "the checkpoint does not hold an adaptive integrator's state".into(),
-            ));
-        }
-        self.control.restore(&s.scalars, "adaptive")?;
+    fn restore(&mut self, s: &Snapshot) -> Result<(), String> {
+        let saved: Saved = s.state("adaptive")?;
+        self.control.restore(saved.control);
         self.stats = s.stats;
-        self.fsal_state = s.vectors.first().cloned();
-        if let Some(k1) = s.vectors.get(1) {
-            self.k[0] = k1.clone();
-        }
+        self.fsal_state = saved.fsal.map(|(y, k1)| {
+            self.k[0] = k1;
+            y
+        });
         Ok(())
     }
 }

@@ -2,7 +2,7 @@
 //! a step from its error (in units of the tolerance) and propose the next
 //! one with a PI controller (Gustafsson; gains of Hairer & Wanner, IV.2).
 
-use crate::error::{Error, Result};
+use super::StepError;
 
 const SAFETY: f64 = 0.9;
 const FAC_MIN: f64 = 0.2;
@@ -46,7 +46,7 @@ impl Controller {
     /// Judges a step of length `h` with error `err` (1 = the tolerance);
     /// `physical` is false for an unphysical result, which is refused
     /// whatever its error and shrinks the step hard.
-    pub fn judge(&mut self, h: f64, truncated: bool, err: f64, physical: bool) -> Result<Verdict> {
+    pub fn judge(&mut self, h: f64, truncated: bool, err: f64, physical: bool) -> Result<Verdict, StepError> {
         let ok = physical && err.is_finite();
         if ok && err <= 1.0 {
             let e = err.max(1e-10);
@@ -70,30 +70,35 @@ impl Controller {
         };
         self.h = h * fac;
         if self.rejections >= MAX_REJECTIONS_IN_A_ROW || self.h < 1e-300 {
-            return Err(Error::Runtime(format!(
-                "step rejected {} times in a row, down to dt = {:e} s: the state is not recoverable",
-                self.rejections, self.h
-            )));
+            return Err(StepError::Unrecoverable {
+                rejections: self.rejections,
+                h: self.h,
+            });
         }
         Ok(Verdict::Retry)
     }
 
     /// The state a checkpoint keeps.
-    pub fn scalars(&self) -> Vec<f64> {
-        vec![self.h, self.err_prev, if self.rejected_last { 1.0 } else { 0.0 }]
+    pub fn state(&self) -> ControlState {
+        ControlState {
+            h: self.h,
+            err_prev: self.err_prev,
+            rejected_last: self.rejected_last,
+        }
     }
 
-    /// Restores what [`Controller::scalars`] wrote; `who` names the
-    /// integrator in the error for anything else.
-    pub fn restore(&mut self, s: &[f64], who: &str) -> Result<()> {
-        let &[h, err_prev, rejected] = s else {
-            return Err(Error::Runtime(format!(
-                "the checkpoint does not hold a {who} integrator's state"
-            )));
-        };
-        self.h = h;
-        self.err_prev = err_prev;
-        self.rejected_last = rejected != 0.0;
-        Ok(())
+    /// Restores what [`Controller::state`] gave.
+    pub fn restore(&mut self, s: ControlState) {
+        self.h = s.h;
+        self.err_prev = s.err_prev;
+        self.rejected_last = s.rejected_last;
     }
+}
+
+/// The controller's state between steps.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ControlState {
+    h: f64,
+    err_prev: f64,
+    rejected_last: bool,
 }

@@ -1,7 +1,6 @@
 //! Forward Euler: y += h f(y). First order, one evaluation per step.
 
-use super::{check_fixed_step, Integrator, Problem, Spec, Stats};
-use crate::error::Result;
+use super::{check_fixed_step, Integrator, Problem, Spec, Stats, StepResult};
 
 pub const SPEC: Spec = Spec {
     name: "euler",
@@ -27,7 +26,7 @@ pub struct Euler {
 }
 
 impl Integrator for Euler {
-    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64> {
+    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> StepResult {
         let h = self.dt.min(h_max);
         self.v.resize(y.len(), 0.0);
         self.next.resize(y.len(), 0.0);

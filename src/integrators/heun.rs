@@ -1,7 +1,6 @@
 //! Heun's method (explicit trapezoid): second order, two evaluations per step.
 
-use super::{check_fixed_step, combine, Integrator, Problem, Settings, Spec, Stats};
-use crate::error::Result;
+use super::{check_fixed_step, combine, Integrator, Problem, Settings, Spec, Stats, StepResult};
 
 pub const SPEC: Spec = Spec {
     name: "heun",
@@ -29,7 +28,7 @@ pub struct Heun {
 }
 
 impl Integrator for Heun {
-    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64> {
+    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> StepResult {
         let h = self.dt.min(h_max);
         let n = y.len();
         for b in [&mut self.k1, &mut self.k2, &mut self.stage] {

@@ -21,8 +21,7 @@
 //! (tau_c = 6 pi mu a / k). Use `imex` with a wall only at steps of about a
 //! contact time, or another integrator.
 
-use super::{check_fixed_step, Integrator, Problem, Settings, Spec, Stats};
-use crate::error::{Error, Result};
+use super::{check_fixed_step, Integrator, Problem, Settings, Spec, Stats, StepError, StepResult};
 
 pub const SPEC: Spec = Spec {
     name: "imex",
@@ -87,7 +86,7 @@ impl Imex {
 }
 
 impl Integrator for Imex {
-    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64> {
+    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> StepResult {
         let h = self.dt.min(h_max);
         let n = y.len();
         for b in [
@@ -139,9 +138,11 @@ impl Integrator for Imex {
             }
         }
         if !converged {
-            return Err(Error::Runtime(format!(
-                "the implicit contact step of dt = {h:e} s did not converge in {NEWTON_MAX} Newton iterations; try a smaller dt"
-            )));
+            return Err(StepError::NotConverged {
+                what: "the implicit contact step's Newton iteration",
+                iterations: NEWTON_MAX,
+                hint: "; try a smaller dt",
+            });
         }
         check_fixed_step(p, &self.next, h)?;
         y.copy_from_slice(&self.next);

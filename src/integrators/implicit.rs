@@ -27,8 +27,7 @@
 
 use super::control::{Controller, Verdict};
 use super::qp;
-use super::{Contact, Contacts, Integrator, Problem, Settings, Snapshot, Spec, Stats};
-use crate::error::{Error, Result};
+use super::{Contact, Contacts, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult};
 
 pub const SPEC: Spec = Spec {
     name: "implicit",
@@ -328,10 +327,10 @@ impl Near {
 }
 
 impl Integrator for Implicit {
-    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64> {
+    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> StepResult {
         if p.contacts().is_none() {
-            return Err(Error::Runtime(
-                "the implicit integrator needs spheres with contacts and a mobility".into(),
+            return Err(StepError::Unsupported(
+                "the implicit integrator needs spheres with contacts and a mobility",
             ));
         }
         if self.u_prev.is_none() {
@@ -399,56 +398,32 @@ impl Integrator for Implicit {
 
     /// The controller, the last velocity and the contact forces.
     fn snapshot(&self) -> Snapshot {
-        let (keys_i, keys_j, forces) = self.warm.iter().map(|&((i, j), l)| (i as f64, j as f64, l)).fold(
-            (vec![], vec![], vec![]),
-            |mut acc, (i, j, l)| {
-                acc.0.push(i);
-                acc.1.push(j);
-                acc.2.push(l);
-                acc
-            },
-        );
-        let mut scalars = self.control.scalars();
-        scalars.push(self.last_error);
-        Snapshot {
-            stats: self.stats,
-            scalars,
-            vectors: match &self.u_prev {
-                Some(u) => vec![u.clone(), keys_i, keys_j, forces],
-                None => vec![],
-            },
-        }
+        let saved = Saved {
+            control: self.control.state(),
+            last_error: self.last_error,
+            u_prev: self.u_prev.clone(),
+            warm: self.warm.clone(),
+        };
+        Snapshot::with(self.stats, &saved)
     }
 
-    fn restore(&mut self, s: &Snapshot) -> Result<()> {
-        let Some((&last_error, control)) = s.scalars.split_last() else {
-            return Err(Error::Runtime(
-                "the checkpoint does not hold an implicit integrator's state".into(),
-            ));
-        };
-        self.control.restore(control, "implicit")?;
-        self.last_error = last_error;
+    fn restore(&mut self, s: &Snapshot) -> Result<(), String> {
+        let saved: Saved = s.state("implicit")?;
+        self.control.restore(saved.control);
+        self.last_error = saved.last_error;
+        self.u_prev = saved.u_prev;
+        self.warm = saved.warm;
         self.stats = s.stats;
-        match s.vectors.as_slice() {
-            [] => {
-                self.u_prev = None;
-                self.warm.clear();
-            }
-            [u, ki, kj, l] if ki.len() == kj.len() && kj.len() == l.len() => {
-                self.u_prev = Some(u.clone());
-                self.warm = ki
-                    .iter()
-                    .zip(kj)
-                    .zip(l)
-                    .map(|((&i, &j), &l)| ((i as u32, j as u32), l))
-                    .collect();
-            }
-            _ => {
-                return Err(Error::Runtime(
-                    "the checkpoint does not hold an implicit integrator's state".into(),
-                ))
-            }
-        }
         Ok(())
     }
+}
+
+/// What a checkpoint keeps: the controller, the last step's error, its
+/// velocity and its contact forces (the next step's warm start).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Saved {
+    control: super::control::ControlState,
+    last_error: f64,
+    u_prev: Option<Vec<f64>>,
+    warm: Vec<((u32, u32), f64)>,
 }

@@ -45,7 +45,7 @@ pub trait Problem {
     fn prepare_stiff(&mut self, _y: &[f64]) {}
     /// Solves (I - c J) x = b with the J of the last `prepare_stiff`
     /// (J = 0 by default: x = b), to a relative residual `rtol`.
-    fn solve_stiff(&mut self, _c: f64, b: &[f64], x: &mut [f64], _rtol: f64) -> Result<()> {
+    fn solve_stiff(&mut self, _c: f64, b: &[f64], x: &mut [f64], _rtol: f64) -> std::result::Result<(), StepError> {
         x.copy_from_slice(b);
         Ok(())
     }
@@ -131,13 +131,31 @@ pub trait Contacts {
     fn length_scale(&self) -> f64;
 }
 
-/// Internal state a checkpoint keeps, so that a resumed run continues bit
-/// for bit as if never stopped.
+/// What a checkpoint keeps of an integrator, so that a resumed run
+/// continues bit for bit as if never stopped: its counts, and its own
+/// state between steps, a serde type of each integrator's (stored as CBOR,
+/// which keeps every f64 exact).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Snapshot {
     pub stats: Stats,
-    pub scalars: Vec<f64>,
-    pub vectors: Vec<Vec<f64>>,
+    /// The encoded state; empty for an integrator without one.
+    pub state: Vec<u8>,
+}
+
+impl Snapshot {
+    /// The counts and `state`.
+    pub fn with<S: serde::Serialize>(stats: Stats, state: &S) -> Snapshot {
+        let mut bytes = Vec::new();
+        ciborium::into_writer(state, &mut bytes).expect("an integrator's state encodes");
+        Snapshot { stats, state: bytes }
+    }
+
+    /// The state `with` stored; `who` names the integrator when it does
+    /// not decode as its state.
+    pub fn state<S: serde::de::DeserializeOwned>(&self, who: &str) -> std::result::Result<S, String> {
+        ciborium::from_reader(&self.state[..])
+            .map_err(|e| format!("the checkpoint does not hold a {who} integrator's state: {e}"))
+    }
 }
 
 /// Counts an integrator keeps; pinned by the golden tests.
@@ -160,10 +178,48 @@ pub struct Settings {
     pub tolerance: f64,
 }
 
+/// Why a step could not be taken (the driver adds when: [`Error::Stopped`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StepError {
+    /// A fixed step gave an unphysical state (`fault`: the overlap in
+    /// radii, infinite for a non-finite state); `safe` is a step expected
+    /// to be stable.
+    #[error("a step of dt = {h:e} s gave {}: dt is above the stability limit; a safe dt is {safe:.3e} s, or use the adaptive integrator", fault_text(*.fault, *.limit))]
+    Unstable { h: f64, fault: f64, limit: f64, safe: f64 },
+    /// An adaptive integrator rejected step after step.
+    #[error("step rejected {rejections} times in a row, down to dt = {h:e} s: the state is not recoverable")]
+    Unrecoverable { rejections: u32, h: f64 },
+    /// An iterative solve inside a step did not converge.
+    #[error("{what} did not converge in {iterations} iterations{hint}")]
+    NotConverged {
+        what: &'static str,
+        iterations: usize,
+        /// What to try (may be empty).
+        hint: &'static str,
+    },
+    /// Multiple time stepping: the inner steps shrank to nothing.
+    #[error("inner steps stalled at dt = {h:e} s (an outer step of {span:e} s); use a smaller dt or tolerance")]
+    Stalled { h: f64, span: f64 },
+    /// The problem lacks what the integrator needs.
+    #[error("{0}")]
+    Unsupported(&'static str),
+}
+
+fn fault_text(fault: f64, limit: f64) -> String {
+    if fault.is_finite() {
+        format!("an overlap of {fault:.3} radii (limit {limit})")
+    } else {
+        "a non-finite state".to_string()
+    }
+}
+
+/// What a step returns: its length, or why it could not be taken.
+pub type StepResult = std::result::Result<f64, StepError>;
+
 /// A time stepper. `advance` takes one accepted step of at most `h_max`
 /// and returns its length; `y` is left unchanged on error.
 pub trait Integrator: Send {
-    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64>;
+    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> StepResult;
     fn stats(&self) -> Stats;
     fn stats_mut(&mut self) -> &mut Stats;
     /// What a checkpoint keeps; by default the counts only (integrators
@@ -174,8 +230,12 @@ pub trait Integrator: Send {
             ..Snapshot::default()
         }
     }
-    /// Restores a snapshot taken from an integrator of the same kind.
-    fn restore(&mut self, s: &Snapshot) -> Result<()> {
+    /// Restores a snapshot taken from an integrator of the same kind; the
+    /// error says what did not fit.
+    fn restore(&mut self, s: &Snapshot) -> std::result::Result<(), String> {
+        if !s.state.is_empty() {
+            return Err("the checkpoint holds an integrator state this integrator does not keep".into());
+        }
         *self.stats_mut() = s.stats;
         Ok(())
     }
@@ -247,19 +307,16 @@ fn combine(out: &mut [f64], y: Option<&[f64]>, h: f64, terms: &[(f64, &[f64])]) 
 }
 
 /// Refuses a fixed step whose result `candidate` is unphysical.
-fn check_fixed_step(p: &mut dyn Problem, candidate: &[f64], h: f64) -> Result<()> {
+fn check_fixed_step(p: &mut dyn Problem, candidate: &[f64], h: f64) -> std::result::Result<(), StepError> {
     let fault = p.fault(candidate);
     let limit = p.fault_limit();
     if fault <= limit {
         return Ok(());
     }
-    let what = if fault.is_finite() {
-        format!("an overlap of {fault:.3} radii (limit {limit})")
-    } else {
-        "a non-finite state".to_string()
-    };
-    Err(Error::Runtime(format!(
-        "a step of dt = {h:e} s gave {what}: dt is above the stability limit; a safe dt is {:.3e} s, or use the adaptive integrator",
-        p.safe_step().min(0.25 * h)
-    )))
+    Err(StepError::Unstable {
+        h,
+        fault,
+        limit,
+        safe: p.safe_step().min(0.25 * h),
+    })
 }

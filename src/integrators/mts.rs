@@ -16,8 +16,7 @@
 
 use super::chebyshev::Table;
 use super::control::{Controller, Verdict};
-use super::{Integrator, Problem, Settings, Snapshot, Spec, Stats};
-use crate::error::{Error, Result};
+use super::{Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult};
 
 pub const SPEC: Spec = Spec {
     name: "mts",
@@ -98,14 +97,12 @@ impl Mts {
     }
 
     /// Inner steps from `z` (velocity `vz`) over `span`.
-    fn inner_steps(&mut self, p: &mut dyn Problem, span: f64) -> Result<()> {
+    fn inner_steps(&mut self, p: &mut dyn Problem, span: f64) -> Result<(), StepError> {
         let mut t = 0.0;
         while span - t > 1e-12 * span {
             let (mut h, mut truncated) = self.inner.trial(span - t);
             if h < STALLED * span {
-                return Err(Error::Runtime(format!(
-                    "inner steps stalled at dt = {h:e} s (an outer step of {span:e} s); use a smaller dt or tolerance"
-                )));
+                return Err(StepError::Stalled { h, span });
             }
             let stages = match p.near_stiffness(&self.z) {
                 None => 1,
@@ -136,7 +133,7 @@ impl Mts {
 }
 
 impl Integrator for Mts {
-    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64> {
+    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> StepResult {
         let n = y.len();
         for b in [
             &mut self.v_full,
@@ -181,20 +178,11 @@ impl Integrator for Mts {
 
     /// The inner controller; the split is remade from the state on resume.
     fn snapshot(&self) -> Snapshot {
-        Snapshot {
-            stats: self.stats,
-            scalars: self.inner.scalars(),
-            vectors: vec![],
-        }
+        Snapshot::with(self.stats, &self.inner.state())
     }
 
-    fn restore(&mut self, s: &Snapshot) -> Result<()> {
-        if !s.vectors.is_empty() {
-            return Err(Error::Runtime(
-                "the checkpoint does not hold an mts integrator's state".into(),
-            ));
-        }
-        self.inner.restore(&s.scalars, "mts")?;
+    fn restore(&mut self, s: &Snapshot) -> Result<(), String> {
+        self.inner.restore(s.state("mts")?);
         self.stats = s.stats;
         self.fsal_state = None;
         Ok(())

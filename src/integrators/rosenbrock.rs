@@ -21,8 +21,7 @@
 //! suite's 200-sphere pile: 0.14).
 
 use super::control::{Controller, Verdict};
-use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats};
-use crate::error::Result;
+use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepResult};
 
 pub const SPEC: Spec = Spec {
     name: "rosenbrock",
@@ -64,7 +63,7 @@ impl Rosenbrock {
 }
 
 impl Integrator for Rosenbrock {
-    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> Result<f64> {
+    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> StepResult {
         let n = y.len();
         for b in [&mut self.f, &mut self.k1, &mut self.k2, &mut self.stage, &mut self.err] {
             b.resize(n, 0.0);
@@ -106,15 +105,11 @@ impl Integrator for Rosenbrock {
     }
 
     fn snapshot(&self) -> Snapshot {
-        Snapshot {
-            stats: self.stats,
-            scalars: self.control.scalars(),
-            vectors: vec![],
-        }
+        Snapshot::with(self.stats, &self.control.state())
     }
 
-    fn restore(&mut self, s: &Snapshot) -> Result<()> {
-        self.control.restore(&s.scalars, "rosenbrock")?;
+    fn restore(&mut self, s: &Snapshot) -> Result<(), String> {
+        self.control.restore(s.state("rosenbrock")?);
         self.stats = s.stats;
         Ok(())
     }

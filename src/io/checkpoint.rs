@@ -10,7 +10,7 @@ use std::io::Write;
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"NADARECK";
-const VERSION: u32 = 2;
+const VERSION: u32 = 3;
 
 /// A run's state after a completed output frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,11 +53,8 @@ impl Checkpoint {
             put_u64(&mut b, x);
         }
         put_f64s(&mut b, &self.coords);
-        put_f64s(&mut b, &self.integrator.scalars);
-        put_u64(&mut b, self.integrator.vectors.len() as u64);
-        for v in &self.integrator.vectors {
-            put_f64s(&mut b, v);
-        }
+        put_u64(&mut b, self.integrator.state.len() as u64);
+        b.extend_from_slice(&self.integrator.state);
         b
     }
 
@@ -88,19 +85,14 @@ impl Checkpoint {
                 substeps: r.u64()?,
             };
             let coords = r.f64s()?;
-            let scalars = r.f64s()?;
-            let count = r.u64()?;
-            let vectors = (0..count).map(|_| r.f64s()).collect::<Option<Vec<_>>>()?;
+            let len = usize::try_from(r.u64()?).ok()?;
+            let state = r.take(len)?.to_vec();
             (r.at == r.bytes.len()).then_some(Checkpoint {
                 frame,
                 time,
                 last_dt,
                 coords,
-                integrator: Snapshot {
-                    stats,
-                    scalars,
-                    vectors,
-                },
+                integrator: Snapshot { stats, state },
                 trajectory_len,
                 summary_len,
             })
@@ -167,8 +159,7 @@ mod tests {
                     evaluations: 17,
                     substeps: 40,
                 },
-                scalars: vec![2.5],
-                vectors: vec![vec![1.0, 2.0], vec![]],
+                state: vec![1, 2, 3],
             },
             trajectory_len: 1234,
             summary_len: 99,

@@ -86,7 +86,10 @@ pub struct Axis<'a> {
 }
 
 pub(crate) fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Runtime(format!("{}: drawing failed: {e}", path.display()))
+    Error::Plot {
+        path: path.into(),
+        message: e.to_string(),
+    }
 }
 
 /// A line/marker chart of several series.

@@ -74,10 +74,10 @@ impl Growing {
         let file = OpenOptions::new().append(true).open(&path).map_err(io)?;
         let have = file.metadata().map_err(io)?.len();
         if have < len {
-            return Err(Error::Runtime(format!(
-                "{}: {have} bytes, but the checkpoint was taken at {len}: the output was changed since",
-                path.display()
-            )));
+            return Err(Error::Checkpoint {
+                path,
+                message: format!("{have} bytes, but the checkpoint was taken at {len}: the output was changed since"),
+            });
         }
         file.set_len(len).map_err(io)?;
         Ok(Growing { name, path, file, len })

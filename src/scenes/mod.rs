@@ -89,10 +89,15 @@ impl Scene {
     }
 
     /// Validates a parsed configuration and builds the initial state.
-    pub fn from_config(config: SceneConfig, source: &Path, base: &Path) -> Result<Scene> {
+    pub fn from_config(mut config: SceneConfig, source: &Path, base: &Path) -> Result<Scene> {
         let v = Validator { path: source };
         check_physics(&v, &config)?;
         let physics = config.physics();
+        // Every default filled in, the spring too, so the record says it.
+        let spring = &mut config.contact;
+        if spring.stiffness.is_none() && spring.alpha.is_none() && !spring.rigid {
+            spring.stiffness = Some(physics.stiffness);
+        }
         let plane = config.scene.plane;
         // Reduced units: everything below reads SI.
         let c = &in_si(&v, &config, &physics)?;

@@ -87,7 +87,9 @@ pub fn compare_lammps(dir: &Path, case: &str) -> Result<LammpsComparison> {
             )));
         }
         while at < f.step {
-            integ.advance(&mut sys, &mut y, dt)?;
+            integ
+                .advance(&mut sys, &mut y, dt)
+                .map_err(|e| Error::Runtime(format!("{}: {e}", dir.display())))?;
             at += 1;
         }
         let state = State {
