@@ -96,6 +96,46 @@ fn help_explains_every_command() {
     assert!(run.contains("--out") && run.contains("embedded demo"));
 }
 
+/// `--threads` is an option of the subcommands that run pair sums only,
+/// taken after the subcommand's name or before it, as scripts write it.
+#[test]
+fn threads_is_an_option_only_where_pair_sums_run() {
+    let help = |cmd: &[&str]| String::from_utf8(nadare().args(cmd).arg("--help").output().unwrap().stdout).unwrap();
+    for cmd in [
+        &["run"][..],
+        &["resume"],
+        &["velocities"],
+        &["validate"],
+        &["reproduce"],
+    ] {
+        assert!(help(cmd).contains("--threads"), "{cmd:?}");
+    }
+    for what in ["mobility", "work-precision", "stability"] {
+        assert!(help(&["bench", what]).contains("--threads"), "bench {what}");
+    }
+    for cmd in [
+        &["presets"][..],
+        &["integrators"],
+        &["analyze", "dir"],
+        &["render", "dir"],
+    ] {
+        assert!(!help(&cmd[..1]).contains("--threads"), "{cmd:?}");
+        let o = nadare().args(cmd).args(["--threads", "1"]).output().unwrap();
+        assert!(!o.status.success(), "{cmd:?} --threads");
+        let o = nadare().args(["--threads", "1"]).args(cmd).output().unwrap();
+        let err = String::from_utf8(o.stderr).unwrap();
+        assert!(
+            !o.status.success() && err.contains("runs no pair sums"),
+            "--threads {cmd:?}: {err}"
+        );
+    }
+    let o = nadare()
+        .args(["--threads", "1", "run", "--threads", "2", "missing.toml"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8(o.stderr).unwrap().contains("given twice"));
+}
+
 #[test]
 fn integrators_lists_the_registry() {
     let out = String::from_utf8(nadare().arg("integrators").output().unwrap().stdout).unwrap();

@@ -141,7 +141,7 @@ pub(super) fn render(dir: &Path, frames: Vec<i64>, moving: bool, animate: bool) 
 pub(super) fn bench(what: Bench) -> Result<()> {
     use nadare::bench;
     match what {
-        Bench::Mobility { n, plane, mobility } => {
+        Bench::Mobility { n, plane, mobility, .. } => {
             use nadare::state::Plane;
             let kind = nadare::mobility::MobilityKind::from_name(&mobility)?;
             anyhow::ensure!(
@@ -176,7 +176,7 @@ pub(super) fn bench(what: Bench) -> Result<()> {
             }
             Ok(())
         }
-        Bench::Stability { out } => {
+        Bench::Stability { out, .. } => {
             let rows = bench::stability::write(&out, &mut |line| eprintln!("{line}"))?;
             println!("{rows} rows; table in {}", out.join("stability.csv").display());
             Ok(())
@@ -186,6 +186,7 @@ pub(super) fn bench(what: Bench) -> Result<()> {
             t_end,
             out,
             only,
+            ..
         } => {
             let only: Option<Vec<String>> = only.map(|s| s.split(',').map(|x| x.trim().to_string()).collect());
             let rows = bench::work_precision(&scene, t_end, &out, only.as_deref(), &mut |line| eprintln!("{line}"))?;

@@ -4,7 +4,7 @@
 mod commands;
 
 use anyhow::{Context, Result};
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use nadare::driver::RunOptions;
 use std::path::PathBuf;
 
@@ -13,12 +13,22 @@ use std::path::PathBuf;
 #[derive(Parser)]
 #[command(name = "nadare", version, about, long_about = None)]
 pub struct Cli {
-    /// Worker threads for the pair sums (default: all cores). Results are
-    /// bitwise identical for any count.
-    #[arg(long, global = true, value_name = "N")]
+    /// Worker threads for the pair sums (default: all cores): the same as
+    /// the subcommand's own --threads, for those that take one.
+    #[arg(long, value_name = "N")]
     threads: Option<usize>,
     #[command(subcommand)]
     command: Command,
+}
+
+// `--threads`, only on the subcommands whose work rayon parallelises (runs
+// and pair sums): on the others it would do nothing.
+#[derive(Args, Clone, Copy)]
+struct Threads {
+    /// Worker threads for the pair sums (default: all cores). Results are
+    /// bitwise identical for any count.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
 }
 
 #[derive(Subcommand)]
@@ -36,6 +46,8 @@ enum Bench {
         /// radius above the wall).
         #[arg(long, value_name = "KIND", default_value = "rpy")]
         mobility: String,
+        #[command(flatten)]
+        threads: Threads,
     },
     /// Wall time against error for every integrator on a benchmark scene.
     ///
@@ -57,6 +69,8 @@ enum Bench {
         /// Only these integrators (comma separated; default: all).
         #[arg(long, value_name = "LIST")]
         only: Option<String>,
+        #[command(flatten)]
+        threads: Threads,
     },
     /// The largest stable step of every fixed-step integrator (the mean
     /// step of the adaptive ones) against the contact stiffness (k x1, x10,
@@ -66,6 +80,8 @@ enum Bench {
         /// Output folder.
         #[arg(long, default_value = "bench-out", value_name = "DIR")]
         out: PathBuf,
+        #[command(flatten)]
+        threads: Threads,
     },
 }
 
@@ -93,6 +109,8 @@ enum Command {
         /// `nadare resume DIR` continues from it.
         #[arg(long, default_value_t = 1, value_name = "N")]
         checkpoint_every: u64,
+        #[command(flatten)]
+        threads: Threads,
     },
     /// Continue a stopped run from its last checkpoint.
     ///
@@ -101,6 +119,8 @@ enum Command {
     Resume {
         /// The run's output folder.
         dir: PathBuf,
+        #[command(flatten)]
+        threads: Threads,
     },
     /// Evaluate forces and velocities once, at the initial configuration.
     ///
@@ -111,6 +131,8 @@ enum Command {
         /// Output CSV file (default: standard output).
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        threads: Threads,
     },
     /// List the integrators `[integrator] kind` accepts.
     Integrators,
@@ -162,6 +184,8 @@ enum Command {
         /// Folder with the reference data (default: the source tree's reference/).
         #[arg(long, value_name = "DIR")]
         reference: Option<PathBuf>,
+        #[command(flatten)]
+        threads: Threads,
     },
     /// Run ensembles of the paper's presets and write a report of the
     /// paper's findings beside ours, with figures, into OUT/REPORT.md and
@@ -194,18 +218,63 @@ enum Command {
         /// Where the report goes.
         #[arg(long, default_value = "validation/paper", value_name = "DIR")]
         out: PathBuf,
+        #[command(flatten)]
+        threads: Threads,
     },
 }
 
-pub fn main() -> Result<()> {
-    let cli = Cli::parse();
-    if let Some(n) = cli.threads {
+impl Bench {
+    fn threads(&self) -> Threads {
+        match self {
+            Bench::Mobility { threads, .. }
+            | Bench::WorkPrecision { threads, .. }
+            | Bench::Stability { threads, .. } => *threads,
+        }
+    }
+}
+
+impl Command {
+    /// The subcommand's own `--threads`, or its name where it takes none.
+    fn threads(&self) -> std::result::Result<Threads, &'static str> {
+        match self {
+            Command::Run { threads, .. }
+            | Command::Resume { threads, .. }
+            | Command::Velocities { threads, .. }
+            | Command::Validate { threads, .. }
+            | Command::Reproduce { threads, .. } => Ok(*threads),
+            Command::Bench { what } => Ok(what.threads()),
+            Command::Integrators => Err("integrators"),
+            Command::Presets => Err("presets"),
+            Command::Analyze { .. } => Err("analyze"),
+            Command::Render { .. } => Err("render"),
+        }
+    }
+}
+
+/// Sizes the thread pool from `--threads`, given before the subcommand
+/// (`nadare --threads N run`, as scripts do) or after it.
+fn set_threads(before: Option<usize>, own: std::result::Result<Threads, &str>) -> Result<()> {
+    let n = match (before, own) {
+        (Some(_), Err(name)) => anyhow::bail!("--threads: `nadare {name}` runs no pair sums"),
+        (Some(_), Ok(Threads { threads: Some(_) })) => {
+            anyhow::bail!("--threads given twice, before and after the subcommand")
+        }
+        (Some(n), Ok(_)) => Some(n),
+        (None, own) => own.ok().and_then(|t| t.threads),
+    };
+    if let Some(n) = n {
         anyhow::ensure!(n >= 1, "--threads must be at least 1");
         rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build_global()
             .context("setting up the thread pool")?;
     }
+    Ok(())
+}
+
+pub fn main() -> Result<()> {
+    let cli = Cli::parse();
+    set_threads(cli.threads, cli.command.threads())?;
     match cli.command {
         Command::Run {
             scene,
@@ -213,6 +282,7 @@ pub fn main() -> Result<()> {
             out,
             allow_overlap,
             checkpoint_every,
+            ..
         } => commands::run(
             scene.as_deref(),
             preset.as_deref(),
@@ -222,8 +292,8 @@ pub fn main() -> Result<()> {
                 checkpoint_every,
             },
         ),
-        Command::Resume { dir } => commands::resume(&dir),
-        Command::Velocities { scene, out } => commands::velocities(&scene, out.as_deref()),
+        Command::Resume { dir, .. } => commands::resume(&dir),
+        Command::Velocities { scene, out, .. } => commands::velocities(&scene, out.as_deref()),
         Command::Reproduce {
             samples,
             side_samples,
@@ -232,8 +302,11 @@ pub fn main() -> Result<()> {
             cross_check,
             work,
             out,
+            ..
         } => commands::reproduce(samples, side_samples, time_factor, &sizes, &cross_check, &work, &out),
-        Command::Validate { quick, out, reference } => commands::validate(quick, &out, reference),
+        Command::Validate {
+            quick, out, reference, ..
+        } => commands::validate(quick, &out, reference),
         Command::Presets => commands::presets(),
         Command::Render {
             dir,
