@@ -16,8 +16,8 @@ pub mod stats;
 mod side;
 mod top;
 
-use crate::analysis::run::{analyze, Findings};
-use crate::driver::{self, RunOptions, RunRecord, CHECKPOINT, FINAL, RECORD};
+use crate::analysis::run::{analyze, read_record, Findings};
+use crate::driver::{self, RunOptions, CHECKPOINT, FINAL};
 use crate::error::{Error, Result};
 use crate::plots::{self, Axis, Series};
 use crate::scenes::{Reading, Scene, SceneConfig, PRESETS};
@@ -101,10 +101,8 @@ enum Previous {
 }
 
 fn previous(dir: &Path, config: &SceneConfig) -> Previous {
-    let Ok(text) = std::fs::read_to_string(dir.join(RECORD)) else {
-        return Previous::Nothing;
-    };
-    let Ok(record) = toml::from_str::<RunRecord>(&text) else {
+    // A record missing or unreadable: nothing to reuse, run it again.
+    let Ok(record) = read_record(dir) else {
         return Previous::Nothing;
     };
     if record.scene != *config {
@@ -178,10 +176,8 @@ impl Context<'_> {
                 e.wall += w;
                 e.timed += 1;
             }
-            if let Ok(text) = std::fs::read_to_string(dir.join(RECORD)) {
-                if let Ok(r) = toml::from_str::<RunRecord>(&text) {
-                    e.threads = r.nadare.threads;
-                }
+            if let Ok(r) = read_record(&dir) {
+                e.threads = r.nadare.threads;
             }
             e.runs.push(analyze(&dir)?);
             e.dirs.push(dir);
