@@ -2,9 +2,10 @@
 //! frontal angle (the paper's Fig. 7 and its follow-up's ~60 degrees) under
 //! both readings, and what the slope's own hydrodynamics changes.
 
+use super::context::{Context, Ensemble};
 use super::results::{number, table, Row};
 use super::stats::mean_sd;
-use super::{preset_name, Context, Ensemble, READINGS};
+use super::{preset_name, READINGS};
 use crate::analysis::run::{Findings, SideFrame};
 use crate::error::Result;
 use crate::plots::Series;

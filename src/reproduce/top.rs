@@ -2,9 +2,10 @@
 //! paper's Figs. 3 and 4b), the linear starter (Figs. 5, 6a, 6b) and the
 //! scaling of the head count with the band.
 
+use super::context::{Context, Ensemble};
 use super::results::{number, table, Row};
 use super::stats::{fit, fit_by_run, mean_sd, Fit};
-use super::{preset_name, Context, Ensemble, READINGS};
+use super::{preset_name, READINGS};
 use crate::analysis::heads::Head;
 use crate::analysis::run::Findings;
 use crate::error::Result;

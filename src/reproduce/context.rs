@@ -1,0 +1,205 @@
+//! The ensembles `reproduce` runs or reuses, and the context the report's
+//! sections share: the plan, the folders, the rows compared and what every
+//! ensemble cost.
+
+use super::results::Row;
+use super::Plan;
+use crate::analysis::run::{analyze, read_record, Findings};
+use crate::driver::{self, RunOptions, CHECKPOINT, FINAL};
+use crate::error::{Error, Result};
+use crate::plots::{self, Axis, Series};
+use crate::scenes::{Scene, SceneConfig};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Where a run records its wall time (s), next to its output.
+const WALL: &str = "wall_s";
+
+/// One ensemble: its runs' findings and folders, and what they cost.
+pub(crate) struct Ensemble {
+    pub name: String,
+    pub scene: Scene,
+    pub runs: Vec<Findings>,
+    pub dirs: Vec<PathBuf>,
+    /// Wall time of the runs made now or recorded by an earlier
+    /// `reproduce` (s), and how many of them that covers.
+    pub wall: f64,
+    pub timed: usize,
+    pub reused: usize,
+    /// Threads the runs used (the last run's record).
+    pub threads: usize,
+    /// What the ensemble is, for the table of runs.
+    pub what: String,
+}
+
+impl Ensemble {
+    /// The flow time a / U0 of the ensemble's scene (s).
+    pub fn flow_time(&self) -> f64 {
+        self.scene.flow_time()
+    }
+
+    pub fn radius(&self) -> f64 {
+        self.scene.config.initial.radius
+    }
+}
+
+/// What a run folder holds for a planned scene.
+enum Previous {
+    Done(Option<f64>),
+    Stopped,
+    Nothing,
+}
+
+fn previous(dir: &Path, config: &SceneConfig) -> Previous {
+    // A record missing or unreadable: nothing to reuse, run it again.
+    let Ok(record) = read_record(dir) else {
+        return Previous::Nothing;
+    };
+    if record.scene != *config {
+        return Previous::Nothing;
+    }
+    if dir.join(FINAL).is_file() {
+        let wall = std::fs::read_to_string(dir.join(WALL))
+            .ok()
+            .and_then(|s| s.trim().parse().ok());
+        return Previous::Done(wall);
+    }
+    if dir.join(CHECKPOINT).is_file() {
+        Previous::Stopped
+    } else {
+        Previous::Nothing
+    }
+}
+
+/// Runs (or reuses) the ensembles and collects the report's parts.
+pub(crate) struct Context<'a> {
+    pub plan: &'a Plan,
+    work: &'a Path,
+    pub out: &'a Path,
+    progress: &'a mut dyn FnMut(&str),
+    /// Every ensemble run, for the table of costs.
+    pub ran: Vec<(String, usize, f64, usize, usize, usize, String)>,
+    pub rows: Vec<Row>,
+}
+
+impl<'a> Context<'a> {
+    pub fn new(plan: &'a Plan, work: &'a Path, out: &'a Path, progress: &'a mut dyn FnMut(&str)) -> Context<'a> {
+        Context {
+            plan,
+            work,
+            out,
+            progress,
+            ran: vec![],
+            rows: vec![],
+        }
+    }
+
+    /// `samples` runs of `base` (seeds 1, 2, ...), its t_end and output
+    /// interval scaled by the plan's time factor, in `work/NAME-k`.
+    pub fn ensemble(&mut self, name: &str, base: &Scene, samples: usize, what: &str) -> Result<Ensemble> {
+        let mut e = Ensemble {
+            name: name.into(),
+            scene: base.clone(),
+            runs: vec![],
+            dirs: vec![],
+            wall: 0.0,
+            timed: 0,
+            reused: 0,
+            threads: rayon::current_num_threads(),
+            what: what.into(),
+        };
+        for k in 0..samples {
+            let mut config = base.config.clone();
+            config.initial.seed = 1 + k as u64;
+            config.run.t_end *= self.plan.time_factor;
+            config.run.output_interval = config.run.output_interval.map(|d| d * self.plan.time_factor);
+            let dir = self.work.join(format!("{name}-{}", k + 1));
+            let started = Instant::now();
+            let (wall, status) = match previous(&dir, &config) {
+                Previous::Done(wall) => {
+                    e.reused += 1;
+                    (wall, "reused".to_string())
+                }
+                Previous::Stopped => {
+                    driver::resume(&dir, |_| {})?;
+                    (None, format!("resumed, {:.1} s", started.elapsed().as_secs_f64()))
+                }
+                Previous::Nothing => {
+                    let scene = Scene::from_config(config, &base.source, &base.base)?;
+                    driver::run(&scene, &dir, RunOptions::default(), |_| {})?;
+                    let wall = started.elapsed().as_secs_f64();
+                    std::fs::write(dir.join(WALL), format!("{wall}\n"))
+                        .map_err(|err| Error::io(dir.join(WALL), err))?;
+                    (Some(wall), format!("{wall:.1} s"))
+                }
+            };
+            if let Some(w) = wall {
+                e.wall += w;
+                e.timed += 1;
+            }
+            if let Ok(r) = read_record(&dir) {
+                e.threads = r.nadare.threads;
+            }
+            e.runs.push(analyze(&dir)?);
+            e.dirs.push(dir);
+            (self.progress)(&format!("{name} sample {}/{samples} ({status})", k + 1));
+        }
+        // An ensemble asked for again (a section reading sample 1 of one
+        // run before) is listed, and its cost counted, once: with the most
+        // samples asked for.
+        let entry = (
+            e.name.clone(),
+            samples,
+            e.wall,
+            e.timed,
+            e.reused,
+            e.threads,
+            e.what.clone(),
+        );
+        match self.ran.iter_mut().find(|r| r.0 == e.name) {
+            Some(r) if r.1 < samples => *r = entry,
+            Some(_) => {}
+            None => self.ran.push(entry),
+        }
+        Ok(e)
+    }
+
+    /// [`Self::ensemble`] of a preset.
+    pub fn preset(&mut self, preset: &str, samples: usize) -> Result<Ensemble> {
+        let scene = Scene::preset(preset)?;
+        self.ensemble(
+            preset,
+            &scene,
+            samples,
+            &format!("`nadare run --preset {preset}` (seed k)"),
+        )
+    }
+
+    /// Copies a figure a run made into the report's folder.
+    pub fn copy(&self, from: &Path, name: &str) -> Result<()> {
+        std::fs::copy(from, self.out.join(name))
+            .map(|_| ())
+            .map_err(|e| Error::io(from, e))
+    }
+
+    pub fn chart(&self, name: &str, title: &str, x: &str, y: &str, series: &[Series]) -> Result<()> {
+        plots::chart(
+            &self.out.join(name),
+            title,
+            Axis { label: x, log: false },
+            Axis { label: y, log: false },
+            series,
+        )
+    }
+
+    /// A chart of `series` on logarithmic axes (both).
+    pub fn log_chart(&self, name: &str, title: &str, x: &str, y: &str, series: &[Series]) -> Result<()> {
+        plots::chart(
+            &self.out.join(name),
+            title,
+            Axis { label: x, log: true },
+            Axis { label: y, log: true },
+            series,
+        )
+    }
+}
