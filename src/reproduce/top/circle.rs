@@ -1,0 +1,259 @@
+//! The circular starter's section (the paper's Figs. 3 and 4b).
+
+use super::{count_series, fit_line, last_count, late, per_run, row, split_time};
+use crate::error::Result;
+use crate::plots::Series;
+use crate::reproduce::context::Context;
+use crate::reproduce::results::{number, table};
+use crate::reproduce::stats::{fit_by_run, mean_sd};
+use crate::reproduce::{preset_name, READINGS};
+use crate::scenes::{Reading, Scene};
+use std::fmt::Write as _;
+
+/// The circular starter under both readings: one head or several, and the
+/// head's thickness against its width (Fig. 4b); maps of the last frame
+/// (Fig. 3); and a control that separates the dilution of the diameter
+/// reading's disk from its smaller alpha.
+pub fn circle(ctx: &mut Context) -> Result<String> {
+    let mut md = String::from("## Circular starter (Figs. 3, 4b)\n\n");
+    let sizes: Vec<(&str, f64)> = ctx.plan.sizes().collect();
+    let (mut rows, mut counts, mut fig4) = (vec![], vec![], vec![]);
+    let mut first: Option<(String, std::path::PathBuf, (f64, f64))> = None;
+    // (ensemble, mean heads in the last frame, when the mean count first
+    // passed 1.5, area fraction)
+    let mut facts: Vec<(String, f64, Option<f64>, f64)> = vec![];
+    for reading in READINGS {
+        let mut by_run = vec![];
+        for &(size, _) in &sizes {
+            let name = preset_name("circle", size, reading);
+            let e = ctx.preset(&name, ctx.plan.samples)?;
+            let n = e.runs.len();
+            let r = reading.name();
+            rows.push(row(
+                "fig3",
+                "head count (last frame)",
+                size,
+                r,
+                Some(1.0),
+                per_run(&e, last_count),
+                n,
+            ));
+            rows.push(row(
+                "fig3",
+                "share of second-half frames with one head",
+                size,
+                r,
+                Some(1.0),
+                per_run(&e, |f| {
+                    let c: Vec<f64> = late(f).map(|(_, h)| f64::from(h.len() == 1)).collect();
+                    mean_sd(&c).0
+                }),
+                n,
+            ));
+            let a = e.radius();
+            for run in &e.runs {
+                by_run.push(
+                    late(run)
+                        .flat_map(|(_, h)| h.iter().map(|h| (h.width / a, h.thickness / a)))
+                        .collect(),
+                );
+            }
+            let series = count_series(&e, name.clone());
+            facts.push((
+                name.clone(),
+                per_run(&e, last_count).0,
+                split_time(&series),
+                e.scene.starter().map_or(f64::NAN, |s| s.1),
+            ));
+            counts.push(series);
+            ctx.copy(&e.dirs[0].join("analysis/heads-last.png"), &format!("{name}-heads.png"))?;
+            if first.is_none() && reading == Reading::Radius {
+                first = Some((
+                    name.clone(),
+                    e.dirs[0].join("analysis"),
+                    (e.radius(), e.radius() / e.flow_time()),
+                ));
+            }
+        }
+        let f = fit_by_run(&by_run);
+        let r = reading.name();
+        rows.push(row(
+            "fig4b",
+            "thickness / width slope",
+            "",
+            r,
+            None,
+            (f.slope, f.slope_se),
+            by_run.len(),
+        ));
+        rows.push(row(
+            "fig4b",
+            "thickness intercept / a",
+            "",
+            r,
+            None,
+            (f.intercept, f.intercept_se),
+            by_run.len(),
+        ));
+        let pts: Vec<(f64, f64)> = by_run.concat();
+        let name = format!("fig4b-{r}.png");
+        ctx.chart(
+            &name,
+            &format!("Circular starter, {r} reading: head thickness against width (second halves)"),
+            "width / a",
+            "thickness / a",
+            &[Series::markers("heads", pts.clone()), fit_line("fit", &f, &pts)],
+        )?;
+        fig4.push((r, name, f));
+    }
+
+    // Control: the diameter reading's spheres in the radius reading's
+    // disk (in radii), so at its area fraction.
+    let control = if let Some(&(size, s)) = sizes.first() {
+        let base = Scene::preset(&preset_name("circle", size, Reading::Diameter))?;
+        let dense = Scene::preset(&preset_name("circle", size, Reading::Radius))?;
+        let mut config = base.config.clone();
+        config.initial.disk_radius = dense.config.initial.disk_radius;
+        let scene = Scene::from_config(config, &base.source, &base.base)?;
+        let name = format!("circle-{size}-dense");
+        let what = format!("circle-{size} in circle-{size}-radius's disk (in radii), s = {s}");
+        let e = ctx.ensemble(&name, &scene, ctx.plan.samples, &what)?;
+        let r = format!("diameter, disk {:.0} a", dense.config.initial.disk_radius);
+        rows.push(row(
+            "fig3",
+            "head count (last frame)",
+            size,
+            &r,
+            Some(1.0),
+            per_run(&e, last_count),
+            e.runs.len(),
+        ));
+        let series = count_series(&e, name.clone());
+        let phi = scene.starter().map_or(f64::NAN, |s| s.1);
+        facts.push((name.clone(), per_run(&e, last_count).0, split_time(&series), phi));
+        counts.push(series);
+        ctx.copy(&e.dirs[0].join("analysis/heads-last.png"), &format!("{name}-heads.png"))?;
+        Some((name, phi))
+    } else {
+        None
+    };
+    ctx.chart(
+        "circle-heads.png",
+        "Circular starter: head count against time (mean and spread over samples)",
+        "t U0 / a",
+        "heads",
+        &counts,
+    )?;
+    md.push_str(&table(&rows));
+    md.push_str("\nThe paper reports one head for every size. Ours, by ensemble (mean heads in the last frame; when the mean count first rose above 1.5):\n\n");
+    for (name, last, split, phi) in &facts {
+        let when = match split {
+            Some(t) => format!("split into several heads by {t:.0} flow times"),
+            None => "one head throughout".into(),
+        };
+        writeln!(
+            md,
+            "- `{name}` (area fraction {phi:.2}): a mean of {last:.1} heads; {when}"
+        )
+        .unwrap();
+    }
+    if let Some((name, phi)) = &control {
+        let dense = facts.iter().find(|f| &f.0 == name);
+        let dilute = facts.iter().find(|f| f.0 == name.trim_end_matches("-dense"));
+        if let (Some(d), Some(l)) = (dense, dilute) {
+            writeln!(
+                md,
+                "\nThe control `{name}` is the diameter reading's scene (its radius and alpha) in the literal reading's disk in radii (area fraction {phi:.2}); it {} where `{}` at area fraction {:.2} {}. So {}.",
+                if d.2.is_none() { "keeps one head" } else { "splits as well" },
+                l.0,
+                l.3,
+                if l.2.is_none() { "keeps one too" } else { "splits" },
+                if d.2.is_none() && l.2.is_some() {
+                    "the dilution of the paper's disk under the diameter reading, not its smaller alpha, makes the fingers: the diameter reading, right for the band, leaves the disk too dilute to move as one body"
+                } else {
+                    "the dilution alone does not decide it"
+                }
+            )
+            .unwrap();
+        }
+    }
+    md.push_str("\n\n![head count against time](circle-heads.png)\n\n");
+    for reading in READINGS {
+        for &(size, _) in &sizes {
+            let name = preset_name("circle", size, reading);
+            writeln!(
+                md,
+                "![{name}, sample 1, last frame, heads outlined]({name}-heads.png)\n"
+            )
+            .unwrap();
+        }
+    }
+    if let Some((name, _)) = &control {
+        writeln!(md, "![{name}, sample 1, last frame]({name}-heads.png)\n").unwrap();
+    }
+    md.push_str("**Fig. 4b.** The paper shows one straight line for all sizes and gives no slope. Ours, pooled over sizes, the errors from a bootstrap over runs (a run's frames are not independent):\n\n");
+    for (r, name, f) in &fig4 {
+        if f.points < 3 {
+            writeln!(
+                md,
+                "- {r} reading: too few heads to fit ({}).\n\n![{r}]({name})\n",
+                f.points
+            )
+            .unwrap();
+            continue;
+        }
+        writeln!(
+            md,
+            "- {r} reading: thickness/a = {} (+-{}) width/a + {} (+-{}), r = {:.2} over {} heads: the line accounts for {:.0} % of the thickness's variance{}.\n\n![{r}]({name})\n",
+            number(f.slope),
+            number(f.slope_se),
+            number(f.intercept),
+            number(f.intercept_se),
+            f.r,
+            f.points,
+            100.0 * f.r * f.r,
+            if f.r.abs() < 0.5 { ", so thickness and width are only weakly related, not one straight line" } else { "" }
+        )
+        .unwrap();
+    }
+    if let Some((name, dir, first_scale)) = first {
+        writeln!(
+            md,
+            "**Fig. 3**, {name} sample 1, last frame, in the frame moving with the front:\n"
+        )
+        .unwrap();
+        for (f, what) in [
+            ("map_vx.png", "v_x"),
+            ("map_vy.png", "v_y - v_front"),
+            ("vorticity.png", "vorticity"),
+        ] {
+            ctx.copy(&dir.join(f), &format!("fig3-{f}"))?;
+            writeln!(md, "![{what}](fig3-{f})\n").unwrap();
+        }
+        // vortices.csv in SI (sign, x, y_rel (m), peak vorticity (1/s),
+        // circulation (m^2/s)), shown in the maps' reduced units.
+        let vortices = std::fs::read_to_string(dir.join("vortices.csv")).unwrap_or_default();
+        let (a, u0) = (first_scale.0, first_scale.1);
+        md.push_str(
+            "The vortex pair of that frame (`vortices.csv`, in SI there), where the vorticity map peaks on either side:\n\n\
+             | sign | x / a | (y - y_front) / a | peak vorticity a / U0 | circulation / (a U0) |\n|---|---|---|---|---|\n",
+        );
+        for line in vortices.lines().skip(1) {
+            let v: Vec<&str> = line.split(',').collect();
+            let num = |k: usize| v.get(k).and_then(|x| x.parse::<f64>().ok()).unwrap_or(f64::NAN);
+            writeln!(
+                md,
+                "| {} | {:.1} | {:.1} | {:.3} | {:.2} |",
+                v.first().unwrap_or(&"?"),
+                num(1) / a,
+                num(2) / a,
+                num(3) * a / u0,
+                num(4) / (a * u0)
+            )
+            .unwrap();
+        }
+        md.push('\n');
+    }
+    ctx.rows.extend(rows);
+    Ok(md)
+}

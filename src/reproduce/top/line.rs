@@ -1,0 +1,268 @@
+//! The linear starter's section (the paper's Figs. 5, 6a and 6b).
+
+use super::{count_series, fit_line, last_count, late, late_count, per_run, row};
+use crate::analysis::run::Findings;
+use crate::error::Result;
+use crate::plots::Series;
+use crate::reproduce::context::Context;
+use crate::reproduce::results::{number, table};
+use crate::reproduce::stats::{fit, fit_by_run, mean_sd};
+use crate::reproduce::{preset_name, READINGS};
+use crate::scenes::{Reading, Scene};
+use std::fmt::Write as _;
+
+/// The paper's mean head counts of the linear starter (10 samples each).
+const PAPER_HEADS: [f64; 3] = [17.6, 14.4, 14.6];
+
+/// The linear starter under both readings: head counts against the
+/// paper's (Fig. 5), particles per head against width (Fig. 6a), mean
+/// width against radius (Fig. 6b).
+pub fn line(ctx: &mut Context) -> Result<String> {
+    let mut md = String::from("## Linear starter (Figs. 5, 6a, 6b)\n\n");
+    let sizes: Vec<(usize, &str)> = crate::reproduce::SIZES
+        .iter()
+        .enumerate()
+        .filter(|(_, (s, _))| ctx.plan.sizes.iter().any(|x| x == s))
+        .map(|(k, (s, _))| (k, *s))
+        .collect();
+    let (mut rows, mut counts, mut fig6a, mut fig6b) = (vec![], vec![], vec![], vec![]);
+    let mut summary = vec![];
+    let mut proportional = vec![];
+    let mut linear = vec![];
+    for reading in READINGS {
+        let (mut by_run, mut widths) = (vec![], vec![]);
+        for &(k, size) in &sizes {
+            let name = preset_name("line", size, reading);
+            let e = ctx.preset(&name, ctx.plan.samples)?;
+            let (n, r, a) = (e.runs.len(), reading.name(), e.radius());
+            let last = per_run(&e, last_count);
+            let window = per_run(&e, late_count);
+            rows.push(row(
+                "fig5",
+                "head count (last frame)",
+                size,
+                r,
+                Some(PAPER_HEADS[k]),
+                last,
+                n,
+            ));
+            rows.push(row(
+                "fig5",
+                "head count (second half)",
+                size,
+                r,
+                Some(PAPER_HEADS[k]),
+                window,
+                n,
+            ));
+            let width = |f: &Findings| {
+                let w: Vec<f64> = late(f).flat_map(|(_, h)| h.iter().map(|h| h.width / a)).collect();
+                mean_sd(&w).0
+            };
+            rows.push(row(
+                "fig6b",
+                "mean head width / a",
+                size,
+                r,
+                None,
+                per_run(&e, width),
+                n,
+            ));
+            for run in &e.runs {
+                by_run.push(
+                    late(run)
+                        .flat_map(|(_, h)| h.iter().map(|h| (h.width / a, h.count as f64)))
+                        .collect(),
+                );
+                widths.push((a * 1e3, width(run) * a * 1e3));
+            }
+            let start = per_run(&e, |f: &Findings| {
+                late(f).next().map_or(f64::NAN, |(_, h)| h.len() as f64)
+            });
+            summary.push((r, size, PAPER_HEADS[k], window.0, last.0, start.0));
+            counts.push(count_series(&e, name.clone()));
+            ctx.copy(&e.dirs[0].join("analysis/heads-last.png"), &format!("{name}-heads.png"))?;
+        }
+        let r = reading.name();
+        let f = fit_by_run(&by_run);
+        rows.push(row(
+            "fig6a",
+            "particles per head: slope per radius of width",
+            "",
+            r,
+            None,
+            (f.slope, f.slope_se),
+            by_run.len(),
+        ));
+        rows.push(row(
+            "fig6a",
+            "particles per head: intercept",
+            "",
+            r,
+            None,
+            (f.intercept, f.intercept_se),
+            by_run.len(),
+        ));
+        let pts = by_run.concat();
+        fig6a.push(Series::markers(format!("{r} reading"), pts.clone()));
+        fig6a.push(fit_line(&format!("{r} fit"), &f, &pts));
+        linear.push((r, f.r, f.points));
+        if sizes.len() > 1 {
+            let g = fit(&widths);
+            rows.push(row(
+                "fig6b",
+                "mean head width against radius: slope",
+                "",
+                r,
+                None,
+                (g.slope, g.slope_se),
+                widths.len(),
+            ));
+            rows.push(row(
+                "fig6b",
+                "mean head width against radius: offset (mm)",
+                "",
+                r,
+                Some(0.0),
+                (g.intercept, g.intercept_se),
+                widths.len(),
+            ));
+            // The smallest mean width fitted: the scale the offset is
+            // judged against.
+            let least = widths.iter().map(|w| w.1).fold(f64::INFINITY, f64::min);
+            proportional.push((r, g, least));
+            fig6b.push(Series::markers(format!("{r} reading, one run each"), widths.clone()));
+            fig6b.push(fit_line(&format!("{r} fit"), &g, &widths));
+        }
+    }
+    ctx.chart(
+        "line-heads.png",
+        "Linear starter: head count against time (mean and spread over samples)",
+        "t U0 / a",
+        "heads",
+        &counts,
+    )?;
+    // The radius reading's many wide heads first, so the diameter
+    // reading's narrow ones are drawn over them, not hidden.
+    if fig6a.len() == 4 {
+        fig6a.rotate_left(2);
+    }
+    ctx.chart(
+        "fig6a.png",
+        "Linear starter: particles per head against head width (second halves)",
+        "width / a",
+        "particles",
+        &fig6a,
+    )?;
+    if !fig6b.is_empty() {
+        ctx.chart(
+            "fig6b.png",
+            "Linear starter: mean head width against radius",
+            "radius (mm)",
+            "mean head width (mm)",
+            &fig6b,
+        )?;
+    }
+    md.push_str(&table(&rows));
+    let t_end = Scene::preset(&preset_name("line", sizes[0].1, Reading::Diameter))?.t_end * ctx.plan.time_factor;
+    let flow = Scene::preset(&preset_name("line", sizes[0].1, Reading::Diameter))?.flow_time();
+    writeln!(
+        md,
+        "\nWhich reading matches the paper's head counts (mean over the second half of each run, {:.0}-{:.0} flow times):\n",
+        0.5 * t_end / flow,
+        t_end / flow
+    )
+    .unwrap();
+    for (r, size, paper, ours, last, start) in &summary {
+        writeln!(
+            md,
+            "- {size}, {r} reading: {ours:.1} against {paper} ({:+.0} %); the mean count {} from {start:.1} at the window's start to {last:.1} in the last frame ({:+.0} % from the paper's)",
+            100.0 * (ours / paper - 1.0),
+            if last < start { "falls" } else { "rises" },
+            100.0 * (last / paper - 1.0)
+        )
+        .unwrap();
+    }
+    // The largest departure of each reading from the paper's counts, over
+    // sizes and over both ways of taking the count.
+    let worst = |reading: &str| {
+        summary
+            .iter()
+            .filter(|s| s.0 == reading)
+            .flat_map(|s| [s.3 / s.2, s.4 / s.2])
+            .fold((f64::INFINITY, 0.0f64), |m, q| (m.0.min(q), m.1.max(q)))
+    };
+    let (d, l) = (worst(Reading::Diameter.name()), worst(Reading::Radius.name()));
+    writeln!(
+        md,
+        "\nThe counts still change as heads merge or split, so the number compared depends on when it is taken; the paper does \
+         not say when its counts were taken. Over both ways, the diameter reading's counts are {:.2} to {:.2} times \
+         the paper's, the radius reading's {:.2} to {:.2} times.",
+        d.0, d.1, l.0, l.1
+    )
+    .unwrap();
+    md.push_str(
+        "\nFig. 6a: the paper finds particles per head linear in head width; the fits above give slope and \
+         intercept with errors from a bootstrap over runs, and the correlation of the heads' counts with their \
+         widths is:\n\n",
+    );
+    for (r, corr, points) in &linear {
+        writeln!(md, "- {r} reading: r = {corr:.2} over {points} heads").unwrap();
+    }
+    md.push_str("\nFig. 6b: the paper finds mean width proportional to radius, i.e. an offset of zero:\n\n");
+    for (r, g, least) in &proportional {
+        let verdict = if g.intercept.abs() > 2.0 * g.intercept_se {
+            "an offset more than two standard errors from zero, so not proportional".to_string()
+        } else if 2.0 * g.intercept_se > 0.25 * least {
+            format!(
+                "an offset consistent with zero, but two standard errors are {:.0} % of the smallest width measured ({} mm): too loose a test to call it proportional",
+                100.0 * 2.0 * g.intercept_se / least,
+                number(*least)
+            )
+        } else {
+            format!(
+                "an offset consistent with zero to within {:.0} % of the smallest width measured ({} mm), so proportional",
+                100.0 * 2.0 * g.intercept_se / least,
+                number(*least)
+            )
+        };
+        writeln!(
+            md,
+            "- {r} reading: mean width = {} a {} {} mm (+-{} mm): {verdict}",
+            number(g.slope),
+            if g.intercept < 0.0 { "-" } else { "+" },
+            number(g.intercept.abs()),
+            number(g.intercept_se),
+        )
+        .unwrap();
+    }
+    md.push_str("\n![head count against time](line-heads.png)\n\n![particles against width](fig6a.png)\n\n");
+    if !fig6b.is_empty() {
+        md.push_str("![width against radius](fig6b.png)\n\n");
+    }
+    // The run itself, as `nadare render` draws it: the small diameter
+    // reading's sample 1 at its start, middle and end.
+    let name = preset_name("line", sizes[0].1, Reading::Diameter);
+    let e = ctx.preset(&name, 1)?;
+    let drawn = crate::analysis::render::render(&e.dirs[0], &crate::analysis::render::Options::default())?;
+    md.push_str(&format!(
+        "**The run**, `{name}` sample 1 at its start, middle and end (`nadare render`, spheres to scale, coloured by speed):\n\n"
+    ));
+    for p in &drawn.pictures {
+        let stem = p
+            .file_stem()
+            .map_or("frame".into(), |s| s.to_string_lossy().into_owned());
+        let file = format!("{name}-render-{stem}.png");
+        ctx.copy(p, &file)?;
+        writeln!(md, "![{name}, {stem}]({file})\n").unwrap();
+    }
+    md.push_str("**Fig. 5**, the last frame of sample 1 of each size, the heads found outlined:\n\n");
+    for reading in READINGS {
+        for &(_, size) in &sizes {
+            let name = preset_name("line", size, reading);
+            writeln!(md, "![{name}]({name}-heads.png)\n").unwrap();
+        }
+    }
+    ctx.rows.extend(rows);
+    Ok(md)
+}

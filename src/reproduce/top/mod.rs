@@ -1,0 +1,101 @@
+//! The top view's sections of the report: the circular starter (the
+//! paper's Figs. 3 and 4b), the linear starter (Figs. 5, 6a, 6b) and the
+//! scaling of the head count with the band.
+
+mod circle;
+mod line;
+mod scaling;
+
+pub use circle::circle;
+pub use line::line;
+pub use scaling::scaling;
+
+use super::context::Ensemble;
+use super::results::{number, Row};
+use super::stats::{mean_sd, Fit};
+use crate::analysis::heads::Head;
+use crate::analysis::run::Findings;
+use crate::plots::Series;
+
+/// The frames of the second half of a run (the paper measures heads once
+/// they have formed; for a 32 flow-time run, 16 to 32).
+fn late(r: &Findings) -> impl Iterator<Item = &(f64, Vec<Head>)> {
+    let end = r.heads.last().map_or(0.0, |h| h.0);
+    r.heads.iter().filter(move |(t, _)| *t >= 0.5 * end * (1.0 - 1e-12))
+}
+
+fn last_count(r: &Findings) -> f64 {
+    r.heads.last().map_or(0.0, |(_, h)| h.len() as f64)
+}
+
+/// Mean head count over the second half of a run.
+fn late_count(r: &Findings) -> f64 {
+    let counts: Vec<f64> = late(r).map(|(_, h)| h.len() as f64).collect();
+    mean_sd(&counts).0
+}
+
+/// Mean over samples and its spread of a number per run.
+fn per_run(e: &Ensemble, f: impl Fn(&Findings) -> f64) -> (f64, f64) {
+    mean_sd(&e.runs.iter().map(f).collect::<Vec<_>>())
+}
+
+/// The first time (in the series' units) the mean head count rose above
+/// 1.5, if it did.
+fn split_time(s: &Series) -> Option<f64> {
+    s.points.iter().find(|p| p.1 > 1.5).map(|p| p.0)
+}
+
+/// The mean head count against time in flow times, with its spread over
+/// samples as error bars.
+fn count_series(e: &Ensemble, label: String) -> Series {
+    let frames = e.runs.iter().map(|r| r.heads.len()).min().unwrap_or(0);
+    let flow = e.flow_time();
+    let (mut points, mut errors) = (vec![], vec![]);
+    for k in 0..frames {
+        let counts: Vec<f64> = e.runs.iter().map(|r| r.heads[k].1.len() as f64).collect();
+        let (m, sd) = mean_sd(&counts);
+        points.push((e.runs[0].heads[k].0 / flow, m));
+        errors.push(sd);
+    }
+    Series::line(label, points).with_errors(errors)
+}
+
+fn row(
+    figure: &'static str,
+    quantity: &str,
+    size: &str,
+    reading: &str,
+    paper: Option<f64>,
+    v: (f64, f64),
+    n: usize,
+) -> Row {
+    Row {
+        figure,
+        quantity: quantity.into(),
+        size: size.into(),
+        reading: reading.into(),
+        paper,
+        ours: v.0,
+        spread: v.1,
+        samples: n,
+    }
+}
+
+/// A fitted line as a series over the x range of `points`, its numbers in
+/// the label.
+fn fit_line(label: &str, f: &Fit, points: &[(f64, f64)]) -> Series {
+    let (x0, x1) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| (m.0.min(p.0), m.1.max(p.0)));
+    Series::line(
+        format!(
+            "{label}: {} (+-{}) x {} {} (+-{})",
+            number(f.slope),
+            number(f.slope_se),
+            if f.intercept < 0.0 { "-" } else { "+" },
+            number(f.intercept.abs()),
+            number(f.intercept_se)
+        ),
+        vec![(x0, f.slope * x0 + f.intercept), (x1, f.slope * x1 + f.intercept)],
+    )
+}
