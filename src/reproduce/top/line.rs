@@ -14,6 +14,11 @@ use std::fmt::Write as _;
 /// The paper's mean head counts of the linear starter (10 samples each).
 const PAPER_HEADS: [f64; 3] = [17.6, 14.4, 14.6];
 
+/// Fig. 6a's readings in the order they are drawn: the radius reading's
+/// many wide heads first, so the diameter reading's narrow ones are drawn
+/// over them, not hidden.
+const FIG6A_DRAW_ORDER: [Reading; 2] = [Reading::Radius, Reading::Diameter];
+
 /// One ensemble's head count against the paper's.
 struct Count {
     reading: &'static str,
@@ -231,9 +236,9 @@ fn charts(ctx: &Context, c: &Line) -> Result<()> {
         "heads",
         &c.counts,
     )?;
-    let mut fig6a: Vec<Series> = c
-        .fig6a
+    let fig6a: Vec<Series> = FIG6A_DRAW_ORDER
         .iter()
+        .filter_map(|reading| c.fig6a.iter().find(|f| f.0 == *reading))
         .flat_map(|(reading, f, pts)| {
             let r = reading.name();
             [
@@ -242,11 +247,6 @@ fn charts(ctx: &Context, c: &Line) -> Result<()> {
             ]
         })
         .collect();
-    // The radius reading's many wide heads first, so the diameter
-    // reading's narrow ones are drawn over them, not hidden.
-    if fig6a.len() == 4 {
-        fig6a.rotate_left(2);
-    }
     ctx.chart(
         "fig6a.png",
         "Linear starter: particles per head against head width (second halves)",
