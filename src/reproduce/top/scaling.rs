@@ -5,54 +5,37 @@ use crate::error::Result;
 use crate::plots::Series;
 use crate::reproduce::context::Context;
 use crate::reproduce::preset_name;
-use crate::reproduce::results::{number, table};
+use crate::reproduce::results::{number, table, Row};
 use crate::reproduce::stats::{fit, mean_sd, Fit};
 use crate::scenes::{Reading, Scene};
 use std::fmt::Write as _;
+
+/// Samples per point of the plan.
+const SAMPLES: usize = 3;
+/// The plan, (L / L0, N / N0): the band's thickness follows so that the
+/// area fraction stays.
+const PLAN: [(f64, f64); 5] = [(0.5, 1.0), (1.0, 1.0), (2.0, 1.0), (1.0, 0.5), (1.0, 2.0)];
+
+/// (L/a, N, heads) of each run.
+type Point = (f64, f64, f64);
+
+/// The preset's band the plan varies: length and thickness in radii, and
+/// its sphere count.
+fn band(base: &Scene) -> (f64, f64, usize) {
+    let i = &base.config.initial;
+    (i.band_length, i.band_thickness, i.count)
+}
 
 /// The head count against the band's length in radii L/a and the sphere
 /// count N (diameter reading, small spheres, the band's area fraction
 /// kept): the paper lists what sets the head size as an open question.
 pub fn scaling(ctx: &mut Context) -> Result<String> {
-    const SAMPLES: usize = 3;
     let Some(&(size, _)) = ctx.plan.sizes().collect::<Vec<_>>().first() else {
         return Ok(String::new());
     };
     let base = Scene::preset(&preset_name("line", size, Reading::Diameter))?;
-    let (l0, w0, n0) = (
-        base.config.initial.band_length,
-        base.config.initial.band_thickness,
-        base.config.initial.count,
-    );
-    // (L / L0, N / N0): the band's thickness follows so that the area
-    // fraction stays.
-    let plan = [(0.5, 1.0), (1.0, 1.0), (2.0, 1.0), (1.0, 0.5), (1.0, 2.0)];
-    let mut points = vec![];
-    for (fl, fnn) in plan {
-        let mut config = base.config.clone();
-        config.initial.band_length = l0 * fl;
-        config.initial.count = (n0 as f64 * fnn) as usize;
-        config.initial.band_thickness = w0 * fnn / fl;
-        let scene = Scene::from_config(config, &base.source, &base.base)?;
-        let name = format!("line-{size}-L{:.0}-N{}", l0 * fl, (n0 as f64 * fnn) as usize);
-        let what = format!(
-            "line-{size} with L = {:.0} a, N = {}, band {:.0} a thick",
-            l0 * fl,
-            (n0 as f64 * fnn) as usize,
-            w0 * fnn / fl
-        );
-        // The preset itself is the middle of the plan: reuse its runs.
-        let e = if (fl, fnn) == (1.0, 1.0) {
-            ctx.preset(&preset_name("line", size, Reading::Diameter), SAMPLES)?
-        } else {
-            ctx.ensemble(&name, &scene, SAMPLES, &what)?
-        };
-        for r in &e.runs {
-            points.push((l0 * fl, (n0 as f64 * fnn), late_count(r)));
-        }
-    }
-    // (L/a, N, heads) of each run.
-    type Point = (f64, f64, f64);
+    let (l0, _, n0) = band(&base);
+    let points = runs(ctx, size, &base)?;
     let log_fit = |pick: &dyn Fn(&Point) -> Option<f64>| {
         let pts: Vec<(f64, f64)> = points
             .iter()
@@ -115,13 +98,55 @@ pub fn scaling(ctx: &mut Context) -> Result<String> {
         number(by_n.slope_se),
     )
     .unwrap();
-    // The mean count of each point of the plan, so a reader sees where a
-    // power law holds and where it does not.
+    let (text, point_rows) = plan_points(&points, &base, size);
+    md.push_str(&text);
+    ctx.rows.extend(point_rows);
+    charts(ctx, size, &base, &points, &by_l, &by_n)?;
+    md.push_str("\n![scaling with length](scaling-length.png)\n\n![scaling with count](scaling-count.png)\n\n");
+    ctx.rows.extend(rows);
+    Ok(md)
+}
+
+/// The runs of the plan, [`SAMPLES`] at each point.
+fn runs(ctx: &mut Context, size: &str, base: &Scene) -> Result<Vec<Point>> {
+    let (l0, w0, n0) = band(base);
+    let mut points = vec![];
+    for (fl, fnn) in PLAN {
+        let mut config = base.config.clone();
+        config.initial.band_length = l0 * fl;
+        config.initial.count = (n0 as f64 * fnn) as usize;
+        config.initial.band_thickness = w0 * fnn / fl;
+        let scene = Scene::from_config(config, &base.source, &base.base)?;
+        let name = format!("line-{size}-L{:.0}-N{}", l0 * fl, (n0 as f64 * fnn) as usize);
+        let what = format!(
+            "line-{size} with L = {:.0} a, N = {}, band {:.0} a thick",
+            l0 * fl,
+            (n0 as f64 * fnn) as usize,
+            w0 * fnn / fl
+        );
+        // The preset itself is the middle of the plan: reuse its runs.
+        let e = if (fl, fnn) == (1.0, 1.0) {
+            ctx.preset(&preset_name("line", size, Reading::Diameter), SAMPLES)?
+        } else {
+            ctx.ensemble(&name, &scene, SAMPLES, &what)?
+        };
+        for r in &e.runs {
+            points.push((l0 * fl, (n0 as f64 * fnn), late_count(r)));
+        }
+    }
+    Ok(points)
+}
+
+/// The mean count at each point of the plan, as rows and as the heads'
+/// spacing, so a reader sees where a power law holds and where it does
+/// not.
+fn plan_points(points: &[Point], base: &Scene, size: &str) -> (String, Vec<Row>) {
+    let (l0, w0, n0) = band(base);
     let mut spacing =
         String::from("\n| L / a | N | band thickness / a | band length per head / a |\n|---|---|---|---|\n");
     let mut point_rows = vec![];
     let mut at = vec![];
-    for &(fl, fnn) in &plan {
+    for &(fl, fnn) in &PLAN {
         let (l, n) = (l0 * fl, n0 as f64 * fnn);
         let counts: Vec<f64> = points.iter().filter(|p| p.0 == l && p.1 == n).map(|p| p.2).collect();
         let (m, sd) = mean_sd(&counts);
@@ -137,10 +162,9 @@ pub fn scaling(ctx: &mut Context) -> Result<String> {
         ));
         at.push((l, n, m));
     }
-    md.push_str("\nThe count at each point of the plan, and the heads' spacing:\n\n");
+    let mut md = String::from("\nThe count at each point of the plan, and the heads' spacing:\n\n");
     md.push_str(&table(&point_rows));
     md.push_str(&spacing);
-    ctx.rows.extend(point_rows);
     // At fixed L, is the count monotonic in N? A power law needs it.
     let mut by_count: Vec<(f64, f64)> = at.iter().filter(|p| p.0 == l0).map(|p| (p.1, p.2)).collect();
     by_count.sort_by(|p, q| p.0.total_cmp(&q.0));
@@ -152,6 +176,13 @@ pub fn scaling(ctx: &mut Context) -> Result<String> {
              per head, above) is the more direct measure.\n",
         );
     }
+    (md, point_rows)
+}
+
+/// The count against L at the preset's N and against N at its L, on
+/// logarithmic axes, with the power-law fits.
+fn charts(ctx: &Context, size: &str, base: &Scene, points: &[Point], by_l: &Fit, by_n: &Fit) -> Result<()> {
+    let (l0, _, n0) = band(base);
     let power = |label: String, f: &Fit, pts: &[(f64, f64)]| {
         let (x0, x1) = pts
             .iter()
@@ -175,7 +206,7 @@ pub fn scaling(ctx: &mut Context) -> Result<String> {
             Series::markers("runs", at_n.clone()),
             power(
                 format!("fit: (L/a)^{} (+-{})", number(by_l.slope), number(by_l.slope_se)),
-                &by_l,
+                by_l,
                 &at_n,
             ),
         ],
@@ -189,12 +220,9 @@ pub fn scaling(ctx: &mut Context) -> Result<String> {
             Series::markers("runs", at_l.clone()),
             power(
                 format!("fit: N^{} (+-{})", number(by_n.slope), number(by_n.slope_se)),
-                &by_n,
+                by_n,
                 &at_l,
             ),
         ],
-    )?;
-    md.push_str("\n![scaling with length](scaling-length.png)\n\n![scaling with count](scaling-count.png)\n\n");
-    ctx.rows.extend(rows);
-    Ok(md)
+    )
 }
