@@ -1,0 +1,78 @@
+//! The side view against alpha, down to hard spheres.
+
+use super::{measures, MEASURES, WALL_COUNT, WALL_TRIANGLE};
+use crate::error::Result;
+use crate::reproduce::context::Context;
+use crate::reproduce::preset_name;
+use crate::reproduce::stats::mean_sd;
+use crate::scenes::{Reading, Scene};
+use std::fmt::Write as _;
+
+/// The side view as alpha = F_g / (k a) falls to the hard-sphere limit: the
+/// hydrodynamics section's pile with the paper's spring at several alphas
+/// and with `contact.rigid`.
+pub fn alpha(ctx: &mut Context) -> Result<String> {
+    let base = Scene::preset(&preset_name("side", "small", Reading::Radius))?;
+    let a = base.config.initial.radius;
+    let alphas = [1e-2, 1e-3, base.physics.alpha(a), 1e-5];
+    let mut md = format!(
+        "## The side view against alpha, down to hard spheres\n\n\
+         The model's one parameter is alpha = F_g / (k a); the paper's runs have 1.9e-5 to 1.9e-3. The pile of the \
+         section above ({WALL_COUNT} spheres, `rpy`, `implicit`) with alpha from 1e-2 to 1e-5 and with hard spheres \
+         (`contact.rigid`, the limit alpha -> 0), {} samples, last frame:\n\n| contact | ",
+        ctx.plan.side_samples
+    );
+    md.push_str(&MEASURES.join(" | "));
+    md.push_str(" |\n|---|---|---|---|---|---|---|\n");
+    let mut runs = vec![];
+    for alpha in alphas.iter().map(|&x| Some(x)).chain([None]) {
+        let mut config = base.config.clone();
+        config.initial.count = WALL_COUNT;
+        config.initial.triangle_base = WALL_TRIANGLE;
+        config.initial.triangle_height = WALL_TRIANGLE;
+        config.contact.stiffness = None;
+        config.contact.alpha = alpha;
+        config.contact.rigid = alpha.is_none();
+        let scene = Scene::from_config(config, &base.source, &base.base)?;
+        let label = alpha.map_or("hard spheres".to_string(), |x| format!("alpha = {x:.1e}"));
+        let name = alpha.map_or("side-rigid".to_string(), |x| format!("side-alpha-{x:.0e}"));
+        let e = ctx.ensemble(
+            &name,
+            &scene,
+            ctx.plan.side_samples,
+            &format!("the {WALL_COUNT}-sphere pile, {label}"),
+        )?;
+        let m: Vec<[f64; 6]> = e.runs.iter().map(|r| measures(r, a)).collect();
+        let mean: Vec<f64> = (0..6)
+            .map(|k| mean_sd(&m.iter().map(|x| x[k]).collect::<Vec<_>>()).0)
+            .collect();
+        writeln!(
+            md,
+            "| {label} | {} |",
+            mean.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(" | ")
+        )
+        .unwrap();
+        runs.push((label, mean));
+    }
+    let hard = runs.last().map(|r| r.1.clone()).unwrap_or_default();
+    md.push_str(
+        "\nLargest relative difference from hard spheres over these measures (the angle's in degrees over 60):\n\n",
+    );
+    for (label, mean) in &runs[..runs.len() - 1] {
+        let d = mean
+            .iter()
+            .zip(&hard)
+            .enumerate()
+            .map(|(k, (m, h))| {
+                if k == 5 {
+                    (m - h).abs() / 60.0
+                } else {
+                    (m - h).abs() / h.abs().max(1e-9)
+                }
+            })
+            .fold(0.0, f64::max);
+        writeln!(md, "- {label}: {:.1} %", 100.0 * d).unwrap();
+    }
+    md.push('\n');
+    Ok(md)
+}

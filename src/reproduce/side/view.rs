@@ -1,0 +1,168 @@
+//! The side view's section (the paper's Fig. 7).
+
+use super::{rows_of, PAPER_ANGLE};
+use crate::analysis::run::SideFrame;
+use crate::error::Result;
+use crate::plots::Series;
+use crate::reproduce::context::{Context, Ensemble};
+use crate::reproduce::results::table;
+use crate::reproduce::stats::mean_sd;
+use crate::reproduce::{preset_name, READINGS};
+use crate::scenes::Scene;
+use std::fmt::Write as _;
+
+fn angle_series(e: &Ensemble, label: &str) -> [Series; 2] {
+    let flow = e.flow_time();
+    let r = &e.runs[0];
+    let pts = |f: &dyn Fn(&SideFrame) -> f64| r.side.iter().map(|s| (s.time / flow, f(s))).collect();
+    [
+        Series::line(format!("{label}, fit"), pts(&|s| s.pile.angle_fit_deg)),
+        Series::markers(format!("{label}, chord"), pts(&|s| s.pile.angle_chord_deg)),
+    ]
+}
+
+/// The paper's side view under both readings.
+pub fn side_view(ctx: &mut Context) -> Result<String> {
+    let mut md = String::from(
+        "## Side view (Fig. 7)\n\n\
+         The pile is measured from its smoothed area fraction (`src/analysis/side.rs`): its outline, the head as the \
+         most downslope prominent maximum of the outline, the tail behind it to the pile's rear end, spheres outside \
+         the pile counted as stragglers apart. A head-tail structure is counted as present when, in the last frame, \
+         the head's top lies in the front half of the pile and behind it a tail at least as long as the head and at \
+         most half as thick as the head is high. The frontal angle has two definitions: a line fitted to the front \
+         contour between 15 and 60 % of the head's height (`fit`), and the chord from the pile's front on the slope \
+         to the head's top (`chord`); the follow-up paper (arXiv 1302.0572) says only that the angle approaches 60 \
+         degrees from above, without its definition. Values of the last frame, mean and spread over samples:\n\n",
+    );
+    let sizes: Vec<&str> = ctx.plan.sizes().map(|s| s.0).collect();
+    let (mut rows, mut angles, mut costs, mut heights) = (vec![], vec![], vec![], vec![]);
+    let mut pictures = vec![];
+    let mut trend: Vec<(f64, f64)> = vec![];
+    for reading in READINGS {
+        for &size in &sizes {
+            let name = preset_name("side", size, reading);
+            let e = ctx.preset(&name, ctx.plan.side_samples)?;
+            rows.extend(rows_of(&e, "fig7", size, reading.name()));
+            angles.extend(angle_series(&e, &name));
+            // The line-fit angle at three quarters of each run and at its
+            // end: is it still moving?
+            for run in &e.runs {
+                if let (Some(q), Some(z)) = (run.side.get(3 * run.side.len() / 4), run.side.last()) {
+                    trend.push((q.pile.angle_fit_deg, z.pile.angle_fit_deg));
+                }
+            }
+            let (flow, a) = (e.flow_time(), e.radius());
+            let r = &e.runs[0];
+            heights.push(Series::line(
+                format!("{name}, head height"),
+                r.side.iter().map(|s| (s.time / flow, s.pile.head_height / a)).collect(),
+            ));
+            heights.push(Series::markers(
+                format!("{name}, tail length / 10"),
+                r.side
+                    .iter()
+                    .map(|s| (s.time / flow, 0.1 * s.pile.tail_length / a))
+                    .collect(),
+            ));
+            if e.timed > 0 {
+                costs.push((name.clone(), e.cost_per_flow_time(), e.scene.physics.alpha(a)));
+            }
+            for f in ["side-pile.png", "side-head.png"] {
+                ctx.copy(&e.dirs[0].join("analysis").join(f), &format!("{name}-{f}"))?;
+            }
+            pictures.push(name);
+        }
+    }
+    md.push_str(&table(&rows));
+    // The two readings can name the same scene (the diameter reading's
+    // large spheres are the radius reading's medium ones): say so, so that
+    // equal rows are not read as agreement.
+    let scenes: Vec<(String, Scene)> = pictures
+        .iter()
+        .map(|n| Ok((n.clone(), Scene::preset(n)?)))
+        .collect::<Result<_>>()?;
+    for (k, (a, sa)) in scenes.iter().enumerate() {
+        for (b, sb) in &scenes[k + 1..] {
+            if sa.config == sb.config {
+                writeln!(
+                    md,
+                    "\n`{a}` and `{b}` are the same scene (the same radius, count, starter, physics and seeds), so their rows are the same runs twice, not two results."
+                )
+                .unwrap();
+            }
+        }
+    }
+    let fits: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.quantity.starts_with("frontal angle, line"))
+        .map(|r| r.ours)
+        .collect();
+    let chords: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.quantity.starts_with("frontal angle, chord"))
+        .map(|r| r.ours)
+        .collect();
+    let gap = |v: &[f64]| mean_sd(&v.iter().map(|x| (x - PAPER_ANGLE).abs()).collect::<Vec<_>>()).0;
+    writeln!(
+        md,
+        "\nAgainst the follow-up's ~60 degrees, the line fit is on average {:.0} degrees away and the chord {:.0}: \
+         the {} is closer. The paper's other side-view findings, the head-tail structure for every size and the \
+         along-slope velocity largest inside the head, are in the rows above and in the pictures below (spheres \
+         coloured by their along-slope velocity relative to the front's: a head moving with the front is grey, the \
+         tail falling behind is red).\n",
+        gap(&fits),
+        gap(&chords),
+        if gap(&fits) <= gap(&chords) {
+            "line fit"
+        } else {
+            "chord"
+        }
+    )
+    .unwrap();
+    let (q, z): (Vec<f64>, Vec<f64>) = trend.iter().cloned().unzip();
+    let ((qm, qs), (zm, zs)) = (mean_sd(&q), mean_sd(&z));
+    writeln!(
+        md,
+        "\nNeither definition reaches the follow-up's ~60 degrees. Over all side runs the line-fit angle is \
+         {qm:.1} +- {qs:.1} degrees at three quarters of the runs and {zm:.1} +- {zs:.1} at their end: {}, and from \
+         below, where the follow-up has it approach 60 degrees from above.\n",
+        if zm - qm > 2.0 * ((qs * qs + zs * zs) / q.len().max(1) as f64).sqrt() {
+            "still rising at the end of the runs"
+        } else {
+            "within the spread of where it was, so not clearly still moving"
+        }
+    )
+    .unwrap();
+    if !costs.is_empty() {
+        md.push_str("Cost per flow time of one run (`implicit` at tolerance 0.1 radii; CPU seconds: wall time times threads), against alpha:\n\n| preset | alpha | CPU s per flow time |\n|---|---|---|\n");
+        for (name, cost, alpha) in &costs {
+            writeln!(md, "| {name} | {alpha:.2e} | {cost:.1} |").unwrap();
+        }
+        md.push('\n');
+    }
+    ctx.chart(
+        "frontal-angle.png",
+        "Side view: frontal angle against time (sample 1)",
+        "t U0 / a",
+        "angle (degrees)",
+        &angles,
+    )?;
+    ctx.chart(
+        "side-head-tail.png",
+        "Side view: head height and tail length / 10, in radii (sample 1)",
+        "t U0 / a",
+        "radii",
+        &heights,
+    )?;
+    md.push_str("![frontal angle](frontal-angle.png)\n\n![head and tail](side-head-tail.png)\n\n");
+    for name in &pictures {
+        writeln!(
+            md,
+            "{name}, sample 1, in the frame moving with the front at true aspect: the whole pile, then its head.\n\n\
+             ![{name} pile]({name}-side-pile.png)\n\n![{name} head]({name}-side-head.png)\n"
+        )
+        .unwrap();
+    }
+    ctx.rows.extend(rows);
+    Ok(md)
+}
