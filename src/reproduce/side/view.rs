@@ -5,12 +5,14 @@ use crate::analysis::run::SideFrame;
 use crate::error::Result;
 use crate::plots::Series;
 use crate::reproduce::context::{Context, Ensemble};
-use crate::reproduce::results::table;
+use crate::reproduce::results::{table, Row};
 use crate::reproduce::stats::mean_sd;
 use crate::reproduce::{preset_name, READINGS};
-use crate::scenes::Scene;
+use crate::scenes::{Reading, Scene};
 use std::fmt::Write as _;
 
+/// Sample 1's frontal angle against time in flow times, by the line fit
+/// and by the chord.
 fn angle_series(e: &Ensemble, label: &str) -> [Series; 2] {
     let flow = e.flow_time();
     let r = &e.runs[0];
@@ -19,6 +21,22 @@ fn angle_series(e: &Ensemble, label: &str) -> [Series; 2] {
         Series::line(format!("{label}, fit"), pts(&|s| s.pile.angle_fit_deg)),
         Series::markers(format!("{label}, chord"), pts(&|s| s.pile.angle_chord_deg)),
     ]
+}
+
+/// What the section's ensembles give it, in the order it shows them.
+#[derive(Default)]
+struct View {
+    rows: Vec<Row>,
+    /// Sample 1's frontal angles, and its head height and tail length,
+    /// against time.
+    angles: Vec<Series>,
+    heights: Vec<Series>,
+    /// The line-fit angle at three quarters of each run and at its end.
+    trend: Vec<(f64, f64)>,
+    /// (preset, CPU seconds per flow time, alpha) of the ensembles timed.
+    costs: Vec<(String, f64, f64)>,
+    /// The presets run, in order, for their pictures.
+    pictures: Vec<String>,
 }
 
 /// The paper's side view under both readings.
@@ -35,49 +53,68 @@ pub fn side_view(ctx: &mut Context) -> Result<String> {
          degrees from above, without its definition. Values of the last frame, mean and spread over samples:\n\n",
     );
     let sizes: Vec<&str> = ctx.plan.sizes().map(|s| s.0).collect();
-    let (mut rows, mut angles, mut costs, mut heights) = (vec![], vec![], vec![], vec![]);
-    let mut pictures = vec![];
-    let mut trend: Vec<(f64, f64)> = vec![];
+    let mut v = View::default();
     for reading in READINGS {
         for &size in &sizes {
-            let name = preset_name("side", size, reading);
-            let e = ctx.preset(&name, ctx.plan.side_samples)?;
-            rows.extend(rows_of(&e, "fig7", size, reading.name()));
-            angles.extend(angle_series(&e, &name));
-            // The line-fit angle at three quarters of each run and at its
-            // end: is it still moving?
-            for run in &e.runs {
-                if let (Some(q), Some(z)) = (run.side.get(3 * run.side.len() / 4), run.side.last()) {
-                    trend.push((q.pile.angle_fit_deg, z.pile.angle_fit_deg));
-                }
-            }
-            let (flow, a) = (e.flow_time(), e.radius());
-            let r = &e.runs[0];
-            heights.push(Series::line(
-                format!("{name}, head height"),
-                r.side.iter().map(|s| (s.time / flow, s.pile.head_height / a)).collect(),
-            ));
-            heights.push(Series::markers(
-                format!("{name}, tail length / 10"),
-                r.side
-                    .iter()
-                    .map(|s| (s.time / flow, 0.1 * s.pile.tail_length / a))
-                    .collect(),
-            ));
-            if e.timed > 0 {
-                costs.push((name.clone(), e.cost_per_flow_time(), e.scene.physics.alpha(a)));
-            }
-            for f in ["side-pile.png", "side-head.png"] {
-                ctx.copy(&e.dirs[0].join("analysis").join(f), &format!("{name}-{f}"))?;
-            }
-            pictures.push(name);
+            ensemble(ctx, reading, size, &mut v)?;
         }
     }
-    md.push_str(&table(&rows));
+    md.push_str(&table(&v.rows));
+    md.push_str(&same_scenes(&v.pictures)?);
+    md.push_str(&angle_text(&v.rows, &v.trend));
+    md.push_str(&costs_text(&v.costs));
+    charts(ctx, &v)?;
+    md.push_str("![frontal angle](frontal-angle.png)\n\n![head and tail](side-head-tail.png)\n\n");
+    md.push_str(&pictures(&v.pictures));
+    ctx.rows.extend(v.rows);
+    Ok(md)
+}
+
+/// One preset's ensemble: its rows, sample 1's series, its cost and
+/// pictures.
+fn ensemble(ctx: &mut Context, reading: Reading, size: &str, v: &mut View) -> Result<()> {
+    let name = preset_name("side", size, reading);
+    let e = ctx.preset(&name, ctx.plan.side_samples)?;
+    v.rows.extend(rows_of(&e, "fig7", size, reading.name()));
+    v.angles.extend(angle_series(&e, &name));
+    // The line-fit angle at three quarters of each run and at its
+    // end: is it still moving?
+    for run in &e.runs {
+        if let (Some(q), Some(z)) = (run.side.get(3 * run.side.len() / 4), run.side.last()) {
+            v.trend.push((q.pile.angle_fit_deg, z.pile.angle_fit_deg));
+        }
+    }
+    let (flow, a) = (e.flow_time(), e.radius());
+    let r = &e.runs[0];
+    v.heights.push(Series::line(
+        format!("{name}, head height"),
+        r.side.iter().map(|s| (s.time / flow, s.pile.head_height / a)).collect(),
+    ));
+    v.heights.push(Series::markers(
+        format!("{name}, tail length / 10"),
+        r.side
+            .iter()
+            .map(|s| (s.time / flow, 0.1 * s.pile.tail_length / a))
+            .collect(),
+    ));
+    if e.timed > 0 {
+        v.costs
+            .push((name.clone(), e.cost_per_flow_time(), e.scene.physics.alpha(a)));
+    }
+    for f in ["side-pile.png", "side-head.png"] {
+        ctx.copy(&e.dirs[0].join("analysis").join(f), &format!("{name}-{f}"))?;
+    }
+    v.pictures.push(name);
+    Ok(())
+}
+
+/// Which of the presets run are the same scene.
+fn same_scenes(presets: &[String]) -> Result<String> {
+    let mut md = String::new();
     // The two readings can name the same scene (the diameter reading's
     // large spheres are the radius reading's medium ones): say so, so that
     // equal rows are not read as agreement.
-    let scenes: Vec<(String, Scene)> = pictures
+    let scenes: Vec<(String, Scene)> = presets
         .iter()
         .map(|n| Ok((n.clone(), Scene::preset(n)?)))
         .collect::<Result<_>>()?;
@@ -92,6 +129,13 @@ pub fn side_view(ctx: &mut Context) -> Result<String> {
             }
         }
     }
+    Ok(md)
+}
+
+/// The frontal angle's two definitions against the follow-up's, and
+/// whether it still moves at the runs' end.
+fn angle_text(rows: &[Row], trend: &[(f64, f64)]) -> String {
+    let mut md = String::new();
     let fits: Vec<f64> = rows
         .iter()
         .filter(|r| r.quantity.starts_with("frontal angle, line"))
@@ -133,29 +177,45 @@ pub fn side_view(ctx: &mut Context) -> Result<String> {
         }
     )
     .unwrap();
+    md
+}
+
+/// The cost per flow time of the ensembles timed, against alpha.
+fn costs_text(costs: &[(String, f64, f64)]) -> String {
+    let mut md = String::new();
     if !costs.is_empty() {
         md.push_str("Cost per flow time of one run (`implicit` at tolerance 0.1 radii; CPU seconds: wall time times threads), against alpha:\n\n| preset | alpha | CPU s per flow time |\n|---|---|---|\n");
-        for (name, cost, alpha) in &costs {
+        for (name, cost, alpha) in costs {
             writeln!(md, "| {name} | {alpha:.2e} | {cost:.1} |").unwrap();
         }
         md.push('\n');
     }
+    md
+}
+
+/// The frontal angle, head height and tail length of sample 1 against
+/// time.
+fn charts(ctx: &Context, v: &View) -> Result<()> {
     ctx.chart(
         "frontal-angle.png",
         "Side view: frontal angle against time (sample 1)",
         "t U0 / a",
         "angle (degrees)",
-        &angles,
+        &v.angles,
     )?;
     ctx.chart(
         "side-head-tail.png",
         "Side view: head height and tail length / 10, in radii (sample 1)",
         "t U0 / a",
         "radii",
-        &heights,
-    )?;
-    md.push_str("![frontal angle](frontal-angle.png)\n\n![head and tail](side-head-tail.png)\n\n");
-    for name in &pictures {
+        &v.heights,
+    )
+}
+
+/// Sample 1 of every preset at true aspect: the pile, then its head.
+fn pictures(presets: &[String]) -> String {
+    let mut md = String::new();
+    for name in presets {
         writeln!(
             md,
             "{name}, sample 1, in the frame moving with the front at true aspect: the whole pile, then its head.\n\n\
@@ -163,6 +223,5 @@ pub fn side_view(ctx: &mut Context) -> Result<String> {
         )
         .unwrap();
     }
-    ctx.rows.extend(rows);
-    Ok(md)
+    md
 }
