@@ -27,55 +27,53 @@ pub fn cross_check(ctx: &mut Context) -> Result<String> {
     // Per measure: the largest implicit-adaptive difference, and the
     // largest spread of the implicit samples, to judge the one by the other.
     let (mut gaps, mut spreads) = (vec![0.0f64; MEASURES.len()], vec![0.0f64; MEASURES.len()]);
-    {
-        for name in &presets {
-            let name = name.as_str();
-            let samples = ctx.preset(name, ctx.plan.side_samples)?;
-            let per_sample: Vec<[f64; 6]> = samples.runs.iter().map(|r| measures(r, samples.radius())).collect();
-            for (m, spread) in spreads.iter_mut().enumerate() {
-                let v: Vec<f64> = per_sample.iter().map(|x| x[m]).collect();
-                *spread = spread.max(mean_sd(&v).1);
-            }
-            let fast = ctx.preset(name, 1)?;
-            let base = Scene::preset(name)?;
-            let mut config = base.config.clone();
-            config.integrator.kind = "adaptive".into();
-            config.integrator.tolerance = 1e-2;
-            config.integrator.dt = None;
-            let scene = Scene::from_config(config, &base.source, &base.base)?;
-            let slow = ctx.ensemble(
-                &format!("{name}-adaptive"),
-                &scene,
-                1,
-                &format!("{name} with adaptive at 1e-2"),
-            )?;
-            let a = fast.radius();
-            let (f, s) = (measures(&fast.runs[0], a), measures(&slow.runs[0], a));
-            for (m, gap) in gaps.iter_mut().enumerate() {
-                *gap = gap.max((f[m] - s[m]).abs());
-            }
-            let cells: Vec<String> = f.iter().zip(&s).map(|(f, s)| format!("{f:.3} / {s:.3}")).collect();
-            let wall = |e: &Ensemble| {
-                if e.timed > 0 {
-                    format!(
-                        "{:.0} ({} thread{})",
-                        e.wall / e.timed as f64,
-                        e.threads,
-                        if e.threads == 1 { "" } else { "s" }
-                    )
-                } else {
-                    "-".into()
-                }
-            };
-            writeln!(
-                md,
-                "| {name} | {} | {} / {} |",
-                cells.join(" | "),
-                wall(&fast),
-                wall(&slow)
-            )
-            .unwrap();
+    for name in &presets {
+        let name = name.as_str();
+        let samples = ctx.preset(name, ctx.plan.side_samples)?;
+        let per_sample: Vec<[f64; 6]> = samples.runs.iter().map(|r| measures(r, samples.radius())).collect();
+        for (m, spread) in spreads.iter_mut().enumerate() {
+            let v: Vec<f64> = per_sample.iter().map(|x| x[m]).collect();
+            *spread = spread.max(mean_sd(&v).1);
         }
+        let fast = ctx.preset(name, 1)?;
+        let base = Scene::preset(name)?;
+        let mut config = base.config.clone();
+        config.integrator.kind = "adaptive".into();
+        config.integrator.tolerance = 1e-2;
+        config.integrator.dt = None;
+        let scene = Scene::from_config(config, &base.source, &base.base)?;
+        let slow = ctx.ensemble(
+            &format!("{name}-adaptive"),
+            &scene,
+            1,
+            &format!("{name} with adaptive at 1e-2"),
+        )?;
+        let a = fast.radius();
+        let (f, s) = (measures(&fast.runs[0], a), measures(&slow.runs[0], a));
+        for (m, gap) in gaps.iter_mut().enumerate() {
+            *gap = gap.max((f[m] - s[m]).abs());
+        }
+        let cells: Vec<String> = f.iter().zip(&s).map(|(f, s)| format!("{f:.3} / {s:.3}")).collect();
+        let wall = |e: &Ensemble| {
+            if e.timed > 0 {
+                format!(
+                    "{:.0} ({} thread{})",
+                    e.wall / e.timed as f64,
+                    e.threads,
+                    if e.threads == 1 { "" } else { "s" }
+                )
+            } else {
+                "-".into()
+            }
+        };
+        writeln!(
+            md,
+            "| {name} | {} | {} / {} |",
+            cells.join(" | "),
+            wall(&fast),
+            wall(&slow)
+        )
+        .unwrap();
     }
     md.push_str(&format!(
         "\nThe largest difference between the two integrators over these presets, against the largest spread \
