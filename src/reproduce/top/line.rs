@@ -1,23 +1,19 @@
 //! The linear starter's section (the paper's Figs. 5, 6a and 6b).
 
-use super::{count_series, fit_line, last_count, late, late_count, per_run, row};
+use super::fig6::Fig6;
+use super::{count_series, last_count, late, late_count, per_run, row};
 use crate::analysis::run::Findings;
 use crate::error::Result;
 use crate::plots::Series;
 use crate::reproduce::context::Context;
-use crate::reproduce::results::{number, table, Row};
-use crate::reproduce::stats::{fit, fit_by_run, mean_sd, Fit};
+use crate::reproduce::results::{table, Row};
+use crate::reproduce::stats::mean_sd;
 use crate::reproduce::{preset_name, Plan, READINGS};
 use crate::scenes::{Reading, Scene};
 use std::fmt::Write as _;
 
 /// The paper's mean head counts of the linear starter (10 samples each).
 const PAPER_HEADS: [f64; 3] = [17.6, 14.4, 14.6];
-
-/// Fig. 6a's readings in the order they are drawn: the radius reading's
-/// many wide heads first, so the diameter reading's narrow ones are drawn
-/// over them, not hidden.
-const FIG6A_DRAW_ORDER: [Reading; 2] = [Reading::Radius, Reading::Diameter];
 
 /// One ensemble's head count against the paper's.
 struct Count {
@@ -31,17 +27,6 @@ struct Count {
     start: f64,
 }
 
-/// Fig. 6b's fit of one reading: mean head width against radius (mm).
-struct Widths {
-    reading: &'static str,
-    fit: Fit,
-    /// (radius, mean head width) of each run.
-    points: Vec<(f64, f64)>,
-    /// The smallest mean width fitted: the scale the offset is judged
-    /// against.
-    least: f64,
-}
-
 /// What the section's ensembles give it, in the order it shows them.
 #[derive(Default)]
 struct Line {
@@ -49,11 +34,7 @@ struct Line {
     /// The mean head count against time of each ensemble.
     counts: Vec<Series>,
     summary: Vec<Count>,
-    /// Fig. 6a's fit of each reading, with its points: particles per head
-    /// against width / a.
-    fig6a: Vec<(Reading, Fit, Vec<(f64, f64)>)>,
-    /// Fig. 6b's, where more than one size ran.
-    fig6b: Vec<Widths>,
+    fig6: Fig6,
 }
 
 /// The linear starter under both readings: head counts against the
@@ -69,18 +50,25 @@ pub fn line(ctx: &mut Context) -> Result<String> {
     let mut c = Line::default();
     for reading in READINGS {
         let (by_run, widths) = reading_runs(ctx, reading, &sizes, &mut c)?;
-        fig6a(reading, &by_run, &mut c);
+        c.fig6.fit_particles(reading, &by_run, &mut c.rows);
         if sizes.len() > 1 {
-            fig6b(reading, widths, &mut c);
+            c.fig6.fit_widths(reading, widths, &mut c.rows);
         }
     }
-    charts(ctx, &c)?;
+    ctx.chart(
+        "line-heads.png",
+        "Linear starter: head count against time (mean and spread over samples)",
+        "t U0 / a",
+        "heads",
+        &c.counts,
+    )?;
+    c.fig6.charts(ctx)?;
     let mut md = String::from("## Linear starter (Figs. 5, 6a, 6b)\n\n");
     md.push_str(&table(&c.rows));
     md.push_str(&counts_text(ctx.plan, sizes[0].1, &c.summary)?);
-    md.push_str(&fig6_text(&c));
+    md.push_str(&c.fig6.text());
     md.push_str("\n![head count against time](line-heads.png)\n\n![particles against width](fig6a.png)\n\n");
-    if !c.fig6b.is_empty() {
+    if c.fig6.has_widths() {
         md.push_str("![width against radius](fig6b.png)\n\n");
     }
     md.push_str(&the_run(ctx, sizes[0].1)?);
@@ -169,114 +157,6 @@ fn reading_runs(
     Ok((by_run, widths))
 }
 
-/// Fig. 6a of one reading: particles per head against width, pooled over
-/// sizes, fitted with errors from a bootstrap over runs.
-fn fig6a(reading: Reading, by_run: &[Vec<(f64, f64)>], c: &mut Line) {
-    let r = reading.name();
-    let f = fit_by_run(by_run);
-    c.rows.push(row(
-        "fig6a",
-        "particles per head: slope per radius of width",
-        "",
-        r,
-        None,
-        (f.slope, f.slope_se),
-        by_run.len(),
-    ));
-    c.rows.push(row(
-        "fig6a",
-        "particles per head: intercept",
-        "",
-        r,
-        None,
-        (f.intercept, f.intercept_se),
-        by_run.len(),
-    ));
-    c.fig6a.push((reading, f, by_run.concat()));
-}
-
-/// Fig. 6b of one reading: mean head width against radius, one point per
-/// run.
-fn fig6b(reading: Reading, widths: Vec<(f64, f64)>, c: &mut Line) {
-    let r = reading.name();
-    let g = fit(&widths);
-    c.rows.push(row(
-        "fig6b",
-        "mean head width against radius: slope",
-        "",
-        r,
-        None,
-        (g.slope, g.slope_se),
-        widths.len(),
-    ));
-    c.rows.push(row(
-        "fig6b",
-        "mean head width against radius: offset (mm)",
-        "",
-        r,
-        Some(0.0),
-        (g.intercept, g.intercept_se),
-        widths.len(),
-    ));
-    let least = widths.iter().map(|w| w.1).fold(f64::INFINITY, f64::min);
-    c.fig6b.push(Widths {
-        reading: r,
-        fit: g,
-        points: widths,
-        least,
-    });
-}
-
-/// The head counts against time, and Figs. 6a and 6b.
-fn charts(ctx: &Context, c: &Line) -> Result<()> {
-    ctx.chart(
-        "line-heads.png",
-        "Linear starter: head count against time (mean and spread over samples)",
-        "t U0 / a",
-        "heads",
-        &c.counts,
-    )?;
-    let fig6a: Vec<Series> = FIG6A_DRAW_ORDER
-        .iter()
-        .filter_map(|reading| c.fig6a.iter().find(|f| f.0 == *reading))
-        .flat_map(|(reading, f, pts)| {
-            let r = reading.name();
-            [
-                Series::markers(format!("{r} reading"), pts.clone()),
-                fit_line(&format!("{r} fit"), f, pts),
-            ]
-        })
-        .collect();
-    ctx.chart(
-        "fig6a.png",
-        "Linear starter: particles per head against head width (second halves)",
-        "width / a",
-        "particles",
-        &fig6a,
-    )?;
-    if !c.fig6b.is_empty() {
-        let fig6b: Vec<Series> = c
-            .fig6b
-            .iter()
-            .flat_map(|w| {
-                let r = w.reading;
-                [
-                    Series::markers(format!("{r} reading, one run each"), w.points.clone()),
-                    fit_line(&format!("{r} fit"), &w.fit, &w.points),
-                ]
-            })
-            .collect();
-        ctx.chart(
-            "fig6b.png",
-            "Linear starter: mean head width against radius",
-            "radius (mm)",
-            "mean head width (mm)",
-            &fig6b,
-        )?;
-    }
-    Ok(())
-}
-
 /// Which reading matches the paper's head counts, `size` being the first
 /// size run.
 fn counts_text(plan: &Plan, size: &str, summary: &[Count]) -> Result<String> {
@@ -327,60 +207,6 @@ fn counts_text(plan: &Plan, size: &str, summary: &[Count]) -> Result<String> {
     )
     .unwrap();
     Ok(md)
-}
-
-/// What Figs. 6a and 6b say of the paper's claims: particles per head
-/// linear in width, mean width proportional to radius.
-fn fig6_text(c: &Line) -> String {
-    let mut md = String::from(
-        "\nFig. 6a: the paper finds particles per head linear in head width; the fits above give slope and \
-         intercept with errors from a bootstrap over runs, and the correlation of the heads' counts with their \
-         widths is:\n\n",
-    );
-    for (reading, f, _) in &c.fig6a {
-        writeln!(
-            md,
-            "- {} reading: r = {:.2} over {} heads",
-            reading.name(),
-            f.r,
-            f.points
-        )
-        .unwrap();
-    }
-    md.push_str("\nFig. 6b: the paper finds mean width proportional to radius, i.e. an offset of zero:\n\n");
-    for Widths {
-        reading: r,
-        fit: g,
-        least,
-        ..
-    } in &c.fig6b
-    {
-        let verdict = if g.intercept.abs() > 2.0 * g.intercept_se {
-            "an offset more than two standard errors from zero, so not proportional".to_string()
-        } else if 2.0 * g.intercept_se > 0.25 * least {
-            format!(
-                "an offset consistent with zero, but two standard errors are {:.0} % of the smallest width measured ({} mm): too loose a test to call it proportional",
-                100.0 * 2.0 * g.intercept_se / least,
-                number(*least)
-            )
-        } else {
-            format!(
-                "an offset consistent with zero to within {:.0} % of the smallest width measured ({} mm), so proportional",
-                100.0 * 2.0 * g.intercept_se / least,
-                number(*least)
-            )
-        };
-        writeln!(
-            md,
-            "- {r} reading: mean width = {} a {} {} mm (+-{} mm): {verdict}",
-            number(g.slope),
-            if g.intercept < 0.0 { "-" } else { "+" },
-            number(g.intercept.abs()),
-            number(g.intercept_se),
-        )
-        .unwrap();
-    }
-    md
 }
 
 /// The run itself, as `nadare render` draws it: the diameter reading's

@@ -3,6 +3,7 @@
 //! scaling of the head count with the band.
 
 mod circle;
+mod fig6;
 mod line;
 mod scaling;
 
