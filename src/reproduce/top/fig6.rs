@@ -15,6 +15,14 @@ use std::fmt::Write as _;
 /// over them, not hidden.
 const FIG6A_DRAW_ORDER: [Reading; 2] = [Reading::Radius, Reading::Diameter];
 
+/// Fig. 6a's fit of one reading: particles per head against width / a.
+struct Particles {
+    reading: Reading,
+    fit: Fit,
+    /// (width / a, particles) of every head fitted.
+    points: Vec<(f64, f64)>,
+}
+
 /// Fig. 6b's fit of one reading: mean head width against radius (mm).
 struct Widths {
     reading: &'static str,
@@ -29,8 +37,7 @@ struct Widths {
 /// The fits of both figures, one per reading, in the order run.
 #[derive(Default)]
 pub(super) struct Fig6 {
-    /// Fig. 6a's, with its points: particles per head against width / a.
-    particles: Vec<(Reading, Fit, Vec<(f64, f64)>)>,
+    particles: Vec<Particles>,
     /// Fig. 6b's, where more than one size ran.
     widths: Vec<Widths>,
 }
@@ -60,7 +67,11 @@ impl Fig6 {
             (f.intercept, f.intercept_se),
             by_run.len(),
         ));
-        self.particles.push((reading, f, by_run.concat()));
+        self.particles.push(Particles {
+            reading,
+            fit: f,
+            points: by_run.concat(),
+        });
     }
 
     /// Fig. 6b of one reading: mean head width against radius (mm), one
@@ -104,12 +115,12 @@ impl Fig6 {
     pub fn charts(&self, ctx: &Context) -> Result<()> {
         let fig6a: Vec<Series> = FIG6A_DRAW_ORDER
             .iter()
-            .filter_map(|reading| self.particles.iter().find(|f| f.0 == *reading))
-            .flat_map(|(reading, f, pts)| {
-                let r = reading.name();
+            .filter_map(|reading| self.particles.iter().find(|p| p.reading == *reading))
+            .flat_map(|p| {
+                let r = p.reading.name();
                 [
-                    Series::markers(format!("{r} reading"), pts.clone()),
-                    fit_line(&format!("{r} fit"), f, pts),
+                    Series::markers(format!("{r} reading"), p.points.clone()),
+                    fit_line(&format!("{r} fit"), &p.fit, &p.points),
                 ]
             })
             .collect();
@@ -151,7 +162,7 @@ impl Fig6 {
              intercept with errors from a bootstrap over runs, and the correlation of the heads' counts with their \
              widths is:\n\n",
         );
-        for (reading, f, _) in &self.particles {
+        for Particles { reading, fit: f, .. } in &self.particles {
             writeln!(
                 md,
                 "- {} reading: r = {:.2} over {} heads",

@@ -15,6 +15,9 @@ use std::fmt::Write as _;
 /// The paper's mean head counts of the linear starter (10 samples each).
 const PAPER_HEADS: [f64; 3] = [17.6, 14.4, 14.6];
 
+/// Points of a chart or a fit, (x, y).
+type Points = Vec<(f64, f64)>;
+
 /// One ensemble's head count against the paper's.
 struct Count {
     reading: &'static str,
@@ -93,7 +96,7 @@ fn reading_runs(
     reading: Reading,
     sizes: &[(usize, &'static str)],
     c: &mut Line,
-) -> Result<(Vec<Vec<(f64, f64)>>, Vec<(f64, f64)>)> {
+) -> Result<(Vec<Points>, Points)> {
     let (mut by_run, mut widths) = (vec![], vec![]);
     for &(k, size) in sizes {
         let name = preset_name("line", size, reading);
