@@ -1,40 +1,20 @@
-//! The integrator conformance suite, run for every registered integrator.
-//! An integrator may drive `run` only if it is in the registry, and the
-//! first test below fails for any registered integrator without a line in
-//! [`SUITE`]. Adding one: a file in `src/integrators/`, its spec in
-//! `REGISTRY`, and one line in [`SUITE`]: the settings it is tried at on the
-//! pressed piles, where it must follow a tight reference or, declared unfit
-//! there (`Spec::pressed_piles`), be refused by the scene reader and really
-//! fail.
+//! The integrator conformance suite, run for every registered integrator:
+//! every test iterates the registry, so an integrator reaches `run` only
+//! through it. Adding one: a file in `src/integrators/` and its spec in
+//! `REGISTRY`; the spec's `trials` say where it is tried (on the pressed
+//! piles it must follow a tight reference or, declared unfit there
+//! (`Spec::pressed_piles`), be refused by the scene reader and really
+//! fail). `a_throwaway_integrator_goes_through_the_suite` shows it.
 
 mod common;
 use common::*;
 use nadare::driver::Simulation;
-use nadare::integrators::{self, Spec, REGISTRY};
+use nadare::integrators::{Spec, Trial, TrialStep, REGISTRY};
 use nadare::mobility::MobilityKind;
 use nadare::scenes::Scene;
 use nadare::state::Plane;
 use nadare::validation::convergence;
 use std::path::Path;
-
-/// A step in the pressed piles' own scales.
-#[derive(Debug, Clone, Copy)]
-enum Step {
-    ContactTimes(f64),
-    FlowTimes(f64),
-}
-
-/// Every integrator, with the step (the first trial step of an adaptive
-/// one) and tolerance (radii) it is used at: what the pressed piles try.
-const SUITE: &[(&str, Step, f64)] = &[
-    ("euler", Step::ContactTimes(2.0), 0.0),
-    ("heun", Step::ContactTimes(2.0), 0.0),
-    ("adaptive", Step::ContactTimes(1.0), 1e-2),
-    ("rosenbrock", Step::ContactTimes(1.0), 1e-2),
-    ("imex", Step::ContactTimes(10.0), 0.0),
-    ("mts", Step::FlowTimes(0.01), 1e-2),
-    ("implicit", Step::ContactTimes(1.0), 1e-1),
-];
 
 /// Runs `check` for every registered integrator, naming the one that fails.
 fn for_every(check: impl Fn(&'static Spec)) {
@@ -51,41 +31,25 @@ fn for_every(check: impl Fn(&'static Spec)) {
     }
 }
 
-#[test]
-fn every_registered_integrator_is_in_the_suite() {
-    for spec in REGISTRY {
-        assert!(
-            SUITE.iter().any(|s| s.0 == spec.name),
-            "`{}` is registered but has no line in SUITE (tests/conformance.rs)",
-            spec.name
-        );
-    }
-    for s in SUITE {
-        assert!(
-            integrators::find(s.0).is_ok(),
-            "SUITE names `{}`, which is not registered",
-            s.0
-        );
-    }
-}
-
 /// Observed order by step halving on both closed-form problems, with
 /// every step capped at dt (an adaptive integrator given an infinite
 /// tolerance takes exactly those).
 #[test]
 fn observed_order_is_the_declared_order() {
-    for_every(|spec| {
-        let name = spec.name;
-        for problem in convergence::PROBLEMS {
-            let study = convergence::order_study(spec, problem, &[64.0, 128.0, 256.0]);
-            assert!(
-                study.error.iter().all(|e| *e > 0.0 && e.is_finite()),
-                "{name}: {:?}",
-                study.error
-            );
-            convergence::order_case(&study, spec.order).assert();
-        }
-    });
+    for_every(check_order);
+}
+
+fn check_order(spec: &'static Spec) {
+    let name = spec.name;
+    for problem in convergence::PROBLEMS {
+        let study = convergence::order_study(spec, problem, &[64.0, 128.0, 256.0]);
+        assert!(
+            study.error.iter().all(|e| *e > 0.0 && e.is_finite()),
+            "{name}: {:?}",
+            study.error
+        );
+        convergence::order_case(&study, spec.order).assert();
+    }
 }
 
 /// An adaptive integrator's error follows its tolerance with the declared
@@ -93,61 +57,65 @@ fn observed_order_is_the_declared_order() {
 /// every tolerance).
 #[test]
 fn error_follows_the_tolerance_only_if_adaptive() {
-    for_every(|spec| {
-        let name = spec.name;
-        let tolerances = [1e-4, 1e-5, 1e-6, 1e-7];
-        let errors = convergence::tolerance_study(spec, &tolerances);
-        let Some(p) = spec.tolerance_exponent else {
-            assert!(errors[0] > 0.0 && errors[0].is_finite(), "{name}: {errors:?}");
-            assert!(
-                errors.iter().all(|e| e.to_bits() == errors[0].to_bits()),
-                "{name} depends on the tolerance: {errors:?}"
-            );
-            return;
-        };
-        for (e, tol) in errors.iter().zip(tolerances) {
-            assert!(*e <= 10.0 * tol.powf(p), "{name}: error {e:e} at tolerance {tol:e}");
-        }
-        let slope = convergence::tolerance_slope(&tolerances, &errors);
+    for_every(check_tolerance);
+}
+
+fn check_tolerance(spec: &'static Spec) {
+    let name = spec.name;
+    let tolerances = [1e-4, 1e-5, 1e-6, 1e-7];
+    let errors = convergence::tolerance_study(spec, &tolerances);
+    let Some(p) = spec.tolerance_exponent else {
+        assert!(errors[0] > 0.0 && errors[0].is_finite(), "{name}: {errors:?}");
         assert!(
-            (slope - p).abs() <= 0.4 * p,
-            "{name}: error ~ tol^{slope:.2}, declared tol^{p} (errors {errors:?})"
+            errors.iter().all(|e| e.to_bits() == errors[0].to_bits()),
+            "{name} depends on the tolerance: {errors:?}"
         );
-    });
+        return;
+    };
+    for (e, tol) in errors.iter().zip(tolerances) {
+        assert!(*e <= 10.0 * tol.powf(p), "{name}: error {e:e} at tolerance {tol:e}");
+    }
+    let slope = convergence::tolerance_slope(&tolerances, &errors);
+    assert!(
+        (slope - p).abs() <= 0.4 * p,
+        "{name}: error ~ tol^{slope:.2}, declared tol^{p} (errors {errors:?})"
+    );
 }
 
 #[test]
 fn elastic_energy_is_monotone() {
-    for_every(|spec| {
-        let name = spec.name;
-        let p = no_gravity();
-        let a = 1e-3;
-        let pos: Vec<[f64; 3]> = (0..8)
-            .map(|k| {
-                [
-                    1.9 * a * (k % 2) as f64,
-                    1.9 * a * ((k / 2) % 2) as f64,
-                    1.9 * a * (k / 4) as f64,
-                ]
-            })
-            .collect();
-        let radius: Vec<f64> = (0..8).map(|k| a * (0.95 + 0.015 * k as f64)).collect();
-        let (mut sys, mut y) = system(p, Plane::ThreeD, false, MobilityKind::Rpy, &pos, &radius);
-        let e0 = energy(&mut sys, &y);
-        let tau = p.contact_time(a);
-        let mut integ = integrator(name, 0.1 * tau, 1e-6);
-        let mut last = e0;
-        integrate(&mut sys, &mut y, integ.as_mut(), 50.0 * tau, |sys, y| {
-            let e = energy(sys, y);
-            assert!(e <= last, "{name}: energy rose from {last:e} to {e:e}");
-            last = e;
-        });
-        // 50 contact times relax the cluster's springs to E/E0 of 1e-14
-        // (euler, heun, mts at a tenth of a contact time) up to 1.5e-10
-        // (rosenbrock at 1e-6); a relaxation half as fast would leave
-        // about 1e-7.
-        assert!(last < 1e-8 * e0, "{name}: E/E0 = {:e}", last / e0);
+    for_every(check_energy);
+}
+
+fn check_energy(spec: &'static Spec) {
+    let name = spec.name;
+    let p = no_gravity();
+    let a = 1e-3;
+    let pos: Vec<[f64; 3]> = (0..8)
+        .map(|k| {
+            [
+                1.9 * a * (k % 2) as f64,
+                1.9 * a * ((k / 2) % 2) as f64,
+                1.9 * a * (k / 4) as f64,
+            ]
+        })
+        .collect();
+    let radius: Vec<f64> = (0..8).map(|k| a * (0.95 + 0.015 * k as f64)).collect();
+    let (mut sys, mut y) = system(p, Plane::ThreeD, false, MobilityKind::Rpy, &pos, &radius);
+    let e0 = energy(&mut sys, &y);
+    let tau = p.contact_time(a);
+    let mut integ = build(spec, 0.1 * tau, 1e-6);
+    let mut last = e0;
+    integrate(&mut sys, &mut y, integ.as_mut(), 50.0 * tau, |sys, y| {
+        let e = energy(sys, y);
+        assert!(e <= last, "{name}: energy rose from {last:e} to {e:e}");
+        last = e;
     });
+    // 50 contact times relax the cluster's springs to E/E0 of 1e-14
+    // (euler, heun, mts at a tenth of a contact time) up to 1.5e-10
+    // (rosenbrock at 1e-6); a relaxation half as fast would leave
+    // about 1e-7.
+    assert!(last < 1e-8 * e0, "{name}: E/E0 = {:e}", last / e0);
 }
 
 /// A small avalanche with gravity, contacts and RPY: 200 spheres, so the
@@ -359,13 +327,13 @@ fn pile_error(got: &[[f64; 4]], reference: &[[f64; 4]]) -> f64 {
 
 /// How far an integrator may leave the reference on a pressed pile over
 /// PILE_FLOW_TIMES, in radii (the piles travel 6 to 22 radii). Measured at
-/// the SUITE settings, worst over the piles: euler 0.068, heun 0.044,
+/// its `trials.pressed_piles` setting, worst over the piles: euler 0.068, heun 0.044,
 /// adaptive 0.011, implicit 0.064; unfit: rosenbrock 0.137 (on the small
 /// spheres), imex 0.149, mts 1.67.
 const PILE_BOUND: f64 = 0.1;
 
 /// Every integrator fit for pressed piles follows `adaptive` at 1e-6 radii
-/// on every pile at its SUITE settings; an unfit one is refused by the scene
+/// on every pile at its `trials.pressed_piles` setting; an unfit one is refused by the scene
 /// reader with a message naming a fit one, and, run past the refusal, leaves
 /// the reference on at least one pile (so that the refusal is earned).
 #[test]
@@ -376,14 +344,16 @@ fn pressed_piles_follow_the_reference_or_are_refused() {
         .map(|pile| pile.run("adaptive", p.contact_time(pile.radius), 1e-6))
         .collect();
     for_every(|spec| {
-        let &(_, step, tolerance) = SUITE.iter().find(|s| s.0 == spec.name).expect("in SUITE");
+        let Trial { step, tolerance } = spec.trials.pressed_piles;
+        let tolerance = tolerance.unwrap_or(0.0);
         let errors: Vec<f64> = PILES
             .iter()
             .zip(&references)
             .map(|(pile, reference)| {
                 let dt = match step {
-                    Step::ContactTimes(k) => k * p.contact_time(pile.radius),
-                    Step::FlowTimes(k) => k * pile.flow_time(&p),
+                    TrialStep::ContactTimes(k) => k * p.contact_time(pile.radius),
+                    TrialStep::FlowTimes(k) => k * pile.flow_time(&p),
+                    TrialStep::Seconds(dt) => dt,
                 };
                 let run = std::panic::catch_unwind(|| pile.run(spec.name, dt, tolerance));
                 run.map_or(f64::INFINITY, |got| pile_error(&got, reference))
@@ -469,49 +439,52 @@ fn the_pair_share_of_contact_forces_explains_the_unfit() {
 /// stopped (what `nadare resume` relies on), for every integrator.
 #[test]
 fn snapshot_and_restore_continue_bit_for_bit() {
-    for_every(|spec| {
-        let name = spec.name;
-        let p = nadare::physics::Physics::default();
-        let a = 1e-3;
-        let pos: Vec<[f64; 3]> = (0..12)
-            .map(|k| {
-                [
-                    2.05 * a * (k % 3) as f64,
-                    2.05 * a * ((k / 3) % 2) as f64,
-                    2.05 * a * (k / 6) as f64,
-                ]
-            })
-            .collect();
-        let radius: Vec<f64> = (0..12).map(|k| a * (0.95 + 0.01 * k as f64)).collect();
-        let dt = 0.5 * p.contact_time(a);
-        let steps = |sys: &mut nadare::system::System, y: &mut Vec<f64>, integ: &mut dyn integrators::Integrator| {
+    for_every(check_snapshot);
+}
+
+fn check_snapshot(spec: &'static Spec) {
+    let name = spec.name;
+    let p = nadare::physics::Physics::default();
+    let a = 1e-3;
+    let pos: Vec<[f64; 3]> = (0..12)
+        .map(|k| {
+            [
+                2.05 * a * (k % 3) as f64,
+                2.05 * a * ((k / 3) % 2) as f64,
+                2.05 * a * (k / 6) as f64,
+            ]
+        })
+        .collect();
+    let radius: Vec<f64> = (0..12).map(|k| a * (0.95 + 0.01 * k as f64)).collect();
+    let dt = 0.5 * p.contact_time(a);
+    let steps =
+        |sys: &mut nadare::system::System, y: &mut Vec<f64>, integ: &mut dyn nadare::integrators::Integrator| {
             for _ in 0..20 {
                 integ.advance(sys, y, f64::INFINITY).expect("step");
             }
         };
-        let (mut sys, mut y) = system(p, Plane::ThreeD, false, MobilityKind::Rpy, &pos, &radius);
-        let mut first = integrator(name, dt, 1e-3);
-        steps(&mut sys, &mut y, first.as_mut());
-        let (snap, mid) = (first.snapshot(), y.clone());
-        steps(&mut sys, &mut y, first.as_mut());
+    let (mut sys, mut y) = system(p, Plane::ThreeD, false, MobilityKind::Rpy, &pos, &radius);
+    let mut first = build(spec, dt, 1e-3);
+    steps(&mut sys, &mut y, first.as_mut());
+    let (snap, mid) = (first.snapshot(), y.clone());
+    steps(&mut sys, &mut y, first.as_mut());
 
-        let (mut fresh, _) = system(p, Plane::ThreeD, false, MobilityKind::Rpy, &pos, &radius);
-        let mut again = integrator(name, dt, 1e-3);
-        again.restore(&snap).expect("restore");
-        let mut z = mid;
-        steps(&mut fresh, &mut z, again.as_mut());
-        assert!(
-            y == z,
-            "{name}: the restored run differs by {:e}",
-            y.iter().zip(&z).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max)
-        );
-        assert_eq!(first.stats().steps, again.stats().steps, "{name}: step counts");
-        // The counts themselves: 40 steps, each with at least one force
-        // evaluation and (measured) at most a few dozen.
-        let s = first.stats();
-        assert_eq!(s.steps, 40, "{name}: {s:?}");
-        assert!((s.steps..=1000 * s.steps).contains(&s.evaluations), "{name}: {s:?}");
-    });
+    let (mut fresh, _) = system(p, Plane::ThreeD, false, MobilityKind::Rpy, &pos, &radius);
+    let mut again = build(spec, dt, 1e-3);
+    again.restore(&snap).expect("restore");
+    let mut z = mid;
+    steps(&mut fresh, &mut z, again.as_mut());
+    assert!(
+        y == z,
+        "{name}: the restored run differs by {:e}",
+        y.iter().zip(&z).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max)
+    );
+    assert_eq!(first.stats().steps, again.stats().steps, "{name}: step counts");
+    // The counts themselves: 40 steps, each with at least one force
+    // evaluation and (measured) at most a few dozen.
+    let s = first.stats();
+    assert_eq!(s.steps, 40, "{name}: {s:?}");
+    assert!((s.steps..=1000 * s.steps).contains(&s.evaluations), "{name}: {s:?}");
 }
 
 /// mts's Runge-Kutta-Chebyshev stages (more than one per inner step, which
@@ -543,4 +516,88 @@ fn mts_chebyshev_stages_follow_the_reference() {
     assert!(stats.substeps > 0, "{stats:?}");
     // Measured 3.1e-5 radii (2.4e-5 with outer steps of one contact time).
     assert!(err < 1e-3, "mts is {err:e} radii from the reference ({stats:?})");
+}
+
+/// The explicit midpoint rule, written here as a contributor would write a
+/// new integrator: a type implementing `Integrator` and its `Spec`. It is
+/// not registered (so `run` never sees it); the suite's checks that take a
+/// spec run on it as they do on every registered one.
+mod midpoint {
+    use nadare::integrators::{Integrator, Problem, Spec, Stats, StepError, StepResult, Trial, TrialStep, Trials};
+
+    pub static SPEC: Spec = Spec {
+        name: "midpoint",
+        summary: "explicit midpoint, fixed step dt, second order (a test's throwaway)",
+        order: 2,
+        tolerance_exponent: None,
+        pressed_piles: true,
+        trials: Trials {
+            pressed_piles: Trial::fixed(TrialStep::ContactTimes(2.0)),
+            bench_circle: &[Trial::fixed(TrialStep::Seconds(2e-7))],
+            bench_side: &[Trial::fixed(TrialStep::ContactTimes(2.0))],
+        },
+        build: |s| {
+            Box::new(Midpoint {
+                dt: s.dt,
+                k: Vec::new(),
+                mid: Vec::new(),
+                stats: Stats::default(),
+            })
+        },
+    };
+
+    struct Midpoint {
+        dt: f64,
+        k: Vec<f64>,
+        mid: Vec<f64>,
+        stats: Stats,
+    }
+
+    impl Integrator for Midpoint {
+        fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> StepResult {
+            let h = self.dt.min(h_max);
+            self.k.resize(y.len(), 0.0);
+            p.velocity(y, &mut self.k);
+            self.mid = y.iter().zip(&self.k).map(|(y, k)| y + 0.5 * h * k).collect();
+            p.velocity(&self.mid, &mut self.k);
+            self.stats.evaluations += 2;
+            let next: Vec<f64> = y.iter().zip(&self.k).map(|(y, k)| y + h * k).collect();
+            let (fault, limit) = (p.fault(&next), p.fault_limit());
+            if fault > limit {
+                return Err(StepError::Unstable {
+                    h,
+                    fault,
+                    limit,
+                    safe: p.safe_step(),
+                });
+            }
+            y.copy_from_slice(&next);
+            self.stats.steps += 1;
+            Ok(h)
+        }
+        fn stats(&self) -> Stats {
+            self.stats
+        }
+        fn stats_mut(&mut self) -> &mut Stats {
+            &mut self.stats
+        }
+    }
+}
+
+/// An integrator written in a test passes the suite's checks that take a
+/// spec: order, tolerance, energy, snapshot and restore; and a broken one
+/// (the midpoint's second stage replaced by the first, a first-order
+/// method declared second order) fails the order check.
+#[test]
+fn a_throwaway_integrator_goes_through_the_suite() {
+    for check in [check_order, check_tolerance, check_energy, check_snapshot] {
+        check(&midpoint::SPEC);
+    }
+    static BROKEN: Spec = Spec {
+        name: "broken-midpoint",
+        build: nadare::integrators::euler::SPEC.build,
+        ..midpoint::SPEC
+    };
+    let failed = std::panic::catch_unwind(|| check_order(&BROKEN));
+    assert!(failed.is_err(), "a first-order method passed as second order");
 }

@@ -3,6 +3,7 @@
 
 use crate::driver::Simulation;
 use crate::error::{Error, Result};
+use crate::integrators::{Spec, Trial, TrialStep, REGISTRY};
 use crate::measures::front_mean;
 use crate::plots::{self, Axis, Series};
 use crate::scenes::Scene;
@@ -90,56 +91,41 @@ fn variant(b: &Benchmark, t_end: f64, kind: &str, dt: Option<f64>, tolerance: Op
     Scene::from_config(config, &base.source, &base.base)
 }
 
-/// The top-view sweep, in seconds.
+/// The top-view sweep, in seconds: every registered integrator's
+/// `bench_circle` trials.
 pub fn sweep_circle() -> Vec<Setting> {
-    let mut v = vec![];
-    for dt in [3e-7, 2.5e-7, 2e-7, 1e-7, 5e-8] {
-        v.push(("euler", Some(dt), None));
-    }
-    for dt in [4e-7, 2e-7, 1e-7] {
-        v.push(("heun", Some(dt), None));
-    }
-    for tol in [1e-1, 1e-2, 1e-3] {
-        v.push(("adaptive", Some(1e-8), Some(tol)));
-    }
-    for tol in [1e-1, 1e-2] {
-        v.push(("rosenbrock", Some(1e-8), Some(tol)));
-    }
-    for dt in [1e-4, 5e-5, 2e-5, 1e-5, 5e-6] {
-        v.push(("imex", Some(dt), None));
-    }
-    for (dt, tol) in [(1e-4, 3e-1), (1e-4, 1e-1), (5e-5, 1e-1), (2e-5, 3e-2), (1e-5, 1e-2)] {
-        v.push(("mts", Some(dt), Some(tol)));
-    }
-    for tol in [3e-1, 1e-1, 3e-2, 1e-2] {
-        v.push(("implicit", Some(1e-6), Some(tol)));
-    }
-    v
+    sweep(
+        |s| s.trials.bench_circle,
+        |step| match step {
+            TrialStep::Seconds(dt) => dt,
+            other => panic!("bench-circle-small trials are in seconds, not {other:?}"),
+        },
+    )
 }
 
 /// The side-view sweep, in flow times (a contact time is 7.7e-5 of one
-/// for these spheres). `imex` and `mts` are listed to show their refusal.
+/// for these spheres): every registered integrator's `bench_side` trials.
+/// `imex` and `mts` are listed to show their refusal.
 pub fn sweep_side() -> Vec<Setting> {
     let tau = 7.7e-5;
-    let mut v = vec![];
-    for k in [3.0, 2.0, 1.0] {
-        v.push(("euler", Some(k * tau), None));
-    }
-    for k in [3.0, 2.0] {
-        v.push(("heun", Some(k * tau), None));
-    }
-    for tol in [1e-1, 1e-2, 1e-3] {
-        v.push(("adaptive", Some(tau), Some(tol)));
-    }
-    for tol in [1e-1, 1e-2] {
-        v.push(("rosenbrock", Some(tau), Some(tol)));
-    }
-    v.push(("imex", Some(10.0 * tau), None));
-    v.push(("mts", Some(0.01), Some(1e-2)));
-    for tol in [3e-1, 2e-1, 1e-1, 3e-2, 1e-2] {
-        v.push(("implicit", Some(tau), Some(tol)));
-    }
-    v
+    sweep(
+        |s| s.trials.bench_side,
+        |step| match step {
+            TrialStep::ContactTimes(k) => k * tau,
+            TrialStep::FlowTimes(t) => t,
+            other => panic!("bench-side trials are in contact or flow times, not {other:?}"),
+        },
+    )
+}
+
+/// The trials `which` picks from every registered integrator, in registry
+/// order, with their steps through `dt`.
+fn sweep(which: fn(&Spec) -> &'static [Trial], dt: impl Fn(TrialStep) -> f64) -> Vec<Setting> {
+    REGISTRY
+        .iter()
+        .flat_map(|s| which(s).iter().map(move |t| (s.name, t)))
+        .map(|(name, t)| (name, Some(dt(t.step)), t.tolerance))
+        .collect()
 }
 
 const REFERENCE_TOLERANCE: f64 = 1e-5;

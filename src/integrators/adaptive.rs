@@ -5,7 +5,7 @@
 //! and its last stage is reused as the next step's first (FSAL).
 
 use super::control::{Controller, Verdict};
-use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepResult};
+use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepResult, Trial, TrialStep, Trials};
 
 pub const SPEC: Spec = Spec {
     name: "adaptive",
@@ -13,6 +13,19 @@ pub const SPEC: Spec = Spec {
     order: 3,
     tolerance_exponent: Some(1.0),
     pressed_piles: true,
+    trials: Trials {
+        pressed_piles: Trial::at(TrialStep::ContactTimes(1.0), 1e-2),
+        bench_circle: &[
+            Trial::at(TrialStep::Seconds(1e-8), 1e-1),
+            Trial::at(TrialStep::Seconds(1e-8), 1e-2),
+            Trial::at(TrialStep::Seconds(1e-8), 1e-3),
+        ],
+        bench_side: &[
+            Trial::at(TrialStep::ContactTimes(1.0), 1e-1),
+            Trial::at(TrialStep::ContactTimes(1.0), 1e-2),
+            Trial::at(TrialStep::ContactTimes(1.0), 1e-3),
+        ],
+    },
     build: |s: &Settings| Box::new(Adaptive::new(s)),
 };
 

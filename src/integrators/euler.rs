@@ -1,6 +1,6 @@
 //! Forward Euler: y += h f(y). First order, one evaluation per step.
 
-use super::{check_fixed_step, Integrator, Problem, Spec, Stats, StepResult};
+use super::{check_fixed_step, Integrator, Problem, Spec, Stats, StepResult, Trial, TrialStep, Trials};
 
 pub const SPEC: Spec = Spec {
     name: "euler",
@@ -8,6 +8,21 @@ pub const SPEC: Spec = Spec {
     order: 1,
     tolerance_exponent: None,
     pressed_piles: true,
+    trials: Trials {
+        pressed_piles: Trial::fixed(TrialStep::ContactTimes(2.0)),
+        bench_circle: &[
+            Trial::fixed(TrialStep::Seconds(3e-7)),
+            Trial::fixed(TrialStep::Seconds(2.5e-7)),
+            Trial::fixed(TrialStep::Seconds(2e-7)),
+            Trial::fixed(TrialStep::Seconds(1e-7)),
+            Trial::fixed(TrialStep::Seconds(5e-8)),
+        ],
+        bench_side: &[
+            Trial::fixed(TrialStep::ContactTimes(3.0)),
+            Trial::fixed(TrialStep::ContactTimes(2.0)),
+            Trial::fixed(TrialStep::ContactTimes(1.0)),
+        ],
+    },
     build: |s| {
         Box::new(Euler {
             dt: s.dt,

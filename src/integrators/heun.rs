@@ -1,6 +1,8 @@
 //! Heun's method (explicit trapezoid): second order, two evaluations per step.
 
-use super::{check_fixed_step, combine, Integrator, Problem, Settings, Spec, Stats, StepResult};
+use super::{
+    check_fixed_step, combine, Integrator, Problem, Settings, Spec, Stats, StepResult, Trial, TrialStep, Trials,
+};
 
 pub const SPEC: Spec = Spec {
     name: "heun",
@@ -8,6 +10,18 @@ pub const SPEC: Spec = Spec {
     order: 2,
     tolerance_exponent: None,
     pressed_piles: true,
+    trials: Trials {
+        pressed_piles: Trial::fixed(TrialStep::ContactTimes(2.0)),
+        bench_circle: &[
+            Trial::fixed(TrialStep::Seconds(4e-7)),
+            Trial::fixed(TrialStep::Seconds(2e-7)),
+            Trial::fixed(TrialStep::Seconds(1e-7)),
+        ],
+        bench_side: &[
+            Trial::fixed(TrialStep::ContactTimes(3.0)),
+            Trial::fixed(TrialStep::ContactTimes(2.0)),
+        ],
+    },
     build: |s: &Settings| {
         Box::new(Heun {
             dt: s.dt,

@@ -21,7 +21,9 @@
 //! (tau_c = 6 pi mu a / k). Use `imex` with a wall only at steps of about a
 //! contact time, or another integrator.
 
-use super::{check_fixed_step, Integrator, Problem, Settings, Spec, Stats, StepError, StepResult};
+use super::{
+    check_fixed_step, Integrator, Problem, Settings, Spec, Stats, StepError, StepResult, Trial, TrialStep, Trials,
+};
 
 pub const SPEC: Spec = Spec {
     name: "imex",
@@ -29,6 +31,17 @@ pub const SPEC: Spec = Spec {
     order: 1,
     tolerance_exponent: None,
     pressed_piles: false,
+    trials: Trials {
+        pressed_piles: Trial::fixed(TrialStep::ContactTimes(10.0)),
+        bench_circle: &[
+            Trial::fixed(TrialStep::Seconds(1e-4)),
+            Trial::fixed(TrialStep::Seconds(5e-5)),
+            Trial::fixed(TrialStep::Seconds(2e-5)),
+            Trial::fixed(TrialStep::Seconds(1e-5)),
+            Trial::fixed(TrialStep::Seconds(5e-6)),
+        ],
+        bench_side: &[Trial::fixed(TrialStep::ContactTimes(10.0))],
+    },
     build: |s: &Settings| Box::new(Imex::new(s)),
 };
 

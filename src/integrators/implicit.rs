@@ -27,7 +27,10 @@
 
 use super::control::{Controller, Verdict};
 use super::qp;
-use super::{Contact, Contacts, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult};
+use super::{
+    Contact, Contacts, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult, Trial, TrialStep,
+    Trials,
+};
 
 pub const SPEC: Spec = Spec {
     name: "implicit",
@@ -35,6 +38,22 @@ pub const SPEC: Spec = Spec {
     order: 1,
     tolerance_exponent: Some(0.5),
     pressed_piles: true,
+    trials: Trials {
+        pressed_piles: Trial::at(TrialStep::ContactTimes(1.0), 1e-1),
+        bench_circle: &[
+            Trial::at(TrialStep::Seconds(1e-6), 3e-1),
+            Trial::at(TrialStep::Seconds(1e-6), 1e-1),
+            Trial::at(TrialStep::Seconds(1e-6), 3e-2),
+            Trial::at(TrialStep::Seconds(1e-6), 1e-2),
+        ],
+        bench_side: &[
+            Trial::at(TrialStep::ContactTimes(1.0), 3e-1),
+            Trial::at(TrialStep::ContactTimes(1.0), 2e-1),
+            Trial::at(TrialStep::ContactTimes(1.0), 1e-1),
+            Trial::at(TrialStep::ContactTimes(1.0), 3e-2),
+            Trial::at(TrialStep::ContactTimes(1.0), 1e-2),
+        ],
+    },
     build: |s: &Settings| Box::new(Implicit::new(s)),
 };
 

@@ -259,7 +259,52 @@ pub struct Spec {
     /// to a reference there). Scenes with the slope and pair hydrodynamics
     /// refuse an integrator that does not, naming one that does.
     pub pressed_piles: bool,
+    /// Where the conformance suite and the benchmarks try it.
+    pub trials: Trials,
     pub build: fn(&Settings) -> Box<dyn Integrator>,
+}
+
+/// A step in a scene's own scales.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TrialStep {
+    Seconds(f64),
+    /// Contact times 6 pi mu a / k.
+    ContactTimes(f64),
+    /// Flow times a / U0.
+    FlowTimes(f64),
+}
+
+/// A setting an integrator is tried at: its step (an adaptive one's first
+/// trial step) and its tolerance in radii (`None` for a fixed step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trial {
+    pub step: TrialStep,
+    pub tolerance: Option<f64>,
+}
+
+impl Trial {
+    pub const fn fixed(step: TrialStep) -> Trial {
+        Trial { step, tolerance: None }
+    }
+    pub const fn at(step: TrialStep, tolerance: f64) -> Trial {
+        Trial {
+            step,
+            tolerance: Some(tolerance),
+        }
+    }
+}
+
+/// The settings an integrator declares for the shared checks, so that a
+/// registry line is all they need.
+#[derive(Debug, Clone, Copy)]
+pub struct Trials {
+    /// The pressed piles of the conformance suite (tests/conformance.rs):
+    /// the setting it is used at there.
+    pub pressed_piles: Trial,
+    /// The work-precision sweeps, coarse to fine: `bench-circle-small`
+    /// (seconds) and `bench-side` (contact or flow times).
+    pub bench_circle: &'static [Trial],
+    pub bench_side: &'static [Trial],
 }
 
 impl Spec {

@@ -16,7 +16,7 @@
 
 use super::chebyshev::Table;
 use super::control::{Controller, Verdict};
-use super::{Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult};
+use super::{Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult, Trial, TrialStep, Trials};
 
 pub const SPEC: Spec = Spec {
     name: "mts",
@@ -24,6 +24,17 @@ pub const SPEC: Spec = Spec {
     order: 1,
     tolerance_exponent: Some(0.5),
     pressed_piles: false,
+    trials: Trials {
+        pressed_piles: Trial::at(TrialStep::FlowTimes(0.01), 1e-2),
+        bench_circle: &[
+            Trial::at(TrialStep::Seconds(1e-4), 3e-1),
+            Trial::at(TrialStep::Seconds(1e-4), 1e-1),
+            Trial::at(TrialStep::Seconds(5e-5), 1e-1),
+            Trial::at(TrialStep::Seconds(2e-5), 3e-2),
+            Trial::at(TrialStep::Seconds(1e-5), 1e-2),
+        ],
+        bench_side: &[Trial::at(TrialStep::FlowTimes(0.01), 1e-2)],
+    },
     build: |s: &Settings| Box::new(Mts::new(s)),
 };
 

@@ -21,7 +21,7 @@
 //! suite's 200-sphere pile: 0.14).
 
 use super::control::{Controller, Verdict};
-use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepResult};
+use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepResult, Trial, TrialStep, Trials};
 
 pub const SPEC: Spec = Spec {
     name: "rosenbrock",
@@ -29,6 +29,17 @@ pub const SPEC: Spec = Spec {
     order: 2,
     tolerance_exponent: Some(1.0),
     pressed_piles: false,
+    trials: Trials {
+        pressed_piles: Trial::at(TrialStep::ContactTimes(1.0), 1e-2),
+        bench_circle: &[
+            Trial::at(TrialStep::Seconds(1e-8), 1e-1),
+            Trial::at(TrialStep::Seconds(1e-8), 1e-2),
+        ],
+        bench_side: &[
+            Trial::at(TrialStep::ContactTimes(1.0), 1e-1),
+            Trial::at(TrialStep::ContactTimes(1.0), 1e-2),
+        ],
+    },
     build: |s: &Settings| Box::new(Rosenbrock::new(s)),
 };
 

@@ -1,7 +1,7 @@
 //! Helpers shared by the acceptance tests.
 #![allow(dead_code)]
 
-use nadare::integrators::{self, Integrator, Settings};
+use nadare::integrators::{self, Integrator, Settings, Spec};
 use nadare::mobility::MobilityKind;
 use nadare::physics::Physics;
 use nadare::state::Plane;
@@ -80,4 +80,9 @@ pub fn energy(sys: &mut System, y: &[f64]) -> f64 {
 
 pub fn rel_err(got: f64, want: f64) -> f64 {
     ((got - want) / want).abs()
+}
+
+/// An integrator from its spec (registered or not).
+pub fn build(spec: &Spec, dt: f64, tolerance: f64) -> Box<dyn Integrator> {
+    (spec.build)(&Settings { dt, tolerance })
 }
