@@ -198,6 +198,18 @@ fn outputs(
 /// sees each summary row (for a progress display). Input errors are found
 /// before anything is written.
 pub fn run(scene: &Scene, out_dir: &Path, opts: RunOptions, on_frame: impl FnMut(&Summary)) -> Result<RunReport> {
+    run_with(scene, out_dir, opts, vec![], on_frame)
+}
+
+/// [`run`], with `extra` outputs written after the standard ones (each
+/// sees every frame and the end; see [`Output`]).
+pub fn run_with(
+    scene: &Scene,
+    out_dir: &Path,
+    opts: RunOptions,
+    extra: Vec<Box<dyn Output>>,
+    on_frame: impl FnMut(&Summary),
+) -> Result<RunReport> {
     let overlap = scene.initial_overlap();
     if overlap > INITIAL_OVERLAP_LIMIT && !opts.allow_overlap {
         return Err(Error::Invalid {
@@ -215,6 +227,7 @@ pub fn run(scene: &Scene, out_dir: &Path, opts: RunOptions, on_frame: impl FnMut
         Box::new(SummaryTable::create(out_dir)?),
     ];
     let mut outs = outputs(scene, out_dir, growing, opts.checkpoint_every, true);
+    outs.extend(extra);
     let start: Vec<[f64; 3]> = (0..scene.initial.len()).map(|i| scene.initial.position(i)).collect();
     outputs::write_initial_data(
         out_dir,
