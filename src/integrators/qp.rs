@@ -45,6 +45,11 @@ pub type Preconditioner<'a> = &'a mut dyn FnMut(&[bool], &[f64], &mut [f64]);
 /// Solves from the warm start `l` (made feasible), stopping when the
 /// residual is at most `tol` or after `max_iter` products. `apply(x, out)`
 /// writes A x.
+///
+/// One function, over 100 lines, on purpose: it is Dostal's Algorithm
+/// (MPRGP) in the order the paper gives it, its three branches (conjugate
+/// step, expansion, proportioning) updating one iterate, gradient and step
+/// length; split up, each part would take most of that state as arguments.
 pub fn solve(
     apply: &mut dyn FnMut(&[f64], &mut [f64]),
     mut precondition: Option<Preconditioner>,

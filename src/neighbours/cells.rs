@@ -36,6 +36,11 @@ impl CellList {
     /// Writes into `out` every pair closer than `a_i + a_j + margin` (with
     /// `margin = 0`: every overlapping pair), for `dims` packed coordinates
     /// per sphere.
+    ///
+    /// Over 100 lines on purpose: the key, sort and cell-pair sweep share
+    /// their buffers and run once per neighbour-list rebuild in every
+    /// step; kept whole so the order of the pairs (which the forces' sums
+    /// follow, bit for bit) is visible in one place.
     pub fn contacts(&mut self, dims: usize, coords: &[f64], radius: &[f64], margin: f64, out: &mut Vec<Pair>) {
         out.clear();
         let n = radius.len();

@@ -1,0 +1,99 @@
+//! The contact-implicit step's preconditioner.
+
+use crate::integrators::{Contact, Contacts};
+
+/// The programme's matrix without the hydrodynamic interaction, P = h J D
+/// J^T + I/k with D the spheres' own mobility: sparse (contacts couple
+/// only through a shared sphere), it holds the stiffness of the contact
+/// network; the interaction adds a few collective modes that conjugate
+/// gradients resolve in a few more iterations. Applied as a symmetric
+/// Gauss-Seidel sweep, the programme's preconditioner.
+pub(super) struct Near {
+    /// Off-diagonal entries of each row, by column.
+    rows: Vec<Vec<(u32, f64)>>,
+    diag: Vec<f64>,
+}
+
+impl Near {
+    pub(super) fn new(c: &dyn Contacts, contacts: &[Contact], dims: usize, h: f64, compliance: f64) -> Near {
+        let (n, _) = c.shape();
+        let mut own = vec![];
+        c.self_mobility(&mut own);
+        // Each sphere's contacts, with the sign of their normal on it.
+        let mut touching: Vec<Vec<(u32, f64)>> = vec![vec![]; n];
+        for (k, ct) in contacts.iter().enumerate() {
+            touching[ct.i as usize].push((k as u32, 1.0));
+            if let Some(j) = ct.j {
+                touching[j as usize].push((k as u32, -1.0));
+            }
+        }
+        let m = contacts.len();
+        let mut rows: Vec<Vec<(u32, f64)>> = vec![vec![]; m];
+        let mut diag = vec![compliance; m];
+        for (s, list) in touching.iter().enumerate() {
+            for &(a, sa) in list {
+                for &(b, sb) in list {
+                    let (na, nb) = (&contacts[a as usize].normal, &contacts[b as usize].normal);
+                    let dot: f64 = (0..dims).map(|d| na[d] * nb[d]).sum();
+                    let v = h * sa * sb * dot * own[s];
+                    if a == b {
+                        diag[a as usize] += v;
+                    } else {
+                        rows[a as usize].push((b, v));
+                    }
+                }
+            }
+        }
+        for r in &mut rows {
+            r.sort_unstable_by_key(|e| e.0);
+            r.dedup_by(|later, first| {
+                if later.0 == first.0 {
+                    first.1 += later.1;
+                    true
+                } else {
+                    false
+                }
+            });
+        }
+        Near { rows, diag }
+    }
+
+    /// z = (D + L)^-1 ... the symmetric Gauss-Seidel sweep on the free rows:
+    /// forward (D + L) y = r, backward (D + U) z = D y.
+    pub(super) fn sweep(&self, free: &[bool], r: &[f64], z: &mut [f64]) {
+        let m = self.diag.len();
+        for a in 0..m {
+            if !free[a] {
+                z[a] = 0.0;
+                continue;
+            }
+            let mut s = r[a];
+            for &(b, v) in &self.rows[a] {
+                let b = b as usize;
+                if b >= a {
+                    break;
+                }
+                if free[b] {
+                    s -= v * z[b];
+                }
+            }
+            z[a] = s / self.diag[a];
+        }
+        for a in (0..m).rev() {
+            if !free[a] {
+                continue;
+            }
+            let mut s = 0.0;
+            for &(b, v) in self.rows[a].iter().rev() {
+                let b = b as usize;
+                if b <= a {
+                    break;
+                }
+                if free[b] {
+                    s += v * z[b];
+                }
+            }
+            z[a] -= s / self.diag[a];
+        }
+    }
+}

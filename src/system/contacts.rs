@@ -1,0 +1,177 @@
+//! The system as contact-implicit integrators see it: spheres with linear
+//! springs under a mobility (see [`Contacts`]).
+
+use super::System;
+use crate::integrators::{Contact, Contacts};
+use crate::mobility::MobilityKind;
+use crate::state::separation;
+
+impl Contacts for System {
+    fn shape(&self) -> (usize, usize) {
+        (self.radius.len(), self.plane.dims())
+    }
+
+    fn compliance(&self) -> f64 {
+        if self.rigid {
+            0.0
+        } else {
+            1.0 / self.physics.stiffness
+        }
+    }
+
+    fn record(&mut self, contact_force: &[f64]) {
+        if self.rigid {
+            self.contact_force.clear();
+            self.contact_force.extend_from_slice(contact_force);
+        }
+    }
+
+    fn prepare(&mut self, y: &[f64]) {
+        self.step_y.clear();
+        self.step_y.extend_from_slice(y);
+        // The touching pairs of y, for the mobility's near field.
+        let pairs = self.neighbours.touching(&self.radius, y);
+        self.step_pairs.clear();
+        self.step_pairs.extend_from_slice(pairs);
+    }
+
+    fn external_force(&self, f: &mut [f64]) {
+        f.copy_from_slice(self.forces.gravity());
+    }
+
+    fn mobility(&mut self, f: &[f64], v: &mut [f64]) {
+        self.mobility
+            .apply_with_pairs(self.plane.dims(), &self.radius, &self.step_y, f, &self.step_pairs, v);
+    }
+
+    fn candidates(&mut self, u: &[f64], h: f64, skin: f64, out: &mut Vec<Contact>) {
+        out.clear();
+        let (n, dims) = (self.radius.len(), self.plane.dims());
+        let y = &self.step_y;
+        let speed = |i: usize, j: usize| -> f64 {
+            (0..dims)
+                .map(|d| (u[d * n + i] - u[d * n + j]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        // Any pair's relative speed is at most twice the largest departure
+        // from the mean velocity.
+        let mean: Vec<f64> = (0..dims)
+            .map(|d| u[d * n..(d + 1) * n].iter().sum::<f64>() / n as f64)
+            .collect();
+        let spread = (0..n)
+            .map(|i| (0..dims).map(|d| (u[d * n + i] - mean[d]).powi(2)).sum::<f64>())
+            .fold(0.0, f64::max)
+            .sqrt();
+        let margin = skin + 2.0 * h * spread;
+        self.step_cells
+            .contacts(dims, y, &self.radius, margin, &mut self.step_found);
+        self.step_found.sort_unstable_by_key(|p| (p.i, p.j));
+        for p in &self.step_found {
+            let (i, j) = (p.i as usize, p.j as usize);
+            let (dx, r2) = separation(dims, y, n, i, j);
+            let r = r2.sqrt();
+            let gap = r - self.radius[i] - self.radius[j];
+            if r > 0.0 && gap < skin + h * speed(i, j) {
+                out.push(Contact {
+                    i: p.i,
+                    j: Some(p.j),
+                    normal: [dx[0] / r, dx[1] / r, dx[2] / r],
+                    gap,
+                });
+            }
+        }
+        if let Some(zs) = self.forces.wall_slot() {
+            for i in 0..n {
+                let gap = y[zs * n + i] - self.radius[i];
+                if gap < skin + h * u[zs * n + i].abs() {
+                    let mut normal = [0.0; 3];
+                    normal[zs] = 1.0;
+                    out.push(Contact {
+                        i: i as u32,
+                        j: None,
+                        normal,
+                        gap,
+                    });
+                }
+            }
+        }
+        out.sort_by_key(Contact::key);
+    }
+
+    fn diagonal(&mut self, contacts: &[Contact], out: &mut Vec<f64>) {
+        out.clear();
+        let (n, dims) = (self.radius.len(), self.plane.dims());
+        let mu = self.physics.viscosity;
+        let own = |a: f64| 1.0 / (6.0 * std::f64::consts::PI * mu * a);
+        let kind = match self.mobility.kind {
+            MobilityKind::RpyWall => MobilityKind::Rpy,
+            k => k,
+        };
+        for c in contacts {
+            let i = c.i as usize;
+            out.push(match c.j {
+                None => own(self.radius[i]),
+                Some(j) => {
+                    let j = j as usize;
+                    let (ai, aj) = (self.radius[i], self.radius[j]);
+                    let (_, r2) = separation(dims, &self.step_y, n, i, j);
+                    let pair = kind.pair(ai, aj, r2).map_or(0.0, |(a, b)| (a + b * r2) / mu);
+                    own(ai) + own(aj) - 2.0 * pair
+                }
+            });
+        }
+    }
+
+    fn self_mobility(&self, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(self.drag.iter().map(|d| 1.0 / d));
+    }
+
+    fn gaps(&self, y: &[f64], contacts: &[Contact], out: &mut Vec<f64>) {
+        out.clear();
+        let (n, dims) = (self.radius.len(), self.plane.dims());
+        for c in contacts {
+            let i = c.i as usize;
+            out.push(match c.j {
+                None => y[self.forces.wall_slot().expect("a slope contact needs the slope") * n + i] - self.radius[i],
+                Some(j) => {
+                    let j = j as usize;
+                    separation(dims, y, n, i, j).1.sqrt() - self.radius[i] - self.radius[j]
+                }
+            });
+        }
+    }
+
+    fn missed(&mut self, y: &[f64], contacts: &[Contact]) -> f64 {
+        let (n, dims) = (self.radius.len(), self.plane.dims());
+        let mut worst: f64 = 0.0;
+        self.step_cells
+            .contacts(dims, y, &self.radius, 0.0, &mut self.step_found);
+        for p in &self.step_found {
+            let key = (p.i.min(p.j), p.i.max(p.j));
+            if contacts.binary_search_by_key(&key, Contact::key).is_err() {
+                let (i, j) = (p.i as usize, p.j as usize);
+                let r = separation(dims, y, n, i, j).1.sqrt();
+                worst = worst.max((self.radius[i] + self.radius[j] - r) / self.radius[i].min(self.radius[j]));
+            }
+        }
+        if let Some(zs) = self.forces.wall_slot() {
+            for i in 0..n {
+                let overlap = self.radius[i] - y[zs * n + i];
+                if overlap > 0.0
+                    && contacts
+                        .binary_search_by_key(&(i as u32, u32::MAX), Contact::key)
+                        .is_err()
+                {
+                    worst = worst.max(overlap / self.radius[i]);
+                }
+            }
+        }
+        worst
+    }
+
+    fn length_scale(&self) -> f64 {
+        self.radius.iter().cloned().fold(f64::INFINITY, f64::min)
+    }
+}
