@@ -178,40 +178,7 @@ pub struct Settings {
     pub tolerance: f64,
 }
 
-/// Why a step could not be taken (the driver adds when: [`Error::Stopped`]).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum StepError {
-    /// A fixed step gave an unphysical state (`fault`: the overlap in
-    /// radii, infinite for a non-finite state); `safe` is a step expected
-    /// to be stable.
-    #[error("a step of dt = {h:e} s gave {}: dt is above the stability limit; a safe dt is {safe:.3e} s, or use the adaptive integrator", fault_text(*.fault, *.limit))]
-    Unstable { h: f64, fault: f64, limit: f64, safe: f64 },
-    /// An adaptive integrator rejected step after step.
-    #[error("step rejected {rejections} times in a row, down to dt = {h:e} s: the state is not recoverable")]
-    Unrecoverable { rejections: u32, h: f64 },
-    /// An iterative solve inside a step did not converge.
-    #[error("{what} did not converge in {iterations} iterations{hint}")]
-    NotConverged {
-        what: &'static str,
-        iterations: usize,
-        /// What to try (may be empty).
-        hint: &'static str,
-    },
-    /// Multiple time stepping: the inner steps shrank to nothing.
-    #[error("inner steps stalled at dt = {h:e} s (an outer step of {span:e} s); use a smaller dt or tolerance")]
-    Stalled { h: f64, span: f64 },
-    /// The problem lacks what the integrator needs.
-    #[error("{0}")]
-    Unsupported(&'static str),
-}
-
-fn fault_text(fault: f64, limit: f64) -> String {
-    if fault.is_finite() {
-        format!("an overlap of {fault:.3} radii (limit {limit})")
-    } else {
-        "a non-finite state".to_string()
-    }
-}
+pub use crate::error::StepError;
 
 /// What a step returns: its length, or why it could not be taken.
 pub type StepResult = std::result::Result<f64, StepError>;

@@ -23,7 +23,7 @@ pub const FINAL_DATA: &str = "final.data";
 #[serde(deny_unknown_fields)]
 pub struct RunOptions {
     /// Run even if the initial spheres overlap by more than
-    /// [`crate::driver::INITIAL_OVERLAP_LIMIT`].
+    /// the driver's `INITIAL_OVERLAP_LIMIT`.
     pub allow_overlap: bool,
     /// Write a checkpoint every this many frames (0: never).
     pub checkpoint_every: u64,
