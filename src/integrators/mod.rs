@@ -1,11 +1,10 @@
 //! Time integrators for the overdamped equations dy/dt = f(y).
 //!
 //! Adding one: write a file beside this one with a type implementing
-//! [`Integrator`] and a `pub const SPEC: Spec`, then add the spec to
-//! [`REGISTRY`] and one line to `SUITE` in `tests/conformance.rs`. The
-//! command line only offers what is in the registry, and the conformance
-//! suite iterates the registry and fails for any integrator without its
-//! line, so nothing reaches `run` without passing the suite.
+//! [`Integrator`] and a `pub const SPEC: Spec` (its `trials` say where the
+//! shared checks try it), then add the spec to [`REGISTRY`]. The command
+//! line, the conformance suite and the benchmarks read only the registry,
+//! so nothing reaches `run` without passing the suite.
 
 pub mod adaptive;
 pub mod chebyshev;

@@ -10,8 +10,8 @@ pub fn intro(plan: &Plan) -> String {
     let mut md = String::from(
         "# The paper's avalanches, reproduced\n\n\
          Made by `nadare reproduce`: the paper's runs as presets (`nadare presets`), sample k with seed k, \
-         each run analysed as `nadare analyze` does (heads of the top view: `src/analysis/heads.rs`; the side \
-         view's pile, head, tail and frontal angle: `src/analysis/side.rs`). Paper: Niiya, Awazu & Nishimori \
+         each run analysed as `nadare analyze` does (heads of the top view: `src/measures/heads.rs`; the side \
+         view's pile, head, tail and frontal angle: `src/measures/side.rs`). Paper: Niiya, Awazu & Nishimori \
          (`../shared/seed/`). Every compared number is also in `results.csv` \
          (`figure,quantity,size,reading,paper,ours,spread,samples`; spread: the standard deviation over samples, \
          or the standard error of a fitted number), from the same rows as the tables below.\n\n",

@@ -43,7 +43,7 @@ struct View {
 pub fn side_view(ctx: &mut Context) -> Result<String> {
     let mut md = String::from(
         "## Side view (Fig. 7)\n\n\
-         The pile is measured from its smoothed area fraction (`src/analysis/side.rs`): its outline, the head as the \
+         The pile is measured from its smoothed area fraction (`src/measures/side.rs`): its outline, the head as the \
          most downslope prominent maximum of the outline, the tail behind it to the pile's rear end, spheres outside \
          the pile counted as stragglers apart. A head-tail structure is counted as present when, in the last frame, \
          the head's top lies in the front half of the pile and behind it a tail at least as long as the head and at \
