@@ -2,7 +2,7 @@
 //! time the frame is measured and written.
 
 use crate::error::{Error, Result};
-use crate::integrators::{Integrator, Stats};
+use crate::integrators::{Integrator, Problem, Stats};
 use crate::io::checkpoint::Checkpoint;
 use crate::measures::{Observation, Summary};
 use crate::rundir::outputs::{self, Checkpoints, FinalState, Frame, Lengths, Output, SummaryTable, Trajectory};
@@ -42,8 +42,12 @@ impl Simulation {
         }
     }
 
+    /// The integrator's counts, with the problem's evaluations.
     pub fn stats(&self) -> Stats {
-        self.integrator.stats()
+        Stats {
+            evaluations: self.system.evaluations(),
+            ..self.integrator.stats()
+        }
     }
 
     /// Continues from a checkpoint of the same scene (read from `path`,
@@ -63,6 +67,7 @@ impl Simulation {
         self.coords.clone_from(&c.coords);
         self.time = c.time;
         self.last_dt = c.last_dt;
+        self.system.set_evaluations(c.integrator.stats.evaluations);
         self.integrator.restore(&c.integrator).map_err(misfit)
     }
 

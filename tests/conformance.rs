@@ -484,7 +484,11 @@ fn check_snapshot(spec: &'static Spec) {
     // evaluation and (measured) at most a few dozen.
     let s = first.stats();
     assert_eq!(s.steps, 40, "{name}: {s:?}");
-    assert!((s.steps..=1000 * s.steps).contains(&s.evaluations), "{name}: {s:?}");
+    let evaluations = nadare::integrators::Problem::evaluations(&sys);
+    assert!(
+        (s.steps..=1000 * s.steps).contains(&evaluations),
+        "{name}: {evaluations} evaluations"
+    );
 }
 
 /// mts's Runge-Kutta-Chebyshev stages (more than one per inner step, which

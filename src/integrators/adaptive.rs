@@ -70,7 +70,6 @@ impl Integrator for Adaptive {
         }
         if self.fsal_state.as_deref() != Some(&*y) {
             p.velocity(y, &mut self.k[0]);
-            self.stats.evaluations += 1;
         }
         loop {
             let (h, truncated) = self.control.trial(h_max);
@@ -86,7 +85,6 @@ impl Integrator for Adaptive {
                 &[(2.0 / 9.0, k1), (1.0 / 3.0, k2), (4.0 / 9.0, k3)],
             );
             let fault = p.velocity(&self.stage, k4);
-            self.stats.evaluations += 3;
             // Difference of the 3rd- and 2nd-order solutions.
             combine(
                 &mut self.err,

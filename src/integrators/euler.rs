@@ -46,7 +46,6 @@ impl Integrator for Euler {
         self.v.resize(y.len(), 0.0);
         self.next.resize(y.len(), 0.0);
         p.velocity(y, &mut self.v);
-        self.stats.evaluations += 1;
         for ((n, yi), vi) in self.next.iter_mut().zip(y.iter()).zip(&self.v) {
             *n = yi + h * vi;
         }

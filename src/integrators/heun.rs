@@ -51,7 +51,6 @@ impl Integrator for Heun {
         p.velocity(y, &mut self.k1);
         combine(&mut self.stage, Some(y), h, &[(1.0, &self.k1)]);
         p.velocity(&self.stage, &mut self.k2);
-        self.stats.evaluations += 2;
         combine(&mut self.stage, Some(y), h, &[(0.5, &self.k1), (0.5, &self.k2)]);
         check_fixed_step(p, &self.stage, h)?;
         y.copy_from_slice(&self.stage);

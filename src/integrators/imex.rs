@@ -112,7 +112,6 @@ impl Integrator for Imex {
             b.resize(n, 0.0);
         }
         p.velocity(y, &mut self.explicit);
-        self.stats.evaluations += 1;
         p.stiff_velocity(y, &mut self.s);
         for (e, s) in self.explicit.iter_mut().zip(&self.s) {
             *e -= s;

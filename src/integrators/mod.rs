@@ -19,8 +19,12 @@ pub mod rosenbrock;
 
 use crate::error::{Error, Result};
 
-/// An autonomous ODE system, as integrators see it.
+/// An autonomous ODE system, as integrators see it. It counts its own
+/// evaluations (see [`Problem::evaluations`]).
 pub trait Problem {
+    /// Evaluations of the right-hand side so far: calls of `velocity`
+    /// (and `freeze`) and contact-mobility products.
+    fn evaluations(&self) -> u64;
     /// v = f(y). Returns the fault measure of `y` (see [`Problem::fault`]),
     /// found on the way at no extra cost.
     fn velocity(&mut self, y: &[f64], v: &mut [f64]) -> f64;
@@ -157,7 +161,9 @@ impl Snapshot {
     }
 }
 
-/// Counts an integrator keeps; pinned by the golden tests.
+/// A run's counts; pinned by the golden tests. An integrator keeps its
+/// steps, rejections and substeps; `evaluations` is the problem's count
+/// ([`Problem::evaluations`]), which `driver::Simulation::stats` fills in.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Stats {
     pub steps: u64,

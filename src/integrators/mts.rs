@@ -160,7 +160,6 @@ impl Integrator for Mts {
         }
         if self.fsal_state.as_deref() != Some(&*y) {
             p.freeze(y, &mut self.v_full);
-            self.stats.evaluations += 1;
         }
         let h = self.dt.min(h_max);
         self.z.copy_from_slice(y);
@@ -169,7 +168,6 @@ impl Integrator for Mts {
         // The next outer step's start: the full velocity here, and a new
         // split.
         p.freeze(&self.z, &mut self.v_full);
-        self.stats.evaluations += 1;
         y.copy_from_slice(&self.z);
         match &mut self.fsal_state {
             Some(s) => s.copy_from_slice(y),

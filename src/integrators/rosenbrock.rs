@@ -81,14 +81,12 @@ impl Integrator for Rosenbrock {
         }
         // f(y_n) and J(y_n) do not depend on the step: once per step.
         p.velocity(y, &mut self.f);
-        self.stats.evaluations += 1;
         p.prepare_stiff(y);
         loop {
             let (h, truncated) = self.control.trial(h_max);
             p.solve_stiff(GAMMA * h, &self.f, &mut self.k1, SOLVE_RTOL)?;
             combine(&mut self.stage, Some(y), h, &[(1.0, &self.k1)]);
             p.velocity(&self.stage, &mut self.k2);
-            self.stats.evaluations += 1;
             for (r, (k2, k1)) in self.stage.iter_mut().zip(self.k2.iter().zip(&self.k1)) {
                 *r = k2 - 2.0 * k1;
             }

@@ -198,7 +198,11 @@ impl Output for Checkpoints {
             time: f.time,
             last_dt: f.last_dt,
             coords: f.coords.to_vec(),
-            integrator: f.integrator.snapshot(),
+            integrator: {
+                let mut s = f.integrator.snapshot();
+                s.stats.evaluations = f.summary.evaluations;
+                s
+            },
             trajectory_len: len(TRAJECTORY),
             summary_len: len(SUMMARY),
         }

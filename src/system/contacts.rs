@@ -40,6 +40,7 @@ impl Contacts for System {
     }
 
     fn mobility(&mut self, f: &[f64], v: &mut [f64]) {
+        self.evaluations += 1;
         self.mobility
             .apply_with_pairs(self.plane.dims(), &self.radius, &self.step_y, f, &self.step_pairs, v);
     }

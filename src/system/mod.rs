@@ -20,6 +20,8 @@ pub struct System {
     pub radius: Vec<f64>,
     neighbours: Neighbours,
     forces: ForceField,
+    /// Right-hand side evaluations so far ([`Problem::evaluations`]).
+    evaluations: u64,
     mobility: Mobility,
     force_buf: Vec<f64>,
     overlap_limit: f64,
@@ -52,6 +54,7 @@ impl System {
         let drag = radius.iter().map(|&a| physics.drag(a)).collect();
         System {
             neighbours: Neighbours::new(plane.dims(), &radius),
+            evaluations: 0,
             forces: ForceField::new(&physics, plane, wall, &radius),
             mobility: Mobility::new(mobility, physics.viscosity),
             force_buf: vec![0.0; plane.dims() * radius.len()],
@@ -107,6 +110,11 @@ impl System {
         self.radius.len()
     }
 
+    /// Continues the count of evaluations from a checkpoint's.
+    pub fn set_evaluations(&mut self, evaluations: u64) {
+        self.evaluations = evaluations;
+    }
+
     pub fn is_empty(&self) -> bool {
         self.radius.is_empty()
     }
@@ -136,7 +144,12 @@ impl System {
 }
 
 impl Problem for System {
+    fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+
     fn velocity(&mut self, coords: &[f64], v: &mut [f64]) -> f64 {
+        self.evaluations += 1;
         let pairs = self.neighbours.touching(&self.radius, coords);
         let stats = self.forces.evaluate(&self.radius, coords, pairs, &mut self.force_buf);
         self.mobility

@@ -161,7 +161,6 @@ impl Implicit {
         f.iter_mut().zip(&ext).for_each(|(a, b)| *a += b);
         let mut v = vec![0.0; n * dims];
         c.mobility(&f, &mut v);
-        self.stats.evaluations += 1;
         v
     }
 
@@ -181,7 +180,6 @@ impl Implicit {
         c.external_force(&mut ext);
         let mut v_ext = vec![0.0; n * dims];
         c.mobility(&ext, &mut v_ext);
-        self.stats.evaluations += 1;
         let mut q = vec![0.0; m];
         Self::gather(&self.contacts, &v_ext, n, dims, &mut q);
         for (q, ct) in q.iter_mut().zip(&self.contacts) {
@@ -202,11 +200,9 @@ impl Implicit {
         let contacts = &self.contacts;
         let mut f = vec![0.0; n * dims];
         let mut v = vec![0.0; n * dims];
-        let mut products = 0u64;
         let mut apply = |x: &[f64], out: &mut [f64]| {
             Self::spread(contacts, x, n, dims, &mut f);
             c.mobility(&f, &mut v);
-            products += 1;
             Self::gather(contacts, &v, n, dims, out);
             for (o, x) in out.iter_mut().zip(x) {
                 *o = h * *o + compliance * x;
@@ -231,12 +227,10 @@ impl Implicit {
                 QP_MAX_ITER,
             )
         };
-        self.stats.evaluations += products;
         // dy = h M (F_ext + J^T l).
         Self::spread(&self.contacts, &lambda, n, dims, &mut f);
         f.iter_mut().zip(&ext).for_each(|(a, b)| *a += b);
         c.mobility(&f, &mut v);
-        self.stats.evaluations += 1;
         let dy: Vec<f64> = v.iter().map(|x| h * x).collect();
         let mut predicted = vec![0.0; m];
         Self::gather(&self.contacts, &dy, n, dims, &mut predicted);
