@@ -7,10 +7,11 @@
 //! 1. Area fraction phi on square cells of side [`CELL`] a: each sphere's
 //!    section (the disk of its radius in the plane of the centres) is
 //!    rasterised onto the cells, then averaged over a square window of
-//!    half-width [`SMOOTH`] a ([`Grid::area_fraction`]). The window is cut at the
-//!    slope: cells below z = 0 are solid ground, not empty space, so a
-//!    single layer of touching spheres on the slope reads about 0.5, a
-//!    lone sphere on the slope about 0.2 and one above it 0.1.
+//!    half-width [`SMOOTH`] a
+//!    ([`Grid::area_fraction`](super::grid::Grid::area_fraction)). The
+//!    window is cut at the slope: cells below z = 0 are solid ground, not
+//!    empty space, so a single layer of touching spheres on the slope reads
+//!    about 0.5, a lone sphere on the slope about 0.2 and one above it 0.1.
 //! 2. The dense layer: the cells with phi >= [`DENSE`] connected, through
 //!    dense cells that share a side, to a dense cell on the slope; the
 //!    outline H(y) is where phi falls through [`DENSE`] above the highest
@@ -34,7 +35,11 @@
 //!    [`FIT_LOW`] and [`FIT_HIGH`] of the head height; `chord`, the line from
 //!    the pile's front on the slope to the head's top.
 
-use super::grid::Grid;
+mod field;
+mod pile;
+
+use field::Field;
+use pile::Pile;
 
 /// Cell side, in mean radii.
 pub const CELL: f64 = 0.5;
@@ -97,108 +102,6 @@ pub struct SideProfile {
     pub parts: Vec<Part>,
 }
 
-/// The smoothed area fraction over (y, z), the slope as its ground.
-struct Field {
-    y0: f64,
-    h: f64,
-    ny: usize,
-    nz: usize,
-    phi: Vec<f64>,
-}
-
-impl Field {
-    fn at(&self, iy: usize, iz: usize) -> f64 {
-        self.phi[iz * self.ny + iy]
-    }
-
-    fn build(yz: &[(f64, f64)], radius: &[f64], h: f64, window: usize) -> Field {
-        let g = Grid::area_fraction(yz, radius, h, window, true);
-        Field {
-            y0: g.x0,
-            h,
-            ny: g.nx,
-            nz: g.ny,
-            phi: g.values,
-        }
-    }
-
-    /// The outline height of each column: the top of the dense cells
-    /// connected (through dense neighbours across a side) to a dense cell
-    /// on the slope, where phi falls through `dense` above it; 0 in a
-    /// column without such cells. Holes inside the pile do not cut it.
-    fn outline(&self, dense: f64) -> Vec<f64> {
-        let (ny, nz) = (self.ny, self.nz);
-        let mut pile = vec![false; ny * nz];
-        let mut stack: Vec<(usize, usize)> = (0..ny)
-            .filter(|&iy| self.at(iy, 0) >= dense)
-            .map(|iy| (iy, 0))
-            .collect();
-        while let Some((iy, iz)) = stack.pop() {
-            if std::mem::replace(&mut pile[iz * ny + iy], true) {
-                continue;
-            }
-            let near = [
-                (iy.wrapping_sub(1), iz),
-                (iy + 1, iz),
-                (iy, iz.wrapping_sub(1)),
-                (iy, iz + 1),
-            ];
-            for (jy, jz) in near {
-                if jy < ny && jz < nz && !pile[jz * ny + jy] && self.at(jy, jz) >= dense {
-                    stack.push((jy, jz));
-                }
-            }
-        }
-        (0..ny)
-            .map(|iy| {
-                let Some(top) = (0..nz).rev().find(|&iz| pile[iz * ny + iy]) else {
-                    return 0.0;
-                };
-                let last = self.at(iy, top);
-                let next = if top + 1 < nz { self.at(iy, top + 1) } else { 0.0 };
-                (top as f64 + 0.5 + (last - dense) / (last - next)) * self.h
-            })
-            .collect()
-    }
-
-    fn centre(&self, iy: usize) -> f64 {
-        self.y0 + (iy as f64 + 0.5) * self.h
-    }
-}
-
-/// Maxima of `height` over [from, to) with their prominence, ends counting
-/// as height 0: (column, prominence), downslope first.
-fn peaks(height: &[f64], from: usize, to: usize) -> Vec<(usize, f64)> {
-    let mut out = vec![];
-    let mut j = from;
-    while j < to {
-        // A plateau [j, e) of equal heights, a maximum if both neighbours
-        // are lower (the ends are 0).
-        let e = (j..to).take_while(|&k| height[k] == height[j]).last().unwrap() + 1;
-        let left = if j > from { height[j - 1] } else { 0.0 };
-        let right = if e < to { height[e] } else { 0.0 };
-        let hp = height[j];
-        if hp > left && hp > right {
-            // Lowest point on each side before a higher column (or the end).
-            let base = |range: &mut dyn Iterator<Item = usize>| {
-                let mut low = hp;
-                for k in range {
-                    if height[k] > hp {
-                        return low;
-                    }
-                    low = low.min(height[k]);
-                }
-                0.0f64.min(low)
-            };
-            let l = base(&mut (from..j).rev());
-            let r = base(&mut (e..to));
-            out.push(((j + e - 1) / 2, hp - l.max(r)));
-        }
-        j = e;
-    }
-    out
-}
-
 /// The settings of the measure (the constants above by default).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Criterion {
@@ -236,114 +139,32 @@ pub fn profile_with(c: &Criterion, position: &[[f64; 3]], radius: &[f64]) -> Opt
     }
     let a = radius.iter().sum::<f64>() / radius.len() as f64;
     let yz: Vec<(f64, f64)> = position.iter().map(|p| (p[1], p[2])).collect();
-    let f = Field::build(&yz, radius, c.cell * a, (c.smooth / c.cell).round() as usize);
-    let height = f.outline(c.dense);
-    let h = f.h;
-
-    // Segments of the dense layer joined across short gaps; keep the one of
-    // largest area.
-    let gap = (c.gap / c.cell).round() as usize;
-    let mut best: Option<(usize, usize, f64)> = None;
-    let mut j = 0;
-    while j < f.ny {
-        if height[j] <= 0.0 {
-            j += 1;
-            continue;
-        }
-        let (start, mut end, mut area) = (j, j, 0.0);
-        let mut k = j;
-        while k < f.ny && k <= end + gap {
-            if height[k] > 0.0 {
-                end = k;
-                area += height[k];
-            }
-            k += 1;
-        }
-        if best.is_none_or(|b| area > b.2) {
-            best = Some((start, end + 1, area));
-        }
-        j = end + 1;
-    }
-    let (from, to, _) = best?;
-    let front_y = f.y0 + from as f64 * h;
-    let rear_y = f.y0 + to as f64 * h;
-    let top = height[from..to].iter().cloned().fold(0.0, f64::max);
-
-    let peaks = peaks(&height, from, to);
-    let need = (c.prominence * a).max(c.prominence_share * top);
-    let &(peak, prominence) = peaks
-        .iter()
-        .find(|p| p.1 >= need)
-        .or_else(|| peaks.iter().max_by(|p, q| p.1.total_cmp(&q.1)))?;
-    let hp = height[peak];
-    let level = hp - 0.5 * prominence;
-    let rear = (peak..to).find(|&k| height[k] <= level);
-    let head_rear_y = match rear {
-        // Where H crosses the level between column centres.
-        Some(k) => f.centre(k - 1) + (height[k - 1] - level) / (height[k - 1] - height[k]) * h,
-        None => rear_y,
-    };
-
-    // Which part each sphere is in: its centre's cell under the outline
-    // (the pile), split at the head's rear edge.
-    let parts: Vec<Part> = yz
-        .iter()
-        .map(|&(y, z)| {
-            let iy = ((y - f.y0) / h).floor();
-            let inside = iy >= from as f64 && iy < to as f64 && z <= height[iy as usize];
-            match (inside, y < head_rear_y) {
-                (false, _) => Part::Straggler,
-                (true, true) => Part::Head,
-                (true, false) => Part::Tail,
-            }
-        })
-        .collect();
+    let field = Field::build(&yz, radius, c.cell * a, (c.smooth / c.cell).round() as usize);
+    let pile = Pile::largest(&field, c.dense, (c.gap / c.cell).round() as usize)?;
+    let head = pile.head(c, a)?;
+    let parts = pile.parts(&yz, head.rear_y);
     let count = |p: Part| parts.iter().filter(|&&q| q == p).count();
-    let tail_cols: Vec<f64> = (from..to)
-        .filter(|&k| f.centre(k) > head_rear_y && height[k] > 0.0)
-        .map(|k| height[k])
-        .collect();
-
-    // The front contour: for each height in the band, where the outline
-    // first reaches it walking upslope from the front.
-    let mut contour = vec![];
-    let mut z = FIT_LOW * hp;
-    while z <= FIT_HIGH * hp {
-        if let Some(k) = (from..=peak).find(|&k| height[k] >= z) {
-            let below = if k > from { height[k - 1] } else { 0.0 };
-            contour.push((z, f.centre(k) - h + (z - below) / (height[k] - below) * h));
-        }
-        z += 0.5 * h;
-    }
-    let (fit_y0, fit_slope) = if contour.len() >= 3 {
-        line_fit(&contour)
-    } else {
-        (f64::NAN, f64::NAN)
-    };
-    let head_y = f.centre(peak);
+    let (fit_y0, fit_slope) = pile.front_fit(head.peak, head.height);
+    let (front_y, rear_y, head_y) = (pile.front_y(), pile.rear_y(), field.centre(head.peak));
     Some(SideProfile {
         front_y,
         rear_y,
         head_y,
-        head_height: hp,
-        head_prominence: prominence,
-        head_rear_y,
-        head_length: head_rear_y - front_y,
+        head_height: head.height,
+        head_prominence: head.prominence,
+        head_rear_y: head.rear_y,
+        head_length: head.rear_y - front_y,
         head_count: count(Part::Head),
-        tail_length: rear_y - head_rear_y,
+        tail_length: rear_y - head.rear_y,
         tail_count: count(Part::Tail),
-        tail_thickness: if tail_cols.is_empty() {
-            0.0
-        } else {
-            tail_cols.iter().sum::<f64>() / tail_cols.len() as f64
-        },
+        tail_thickness: pile.tail_thickness(head.rear_y),
         stragglers: count(Part::Straggler),
         angle_fit_deg: 1f64.atan2(fit_slope).to_degrees(),
-        angle_chord_deg: hp.atan2(head_y - front_y).to_degrees(),
+        angle_chord_deg: head.height.atan2(head_y - front_y).to_degrees(),
         fit_y0,
         fit_slope,
-        fit_z: (FIT_LOW * hp, FIT_HIGH * hp),
-        outline: (from..to).map(|k| (f.centre(k), height[k])).collect(),
+        fit_z: (FIT_LOW * head.height, FIT_HIGH * head.height),
+        outline: pile.outline(),
         parts,
     })
 }

@@ -1,3 +1,4 @@
+use super::pile::peaks;
 use super::*;
 
 const A: f64 = 1e-3;
