@@ -1,7 +1,8 @@
 //! Pictures of a run's frames with what the analysis found drawn on them,
 //! so every number can be checked against what it measures.
 
-use super::run::{Frame, SideFrame};
+use super::frames::Frame;
+use super::run::SideFrame;
 use crate::error::Result;
 use crate::measures::heads::Head;
 use crate::measures::side::Part;

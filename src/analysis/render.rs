@@ -4,7 +4,7 @@
 //! front. The view follows the plane: the slope seen from above (x across,
 //! y along) for `top` and `3d`, from the side (y along, z up) for `side`.
 
-use super::run::{read_frames, Frame};
+use super::frames::{read_frames, Frame};
 use crate::error::{Error, Result};
 use crate::plots::render::{self, Disk, Panel, Scale};
 use crate::rundir::{read_record, TRAJECTORY};

@@ -11,9 +11,9 @@
 //! coloured by their along-slope velocity relative to the front (the
 //! paper's Fig. 7b), with the outline, head, tail and fitted front drawn.
 
+use super::frames::{read_frames, Frame};
 use super::pictures;
 use crate::error::{Error, Result};
-use crate::io::lammps;
 use crate::measures::grid::Grid;
 use crate::measures::heads::{self, Head};
 use crate::measures::side::{self, Part, SideProfile};
@@ -30,45 +30,6 @@ const MAP_CELL: f64 = 6.0;
 const MAP_SPHERES: f64 = 4.0;
 /// Fraction of spheres that makes the front.
 const FRONT_FRACTION: f64 = 0.01;
-
-/// One frame read back from the trajectory.
-pub(crate) struct Frame {
-    pub time: f64,
-    pub radius: Vec<f64>,
-    pub position: Vec<[f64; 3]>,
-    pub velocity: Vec<[f64; 3]>,
-}
-
-/// The trajectory's complete frames, and a note if a cut-short last one
-/// was left out.
-pub(crate) fn read_frames(path: &Path) -> Result<(Vec<Frame>, Option<String>)> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let (dump, skipped) = lammps::read_dump_complete(&text, path)?;
-    let column = |f: &lammps::DumpFrame, name: &str| {
-        f.column(name).ok_or_else(|| Error::Parse {
-            path: path.into(),
-            message: format!("frame at step {} has no `{name}` column", f.step),
-        })
-    };
-    dump.iter()
-        .map(|f| {
-            let c: Vec<usize> = ["radius", "x", "y", "z", "vx", "vy", "vz"]
-                .iter()
-                .map(|n| column(f, n))
-                .collect::<Result<_>>()?;
-            Ok(Frame {
-                time: f.time.ok_or_else(|| Error::Parse {
-                    path: path.into(),
-                    message: format!("frame at step {} has no ITEM: TIME", f.step),
-                })?,
-                radius: f.rows.iter().map(|r| r[c[0]]).collect(),
-                position: f.rows.iter().map(|r| [r[c[1]], r[c[2]], r[c[3]]]).collect(),
-                velocity: f.rows.iter().map(|r| [r[c[4]], r[c[5]], r[c[6]]]).collect(),
-            })
-        })
-        .collect::<Result<Vec<_>>>()
-        .map(|frames| (frames, skipped))
-}
 
 /// The side view's pile in one frame, with its speeds (m/s, downslope
 /// positive).
