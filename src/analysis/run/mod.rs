@@ -1,0 +1,178 @@
+//! `nadare analyze DIR`: measurements of a finished (or running) run from
+//! its output folder, as CSV tables and PNG figures in `DIR/analysis/`.
+//!
+//! Every frame: front (mean y of the 1 % most downslope centres) and its
+//! speed, centroid, spread; in the top view the heads ([`crate::measures::heads`]),
+//! in the side view the pile, head, tail and frontal angle
+//! ([`crate::measures::side`]). The top view's last frame: velocity maps in the frame
+//! moving with the front (the paper's Fig. 3), the vorticity and its vortex
+//! pair, and a picture with the heads marked. The side view: pictures of
+//! the pile at true aspect in the frame moving with the front, spheres
+//! coloured by their along-slope velocity relative to the front (the
+//! paper's Fig. 7b), with the outline, head, tail and fitted front drawn.
+//! Here the front, for every run; each view's part in `top_view.rs` and
+//! `side_view.rs`.
+
+mod side_view;
+mod top_view;
+
+use super::frames::{read_frames, Frame};
+use crate::error::{Error, Result};
+use crate::measures::heads::Head;
+use crate::measures::side::SideProfile;
+use crate::measures::{centroid_and_front, front_mean};
+use crate::plots::{self, Axis, Series};
+use crate::rundir::{read_record, TRAJECTORY};
+use crate::state::Plane;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Fraction of spheres that makes the front.
+const FRONT_FRACTION: f64 = 0.01;
+
+/// The side view's pile in one frame, with its speeds (m/s, downslope
+/// positive).
+#[derive(Debug, Clone)]
+pub struct SideFrame {
+    pub time: f64,
+    pub pile: SideProfile,
+    /// Of the pile's front (central differences over frames; NaN with one
+    /// frame).
+    pub front_speed: f64,
+    /// Mean along-slope speed of the head's and of the tail's spheres (NaN
+    /// where the part is empty).
+    pub head_speed: f64,
+    pub tail_speed: f64,
+    /// Share of the 5 % fastest spheres that are in the head.
+    pub fastest_in_head: f64,
+}
+
+/// What `analyze` found, frame by frame.
+pub struct Findings {
+    pub frames: usize,
+    /// Number of spheres.
+    pub spheres: usize,
+    pub out: PathBuf,
+    /// Mean radius of the spheres.
+    pub radius: f64,
+    /// Time and heads of every frame (top view).
+    pub heads: Vec<(f64, Vec<Head>)>,
+    /// The pile of every frame that has one (side view).
+    pub side: Vec<SideFrame>,
+    /// The Stokes speed U0 of one sphere of the mean radius (m/s).
+    pub stokes_speed: f64,
+    /// Time, front position (y, m) and front speed (m/s) of every frame.
+    pub front: Vec<(f64, f64, f64)>,
+    /// What was left out of the trajectory (a cut-short last frame), if
+    /// anything.
+    pub skipped: Option<String>,
+}
+
+fn write(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).map_err(|e| Error::io(path, e))
+}
+
+/// Analyses the run in `dir` into `dir/analysis/`.
+pub fn analyze(dir: &Path) -> Result<Findings> {
+    let record = read_record(dir)?;
+    let plane = record.scene.scene.plane;
+    let (frames, skipped) = read_frames(&dir.join(TRAJECTORY))?;
+    let Some(last) = frames.last() else {
+        return Err(Error::Data {
+            path: dir.join(TRAJECTORY),
+            message: "no frames".into(),
+        });
+    };
+    let out = dir.join("analysis");
+    std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
+    let a = last.radius.iter().sum::<f64>() / last.radius.len() as f64;
+    let stokes_speed = record.scene.physics().stokes_speed(plane, a);
+
+    let fronts: Vec<(f64, f64)> = frames
+        .iter()
+        .map(|f| (f.time, front_mean(&f.position, FRONT_FRACTION)))
+        .collect();
+    let speeds = rates(&fronts);
+    let mut table = String::from("time,front_y,front_speed,centroid_x,centroid_y,centroid_z,spread_x,spread_y\n");
+    let (mut front_series, mut centroid_series) = (vec![], vec![]);
+    for (k, f) in frames.iter().enumerate() {
+        let (c, _) = centroid_and_front(&f.position);
+        let n = f.position.len() as f64;
+        let spread = |d: usize| (f.position.iter().map(|p| (p[d] - c[d]).powi(2)).sum::<f64>() / n).sqrt();
+        writeln!(
+            table,
+            "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+            f.time,
+            fronts[k].1,
+            speeds[k],
+            c[0],
+            c[1],
+            c[2],
+            spread(0),
+            spread(1)
+        )
+        .unwrap();
+        front_series.push(fronts[k]);
+        centroid_series.push((f.time, c[1]));
+    }
+    write(&out.join("front.csv"), &table)?;
+    plots::chart(
+        &out.join("front.png"),
+        "Front and centroid along the slope",
+        Axis {
+            label: "time (s)",
+            log: false,
+        },
+        Axis {
+            label: "y (m)",
+            log: false,
+        },
+        &[
+            Series {
+                label: "front (1 % most downslope)".into(),
+                points: front_series,
+                markers: false,
+                errors: vec![],
+            },
+            Series {
+                label: "centroid".into(),
+                points: centroid_series,
+                markers: false,
+                errors: vec![],
+            },
+        ],
+    )?;
+    let mut findings = Findings {
+        frames: frames.len(),
+        spheres: last.position.len(),
+        out: out.clone(),
+        radius: a,
+        heads: vec![],
+        side: vec![],
+        stokes_speed,
+        front: fronts.iter().zip(&speeds).map(|(&(t, y), &v)| (t, y, v)).collect(),
+        skipped,
+    };
+    match plane {
+        Plane::Top => {
+            let v_front = speeds.last().copied().filter(|v| v.is_finite()).unwrap_or(0.0);
+            findings.heads = top_view::top_view(&frames, &out, a, stokes_speed, v_front, fronts[frames.len() - 1].1)?;
+        }
+        _ => findings.side = side_view::side_view(&frames, &out, a, stokes_speed)?,
+    }
+    Ok(findings)
+}
+
+/// Rates of change of a time series by central differences (one-sided at
+/// the ends, NaN for a single point).
+fn rates(series: &[(f64, f64)]) -> Vec<f64> {
+    (0..series.len())
+        .map(|k| {
+            let (i, j) = (k.saturating_sub(1), (k + 1).min(series.len() - 1));
+            if i == j {
+                return f64::NAN;
+            }
+            (series[j].1 - series[i].1) / (series[j].0 - series[i].0)
+        })
+        .collect()
+}
