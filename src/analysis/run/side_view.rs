@@ -13,6 +13,17 @@ use std::path::Path;
 /// frontal angle against time (side.png, frontal_angle.png), and pictures
 /// of the pile (side-pile.png: whole piles; side-head.png: the heads).
 pub(super) fn side_view(frames: &[Frame], out: &Path, a: f64, u0: f64) -> Result<Vec<SideFrame>> {
+    let all = side_frames(frames);
+    let n = frames[0].position.len() as f64;
+    write(&out.join("side.csv"), &side_table(&all, n))?;
+    side_charts(out, &all, a)?;
+    pictures::side_piles(out, frames, &all, u0)?;
+    Ok(all)
+}
+
+/// The pile of every frame that has one, with the speeds of its front
+/// (over frames), head and tail.
+fn side_frames(frames: &[Frame]) -> Vec<SideFrame> {
     let piles: Vec<(usize, SideProfile)> = frames
         .iter()
         .enumerate()
@@ -24,36 +35,45 @@ pub(super) fn side_view(frames: &[Frame], out: &Path, a: f64, u0: f64) -> Result
             .map(|(k, p)| (frames[*k].time, -p.front_y))
             .collect::<Vec<_>>(),
     );
-    let mut all = vec![];
-    for ((k, pile), front_speed) in piles.into_iter().zip(speeds) {
-        let f = &frames[k];
-        let mean_speed = |part: Part| {
-            let v: Vec<f64> = (0..f.position.len())
-                .filter(|&i| pile.parts[i] == part)
-                .map(|i| -f.velocity[i][1])
-                .collect();
-            v.iter().sum::<f64>() / v.len() as f64
-        };
-        let mut order: Vec<usize> = (0..f.position.len()).collect();
-        order.sort_by(|&i, &j| f.velocity[i][1].total_cmp(&f.velocity[j][1]));
-        let fastest = &order[..(f.position.len() / 20).max(1)];
-        let in_head = fastest.iter().filter(|&&i| pile.parts[i] == Part::Head).count();
-        all.push(SideFrame {
-            time: f.time,
-            front_speed,
-            head_speed: mean_speed(Part::Head),
-            tail_speed: mean_speed(Part::Tail),
-            fastest_in_head: in_head as f64 / fastest.len() as f64,
-            pile,
-        });
+    piles
+        .into_iter()
+        .zip(speeds)
+        .map(|((k, pile), front_speed)| side_frame(&frames[k], pile, front_speed))
+        .collect()
+}
+
+/// Frame `f`'s pile with the mean along-slope speeds of its head and tail
+/// and the share of the fastest spheres in the head.
+fn side_frame(f: &Frame, pile: SideProfile, front_speed: f64) -> SideFrame {
+    let mean_speed = |part: Part| {
+        let v: Vec<f64> = (0..f.position.len())
+            .filter(|&i| pile.parts[i] == part)
+            .map(|i| -f.velocity[i][1])
+            .collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    let mut order: Vec<usize> = (0..f.position.len()).collect();
+    order.sort_by(|&i, &j| f.velocity[i][1].total_cmp(&f.velocity[j][1]));
+    let fastest = &order[..(f.position.len() / 20).max(1)];
+    let in_head = fastest.iter().filter(|&&i| pile.parts[i] == Part::Head).count();
+    SideFrame {
+        time: f.time,
+        front_speed,
+        head_speed: mean_speed(Part::Head),
+        tail_speed: mean_speed(Part::Tail),
+        fastest_in_head: in_head as f64 / fastest.len() as f64,
+        pile,
     }
-    let n = frames[0].position.len() as f64;
+}
+
+/// side.csv: one row per pile; `n` spheres in all.
+fn side_table(all: &[SideFrame], n: f64) -> String {
     let mut table = String::from(
         "time,pile_front_y,pile_rear_y,front_speed,head_y,head_height,head_prominence,head_length,head_count,\
          tail_length,tail_count,tail_fraction,tail_thickness,stragglers,angle_fit_deg,angle_chord_deg,\
          head_speed,tail_speed,fastest_in_head\n",
     );
-    for s in &all {
+    for s in all {
         let p = &s.pile;
         writeln!(
             table,
@@ -80,7 +100,12 @@ pub(super) fn side_view(frames: &[Frame], out: &Path, a: f64, u0: f64) -> Result
         )
         .unwrap();
     }
-    write(&out.join("side.csv"), &table)?;
+    table
+}
+
+/// The head's height and length and the tail's length (side.png), and the
+/// frontal angle (frontal_angle.png), against time.
+fn side_charts(out: &Path, all: &[SideFrame], a: f64) -> Result<()> {
     let series = |label: &str, f: &dyn Fn(&SideFrame) -> f64| Series {
         label: label.into(),
         points: all.iter().map(|s| (s.time, f(s))).collect(),
@@ -119,7 +144,5 @@ pub(super) fn side_view(frames: &[Frame], out: &Path, a: f64, u0: f64) -> Result
             series("line fit, 15-60 % of the head height", &|s| s.pile.angle_fit_deg),
             series("chord, front to head top", &|s| s.pile.angle_chord_deg),
         ],
-    )?;
-    pictures::side_piles(out, frames, &all, u0)?;
-    Ok(all)
+    )
 }
