@@ -93,6 +93,31 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
         .map(|f| (f.time, front_mean(&f.position, FRONT_FRACTION)))
         .collect();
     let speeds = rates(&fronts);
+    front_over_time(&frames, &fronts, &speeds, &out)?;
+    let mut findings = Findings {
+        frames: frames.len(),
+        spheres: last.position.len(),
+        out: out.clone(),
+        radius: a,
+        heads: vec![],
+        side: vec![],
+        stokes_speed,
+        front: fronts.iter().zip(&speeds).map(|(&(t, y), &v)| (t, y, v)).collect(),
+        skipped,
+    };
+    match plane {
+        Plane::Top => {
+            let v_front = speeds.last().copied().filter(|v| v.is_finite()).unwrap_or(0.0);
+            findings.heads = top_view::top_view(&frames, &out, a, stokes_speed, v_front, fronts[frames.len() - 1].1)?;
+        }
+        _ => findings.side = side_view::side_view(&frames, &out, a, stokes_speed)?,
+    }
+    Ok(findings)
+}
+
+/// The front, its speed, the centroid and the spread of every frame
+/// (front.csv), and the front and centroid against time (front.png).
+fn front_over_time(frames: &[Frame], fronts: &[(f64, f64)], speeds: &[f64], out: &Path) -> Result<()> {
     let mut table = String::from("time,front_y,front_speed,centroid_x,centroid_y,centroid_z,spread_x,spread_y\n");
     let (mut front_series, mut centroid_series) = (vec![], vec![]);
     for (k, f) in frames.iter().enumerate() {
@@ -141,26 +166,7 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
                 errors: vec![],
             },
         ],
-    )?;
-    let mut findings = Findings {
-        frames: frames.len(),
-        spheres: last.position.len(),
-        out: out.clone(),
-        radius: a,
-        heads: vec![],
-        side: vec![],
-        stokes_speed,
-        front: fronts.iter().zip(&speeds).map(|(&(t, y), &v)| (t, y, v)).collect(),
-        skipped,
-    };
-    match plane {
-        Plane::Top => {
-            let v_front = speeds.last().copied().filter(|v| v.is_finite()).unwrap_or(0.0);
-            findings.heads = top_view::top_view(&frames, &out, a, stokes_speed, v_front, fronts[frames.len() - 1].1)?;
-        }
-        _ => findings.side = side_view::side_view(&frames, &out, a, stokes_speed)?,
-    }
-    Ok(findings)
+    )
 }
 
 /// Rates of change of a time series by central differences (one-sided at
