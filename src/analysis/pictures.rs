@@ -5,7 +5,7 @@ use super::frames::Frame;
 use super::run::SideFrame;
 use crate::error::Result;
 use crate::measures::heads::Head;
-use crate::measures::side::Part;
+use crate::measures::side::{Part, SideProfile};
 use crate::plots::render::{self, Disk, Line, Panel, Scale};
 use std::path::Path;
 
@@ -49,17 +49,7 @@ pub(crate) fn side_piles(out: &Path, frames: &[Frame], piles: &[SideFrame], u0: 
     if piles.is_empty() {
         return Ok(());
     }
-    let chosen: Vec<(&Frame, &SideFrame)> = spaced(piles.len())
-        .into_iter()
-        .map(|k| {
-            let s = &piles[k];
-            let f = frames
-                .iter()
-                .find(|f| f.time == s.time)
-                .expect("a pile comes from a frame");
-            (f, s)
-        })
-        .collect();
+    let chosen = chosen_piles(frames, piles);
     let a = chosen[0].0.radius.iter().sum::<f64>() / chosen[0].0.radius.len() as f64;
     let reach = chosen
         .iter()
@@ -71,121 +61,150 @@ pub(crate) fn side_piles(out: &Path, frames: &[Frame], piles: &[SideFrame], u0: 
         .flat_map(|(f, _)| f.position.iter().zip(&f.radius).map(|(p, r)| p[2] + r))
         .fold(0.0, f64::max)
         .min(reach / 3.0);
-    let flow = a / u0;
-    // A panel, and the values of the pile's spheres in its window.
-    let panel = |f: &Frame, s: &SideFrame, x: (f64, f64), y: (f64, f64)| -> (Panel, Vec<f64>) {
-        let p = &s.pile;
-        let fy = p.front_y;
-        let all = (0..f.position.len()).map(|i| {
-            let d = Disk {
-                x: f.position[i][1] - fy,
-                y: f.position[i][2],
-                r: f.radius[i],
-                value: relative_speed(f, s, i, u0),
-            };
-            (d, p.parts[i] != Part::Straggler)
-        });
-        let (inside, out): (Vec<(Disk, bool)>, Vec<_>) =
-            all.partition(|(d, _)| (x.0..=x.1).contains(&d.x) && (y.0..=y.1).contains(&d.y));
-        let outside = out.len();
-        let values = inside.iter().filter(|(_, pile)| *pile).map(|(d, _)| d.value).collect();
-        let disks = inside.into_iter().map(|(d, _)| d).collect();
-        let bar = -2.0 * a;
-        let mut lines = vec![
-            Line {
-                label: format!("outline (area fraction {})", crate::measures::side::DENSE),
-                points: p.outline.iter().map(|&(yy, h)| (yy - fy, h)).collect(),
-                colour: render::BLACK_LINE,
-                width: 1,
-            },
-            Line {
-                label: "head".into(),
-                points: vec![(0.0, bar), (p.head_rear_y - fy, bar)],
-                colour: render::ORANGE_LINE,
-                width: 5,
-            },
-            Line {
-                label: "tail".into(),
-                points: vec![(p.head_rear_y - fy, bar), (p.rear_y - fy, bar)],
-                colour: render::PURPLE_LINE,
-                width: 5,
-            },
-        ];
-        if p.fit_slope.is_finite() {
-            lines.push(Line {
-                label: "front, line fit".into(),
-                points: [p.fit_z.0, p.fit_z.1]
-                    .iter()
-                    .map(|&z| (p.fit_y0 + p.fit_slope * z - fy, z))
-                    .collect(),
-                colour: render::GREEN_LINE,
-                width: 3,
-            });
-        }
-        let n = f.position.len() as f64;
-        let panel = Panel {
-            title: format!(
-                "t = {:.1} a/U0: head {:.1} a high, {:.0} a long; tail {:.0} a ({:.0} % of spheres, {:.1} a thick); front {:.0} deg (fit), {:.0} deg (chord); {} stragglers{}",
-                f.time / flow,
-                p.head_height / a,
-                p.head_length / a,
-                p.tail_length / a,
-                100.0 * p.tail_count as f64 / n,
-                p.tail_thickness / a,
-                p.angle_fit_deg,
-                p.angle_chord_deg,
-                p.stragglers,
-                if outside > 0 {
-                    format!(" ({outside} outside the window)")
-                } else {
-                    String::new()
-                }
-            ),
-            x,
-            y,
-            disks,
-            lines,
-        };
-        (panel, values)
-    };
-    // Each figure's colours span the pile's spheres it shows once the pile
-    // flows (not the starter's: `skip` panels; nor the stragglers').
-    let scale = |panels: &[(Panel, Vec<f64>)], skip: usize| {
-        let q = symmetric(panels.iter().skip(skip).flat_map(|p| p.1.iter().cloned()));
-        Scale {
-            label: "(v_y - v_front) / U0: blue ahead of the front's speed, red falling behind".into(),
-            lo: -q,
-            hi: q,
-            diverging: true,
-        }
-    };
-    let draw = |name: &str, title: &str, panels: Vec<(Panel, Vec<f64>)>, skip: usize| {
-        let s = scale(&panels, skip);
-        let panels: Vec<Panel> = panels.into_iter().map(|p| p.0).collect();
-        let labels = ("y - y_front (m), along the slope", "z (m)");
-        render::spheres(&out.join(name), title, WIDTH, &panels, &s, labels)
-    };
-    draw(
-        "side-pile.png",
+    draw_side(
+        &out.join("side-pile.png"),
         "Side view in the frame moving with the front, true aspect",
         chosen
             .iter()
-            .map(|(f, s)| panel(f, s, (-10.0 * a, reach), (-4.0 * a, top)))
+            .map(|(f, s)| side_panel(f, s, (-10.0 * a, reach), (-4.0 * a, top), a, u0))
             .collect(),
         1,
     )?;
     let later = &chosen[1.min(chosen.len() - 1)..];
     let length = later.iter().map(|(_, s)| s.pile.head_length).fold(0.0, f64::max) + 60.0 * a;
     let height = later.iter().map(|(_, s)| s.pile.head_height).fold(0.0, f64::max) * 1.4;
-    draw(
-        "side-head.png",
+    draw_side(
+        &out.join("side-head.png"),
         "The head, in the frame moving with the front, true aspect",
         later
             .iter()
-            .map(|(f, s)| panel(f, s, (-15.0 * a, length), (-4.0 * a, height)))
+            .map(|(f, s)| side_panel(f, s, (-15.0 * a, length), (-4.0 * a, height), a, u0))
             .collect(),
         0,
     )
+}
+
+/// Up to [`PANELS`] of the piles, evenly spaced, each with its frame.
+fn chosen_piles<'a>(frames: &'a [Frame], piles: &'a [SideFrame]) -> Vec<(&'a Frame, &'a SideFrame)> {
+    spaced(piles.len())
+        .into_iter()
+        .map(|k| {
+            let s = &piles[k];
+            let f = frames
+                .iter()
+                .find(|f| f.time == s.time)
+                .expect("a pile comes from a frame");
+            (f, s)
+        })
+        .collect()
+}
+
+/// A panel of frame `f`'s pile `s` over the window `x` by `y` (mean radius
+/// `a`), and the values of the pile's spheres in the window.
+fn side_panel(f: &Frame, s: &SideFrame, x: (f64, f64), y: (f64, f64), a: f64, u0: f64) -> (Panel, Vec<f64>) {
+    let p = &s.pile;
+    let fy = p.front_y;
+    let all = (0..f.position.len()).map(|i| {
+        let d = Disk {
+            x: f.position[i][1] - fy,
+            y: f.position[i][2],
+            r: f.radius[i],
+            value: relative_speed(f, s, i, u0),
+        };
+        (d, p.parts[i] != Part::Straggler)
+    });
+    let (inside, out): (Vec<(Disk, bool)>, Vec<_>) =
+        all.partition(|(d, _)| (x.0..=x.1).contains(&d.x) && (y.0..=y.1).contains(&d.y));
+    let values = inside.iter().filter(|(_, pile)| *pile).map(|(d, _)| d.value).collect();
+    let disks = inside.into_iter().map(|(d, _)| d).collect();
+    let panel = Panel {
+        title: side_title(f, p, a, u0, out.len()),
+        x,
+        y,
+        disks,
+        lines: side_lines(p, a),
+    };
+    (panel, values)
+}
+
+/// What a side panel's title says of the pile `p`; `outside` spheres
+/// fell outside its window.
+fn side_title(f: &Frame, p: &SideProfile, a: f64, u0: f64, outside: usize) -> String {
+    let flow = a / u0;
+    let n = f.position.len() as f64;
+    format!(
+        "t = {:.1} a/U0: head {:.1} a high, {:.0} a long; tail {:.0} a ({:.0} % of spheres, {:.1} a thick); front {:.0} deg (fit), {:.0} deg (chord); {} stragglers{}",
+        f.time / flow,
+        p.head_height / a,
+        p.head_length / a,
+        p.tail_length / a,
+        100.0 * p.tail_count as f64 / n,
+        p.tail_thickness / a,
+        p.angle_fit_deg,
+        p.angle_chord_deg,
+        p.stragglers,
+        if outside > 0 {
+            format!(" ({outside} outside the window)")
+        } else {
+            String::new()
+        }
+    )
+}
+
+/// The lines drawn over the pile `p`, in the frame moving with its front:
+/// the outline, the head and the tail as bars under the slope, the fitted
+/// front if there is one.
+fn side_lines(p: &SideProfile, a: f64) -> Vec<Line> {
+    let fy = p.front_y;
+    let bar = -2.0 * a;
+    let mut lines = vec![
+        Line {
+            label: format!("outline (area fraction {})", crate::measures::side::DENSE),
+            points: p.outline.iter().map(|&(yy, h)| (yy - fy, h)).collect(),
+            colour: render::BLACK_LINE,
+            width: 1,
+        },
+        Line {
+            label: "head".into(),
+            points: vec![(0.0, bar), (p.head_rear_y - fy, bar)],
+            colour: render::ORANGE_LINE,
+            width: 5,
+        },
+        Line {
+            label: "tail".into(),
+            points: vec![(p.head_rear_y - fy, bar), (p.rear_y - fy, bar)],
+            colour: render::PURPLE_LINE,
+            width: 5,
+        },
+    ];
+    if p.fit_slope.is_finite() {
+        lines.push(Line {
+            label: "front, line fit".into(),
+            points: [p.fit_z.0, p.fit_z.1]
+                .iter()
+                .map(|&z| (p.fit_y0 + p.fit_slope * z - fy, z))
+                .collect(),
+            colour: render::GREEN_LINE,
+            width: 3,
+        });
+    }
+    lines
+}
+
+/// One figure of side panels, its colours spanning the values of the
+/// pile's spheres it shows once the pile flows (not the starter's: `skip`
+/// panels; nor the stragglers').
+fn draw_side(path: &Path, title: &str, panels: Vec<(Panel, Vec<f64>)>, skip: usize) -> Result<()> {
+    let q = symmetric(panels.iter().skip(skip).flat_map(|p| p.1.iter().cloned()));
+    let scale = Scale {
+        label: "(v_y - v_front) / U0: blue ahead of the front's speed, red falling behind".into(),
+        lo: -q,
+        hi: q,
+        diverging: true,
+    };
+    let panels: Vec<Panel> = panels.into_iter().map(|p| p.0).collect();
+    let labels = ("y - y_front (m), along the slope", "z (m)");
+    render::spheres(path, title, WIDTH, &panels, &scale, labels)
 }
 
 /// A top-view frame's front region at true aspect (from the front to 30
