@@ -50,103 +50,10 @@ pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
             message: "no frames, or a frame without spheres".into(),
         });
     }
-    let n = frames.len() as i64;
-    let chosen: Vec<usize> = if opts.frames.is_empty() {
-        vec![0, (n as usize - 1) / 2, n as usize - 1]
-    } else {
-        opts.frames
-            .iter()
-            .map(|&k| {
-                let i = if k < 0 { n + k } else { k };
-                if (0..n).contains(&i) {
-                    Ok(i as usize)
-                } else {
-                    Err(Error::Option {
-                        option: "--frames",
-                        message: format!("frame {k} is outside 0..{} of {}", n - 1, dir.display()),
-                    })
-                }
-            })
-            .collect::<Result<_>>()?
-    };
+    let chosen = chosen_frames(&opts.frames, frames.len(), dir)?;
     let a = frames[0].radius.iter().sum::<f64>() / frames[0].radius.len() as f64;
     let u0 = record.scene.physics().stokes_speed(plane, a);
-    // Screen axes: (across, up) as coordinate indices; `up` grows upslope
-    // in the top view and away from the slope in the side view.
-    let (ax, ay, labels) = match plane {
-        Plane::Side => (
-            1,
-            2,
-            ("y (m), along the slope (downslope is left)", "z (m), above the slope"),
-        ),
-        _ => (
-            0,
-            1,
-            ("x (m), across the slope", "y (m), along the slope (downslope is down)"),
-        ),
-    };
-    let shift = |f: &Frame| {
-        if opts.moving {
-            f.position.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min)
-        } else {
-            0.0
-        }
-    };
-    // One extent and one colour scale for every frame, so they compare;
-    // the scale ends at the 99th percentile of the speeds (a few spheres
-    // pushed apart at the start would otherwise wash out the rest).
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    let mut speeds = vec![];
-    for f in &frames {
-        let s = shift(f);
-        for (p, v) in f.position.iter().zip(&f.velocity) {
-            let q = [p[0], p[1] - s, p[2]];
-            (x0, x1, y0, y1) = (x0.min(q[ax]), x1.max(q[ax]), y0.min(q[ay]), y1.max(q[ay]));
-            speeds.push((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() / u0);
-        }
-    }
-    speeds.sort_by(f64::total_cmp);
-    let top = speeds[(0.99 * (speeds.len() - 1) as f64) as usize];
-    let margin = 3.0 * a;
-    let scale = Scale {
-        label: "speed |v| / U0 (the top 1 % over all frames drawn at the end of the bar)".into(),
-        lo: 0.0,
-        hi: if top > 0.0 { top } else { 1.0 },
-        diverging: false,
-    };
-    let panel = |f: &Frame| {
-        let s = shift(f);
-        Panel {
-            title: format!(
-                "t = {:.1} a/U0 ({:.3e} s){}",
-                f.time * u0 / a,
-                f.time,
-                if opts.moving {
-                    ", in the frame moving with the front"
-                } else {
-                    ""
-                }
-            ),
-            x: (x0 - margin, x1 + margin),
-            y: (y0 - margin, y1 + margin),
-            disks: f
-                .position
-                .iter()
-                .zip(&f.velocity)
-                .zip(&f.radius)
-                .map(|((p, v), &r)| {
-                    let q = [p[0], p[1] - s, p[2]];
-                    Disk {
-                        x: q[ax],
-                        y: q[ay],
-                        r,
-                        value: (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() / u0,
-                    }
-                })
-                .collect(),
-            lines: vec![],
-        }
-    };
+    let view = View::new(&frames, Axes::of(plane, opts.moving), a, u0);
     let out = dir.join("render");
     std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
     let title = format!(
@@ -157,14 +64,178 @@ pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
     let mut pictures = vec![];
     for &k in &chosen {
         let path = out.join(format!("frame-{k:04}.png"));
-        render::spheres(&path, &title, WIDTH, &[panel(&frames[k])], &scale, labels)?;
+        render::spheres(
+            &path,
+            &title,
+            WIDTH,
+            &[view.panel(&frames[k])],
+            &view.scale,
+            view.axes.labels,
+        )?;
         pictures.push(path);
     }
     if opts.animate {
         let path = out.join("animation.gif");
-        let all: Vec<Vec<Panel>> = frames.iter().map(|f| vec![panel(f)]).collect();
-        render::animation(&path, &title, GIF_WIDTH, &all, &scale, labels, GIF_DELAY)?;
+        let all: Vec<Vec<Panel>> = frames.iter().map(|f| vec![view.panel(f)]).collect();
+        render::animation(&path, &title, GIF_WIDTH, &all, &view.scale, view.axes.labels, GIF_DELAY)?;
         pictures.push(path);
     }
     Ok(Rendered { pictures, skipped })
+}
+
+/// The indices of the `asked` frames of `n` (negative counting from the
+/// end; none: the first, middle and last), or which is out of range.
+fn chosen_frames(asked: &[i64], n: usize, dir: &Path) -> Result<Vec<usize>> {
+    if asked.is_empty() {
+        return Ok(vec![0, (n - 1) / 2, n - 1]);
+    }
+    let n = n as i64;
+    asked
+        .iter()
+        .map(|&k| {
+            let i = if k < 0 { n + k } else { k };
+            if (0..n).contains(&i) {
+                Ok(i as usize)
+            } else {
+                Err(Error::Option {
+                    option: "--frames",
+                    message: format!("frame {k} is outside 0..{} of {}", n - 1, dir.display()),
+                })
+            }
+        })
+        .collect()
+}
+
+/// Which coordinates go across and up the screen, and from where.
+struct Axes {
+    /// Coordinate indices; `up` grows upslope in the top view and away
+    /// from the slope in the side view.
+    across: usize,
+    up: usize,
+    labels: (&'static str, &'static str),
+    /// In the frame moving with the front.
+    moving: bool,
+}
+
+impl Axes {
+    fn of(plane: Plane, moving: bool) -> Axes {
+        let (across, up, labels) = match plane {
+            Plane::Side => (
+                1,
+                2,
+                ("y (m), along the slope (downslope is left)", "z (m), above the slope"),
+            ),
+            _ => (
+                0,
+                1,
+                ("x (m), across the slope", "y (m), along the slope (downslope is down)"),
+            ),
+        };
+        Axes {
+            across,
+            up,
+            labels,
+            moving,
+        }
+    }
+
+    /// How far frame `f` is shifted along the slope: to its most downslope
+    /// sphere in the moving frame.
+    fn shift(&self, f: &Frame) -> f64 {
+        if self.moving {
+            f.position.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min)
+        } else {
+            0.0
+        }
+    }
+
+    /// Where a centre `p` goes on the screen, its frame shifted by `shift`.
+    fn screen(&self, p: &[f64; 3], shift: f64) -> (f64, f64) {
+        let q = [p[0], p[1] - shift, p[2]];
+        (q[self.across], q[self.up])
+    }
+}
+
+/// How every frame is drawn: one extent and one colour scale for all, so
+/// they compare.
+struct View {
+    axes: Axes,
+    a: f64,
+    u0: f64,
+    x: (f64, f64),
+    y: (f64, f64),
+    scale: Scale,
+}
+
+impl View {
+    /// The extent of all `frames` with a margin, and a scale that ends at
+    /// the 99th percentile of the speeds (a few spheres pushed apart at
+    /// the start would otherwise wash out the rest).
+    fn new(frames: &[Frame], axes: Axes, a: f64, u0: f64) -> View {
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        let mut speeds = vec![];
+        for f in frames {
+            let s = axes.shift(f);
+            for (p, v) in f.position.iter().zip(&f.velocity) {
+                let (x, y) = axes.screen(p, s);
+                (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+                speeds.push(speed(v, u0));
+            }
+        }
+        speeds.sort_by(f64::total_cmp);
+        let top = speeds[(0.99 * (speeds.len() - 1) as f64) as usize];
+        let margin = 3.0 * a;
+        View {
+            axes,
+            a,
+            u0,
+            x: (x0 - margin, x1 + margin),
+            y: (y0 - margin, y1 + margin),
+            scale: Scale {
+                label: "speed |v| / U0 (the top 1 % over all frames drawn at the end of the bar)".into(),
+                lo: 0.0,
+                hi: if top > 0.0 { top } else { 1.0 },
+                diverging: false,
+            },
+        }
+    }
+
+    fn panel(&self, f: &Frame) -> Panel {
+        let s = self.axes.shift(f);
+        Panel {
+            title: format!(
+                "t = {:.1} a/U0 ({:.3e} s){}",
+                f.time * self.u0 / self.a,
+                f.time,
+                if self.axes.moving {
+                    ", in the frame moving with the front"
+                } else {
+                    ""
+                }
+            ),
+            x: self.x,
+            y: self.y,
+            disks: f
+                .position
+                .iter()
+                .zip(&f.velocity)
+                .zip(&f.radius)
+                .map(|((p, v), &r)| {
+                    let (x, y) = self.axes.screen(p, s);
+                    Disk {
+                        x,
+                        y,
+                        r,
+                        value: speed(v, self.u0),
+                    }
+                })
+                .collect(),
+            lines: vec![],
+        }
+    }
+}
+
+/// A velocity's magnitude, in U0.
+fn speed(v: &[f64; 3], u0: f64) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() / u0
 }
