@@ -3,6 +3,7 @@
 //! Logarithmic axes are drawn as log10 of the values, and say so.
 
 use crate::error::{Error, Result};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::OnceLock;
@@ -95,66 +96,12 @@ pub(crate) fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
 /// A line/marker chart of several series.
 pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> Result<()> {
     register_font();
-    let tx = |v: f64| if x.log { v.log10() } else { v };
-    let ty = |v: f64| if y.log { v.log10() } else { v };
-    let pts: Vec<Vec<(f64, f64)>> = series
-        .iter()
-        .map(|s| {
-            s.points
-                .iter()
-                .map(|&(a, b)| (tx(a), ty(b)))
-                .filter(|(a, b)| a.is_finite() && b.is_finite())
-                .collect()
-        })
-        .collect();
-    // Error bars as (x, low, high), in the plotted coordinates.
-    let bars: Vec<Vec<(f64, f64, f64)>> = series
-        .iter()
-        .map(|s| {
-            s.points
-                .iter()
-                .zip(&s.errors)
-                .map(|(&(a, b), &e)| (tx(a), ty(b - e), ty(b + e)))
-                .filter(|(a, lo, hi)| a.is_finite() && lo.is_finite() && hi.is_finite())
-                .collect()
-        })
-        .collect();
-    let all = pts
-        .iter()
-        .flatten()
-        .cloned()
-        .chain(bars.iter().flatten().flat_map(|&(a, lo, hi)| [(a, lo), (a, hi)]));
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-    for (a, b) in all {
-        x0 = x0.min(a);
-        x1 = x1.max(a);
-        y0 = y0.min(b);
-        y1 = y1.max(b);
-    }
-    // An empty chart (infinite bounds) gets the unit range.
-    if !(x0.is_finite() && y0.is_finite()) {
-        (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
-    }
-    if x0 >= x1 {
-        (x0, x1) = (x0 - 1.0, x0 + 1.0);
-    }
-    if y0 >= y1 {
-        (y0, y1) = (y0 - 1.0, y0 + 1.0);
-    }
+    let data = Plotted::of(series, &x, &y);
+    let ((x0, x1), (y0, y1)) = data.range();
     let (px, py) = (0.05 * (x1 - x0), 0.08 * (y1 - y0));
     let root = BitMapBackend::new(path, (CHART_PLOT + CHART_LEGEND, 600)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
     let (root, legend) = root.split_horizontally(CHART_PLOT);
-    let xl = if x.log {
-        format!("log10 {}", x.label)
-    } else {
-        x.label.to_string()
-    };
-    let yl = if y.log {
-        format!("log10 {}", y.label)
-    } else {
-        y.label.to_string()
-    };
     let mut c = ChartBuilder::on(&root)
         .caption(title, (FONT, 24))
         .margin(15)
@@ -163,28 +110,123 @@ pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> R
         .build_cartesian_2d(x0 - px..x1 + px, y0 - py..y1 + py)
         .map_err(|e| plot_error(path, e))?;
     c.configure_mesh()
-        .x_desc(xl)
-        .y_desc(yl)
+        .x_desc(axis_label(&x))
+        .y_desc(axis_label(&y))
         .label_style((FONT, 16))
         .draw()
         .map_err(|e| plot_error(path, e))?;
-    for (k, (s, p)) in series.iter().zip(&pts).enumerate() {
-        let color = COLORS[k % COLORS.len()];
-        c.draw_series(
-            bars[k]
-                .iter()
-                .map(|&(a, lo, hi)| PathElement::new(vec![(a, lo), (a, hi)], color.stroke_width(1))),
-        )
-        .map_err(|e| plot_error(path, e))?;
-        if s.markers {
-            c.draw_series(p.iter().map(|&q| Circle::new(q, 4, color.filled())))
-        } else {
-            c.draw_series(LineSeries::new(p.iter().cloned(), color.stroke_width(2)))
-        }
-        .map_err(|e| plot_error(path, e))?;
+    data.draw(&mut c, series, path)?;
+    chart_legend(&legend, series, path)?;
+    root.present().map_err(|e| plot_error(path, e))
+}
+
+/// An axis's label, saying when it shows log10 of the values.
+fn axis_label(axis: &Axis) -> String {
+    if axis.log {
+        format!("log10 {}", axis.label)
+    } else {
+        axis.label.to_string()
     }
-    // The legend, outside the data: a marker or a line, and the label
-    // (long labels wrapped at the panel's width).
+}
+
+/// A chart's series in the plotted coordinates (log10 where the axis is
+/// logarithmic), points that cannot be drawn left out.
+struct Plotted {
+    points: Vec<Vec<(f64, f64)>>,
+    /// Error bars as (x, low, high).
+    bars: Vec<Vec<(f64, f64, f64)>>,
+}
+
+impl Plotted {
+    fn of(series: &[Series], x: &Axis, y: &Axis) -> Plotted {
+        let tx = |v: f64| if x.log { v.log10() } else { v };
+        let ty = |v: f64| if y.log { v.log10() } else { v };
+        let points = series
+            .iter()
+            .map(|s| {
+                s.points
+                    .iter()
+                    .map(|&(a, b)| (tx(a), ty(b)))
+                    .filter(|(a, b)| a.is_finite() && b.is_finite())
+                    .collect()
+            })
+            .collect();
+        let bars = series
+            .iter()
+            .map(|s| {
+                s.points
+                    .iter()
+                    .zip(&s.errors)
+                    .map(|(&(a, b), &e)| (tx(a), ty(b - e), ty(b + e)))
+                    .filter(|(a, lo, hi)| a.is_finite() && lo.is_finite() && hi.is_finite())
+                    .collect()
+            })
+            .collect();
+        Plotted { points, bars }
+    }
+
+    /// The range of the points and the bars' ends, ((x0, x1), (y0, y1)):
+    /// the unit range for an empty chart, widened by one either side where
+    /// all values are equal.
+    fn range(&self) -> ((f64, f64), (f64, f64)) {
+        let all = self
+            .points
+            .iter()
+            .flatten()
+            .cloned()
+            .chain(self.bars.iter().flatten().flat_map(|&(a, lo, hi)| [(a, lo), (a, hi)]));
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for (a, b) in all {
+            x0 = x0.min(a);
+            x1 = x1.max(a);
+            y0 = y0.min(b);
+            y1 = y1.max(b);
+        }
+        if !(x0.is_finite() && y0.is_finite()) {
+            (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
+        }
+        if x0 >= x1 {
+            (x0, x1) = (x0 - 1.0, x0 + 1.0);
+        }
+        if y0 >= y1 {
+            (y0, y1) = (y0 - 1.0, y0 + 1.0);
+        }
+        ((x0, x1), (y0, y1))
+    }
+
+    /// Each series' error bars, then its markers or line, in its colour.
+    fn draw<DB: DrawingBackend>(
+        &self,
+        c: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+        series: &[Series],
+        path: &Path,
+    ) -> Result<()> {
+        for (k, (s, p)) in series.iter().zip(&self.points).enumerate() {
+            let color = COLORS[k % COLORS.len()];
+            c.draw_series(
+                self.bars[k]
+                    .iter()
+                    .map(|&(a, lo, hi)| PathElement::new(vec![(a, lo), (a, hi)], color.stroke_width(1))),
+            )
+            .map_err(|e| plot_error(path, e))?;
+            if s.markers {
+                c.draw_series(p.iter().map(|&q| Circle::new(q, 4, color.filled())))
+            } else {
+                c.draw_series(LineSeries::new(p.iter().cloned(), color.stroke_width(2)))
+            }
+            .map_err(|e| plot_error(path, e))?;
+        }
+        Ok(())
+    }
+}
+
+/// A chart's legend, outside the data: a marker or a line, and the label
+/// (long labels wrapped at the panel's width).
+fn chart_legend<DB: DrawingBackend>(
+    legend: &DrawingArea<DB, plotters::coord::Shift>,
+    series: &[Series],
+    path: &Path,
+) -> Result<()> {
     let mut row = 60;
     for (k, s) in series.iter().enumerate() {
         let color = COLORS[k % COLORS.len()];
@@ -206,7 +248,7 @@ pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> R
         }
         row += 6;
     }
-    root.present().map_err(|e| plot_error(path, e))
+    Ok(())
 }
 
 /// Splits `text` into lines of at most `width` characters at spaces.
