@@ -1,6 +1,6 @@
 //! The layering of docs/design.md, checked on the source: a module of
 //! `src/` may use only modules of the layers below its own. Test code
-//! (after `#[cfg(test)]`) may reach further.
+//! (after `#[cfg(test)]`, or a module's `tests.rs`) may reach further.
 
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -83,7 +83,7 @@ fn no_module_uses_one_above_its_layer() {
     for path in &all {
         let rel = path.strip_prefix(&src).unwrap();
         let top = rel.iter().next().unwrap().to_str().unwrap().trim_end_matches(".rs");
-        if ["lib", "main", "cli"].contains(&top) {
+        if ["lib", "main", "cli"].contains(&top) || path.ends_with("tests.rs") {
             continue;
         }
         let Some(own) = layer(top) else {
