@@ -15,7 +15,7 @@ use std::path::Path;
 /// A scene in motion.
 pub struct Simulation {
     pub system: System,
-    /// Packed free coordinates (see [`State`]).
+    /// Packed free coordinates (see [`crate::state::State`]).
     pub coords: Vec<f64>,
     pub time: f64,
     /// Last accepted step (s).

@@ -3,7 +3,7 @@
 //! the stiff near part (contact springs through each sphere's own drag,
 //! see [`Problem::freeze`]).
 //!
-//! Inner steps are damped Runge-Kutta-Chebyshev steps ([`Stages`]) with as
+//! Inner steps are damped Runge-Kutta-Chebyshev steps ([`super::chebyshev::Stages`]) with as
 //! many stages as the near part's stiffness bound asks for, so the step is
 //! set by accuracy and not by the contact time. Their local error is
 //! estimated from the velocity at the step's end, h/2 |v(y_end) - v(y)|,

@@ -56,7 +56,7 @@ pub struct Input<'a> {
     pub near: &'a [Pair],
 }
 
-/// rows[i] = sum_{j != i} mu M_ij F_j.
+/// `rows[i] = sum_{j != i} mu M_ij F_j`.
 pub fn pair_sum(kind: MobilityKind, input: &Input, pad: &mut Padded, rows: &mut [[f64; 3]]) {
     let Input {
         dims,

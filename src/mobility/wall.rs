@@ -10,7 +10,7 @@ use super::fast::{Padded, LANES, ROWS_PER_TASK};
 use super::kernels;
 use rayon::prelude::*;
 
-/// rows[i] += sum_j mu W_ij F_j over all j, i included.
+/// `rows[i] += sum_j mu W_ij F_j` over all j, i included.
 pub fn add(dims: usize, pad: &Padded, rows: &mut [[f64; 3]]) {
     rows.par_chunks_mut(ROWS_PER_TASK).enumerate().for_each(|(chunk, out)| {
         let start = chunk * ROWS_PER_TASK;
