@@ -3,7 +3,7 @@
 //!
 //! Every key has a default, so a scene can be a few lines; unknown keys are
 //! errors. Errors name the file and the key (or the row of a particle file).
-//! The schema is `schema.rs` (and `initial.rs` for `[initial]`), the
+//! The schema is `schema.rs` (and `initial/` for `[initial]`), the
 //! built-in scenes `presets.rs`, the random placements `starters.rs`.
 
 mod checks;

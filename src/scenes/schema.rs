@@ -1,6 +1,6 @@
 //! The scene file's schema: one struct per TOML table, every key with a
 //! default (the paper's values), unknown keys refused by serde. `[initial]`
-//! is typed by its starter (`initial.rs`).
+//! is typed by its starter (`initial/`).
 
 use super::initial::InitialConfig;
 use crate::mobility::MobilityKind;
