@@ -301,10 +301,12 @@ fn draw(b: &Benchmark, t_end: f64, out: &Path, mut series: Vec<Series>) -> Resul
         Axis {
             label: "wall time (s)",
             log: true,
+            integer: false,
         },
         Axis {
             label: "error (radii)",
             log: true,
+            integer: false,
         },
         &series,
     )

@@ -84,6 +84,8 @@ impl Series {
 pub struct Axis<'a> {
     pub label: &'a str,
     pub log: bool,
+    /// Counts: ticks at whole numbers only.
+    pub integer: bool,
 }
 
 pub(crate) fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
@@ -109,15 +111,56 @@ pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> R
         .y_label_area_size(70)
         .build_cartesian_2d(x0 - px..x1 + px, y0 - py..y1 + py)
         .map_err(|e| plot_error(path, e))?;
+    let labels = |axis: &Axis, span: f64| {
+        if axis.integer {
+            (span.floor() as usize + 1).clamp(2, 11)
+        } else {
+            10
+        }
+    };
     c.configure_mesh()
         .x_desc(axis_label(&x))
         .y_desc(axis_label(&y))
+        .x_labels(labels(&x, x1 - x0 + 2.0 * px))
+        .y_labels(labels(&y, y1 - y0 + 2.0 * py))
+        .x_label_formatter(&|v| tick(*v, x.integer))
+        .y_label_formatter(&|v| tick(*v, y.integer))
         .label_style((FONT, 16))
         .draw()
         .map_err(|e| plot_error(path, e))?;
     data.draw(&mut c, series, path)?;
-    chart_legend(&legend, series, path)?;
+    // About a line's width (1.5 px) in data units, for the plot area's
+    // ~800 x 480 pixels.
+    let width = (1.5 * (x1 - x0 + 2.0 * px) / 800.0, 1.5 * (y1 - y0 + 2.0 * py) / 480.0);
+    let labels: Vec<String> = series
+        .iter()
+        .enumerate()
+        .map(|(k, s)| match data.covered_by(k, width) {
+            Some(j) => format!("{} (under {})", s.label, short(&series[j].label)),
+            None => s.label.clone(),
+        })
+        .collect();
+    chart_legend(&legend, series, &labels, path)?;
     root.present().map_err(|e| plot_error(path, e))
+}
+
+/// A tick's label: whole numbers without decimals, others to nine
+/// decimals at most, trailing zeros cut; on a count axis only whole numbers.
+fn tick(v: f64, integer: bool) -> String {
+    let r = (v * 1e9).round() / 1e9;
+    if r.fract() == 0.0 {
+        format!("{:.0}", r + 0.0)
+    } else if integer {
+        String::new()
+    } else {
+        let t = format!("{r:.9}");
+        t.trim_end_matches('0').to_string()
+    }
+}
+
+/// A label up to its first parenthesis or comma: the series' name.
+fn short(label: &str) -> &str {
+    label.split([' ', ',']).next().unwrap_or(label)
 }
 
 /// An axis's label, saying when it shows log10 of the values.
@@ -194,6 +237,20 @@ impl Plotted {
         ((x0, x1), (y0, y1))
     }
 
+    /// A later series drawn over every point of series `k` (within
+    /// `width` in x and y), which then hides it.
+    fn covered_by(&self, k: usize, width: (f64, f64)) -> Option<usize> {
+        let p = &self.points[k];
+        let near = |q: &Vec<(f64, f64)>| {
+            !p.is_empty()
+                && q.len() == p.len()
+                && p.iter()
+                    .zip(q)
+                    .all(|(a, b)| (a.0 - b.0).abs() <= width.0 && (a.1 - b.1).abs() <= width.1)
+        };
+        (k + 1..self.points.len()).find(|&j| near(&self.points[j]))
+    }
+
     /// Each series' error bars, then its markers or line, in its colour.
     fn draw<DB: DrawingBackend>(
         &self,
@@ -225,6 +282,7 @@ impl Plotted {
 fn chart_legend<DB: DrawingBackend>(
     legend: &DrawingArea<DB, plotters::coord::Shift>,
     series: &[Series],
+    labels: &[String],
     path: &Path,
 ) -> Result<()> {
     let mut row = 60;
@@ -240,7 +298,7 @@ fn chart_legend<DB: DrawingBackend>(
                 .draw(&PathElement::new(vec![(10, mid), (34, mid)], color.stroke_width(3)))
                 .map_err(|e| plot_error(path, e))?;
         }
-        for line in wrap(&s.label, 44) {
+        for line in wrap(&labels[k], 44) {
             legend
                 .draw(&Text::new(line, (42, row), (FONT, 14)))
                 .map_err(|e| plot_error(path, e))?;

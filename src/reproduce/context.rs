@@ -185,23 +185,33 @@ impl<'a> Context<'a> {
     }
 
     pub fn chart(&self, name: &str, title: &str, x: &str, y: &str, series: &[Series]) -> Result<()> {
-        plots::chart(
-            &self.out.join(name),
-            title,
-            Axis { label: x, log: false },
-            Axis { label: y, log: false },
-            series,
-        )
+        self.draw(name, title, linear(x, false), linear(y, false), series)
+    }
+
+    /// A chart whose y axis counts (ticks at whole numbers).
+    pub fn count_chart(&self, name: &str, title: &str, x: &str, y: &str, series: &[Series]) -> Result<()> {
+        self.draw(name, title, linear(x, false), linear(y, true), series)
     }
 
     /// A chart of `series` on logarithmic axes (both).
     pub fn log_chart(&self, name: &str, title: &str, x: &str, y: &str, series: &[Series]) -> Result<()> {
-        plots::chart(
-            &self.out.join(name),
-            title,
-            Axis { label: x, log: true },
-            Axis { label: y, log: true },
-            series,
-        )
+        let log = |label| Axis {
+            label,
+            log: true,
+            integer: false,
+        };
+        self.draw(name, title, log(x), log(y), series)
+    }
+
+    fn draw(&self, name: &str, title: &str, x: Axis, y: Axis, series: &[Series]) -> Result<()> {
+        plots::chart(&self.out.join(name), title, x, y, series)
+    }
+}
+
+fn linear(label: &str, integer: bool) -> Axis<'_> {
+    Axis {
+        label,
+        log: false,
+        integer,
     }
 }

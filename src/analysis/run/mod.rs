@@ -147,10 +147,12 @@ fn front_over_time(frames: &[Frame], fronts: &[(f64, f64)], speeds: &[f64], out:
         Axis {
             label: "time (s)",
             log: false,
+            integer: false,
         },
         Axis {
             label: "y (m)",
             log: false,
+            integer: false,
         },
         &[
             Series {

@@ -118,10 +118,12 @@ fn side_charts(out: &Path, all: &[SideFrame], a: f64) -> Result<()> {
         Axis {
             label: "time (s)",
             log: false,
+            integer: false,
         },
         Axis {
             label: "length / a",
             log: false,
+            integer: false,
         },
         &[
             series("head height", &|s| s.pile.head_height / a),
@@ -135,10 +137,12 @@ fn side_charts(out: &Path, all: &[SideFrame], a: f64) -> Result<()> {
         Axis {
             label: "time (s)",
             log: false,
+            integer: false,
         },
         Axis {
             label: "angle (degrees)",
             log: false,
+            integer: false,
         },
         &[
             series("line fit, 15-60 % of the head height", &|s| s.pile.angle_fit_deg),

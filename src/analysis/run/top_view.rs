@@ -61,10 +61,12 @@ fn heads_of_every_frame(frames: &[Frame], out: &Path) -> Result<Vec<(f64, Vec<He
         Axis {
             label: "time (s)",
             log: false,
+            integer: false,
         },
         Axis {
             label: "head count",
             log: false,
+            integer: true,
         },
         &[Series {
             label: "heads".into(),

@@ -71,7 +71,7 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
         Some(&(size, s)) => Some(control(ctx, size, s, &mut c)?),
         None => None,
     };
-    ctx.chart(
+    ctx.count_chart(
         "circle-heads.png",
         "Circular starter: head count against time (mean and spread over samples)",
         "t U0 / a",

@@ -58,7 +58,7 @@ pub fn line(ctx: &mut Context) -> Result<String> {
             c.fig6.fit_widths(reading, widths, &mut c.rows);
         }
     }
-    ctx.chart(
+    ctx.count_chart(
         "line-heads.png",
         "Linear starter: head count against time (mean and spread over samples)",
         "t U0 / a",

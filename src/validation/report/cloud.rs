@@ -37,10 +37,15 @@ fn mean_speed(b: &mut Builder, opts: Options) -> Result<()> {
     plots::chart(
         &b.path("cloud-speed.png"),
         "Sedimenting cloud: mean speed",
-        Axis { label: "N", log: true },
+        Axis {
+            label: "N",
+            log: true,
+            integer: false,
+        },
         Axis {
             label: "U / U0",
             log: false,
+            integer: false,
         },
         &[
             Series::markers("nadare (RPY)", got),

@@ -30,10 +30,12 @@ pub(super) fn section(b: &mut Builder, opts: Options) -> Result<()> {
         Axis {
             label: "tolerance (radii)",
             log: true,
+            integer: false,
         },
         Axis {
             label: "error (radii)",
             log: true,
+            integer: false,
         },
         &tol_series,
     )?;
@@ -50,23 +52,15 @@ fn orders(b: &mut Builder, steps: &[f64]) -> Result<Vec<Case>> {
     let mut cases = vec![];
     for problem in convergence::PROBLEMS {
         let mut series = vec![];
-        let mut drawn: Vec<(&str, Vec<f64>)> = vec![];
         let mut name = "";
         for spec in REGISTRY {
             let study = convergence::order_study(spec, problem, steps);
             name = study.problem;
             cases.push(convergence::order_case(&study, spec.order));
-            // A line within 0.05 decades of an earlier one (about its width
-            // here) hides it: say so.
-            let under = drawn
-                .iter()
-                .find(|(_, e)| e.iter().zip(&study.error).all(|(a, b)| (a / b).log10().abs() < 0.05))
-                .map_or(String::new(), |(other, _)| format!(", on {other}'s line"));
             series.push(Series::line(
-                format!("{} (order {:.2}{under})", spec.name, study.order),
+                format!("{} (order {:.2})", spec.name, study.order),
                 study.dt.iter().cloned().zip(study.error.iter().cloned()).collect(),
             ));
-            drawn.push((spec.name, study.error.clone()));
         }
         let file = format!("convergence-{}.png", name.replace(' ', "-"));
         plots::chart(
@@ -75,10 +69,12 @@ fn orders(b: &mut Builder, steps: &[f64]) -> Result<Vec<Case>> {
             Axis {
                 label: "dt (s)",
                 log: true,
+                integer: false,
             },
             Axis {
                 label: "error (radii)",
                 log: true,
+                integer: false,
             },
             &series,
         )?;

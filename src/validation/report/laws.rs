@@ -63,10 +63,12 @@ pub(super) fn relaxation(b: &mut Builder) -> Result<()> {
         Axis {
             label: "t / tau_c",
             log: false,
+            integer: false,
         },
         Axis {
             label: "E / E0",
             log: true,
+            integer: false,
         },
         &curves,
     )?;

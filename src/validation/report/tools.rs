@@ -33,10 +33,12 @@ pub(super) fn section(b: &mut Builder, reference: &Path) -> Result<()> {
         Axis {
             label: "step",
             log: false,
+            integer: false,
         },
         Axis {
             label: "max |x - x_LAMMPS| / a",
             log: true,
+            integer: false,
         },
         &series,
     )?;
@@ -85,10 +87,12 @@ fn two_spheres(b: &mut Builder, rows: &[ExactRow]) -> Result<()> {
         Axis {
             label: "r / a",
             log: false,
+            integer: false,
         },
         Axis {
             label: "U / U0",
             log: false,
+            integer: false,
         },
         &[
             Series::line("RPY along", curve(true)),
