@@ -22,6 +22,21 @@ pub enum Plane {
     ThreeD,
 }
 
+/// By name, as the command line writes it (scene files go through serde).
+impl std::str::FromStr for Plane {
+    type Err = crate::error::Error;
+    fn from_str(name: &str) -> Result<Self, Self::Err> {
+        [Plane::Top, Plane::Side, Plane::ThreeD]
+            .into_iter()
+            .find(|p| p.name() == name)
+            .ok_or_else(|| crate::error::Error::Unknown {
+                what: "plane",
+                name: name.into(),
+                valid: "top, side, 3d".into(),
+            })
+    }
+}
+
 impl Plane {
     /// The free axes (0 = x, 1 = y, 2 = z), in storage order.
     pub fn free_axes(self) -> &'static [usize] {

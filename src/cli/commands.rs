@@ -143,23 +143,22 @@ pub(super) fn bench(what: Bench) -> Result<()> {
     use nadare::bench;
     match what {
         Bench::Mobility { n, plane, mobility, .. } => {
+            use nadare::mobility::MobilityKind;
             use nadare::state::Plane;
-            let kind = nadare::mobility::MobilityKind::from_name(&mobility)?;
+            let kind = mobility;
+            let mobility = kind.name();
             anyhow::ensure!(
-                matches!(kind.name(), "rpy" | "rpy-wall"),
+                matches!(kind, MobilityKind::Rpy | MobilityKind::RpyWall),
                 "the benchmark times rpy or rpy-wall, not `{mobility}`"
             );
             let sizes = n.map_or(vec![500, 2000, 8000], |n| vec![n]);
-            let planes = match (plane.as_deref(), kind.needs_wall()) {
+            let planes = match (plane, kind.needs_wall()) {
                 (None, false) => vec![Plane::Top, Plane::ThreeD],
                 (None, true) => vec![Plane::Side, Plane::ThreeD],
-                (Some("top"), false) => vec![Plane::Top],
-                (Some("side"), _) => vec![Plane::Side],
-                (Some("3d"), _) => vec![Plane::ThreeD],
-                (Some(other), _) => anyhow::bail!(
-                    "plane `{other}` for the {mobility} benchmark; valid: {}",
-                    if kind.needs_wall() { "side, 3d" } else { "top, side, 3d" }
-                ),
+                (Some(Plane::Top), true) => {
+                    anyhow::bail!("plane `top` for the {mobility} benchmark; valid: side, 3d")
+                }
+                (Some(p), _) => vec![p],
             };
             println!("mobility,plane,n,fast_pairs_per_s,plain_pairs_per_s,max_relative_difference");
             for plane in planes {

@@ -41,11 +41,11 @@ enum Bench {
         /// Plane: top, side or 3d (default: top and 3d; side and 3d for
         /// rpy-wall).
         #[arg(long, value_name = "P")]
-        plane: Option<String>,
+        plane: Option<nadare::state::Plane>,
         /// Mobility: rpy (default) or rpy-wall (the spheres then rest one
         /// radius above the wall).
         #[arg(long, value_name = "KIND", default_value = "rpy")]
-        mobility: String,
+        mobility: nadare::mobility::MobilityKind,
         #[command(flatten)]
         threads: Threads,
     },
