@@ -26,6 +26,50 @@ fn runs_with_equal_alpha_collapse_in_reduced_units() {
     assert!(first - last > 1.0, "front moved {} radii", first - last);
 }
 
+/// Viscosity, the density difference and g act only through alpha and
+/// the flow time a / U0: at one alpha (the spring given as alpha), a scene
+/// in reduced units with twice the viscosity, twice both densities, or
+/// twice g moves the same in radii and flow times as the paper's, to the
+/// bit (factors of 2 are exact in floating point).
+#[test]
+fn viscosity_density_and_g_act_only_through_alpha_and_the_flow_time() {
+    use nadare::scenes::Scene;
+    use std::path::Path;
+    let p = nadare::physics::Physics::default();
+    let a = 1e-3;
+    let tau = p.contact_time(a) * p.stokes_speed(nadare::state::Plane::Top, a) / a;
+    let run = |extra: &str| {
+        let text = format!(
+            "{extra}[units]\nreduced = true\n[contact]\nalpha = {:e}\n[initial]\ncount = 100\nradius = {a:e}\ndisk_radius = 18.0\n[integrator]\nkind = \"euler\"\ndt = {tau:e}\n[run]\nt_end = 2.0\noutput_interval = 1.0\n",
+            p.alpha(a)
+        );
+        let scene = Scene::from_toml(&text, Path::new("<alpha>"), Path::new(".")).unwrap();
+        let mut sim = nadare::driver::Simulation::new(&scene);
+        sim.advance_to(scene.t_end).unwrap();
+        (sim.coords, scene.flow_time(), scene.initial.coords)
+    };
+    let (paper, flow, start) = run("");
+    let moved = paper.iter().zip(&start).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    assert!(moved > 0.5 * a, "moved only {moved:e} m");
+    let variants = [
+        (format!("[fluid]\nviscosity = {:e}\n", 2.0 * p.viscosity), 2.0),
+        (
+            format!(
+                "[fluid]\ndensity = {:e}\n[particles]\ndensity = {:e}\n",
+                2.0 * p.fluid_density,
+                2.0 * p.particle_density
+            ),
+            0.5,
+        ),
+        (format!("[gravity]\ng = {:e}\n", 2.0 * p.g), 0.5),
+    ];
+    for (extra, flow_factor) in variants {
+        let (coords, f, _) = run(&extra);
+        assert_eq!(f, flow_factor * flow, "{extra}");
+        assert!(coords == paper, "{extra}: positions differ");
+    }
+}
+
 /// `reproduce` on a short plan (the large spheres, one sample, 2 % of each
 /// run, the side view's cross-check): every figure the report links is
 /// written, every row of results.csv is a row of the report's tables, and a
