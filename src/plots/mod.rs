@@ -48,6 +48,7 @@ const CHART_PLOT: u32 = 900;
 const CHART_LEGEND: u32 = 380;
 
 /// One curve or set of markers.
+#[derive(Debug, Clone)]
 pub struct Series {
     pub label: String,
     pub points: Vec<(f64, f64)>,
@@ -384,8 +385,16 @@ pub fn heatmap(
         .copied()
         .filter(|&q| q > 0.0)
         .unwrap_or(1.0);
+    // The colours span the 98th percentile of |value|, so that a few
+    // extreme cells do not wash out the rest; the label says so.
+    let beyond = magnitudes.iter().filter(|&&m| m > scale).count();
+    let clipped = if beyond > 0 {
+        format!("; {beyond} cells beyond +-{scale:.3} drawn in the end colours")
+    } else {
+        String::new()
+    };
     let palette = render::Scale {
-        label: format!("{unit}; white: no spheres in the cell"),
+        label: format!("{unit}; white: no spheres in the cell{clipped}"),
         lo: -scale,
         hi: scale,
         diverging: true,

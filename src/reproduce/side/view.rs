@@ -14,21 +14,36 @@ use std::fmt::Write as _;
 /// Sample 1's frontal angle against time in flow times, by the line fit
 /// and by the chord.
 fn angle_series(e: &Ensemble, label: &str) -> [Series; 2] {
-    let flow = e.flow_time();
-    let r = &e.runs[0];
-    let pts = |f: &dyn Fn(&SideFrame) -> f64| r.side.iter().map(|s| (s.time / flow, f(s))).collect();
     [
-        Series::line(format!("{label}, fit"), pts(&|s| s.pile.angle_fit_deg)),
-        Series::markers(format!("{label}, chord"), pts(&|s| s.pile.angle_chord_deg)),
+        over_samples(e, Series::line(format!("{label}, fit"), vec![]), &|s| {
+            s.pile.angle_fit_deg
+        }),
+        over_samples(e, Series::markers(format!("{label}, chord"), vec![]), &|s| {
+            s.pile.angle_chord_deg
+        }),
     ]
+}
+
+/// `f` of every frame, mean and spread over the ensemble's samples, into
+/// `series` (its points against time in flow times, its error bars).
+fn over_samples(e: &Ensemble, series: Series, f: &dyn Fn(&SideFrame) -> f64) -> Series {
+    let frames = e.runs.iter().map(|r| r.side.len()).min().unwrap_or(0);
+    let flow = e.flow_time();
+    let (mut points, mut errors) = (vec![], vec![]);
+    for k in 0..frames {
+        let (m, sd) = mean_sd(&e.runs.iter().map(|r| f(&r.side[k])).collect::<Vec<_>>());
+        points.push((e.runs[0].side[k].time / flow, m));
+        errors.push(sd);
+    }
+    Series { points, ..series }.with_errors(errors)
 }
 
 /// What the section's ensembles give it, in the order it shows them.
 #[derive(Default)]
 struct View {
     rows: Vec<Row>,
-    /// Sample 1's frontal angles, and its head height and tail length,
-    /// against time.
+    /// The frontal angles, head height and tail length against time, mean
+    /// and spread over samples.
     angles: Vec<Series>,
     heights: Vec<Series>,
     /// The line-fit angle at three quarters of each run and at its end.
@@ -84,18 +99,16 @@ fn ensemble(ctx: &mut Context, reading: Reading, size: &str, v: &mut View) -> Re
             v.trend.push((q.pile.angle_fit_deg, z.pile.angle_fit_deg));
         }
     }
-    let (flow, a) = (e.flow_time(), e.radius());
-    let r = &e.runs[0];
-    v.heights.push(Series::line(
-        format!("{name}, head height"),
-        r.side.iter().map(|s| (s.time / flow, s.pile.head_height / a)).collect(),
+    let a = e.radius();
+    v.heights.push(over_samples(
+        &e,
+        Series::line(format!("{name}, head height"), vec![]),
+        &|s| s.pile.head_height / a,
     ));
-    v.heights.push(Series::markers(
-        format!("{name}, tail length / 10"),
-        r.side
-            .iter()
-            .map(|s| (s.time / flow, 0.1 * s.pile.tail_length / a))
-            .collect(),
+    v.heights.push(over_samples(
+        &e,
+        Series::markers(format!("{name}, tail length / 10"), vec![]),
+        &|s| 0.1 * s.pile.tail_length / a,
     ));
     if e.timed > 0 {
         v.costs
@@ -165,15 +178,23 @@ fn angle_text(rows: &[Row], trend: &[(f64, f64)]) -> String {
     .unwrap();
     let (q, z): (Vec<f64>, Vec<f64>) = trend.iter().cloned().unzip();
     let ((qm, qs), (zm, zs)) = (mean_sd(&q), mean_sd(&z));
+    // Each run against itself: the scenes differ in their angles, so the
+    // spread over scenes would hide a rise that every run shows.
+    let rise: Vec<f64> = trend.iter().map(|(q, z)| z - q).collect();
+    let (dm, ds) = mean_sd(&rise);
+    let se = ds / (rise.len().max(1) as f64).sqrt();
+    let rising = rise.iter().filter(|d| **d > 0.0).count();
     writeln!(
         md,
         "\nNeither definition reaches the follow-up's ~60 degrees. Over all side runs the line-fit angle is \
-         {qm:.1} +- {qs:.1} degrees at three quarters of the runs and {zm:.1} +- {zs:.1} at their end: {}, and from \
+         {qm:.1} +- {qs:.1} degrees at three quarters of the runs and {zm:.1} +- {zs:.1} at their end; run by run it \
+         changes by {dm:+.1} +- {se:.1} degrees (mean and standard error; {rising} of {} runs rise): {}, and from \
          below, where the follow-up has it approach 60 degrees from above.\n",
-        if zm - qm > 2.0 * ((qs * qs + zs * zs) / q.len().max(1) as f64).sqrt() {
+        rise.len(),
+        if dm > 2.0 * se {
             "still rising at the end of the runs"
         } else {
-            "within the spread of where it was, so not clearly still moving"
+            "not clearly still moving"
         }
     )
     .unwrap();
@@ -193,19 +214,31 @@ fn costs_text(costs: &[(String, f64, f64)]) -> String {
     md
 }
 
-/// The frontal angle, head height and tail length of sample 1 against
-/// time.
+/// The frontal angle, head height and tail length against time, mean and
+/// spread over samples; the follow-up's 60 degrees drawn.
 fn charts(ctx: &Context, v: &View) -> Result<()> {
+    // The reference first, so that it has a colour of its own (the 13
+    // series would wrap the palette).
+    let end = v
+        .angles
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .fold(0.0, f64::max);
+    let mut angles = vec![Series::line(
+        "follow-up (arXiv 1302.0572): ~60",
+        vec![(0.0, PAPER_ANGLE), (end, PAPER_ANGLE)],
+    )];
+    angles.extend(v.angles.iter().cloned());
     ctx.chart(
         "frontal-angle.png",
-        "Side view: frontal angle against time (sample 1)",
+        "Side view: frontal angle against time (mean and spread over samples)",
         "t U0 / a",
         "angle (degrees)",
-        &v.angles,
+        &angles,
     )?;
     ctx.chart(
         "side-head-tail.png",
-        "Side view: head height and tail length / 10, in radii (sample 1)",
+        "Side view: head height and tail length / 10, in radii (mean and spread over samples)",
         "t U0 / a",
         "radii",
         &v.heights,
