@@ -16,6 +16,18 @@ pub fn intro(plan: &Plan) -> String {
          (`figure,quantity,size,reading,paper,ours,spread,samples`; spread: the standard deviation over samples, \
          or the standard error of a fitted number), from the same rows as the tables below.\n\n",
     );
+    {
+        use crate::measures::heads::{CELL, DENSE, MIN_SPHERES, PROMINENCE, SMOOTH};
+        writeln!(
+            md,
+            "A top-view head is a tip of the dense front (area fraction at least {DENSE}, on cells of {CELL} a \
+             smoothed over {SMOOTH} a) that stands out at least {PROMINENCE} a downslope from the clefts on either \
+             side and holds at least {MIN_SPHERES} spheres. A lobe that stands out less is not a head of its \
+             own (it lies inside a neighbour's outline or outside any), and dense spheres upslope of a gap in a column's dense layer are not part of the front: the \
+             pictures outline the heads counted, so a lobe drawn without an outline is one of these.\n"
+        )
+        .unwrap();
+    }
     writeln!(
         md,
         "Samples per size and reading: {} (circular and linear starters; the paper used 10), {} (side view). \
