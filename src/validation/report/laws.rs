@@ -45,13 +45,21 @@ pub(super) fn relaxation(b: &mut Builder) -> Result<()> {
                 cases.extend(analytic::relaxation_cases(spec, kind, plane, &r));
                 if plane == Plane::ThreeD && kind == MobilityKind::Rpy {
                     let tau = crate::physics::Physics::default().contact_time(1e-3);
+                    // A log axis cannot show E = 0: it is drawn at a floor,
+                    // and the legend says so.
+                    const FLOOR: f64 = 1e-30;
                     let points = r
                         .time
                         .iter()
                         .zip(&r.energy)
-                        .map(|(t, e)| (t / tau, e.max(1e-30)))
+                        .map(|(t, e)| (t / tau, e.max(FLOOR)))
                         .collect();
-                    curves.push(Series::line(spec.name, points));
+                    let label = if r.energy.iter().any(|e| *e < FLOOR) {
+                        format!("{} (E = 0 drawn at {FLOOR:e})", spec.name)
+                    } else {
+                        spec.name.to_string()
+                    };
+                    curves.push(Series::line(label, points));
                 }
             }
         }
