@@ -338,6 +338,14 @@ pub fn panels(
     panels: &[(String, Vec<(f64, f64)>)],
 ) -> Result<()> {
     register_font();
+    // At least `extent`, and wide enough that no point leaves a panel; one
+    // extent for all, so that the panels compare.
+    let reach = panels
+        .iter()
+        .flat_map(|(_, p)| p.iter().map(|(a, b)| a.abs().max(b.abs())))
+        .filter(|r| r.is_finite())
+        .fold(0.0, f64::max);
+    let extent = extent.max(1.05 * reach);
     let rows = panels.len().div_ceil(cols);
     let root = BitMapBackend::new(path, (300 * cols as u32, 300 * rows as u32 + 40)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
@@ -347,7 +355,7 @@ pub fn panels(
         let mut c = ChartBuilder::on(area)
             .caption(label, (FONT, 15))
             .margin(8)
-            .x_label_area_size(25)
+            .x_label_area_size(35)
             .y_label_area_size(35)
             .build_cartesian_2d(-extent..extent, -extent..extent)
             .map_err(|e| plot_error(path, e))?;
