@@ -82,10 +82,10 @@ impl Simulation {
             let h = self
                 .integrator
                 .advance(&mut self.system, &mut self.coords, remaining)
-                .map_err(|source| Error::Stopped {
+                .map_err(|cause| Error::Stopped {
                     time: self.time,
                     step: self.stats().steps + 1,
-                    source,
+                    cause,
                     last_good: None,
                 })?;
             self.last_dt = h;
@@ -221,7 +221,7 @@ pub fn run_with(
             path: scene.source.clone(),
             key: "initial".into(),
             message: format!(
-                "the initial spheres overlap by up to {overlap:.3} radii (more than {INITIAL_OVERLAP_LIMIT}); pass --allow-overlap to run them anyway"
+                "the initial spheres overlap each other or the slope by up to {overlap:.3} radii (more than {INITIAL_OVERLAP_LIMIT}); pass --allow-overlap to run them anyway"
             ),
         });
     }

@@ -33,11 +33,13 @@ pub enum Error {
     /// A run stopped: its integrator could not take a step at `time`
     /// (`step` counts from 1). The last good state is in `last_good` when
     /// it could be written.
-    #[error("at t = {time:e} s, step {step}: {source}{}", last_good.as_ref().map(|p| format!("; the last good state is in {}", p.display())).unwrap_or_default())]
+    #[error("at t = {time:e} s, step {step}: {cause}{}", last_good.as_ref().map(|p| format!("; the last good state is in {}", p.display())).unwrap_or_default())]
     Stopped {
         time: f64,
         step: u64,
-        source: StepError,
+        // Not `source`: thiserror would chain it, and the message would
+        // print it twice.
+        cause: StepError,
         last_good: Option<PathBuf>,
     },
     /// A checkpoint that does not fit the run it is to continue.

@@ -56,9 +56,12 @@ pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
     let view = View::new(&frames, Axes::of(plane, opts.moving), a, u0);
     let out = dir.join("render");
     std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
+    // A preset's or the demo's source is written `<preset NAME>`: the name
+    // reads better without the brackets.
+    let source = record.nadare.source.display().to_string();
     let title = format!(
         "{}, {} spheres, true aspect",
-        record.nadare.source.display(),
+        source.trim_start_matches('<').trim_end_matches('>'),
         frames[0].radius.len()
     );
     let mut pictures = vec![];

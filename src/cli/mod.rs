@@ -199,7 +199,7 @@ enum Command {
         /// Samples per size and reading of the circular and linear starters.
         #[arg(long, default_value_t = 10)]
         samples: usize,
-        /// Samples per size and reading of the side view (slower: `adaptive`).
+        /// Samples per size and reading of the side view (slower: a few CPU minutes per run, `implicit`).
         #[arg(long, default_value_t = 1)]
         side_samples: usize,
         /// Fraction of each preset's t_end to run.

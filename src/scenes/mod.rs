@@ -192,7 +192,12 @@ fn initial_state(
     let r = match &c.starter {
         Starter::File { path } => {
             let path = base.join(path);
-            let (mut positions, mut radius) = particles::read(&path)?;
+            // A file that cannot be read is named with the scene and key
+            // that point to it; its content errors name its rows.
+            let (mut positions, mut radius) = particles::read(&path).map_err(|e| match e {
+                Error::Io { err, .. } => v.invalid("initial.path", format!("{}: {err}", path.display())),
+                other => other,
+            })?;
             if reduced {
                 positions.iter_mut().flatten().for_each(|x| *x *= c.radius);
                 radius.iter_mut().for_each(|r| *r *= c.radius);

@@ -26,7 +26,7 @@ pub(super) fn section(b: &mut Builder, opts: Options) -> Result<()> {
     b.table(cases);
     plots::chart(
         &b.path("tolerance.png"),
-        "Adaptive: error against tolerance",
+        "Error against tolerance, the integrators that take one",
         Axis {
             label: "tolerance (radii)",
             log: true,
