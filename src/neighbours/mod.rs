@@ -55,11 +55,6 @@ impl Neighbours {
         &self.pairs
     }
 
-    /// The pairs of the last call to [`Neighbours::touching`].
-    pub fn last(&self) -> &[Pair] {
-        &self.pairs
-    }
-
     fn find(&mut self, radius: &[f64], coords: &[f64]) {
         let n = radius.len();
         let dims = self.dims;
