@@ -1,7 +1,8 @@
 //! The extension points of docs/design.md, each tried with a throwaway
 //! one (the integrator's is in tests/conformance.rs): an output with a
-//! per-frame measure of its own, plugged into the driver; every starter the
-//! scene reader knows, placed in its plane without contact.
+//! per-frame measure of its own, plugged into the driver; a reference
+//! comparison from a tool's table; and every starter the scene reader
+//! knows (a closed enum), placed in its plane without contact.
 
 use nadare::driver;
 use nadare::error::Result;
@@ -85,4 +86,56 @@ fn every_starter_places_its_spheres_in_its_plane() {
             .to_string();
         assert!(e.contains("initial.kind") && e.contains(what), "{e}");
     }
+}
+
+/// A throwaway reference, as `src/validation/references/TOOL.rs` holds
+/// one: a tool's table (here the closed-form Stokes speed of one sphere,
+/// U = 2 (rho_p - rho_f) g a^2 / (9 mu), written as a tool would write it)
+/// read back and compared with nadare, as a `Case` with a bound it can
+/// fail; a table 1 % off fails it.
+fn stokes_table_case(table: &str) -> nadare::validation::Case {
+    use nadare::integrators::Problem;
+    let p = nadare::physics::Physics::default();
+    let mut worst: f64 = 0.0;
+    for line in table.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (a, speed) = (v[0], v[1]);
+        let (mut sys, y) = nadare::system::System::at(
+            p,
+            nadare::state::Plane::ThreeD,
+            false,
+            nadare::mobility::MobilityKind::Rpy,
+            &[[0.0, 0.0, 0.0]],
+            &[a],
+        );
+        let mut vel = vec![0.0; 3];
+        sys.velocity(&y, &mut vel);
+        let u = vel.iter().map(|x| x * x).sum::<f64>().sqrt();
+        worst = worst.max((u / speed - 1.0).abs());
+    }
+    nadare::validation::Case {
+        id: "toy/stokes".into(),
+        checks: "one sphere's speed against the tool's table".into(),
+        truth: "a table written by the test".into(),
+        measured: worst,
+        unit: "relative",
+        bound: nadare::validation::Bound::AtMost(1e-12),
+    }
+}
+
+#[test]
+fn a_throwaway_reference_compares_and_can_fail() {
+    let p = nadare::physics::Physics::default();
+    let table = |factor: f64| {
+        let mut t = String::from("radius,speed\n");
+        for a in [5e-4, 1e-3, 2e-3] {
+            let u = 2.0 * (p.particle_density - p.fluid_density) * p.g * a * a / (9.0 * p.viscosity);
+            t.push_str(&format!("{a:e},{:e}\n", factor * u));
+        }
+        t
+    };
+    let good = stokes_table_case(&table(1.0));
+    assert!(good.pass(), "{good:?}");
+    let bad = stokes_table_case(&table(1.01));
+    assert!(!bad.pass(), "{bad:?}");
 }
