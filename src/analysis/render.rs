@@ -20,7 +20,8 @@ pub struct Options {
     /// Draw in the frame moving with the front (its most downslope sphere
     /// at y = 0) rather than in the slope's frame.
     pub moving: bool,
-    /// Also write the whole run as `animation.gif`.
+    /// Also write the whole run as `animation.gif` (`moving-animation.gif`
+    /// in the moving frame, as the snapshots are `moving-frame-NNNN.png`).
     pub animate: bool,
 }
 
@@ -64,9 +65,12 @@ pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
         source.trim_start_matches('<').trim_end_matches('>'),
         frames[0].radius.len()
     );
+    // The moving frame's pictures get names of their own, so that they do
+    // not overwrite the fixed frame's.
+    let prefix = if opts.moving { "moving-" } else { "" };
     let mut pictures = vec![];
     for &k in &chosen {
-        let path = out.join(format!("frame-{k:04}.png"));
+        let path = out.join(format!("{prefix}frame-{k:04}.png"));
         render::spheres(
             &path,
             &title,
@@ -78,7 +82,7 @@ pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
         pictures.push(path);
     }
     if opts.animate {
-        let path = out.join("animation.gif");
+        let path = out.join(format!("{prefix}animation.gif"));
         let all: Vec<Vec<Panel>> = frames.iter().map(|f| vec![view.panel(f)]).collect();
         render::animation(&path, &title, GIF_WIDTH, &all, &view.scale, view.axes.labels, GIF_DELAY)?;
         pictures.push(path);
