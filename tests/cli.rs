@@ -447,11 +447,11 @@ fn analyze_writes_tables_and_figures() {
         .unwrap();
     assert!(drawn.status.success(), "{}", String::from_utf8_lossy(&drawn.stderr));
     let r = out.join("render");
-    for f in ["frame-0000.png", "frame-0005.png"] {
+    for f in ["moving-frame-0000.png", "moving-frame-0005.png"] {
         let png = std::fs::read(r.join(f)).unwrap();
         assert_eq!(&png[1..4], b"PNG", "{f}");
     }
-    let gif = std::fs::read(r.join("animation.gif")).unwrap();
+    let gif = std::fs::read(r.join("moving-animation.gif")).unwrap();
     assert_eq!(&gif[..6], b"GIF89a");
     // One graphic control block per frame: all 6 frames are in it.
     assert_eq!(gif.windows(3).filter(|w| w == b"\x21\xf9\x04").count(), 6);
