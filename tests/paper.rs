@@ -70,6 +70,45 @@ fn viscosity_density_and_g_act_only_through_alpha_and_the_flow_time() {
     }
 }
 
+/// The slope angle acts in the top view through the along-slope weight:
+/// at one F_g sin(theta) / (k a) (the spring scaled with sin(theta)) a
+/// scene at 30 degrees moves as one at 45 in radii and flow times, to
+/// rounding (measured 1e-11 radii over 2 flow times); at one alpha =
+/// F_g / (k a), as nadare defines it, it does not, though at the paper's
+/// alpha (7.7e-5, near the rigid limit) only by 3.5e-5 radii.
+#[test]
+fn the_slope_angle_acts_through_the_along_slope_weight() {
+    use nadare::scenes::Scene;
+    use std::path::Path;
+    let p = nadare::physics::Physics::default();
+    let a = 1e-3;
+    let tau = p.contact_time(a) * p.stokes_speed(nadare::state::Plane::Top, a) / a;
+    let run = |deg: f64, stiffness: f64| {
+        let text = format!(
+            "[gravity]\nslope_deg = {deg:e}\n[units]\nreduced = true\n[contact]\nstiffness = {stiffness:e}\n[initial]\ncount = 100\nradius = {a:e}\ndisk_radius = 18.0\n[integrator]\nkind = \"euler\"\ndt = {tau:e}\n[run]\nt_end = 2.0\noutput_interval = 1.0\n"
+        );
+        let scene = Scene::from_toml(&text, Path::new("<angle>"), Path::new(".")).unwrap();
+        let mut sim = nadare::driver::Simulation::new(&scene);
+        sim.advance_to(scene.t_end).unwrap();
+        sim.coords.iter().map(|x| x / a).collect::<Vec<f64>>()
+    };
+    let k = p.stiffness;
+    let ratio = 30f64.to_radians().sin() / 45f64.to_radians().sin();
+    let paper = run(45.0, k);
+    let gap = |other: &[f64]| paper.iter().zip(other).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    let same_driving = gap(&run(30.0, k * ratio));
+    let same_alpha = gap(&run(30.0, k));
+    assert!(
+        same_driving < 1e-6,
+        "{same_driving:e} radii apart at one along-slope alpha"
+    );
+    assert!(
+        same_alpha > 1e3 * same_driving.max(1e-12),
+        "{same_alpha:e} radii apart at one alpha"
+    );
+    println!("along-slope alpha held: {same_driving:e} radii; alpha held: {same_alpha:e} radii");
+}
+
 /// `reproduce` on a short plan (the large spheres, one sample, 2 % of each
 /// run, the side view's cross-check): every figure the report links is
 /// written, every row of results.csv is a row of the report's tables, and a
