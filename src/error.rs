@@ -51,7 +51,7 @@ pub enum Error {
     Data { path: PathBuf, message: String },
     /// A command-line option with a value it cannot take.
     #[error("{option}: {message}")]
-    Option { option: &'static str, message: String },
+    Argument { option: &'static str, message: String },
     /// A figure could not be drawn.
     #[error("{}: drawing failed: {message}", path.display())]
     Plot { path: PathBuf, message: String },

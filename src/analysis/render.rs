@@ -104,7 +104,7 @@ fn chosen_frames(asked: &[i64], n: usize, dir: &Path) -> Result<Vec<usize>> {
             if (0..n).contains(&i) {
                 Ok(i as usize)
             } else {
-                Err(Error::Option {
+                Err(Error::Argument {
                     option: "--frames",
                     message: format!("frame {k} is outside 0..{} of {}", n - 1, dir.display()),
                 })
