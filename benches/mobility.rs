@@ -16,7 +16,7 @@ fn product(c: &mut Criterion) {
             let a = 1e-3;
             // Area fraction 0.3 in the plane; volume fraction ~0.1 in 3D.
             let (pos, radius) = match plane {
-                Plane::Top => starters::disk(n, a, 0.05, a * (n as f64 / 0.3).sqrt(), 1),
+                Plane::Top => starters::disk(n, a, 0.05, None, a * (n as f64 / 0.3).sqrt(), 1),
                 _ => starters::ball(n, a, 0.05, a * (n as f64 / 0.1).cbrt(), [0.0; 3], 1),
             }
             .unwrap();

@@ -279,6 +279,16 @@ fn bad_input_gets_a_clear_error() {
             &["scene.toml", "initial.path is required"],
         ),
         (
+            "[initial]\nsize_ratio = 0.5\nlarge_fraction = 0.2\n",
+            None,
+            &["initial.size_ratio", "must exceed 1"],
+        ),
+        (
+            "[initial]\nsize_ratio = 2.0\nlarge_fraction = 1.5\n",
+            None,
+            &["initial.large_fraction", "(0, 1)"],
+        ),
+        (
             "[initial]\nkind = \"spiral\"\n",
             None,
             &["initial.kind", "spiral", "file, circle, line, triangle"],

@@ -139,3 +139,19 @@ fn a_throwaway_reference_compares_and_can_fail() {
     let bad = stokes_table_case(&table(1.01));
     assert!(!bad.pass(), "{bad:?}");
 }
+
+/// A two-size mixture (scene keys `size_ratio`, `large_fraction`) places
+/// its spheres without contact, the stated share of them large.
+#[test]
+fn a_mixture_starter_places_both_sizes() {
+    let text = "[initial]\ncount = 200\ndisk_radius = 0.03\nsize_ratio = 2.0\nlarge_fraction = 0.25\n";
+    let scene = Scene::from_toml(text, Path::new("mixture.toml"), Path::new(".")).unwrap();
+    assert_eq!(scene.initial_overlap(), 0.0);
+    let large = scene.initial.radius.iter().filter(|r| **r > 1.5e-3).count();
+    assert_eq!(large, 50);
+    let (_, fraction) = scene.starter().unwrap();
+    assert!(
+        (fraction - 200.0 * 1.75 * 1e-6 / 9e-4).abs() < 0.02,
+        "area fraction {fraction}"
+    );
+}

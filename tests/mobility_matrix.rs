@@ -108,7 +108,7 @@ fn fast_kernel_equals_the_plain_sum() {
         for kind in [MobilityKind::Rpy, MobilityKind::RpPaper] {
             // Place without contact, then squeeze by 5 %: many overlaps.
             let (pos, radius) = if dims == 2 {
-                starters::disk(1003, 1e-3, 0.05, 0.05, 9).unwrap()
+                starters::disk(1003, 1e-3, 0.05, None, 0.05, 9).unwrap()
             } else {
                 starters::ball(1003, 1e-3, 0.05, 0.02, [0.0; 3], 9).unwrap()
             };

@@ -42,7 +42,7 @@ pub fn mobility(plane: Plane, n: usize, kind: MobilityKind) -> Result<MobilityBe
     let a = 1e-3;
     let (mut pos, radius) = match plane {
         Plane::ThreeD => starters::ball(n, a, 0.05, a * (n as f64 / 0.1).cbrt(), [0.0; 3], 1),
-        _ => starters::disk(n, a, 0.05, a * (n as f64 / 0.3).sqrt(), 1),
+        _ => starters::disk(n, a, 0.05, None, a * (n as f64 / 0.3).sqrt(), 1),
     }
     .map_err(Error::Runtime)?;
     if plane == Plane::Side {

@@ -228,12 +228,36 @@ fn initial_state(
     for (key, size) in r.shape.sizes() {
         v.positive(&format!("initial.{key}"), size)?;
     }
+    // The mean section over a (1 +- poly) times one or the other size.
+    let mut sizes = 1.0;
+    if let Some(m) = r.mixture {
+        v.finite("initial.size_ratio", m.size_ratio)?;
+        if m.size_ratio <= 1.0 {
+            return Err(v.invalid(
+                "initial.size_ratio",
+                format!(
+                    "the large spheres' radius over the small ones' must exceed 1, got {}",
+                    m.size_ratio
+                ),
+            ));
+        }
+        if !(m.large_fraction > 0.0 && m.large_fraction < 1.0) {
+            return Err(v.invalid(
+                "initial.large_fraction",
+                format!(
+                    "the number fraction of large spheres must lie in (0, 1), got {}",
+                    m.large_fraction
+                ),
+            ));
+        }
+        sizes = 1.0 - m.large_fraction + m.large_fraction * m.size_ratio * m.size_ratio;
+    }
     let (n, a, poly) = (r.count, c.radius, r.polydispersity);
     // Random placement without contact jams near an area fraction of 0.55
     // (random sequential addition of disks: 0.547); a count that would
     // cover far more is refused now, not after the placement has tried for
     // minutes. The mean section of radii uniform in a (1 +- poly):
-    let fraction = n as f64 * std::f64::consts::PI * a * a * (1.0 + poly * poly / 3.0) / r.shape.area();
+    let fraction = n as f64 * std::f64::consts::PI * a * a * (1.0 + poly * poly / 3.0) * sizes / r.shape.area();
     if fraction > CROWDED {
         return Err(v.invalid(
             "initial.count",

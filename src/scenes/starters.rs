@@ -10,17 +10,35 @@ use std::collections::HashMap;
 /// than random sequential addition reaches.
 const TRIES_PER_SPHERE: usize = 20_000;
 
-/// Radii uniform in (1 +- polydispersity) a.
-fn radii(rng: &mut ChaCha8Rng, count: usize, a: f64, polydispersity: f64) -> Vec<f64> {
+/// Two sizes: the first `round(large_fraction * count)` spheres are
+/// `size_ratio` times larger than the rest (radius a for the small ones).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mixture {
+    pub size_ratio: f64,
+    pub large_fraction: f64,
+}
+
+/// Radii uniform in (1 +- polydispersity) a; with a mixture, its large
+/// spheres scaled, first in the list so that random sequential addition
+/// places them while there is room. The draws are the same with or without
+/// one, so a mixture changes sizes, not the random stream.
+fn radii(rng: &mut ChaCha8Rng, count: usize, a: f64, polydispersity: f64, mixture: Option<Mixture>) -> Vec<f64> {
+    let large = mixture.map_or(0, |m| (m.large_fraction * count as f64).round() as usize);
     (0..count)
-        .map(|_| a * (1.0 + polydispersity * (2.0 * rng.random::<f64>() - 1.0)))
+        .map(|k| {
+            let r = a * (1.0 + polydispersity * (2.0 * rng.random::<f64>() - 1.0));
+            match mixture {
+                Some(m) if k < large => r * m.size_ratio,
+                _ => r,
+            }
+        })
         .collect()
 }
 
 /// The radii a starter seeded with `seed` gives its spheres (they are drawn
 /// before any position).
 pub fn random_radii(count: usize, a: f64, polydispersity: f64, seed: u64) -> Vec<f64> {
-    radii(&mut ChaCha8Rng::seed_from_u64(seed), count, a, polydispersity)
+    radii(&mut ChaCha8Rng::seed_from_u64(seed), count, a, polydispersity, None)
 }
 
 /// `count` spheres in the disk x^2 + y^2 <= R^2 of the plane z = 0, wholly
@@ -30,11 +48,12 @@ pub fn disk(
     count: usize,
     a: f64,
     polydispersity: f64,
+    mixture: Option<Mixture>,
     disk_radius: f64,
     seed: u64,
 ) -> Result<(Vec<[f64; 3]>, Vec<f64>), String> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let radius = radii(&mut rng, count, a, polydispersity);
+    let radius = radii(&mut rng, count, a, polydispersity, mixture);
     place(&mut rng, radius, |rng, ai| {
         let reach = disk_radius - ai;
         let (r, phi) = (reach.max(0.0) * rng.random::<f64>().sqrt(), std::f64::consts::TAU * rng.random::<f64>());
@@ -53,12 +72,13 @@ pub fn band(
     count: usize,
     a: f64,
     polydispersity: f64,
+    mixture: Option<Mixture>,
     length: f64,
     thickness: f64,
     seed: u64,
 ) -> Result<(Vec<[f64; 3]>, Vec<f64>), String> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let radius = radii(&mut rng, count, a, polydispersity);
+    let radius = radii(&mut rng, count, a, polydispersity, mixture);
     place(&mut rng, radius, |rng, ai| {
         let (hx, hy) = ((0.5 * length - ai).max(0.0), (0.5 * thickness - ai).max(0.0));
         [hx * (2.0 * rng.random::<f64>() - 1.0), hy * (2.0 * rng.random::<f64>() - 1.0), 0.0]
@@ -78,12 +98,13 @@ pub fn triangle(
     count: usize,
     a: f64,
     polydispersity: f64,
+    mixture: Option<Mixture>,
     base: f64,
     height: f64,
     seed: u64,
 ) -> Result<(Vec<[f64; 3]>, Vec<f64>), String> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let radius = radii(&mut rng, count, a, polydispersity);
+    let radius = radii(&mut rng, count, a, polydispersity, mixture);
     let hyp = base.hypot(height);
     place(&mut rng, radius, |rng, ai| loop {
         let (y, z) = (-base * rng.random::<f64>(), height * rng.random::<f64>());
@@ -110,7 +131,7 @@ pub fn ball(
     seed: u64,
 ) -> Result<(Vec<[f64; 3]>, Vec<f64>), String> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let radius = radii(&mut rng, count, a, polydispersity);
+    let radius = radii(&mut rng, count, a, polydispersity, None);
     place(&mut rng, radius, |rng, ai| loop {
         let p: [f64; 3] = std::array::from_fn(|_| 2.0 * rng.random::<f64>() - 1.0);
         if p.iter().map(|c| c * c).sum::<f64>() <= 1.0 {
@@ -166,11 +187,28 @@ fn place(
 
 #[cfg(test)]
 mod tests {
+
+    /// A mixture scales the first round(f N) radii by its ratio and leaves
+    /// the random stream, so the rest and the small ones' sizes, as without.
+    #[test]
+    fn a_mixture_scales_the_first_spheres_only() {
+        let mix = Mixture {
+            size_ratio: 2.0,
+            large_fraction: 0.3,
+        };
+        let (_, plain) = disk(40, 1e-3, 0.05, None, 0.05, 4).unwrap();
+        let (_, mixed) = disk(40, 1e-3, 0.05, Some(mix), 0.05, 4).unwrap();
+        for (k, (p, m)) in plain.iter().zip(&mixed).enumerate() {
+            let want = if k < 12 { 2.0 * p } else { *p };
+            assert_eq!(*m, want, "sphere {k}");
+        }
+    }
+
     use super::*;
 
     #[test]
     fn disk_spheres_do_not_touch_and_stay_inside() {
-        let (p, r) = disk(500, 1e-3, 0.05, 0.05, 3).unwrap();
+        let (p, r) = disk(500, 1e-3, 0.05, None, 0.05, 3).unwrap();
         for i in 0..p.len() {
             assert!((p[i][0].hypot(p[i][1]) + r[i]) <= 0.05 + 1e-15);
             assert!((r[i] - 1e-3).abs() <= 0.05e-3 + 1e-18);
@@ -194,7 +232,7 @@ mod tests {
 
     #[test]
     fn band_spheres_do_not_touch_and_stay_inside() {
-        let (p, r) = band(200, 1e-3, 0.05, 0.1, 0.02, 5).unwrap();
+        let (p, r) = band(200, 1e-3, 0.05, None, 0.1, 0.02, 5).unwrap();
         assert_eq!(p.len(), 200);
         apart_and_inside(&p, &r, |q, a| {
             q[0].abs() + a <= 0.05 + 1e-15 && q[1].abs() + a <= 0.01 + 1e-15 && q[2] == 0.0
@@ -204,24 +242,27 @@ mod tests {
     #[test]
     fn triangle_spheres_rest_inside_the_pile() {
         let (base, height) = (0.06, 0.04);
-        let (p, r) = triangle(100, 1e-3, 0.05, base, height, 6).unwrap();
+        let (p, r) = triangle(100, 1e-3, 0.05, None, base, height, 6).unwrap();
         let hyp = f64::hypot(base, height);
         apart_and_inside(&p, &r, |q, a| {
             q[0] == 0.0 && q[1] <= -a && q[2] >= a && (height * q[1] - base * q[2] + height * base) / hyp >= a - 1e-15
         });
-        let e = triangle(3000, 1e-3, 0.0, base, height, 6).unwrap_err();
+        let e = triangle(3000, 1e-3, 0.0, None, base, height, 6).unwrap_err();
         assert!(e.contains("triangle"), "{e}");
     }
 
     #[test]
     fn same_seed_same_spheres_other_seed_others() {
-        assert_eq!(disk(50, 1e-3, 0.05, 0.03, 9), disk(50, 1e-3, 0.05, 0.03, 9));
-        assert_ne!(disk(50, 1e-3, 0.05, 0.03, 9), disk(50, 1e-3, 0.05, 0.03, 10));
+        assert_eq!(disk(50, 1e-3, 0.05, None, 0.03, 9), disk(50, 1e-3, 0.05, None, 0.03, 9));
+        assert_ne!(
+            disk(50, 1e-3, 0.05, None, 0.03, 9),
+            disk(50, 1e-3, 0.05, None, 0.03, 10)
+        );
     }
 
     #[test]
     fn an_overfull_disk_is_an_error_not_a_hang() {
-        let e = disk(2000, 1e-3, 0.0, 0.02, 1).unwrap_err();
+        let e = disk(2000, 1e-3, 0.0, None, 0.02, 1).unwrap_err();
         assert!(e.contains("could place only"), "{e}");
     }
 }

@@ -6,13 +6,15 @@
 //! (`DEFAULTS`), its arms in the `Shape` methods (the compiler lists them),
 //! and its placement in `starters.rs`.
 
-use super::starters;
+mod keys;
+
+use super::starters::{self, Mixture};
 use crate::state::Plane;
 use serde::{Deserialize, Serialize};
 
 /// `[initial]` as parsed, every default filled in.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "Keys", into = "Keys")]
+#[serde(try_from = "keys::Keys", into = "keys::Keys")]
 pub struct InitialConfig {
     /// The spheres' radius a (m): the random starters' mean radius, and the
     /// length unit of reduced scenes (a particle file's too).
@@ -31,13 +33,16 @@ pub enum Starter {
 }
 
 /// `count` spheres of radii uniform in (1 +- polydispersity) radius, placed
-/// without contact from `seed` in `shape`.
+/// without contact from `seed` in `shape`; with a mixture (`size_ratio`
+/// and `large_fraction`), that number fraction of them `size_ratio` times
+/// larger.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Random {
     pub count: usize,
     pub polydispersity: f64,
     pub seed: u64,
     pub shape: Shape,
+    pub mixture: Option<Mixture>,
 }
 
 /// The random starters' shapes, sizes in metres (radii in reduced scenes).
@@ -162,17 +167,17 @@ impl Shape {
     /// Places `r`'s spheres of mean radius `a` (SI sizes): positions and
     /// radii, or why it could not.
     pub fn place(&self, r: &Random, a: f64) -> Result<(Vec<[f64; 3]>, Vec<f64>), String> {
-        let (n, poly, seed) = (r.count, r.polydispersity, r.seed);
+        let (n, poly, seed, mix) = (r.count, r.polydispersity, r.seed, r.mixture);
         match *self {
-            Shape::Circle { disk_radius } => starters::disk(n, a, poly, disk_radius, seed),
+            Shape::Circle { disk_radius } => starters::disk(n, a, poly, mix, disk_radius, seed),
             Shape::Line {
                 band_length,
                 band_thickness,
-            } => starters::band(n, a, poly, band_length, band_thickness, seed),
+            } => starters::band(n, a, poly, mix, band_length, band_thickness, seed),
             Shape::Triangle {
                 triangle_base,
                 triangle_height,
-            } => starters::triangle(n, a, poly, triangle_base, triangle_height, seed),
+            } => starters::triangle(n, a, poly, mix, triangle_base, triangle_height, seed),
         }
     }
 }
@@ -187,6 +192,7 @@ impl Default for InitialConfig {
                 polydispersity: POLYDISPERSITY,
                 seed: SEED,
                 shape: DEFAULTS[0],
+                mixture: None,
             }),
         }
     }
@@ -212,14 +218,15 @@ impl InitialConfig {
     /// Makes the starter a random one of `count` spheres in `shape`,
     /// keeping its seed and polydispersity (or the defaults).
     pub fn set_random(&mut self, count: usize, shape: Shape) {
-        let (polydispersity, seed) = self
+        let (polydispersity, seed, mixture) = self
             .random()
-            .map_or((POLYDISPERSITY, SEED), |r| (r.polydispersity, r.seed));
+            .map_or((POLYDISPERSITY, SEED, None), |r| (r.polydispersity, r.seed, r.mixture));
         self.starter = Starter::Random(Random {
             count,
             polydispersity,
             seed,
             shape,
+            mixture,
         });
     }
 
@@ -229,162 +236,6 @@ impl InitialConfig {
             Starter::File { .. } => "file",
             Starter::Random(r) => r.shape.name(),
         }
-    }
-}
-
-/// `[initial]` as written: every key optional, so that the starter can be
-/// told which keys are its own.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Keys {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    kind: Option<String>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    path: Option<String>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    count: Option<usize>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    radius: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    polydispersity: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    seed: Option<u64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    disk_radius: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    band_length: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    band_thickness: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    triangle_base: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    triangle_height: Option<f64>,
-}
-
-impl Keys {
-    /// The size keys that were given, with their values.
-    fn sizes(&self) -> [(&'static str, Option<f64>); 5] {
-        [
-            ("disk_radius", self.disk_radius),
-            ("band_length", self.band_length),
-            ("band_thickness", self.band_thickness),
-            ("triangle_base", self.triangle_base),
-            ("triangle_height", self.triangle_height),
-        ]
-    }
-}
-
-/// The starter a size key belongs to.
-fn owner(key: &str) -> &'static str {
-    DEFAULTS
-        .iter()
-        .find(|s| s.sizes().iter().any(|(k, _)| *k == key))
-        .map_or("none", |s| s.name())
-}
-
-impl TryFrom<Keys> for InitialConfig {
-    type Error = String;
-
-    fn try_from(k: Keys) -> Result<Self, String> {
-        let kind = k.kind.clone().unwrap_or_else(|| DEFAULTS[0].name().into());
-        let radius = k.radius.unwrap_or(RADIUS);
-        let foreign =
-            |key: &str, owner: &str| format!("initial.{key} belongs to {owner}, not to initial.kind = \"{kind}\"");
-        if kind == "file" {
-            for (key, given) in [
-                ("count", k.count.is_some()),
-                ("polydispersity", k.polydispersity.is_some()),
-                ("seed", k.seed.is_some()),
-            ] {
-                if given {
-                    return Err(foreign(key, "the random starters (circle, line, triangle)"));
-                }
-            }
-            if let Some((key, _)) = k.sizes().iter().find(|(_, v)| v.is_some()) {
-                return Err(foreign(key, &format!("the {} starter", owner(key))));
-            }
-            let Some(path) = k.path else {
-                return Err("initial.path is required when initial.kind = \"file\"".into());
-            };
-            return Ok(InitialConfig {
-                radius,
-                starter: Starter::File { path },
-            });
-        }
-        let Some(default) = DEFAULTS.iter().find(|s| s.name() == kind) else {
-            return Err(format!(
-                "initial.kind: unknown starter `{kind}`; valid: file, {}",
-                DEFAULTS.map(|s| s.name()).join(", ")
-            ));
-        };
-        if k.path.is_some() {
-            return Err(foreign("path", "initial.kind = \"file\""));
-        }
-        let own = default.sizes();
-        let size = |key: &str| -> Result<f64, String> {
-            let given = k.sizes().into_iter().find(|(k, _)| *k == key).and_then(|(_, v)| v);
-            let fallback = own.iter().find(|(k, _)| *k == key).map(|(_, v)| *v);
-            Ok(given.or(fallback).expect("a shape's own keys have defaults"))
-        };
-        if let Some((key, _)) = k
-            .sizes()
-            .into_iter()
-            .find(|(key, v)| v.is_some() && !own.iter().any(|(k, _)| k == key))
-        {
-            return Err(foreign(key, &format!("the {} starter", owner(key))));
-        }
-        let shape = match default {
-            Shape::Circle { .. } => Shape::Circle {
-                disk_radius: size("disk_radius")?,
-            },
-            Shape::Line { .. } => Shape::Line {
-                band_length: size("band_length")?,
-                band_thickness: size("band_thickness")?,
-            },
-            Shape::Triangle { .. } => Shape::Triangle {
-                triangle_base: size("triangle_base")?,
-                triangle_height: size("triangle_height")?,
-            },
-        };
-        Ok(InitialConfig {
-            radius,
-            starter: Starter::Random(Random {
-                count: k.count.unwrap_or(COUNT),
-                polydispersity: k.polydispersity.unwrap_or(POLYDISPERSITY),
-                seed: k.seed.unwrap_or(SEED),
-                shape,
-            }),
-        })
-    }
-}
-
-impl From<InitialConfig> for Keys {
-    /// Only the starter's own keys, so a record reads back as it ran.
-    fn from(c: InitialConfig) -> Keys {
-        let mut k = Keys {
-            kind: Some(c.kind().into()),
-            radius: Some(c.radius),
-            ..Keys::default()
-        };
-        match c.starter {
-            Starter::File { path } => k.path = Some(path),
-            Starter::Random(r) => {
-                k.count = Some(r.count);
-                k.polydispersity = Some(r.polydispersity);
-                k.seed = Some(r.seed);
-                for (key, v) in r.shape.sizes() {
-                    let slot = match key {
-                        "disk_radius" => &mut k.disk_radius,
-                        "band_length" => &mut k.band_length,
-                        "band_thickness" => &mut k.band_thickness,
-                        "triangle_base" => &mut k.triangle_base,
-                        _ => &mut k.triangle_height,
-                    };
-                    *slot = Some(v);
-                }
-            }
-        }
-        k
     }
 }
 

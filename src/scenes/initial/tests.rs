@@ -40,3 +40,27 @@ fn defaults_fill_the_starters_own_keys_and_the_record_holds_only_those() {
     assert_eq!(parse(&written).unwrap(), c);
     assert_eq!(parse("").unwrap(), InitialConfig::default());
 }
+
+#[test]
+fn a_mixture_has_both_keys_and_only_random_starters_take_it() {
+    let c = parse("kind = \"circle\"\nsize_ratio = 2.0\nlarge_fraction = 0.25\n").unwrap();
+    assert_eq!(
+        c.random().unwrap().mixture,
+        Some(Mixture {
+            size_ratio: 2.0,
+            large_fraction: 0.25
+        })
+    );
+    let written = toml::to_string(&c).unwrap();
+    assert_eq!(parse(&written).unwrap(), c, "{written}");
+    let e = parse("size_ratio = 2.0\n").unwrap_err();
+    assert!(e.contains("initial.size_ratio needs initial.large_fraction"), "{e}");
+    let e = parse("kind = \"file\"\npath = \"p.csv\"\nlarge_fraction = 0.5\n").unwrap_err();
+    assert!(
+        e.contains("initial.large_fraction belongs to the random starters"),
+        "{e}"
+    );
+    assert!(!toml::to_string(&InitialConfig::default())
+        .unwrap()
+        .contains("size_ratio"));
+}
