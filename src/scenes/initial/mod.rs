@@ -2,9 +2,9 @@
 //! picks the starter (default `circle`); each takes only its own keys, and
 //! a key of another starter is an error naming the starter it belongs to.
 //!
-//! Adding a random starter: a [`Shape`] variant with its keys and defaults
+//! Adding a random starter: a [`Shape`] variant with its defaults
 //! (`DEFAULTS`), its arms in the `Shape` methods (the compiler lists them),
-//! and its placement in `starters.rs`.
+//! its keys in `keys.rs`, and its placement in `starters.rs`.
 
 mod keys;
 
