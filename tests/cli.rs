@@ -428,6 +428,7 @@ fn analyze_writes_tables_and_figures() {
         "vorticity.png",
         "fields.csv",
         "vortices.csv",
+        "segregation.csv",
         "heads-last.png",
     ] {
         assert!(an.join(f).is_file(), "{f} missing");

@@ -1,10 +1,12 @@
 //! Measures of one configuration: what `summary.csv` records (centroid,
 //! front), and the per-frame measures of the two views: the top view's
 //! heads (`heads.rs`) and the side view's pile, head, tail and frontal angle
-//! (`side.rs`), on the density fields of `grid.rs`.
+//! (`side/`), on the density fields of `grid.rs`; size segregation along
+//! the flow (`segregation.rs`).
 
 pub mod grid;
 pub mod heads;
+pub mod segregation;
 pub mod side;
 
 use crate::forces::ContactStats;

@@ -94,6 +94,7 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
         .collect();
     let speeds = rates(&fronts);
     front_over_time(&frames, &fronts, &speeds, &out)?;
+    segregation_table(&frames, a, &out)?;
     let mut findings = Findings {
         frames: frames.len(),
         spheres: last.position.len(),
@@ -113,6 +114,25 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
         _ => findings.side = side_view::side_view(&frames, &out, a, stokes_speed)?,
     }
     Ok(findings)
+}
+
+/// Band width of the segregation table, in mean radii.
+const SEGREGATION_BAND: f64 = 20.0;
+
+/// The mean radius against the distance behind the front, in bands of
+/// [`SEGREGATION_BAND`] a, for every frame (segregation.csv): how a mixture
+/// sorts along the flow.
+fn segregation_table(frames: &[Frame], a: f64, out: &Path) -> Result<()> {
+    let mut table = String::from("time,from_front_over_a,spheres,mean_radius_over_a\n");
+    for f in frames {
+        let bands = crate::measures::segregation::bands(&f.position, &f.radius, SEGREGATION_BAND * a);
+        for (k, b) in bands.iter().enumerate() {
+            // The band's start from its index, in radii exactly.
+            let from = k as f64 * SEGREGATION_BAND;
+            writeln!(table, "{:e},{from:e},{},{:e}", f.time, b.count, b.mean_radius / a).unwrap();
+        }
+    }
+    write(&out.join("segregation.csv"), &table)
 }
 
 /// The front, its speed, the centroid and the spread of every frame
