@@ -139,7 +139,7 @@ pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> R
     let labels: Vec<String> = series
         .iter()
         .enumerate()
-        .map(|(k, s)| match data.covered_by(k, width) {
+        .map(|(k, s)| match data.covered_by(series, k, width) {
             Some(j) => format!("{} (under {})", s.label, short(&series[j].label)),
             None => s.label.clone(),
         })
@@ -164,7 +164,7 @@ fn tick(v: f64, integer: bool) -> String {
 
 /// A label up to its first parenthesis or comma: the series' name.
 fn short(label: &str) -> &str {
-    label.split([' ', ',']).next().unwrap_or(label)
+    label.split([',', '(']).next().unwrap_or(label).trim_end()
 }
 
 /// An axis's label, saying when it shows log10 of the values.
@@ -242,8 +242,9 @@ impl Plotted {
     }
 
     /// A later series drawn over every point of series `k` (within
-    /// `width` in x and y), which then hides it.
-    fn covered_by(&self, k: usize, width: (f64, f64)) -> Option<usize> {
+    /// `width` in x and y), which then hides it; markers hide markers only
+    /// (a line shows between them).
+    fn covered_by(&self, series: &[Series], k: usize, width: (f64, f64)) -> Option<usize> {
         let p = &self.points[k];
         let near = |q: &Vec<(f64, f64)>| {
             !p.is_empty()
@@ -252,7 +253,7 @@ impl Plotted {
                     .zip(q)
                     .all(|(a, b)| (a.0 - b.0).abs() <= width.0 && (a.1 - b.1).abs() <= width.1)
         };
-        (k + 1..self.points.len()).find(|&j| near(&self.points[j]))
+        (k + 1..self.points.len()).find(|&j| (series[k].markers || !series[j].markers) && near(&self.points[j]))
     }
 
     /// Each series' error bars, then its markers or line, in its colour.

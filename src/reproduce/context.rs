@@ -35,6 +35,27 @@ pub(crate) struct Ensemble {
 }
 
 impl Ensemble {
+    /// A series of `value(run, k)` at each frame k every run has
+    /// (`frames(run)` of them): the mean over the samples against sample
+    /// 1's time of frame k (`time`) in flow times, the spread as error bars.
+    pub fn over_samples(
+        &self,
+        series: Series,
+        frames: impl Fn(&Findings) -> usize,
+        time: impl Fn(&Findings, usize) -> f64,
+        value: impl Fn(&Findings, usize) -> f64,
+    ) -> Series {
+        let frames = self.runs.iter().map(frames).min().unwrap_or(0);
+        let flow = self.flow_time();
+        let (mut points, mut errors) = (vec![], vec![]);
+        for k in 0..frames {
+            let (m, sd) = super::stats::mean_sd(&self.runs.iter().map(|r| value(r, k)).collect::<Vec<_>>());
+            points.push((time(&self.runs[0], k) / flow, m));
+            errors.push(sd);
+        }
+        Series { points, ..series }.with_errors(errors)
+    }
+
     /// The flow time a / U0 of the ensemble's scene (s).
     pub fn flow_time(&self) -> f64 {
         self.scene.flow_time()

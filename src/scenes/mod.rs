@@ -172,10 +172,9 @@ impl Scene {
         if !coords.iter().all(|c| c.is_finite()) {
             return f64::INFINITY;
         }
-        let pairs = crate::neighbours::Neighbours::new(self.plane.dims(), radius)
-            .touching(radius, coords)
-            .to_vec();
-        crate::forces::ForceField::new(&self.physics, self.plane, self.wall, radius).max_overlap(radius, coords, &pairs)
+        let mut neighbours = crate::neighbours::Neighbours::new(self.plane.dims(), radius);
+        let pairs = neighbours.touching(radius, coords);
+        crate::forces::ForceField::new(&self.physics, self.plane, self.wall, radius).max_overlap(radius, coords, pairs)
     }
 }
 

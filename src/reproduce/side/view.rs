@@ -25,17 +25,9 @@ fn angle_series(e: &Ensemble, label: &str) -> [Series; 2] {
 }
 
 /// `f` of every frame, mean and spread over the ensemble's samples, into
-/// `series` (its points against time in flow times, its error bars).
+/// `series`.
 fn over_samples(e: &Ensemble, series: Series, f: &dyn Fn(&SideFrame) -> f64) -> Series {
-    let frames = e.runs.iter().map(|r| r.side.len()).min().unwrap_or(0);
-    let flow = e.flow_time();
-    let (mut points, mut errors) = (vec![], vec![]);
-    for k in 0..frames {
-        let (m, sd) = mean_sd(&e.runs.iter().map(|r| f(&r.side[k])).collect::<Vec<_>>());
-        points.push((e.runs[0].side[k].time / flow, m));
-        errors.push(sd);
-    }
-    Series { points, ..series }.with_errors(errors)
+    e.over_samples(series, |r| r.side.len(), |r, k| r.side[k].time, |r, k| f(&r.side[k]))
 }
 
 /// What the section's ensembles give it, in the order it shows them.

@@ -49,16 +49,12 @@ fn split_time(s: &Series) -> Option<f64> {
 /// The mean head count against time in flow times, with its spread over
 /// samples as error bars.
 fn count_series(e: &Ensemble, label: String) -> Series {
-    let frames = e.runs.iter().map(|r| r.heads.len()).min().unwrap_or(0);
-    let flow = e.flow_time();
-    let (mut points, mut errors) = (vec![], vec![]);
-    for k in 0..frames {
-        let counts: Vec<f64> = e.runs.iter().map(|r| r.heads[k].1.len() as f64).collect();
-        let (m, sd) = mean_sd(&counts);
-        points.push((e.runs[0].heads[k].0 / flow, m));
-        errors.push(sd);
-    }
-    Series::line(label, points).with_errors(errors)
+    e.over_samples(
+        Series::line(label, vec![]),
+        |r| r.heads.len(),
+        |r, k| r.heads[k].0,
+        |r, k| r.heads[k].1.len() as f64,
+    )
 }
 
 fn row(

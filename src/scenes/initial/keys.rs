@@ -100,10 +100,10 @@ impl TryFrom<Keys> for InitialConfig {
             return Err(foreign("path", "initial.kind = \"file\""));
         }
         let own = default.sizes();
-        let size = |key: &str| -> Result<f64, String> {
+        let size = |key: &str| -> f64 {
             let given = k.sizes().into_iter().find(|(k, _)| *k == key).and_then(|(_, v)| v);
             let fallback = own.iter().find(|(k, _)| *k == key).map(|(_, v)| *v);
-            Ok(given.or(fallback).expect("a shape's own keys have defaults"))
+            given.or(fallback).expect("a shape's own keys have defaults")
         };
         if let Some((key, _)) = k
             .sizes()
@@ -114,15 +114,15 @@ impl TryFrom<Keys> for InitialConfig {
         }
         let shape = match default {
             Shape::Circle { .. } => Shape::Circle {
-                disk_radius: size("disk_radius")?,
+                disk_radius: size("disk_radius"),
             },
             Shape::Line { .. } => Shape::Line {
-                band_length: size("band_length")?,
-                band_thickness: size("band_thickness")?,
+                band_length: size("band_length"),
+                band_thickness: size("band_thickness"),
             },
             Shape::Triangle { .. } => Shape::Triangle {
-                triangle_base: size("triangle_base")?,
-                triangle_height: size("triangle_height")?,
+                triangle_base: size("triangle_base"),
+                triangle_height: size("triangle_height"),
             },
         };
         let mixture = match (k.size_ratio, k.large_fraction) {
