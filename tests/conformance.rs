@@ -535,6 +535,7 @@ mod midpoint {
         order: 2,
         tolerance_exponent: None,
         pressed_piles: true,
+        hard_spheres: false,
         trials: Trials {
             pressed_piles: Trial::fixed(TrialStep::ContactTimes(2.0)),
             bench_circle: &[Trial::fixed(TrialStep::Seconds(2e-7))],

@@ -218,16 +218,23 @@ fn reduced_units_convert_to_si() {
 
 /// Hard spheres are the spring model's limit as alpha = F_g / (k a) falls:
 /// an 80-sphere pile settling onto the slope and sliding (side view, RPY,
-/// `implicit`, 2 flow times) with alpha = 1e-2, 1e-3, 1e-4 comes closer to
+/// every integrator that takes hard spheres, 2 flow times) with alpha = 1e-2, 1e-3, 1e-4 comes closer to
 /// the same pile with `contact.rigid` by a factor of at least 4 per decade
-/// (measured: 0.073, 0.0078, 0.0014 radii: nearly in proportion to alpha),
+/// (measured: `implicit` 0.073, 0.0076, 0.00066 radii, `implicit-x2`
+/// 0.072, 0.0078, 0.00081: nearly in proportion to alpha),
 /// and the hard spheres never overlap beyond the solver's tolerance.
 #[test]
 fn the_spring_model_converges_to_hard_spheres_as_alpha_falls() {
+    for spec in nadare::integrators::REGISTRY.iter().filter(|s| s.hard_spheres) {
+        converges_to_hard_spheres(spec.name);
+    }
+}
+
+fn converges_to_hard_spheres(integrator: &str) {
     use nadare::driver::Simulation;
     let run = |contact: &str| {
         let text = format!(
-            "[units]\nreduced = true\n[scene]\nplane = \"side\"\n[contact]\n{contact}\n[initial]\nkind = \"triangle\"\ncount = 80\nradius = 1e-3\nseed = 2\ntriangle_base = 40.0\ntriangle_height = 40.0\n[integrator]\nkind = \"implicit\"\ntolerance = 1e-2\n[run]\nt_end = 2.0\noutput_interval = 0.2\n"
+            "[units]\nreduced = true\n[scene]\nplane = \"side\"\n[contact]\n{contact}\n[initial]\nkind = \"triangle\"\ncount = 80\nradius = 1e-3\nseed = 2\ntriangle_base = 40.0\ntriangle_height = 40.0\n[integrator]\nkind = \"{integrator}\"\ntolerance = 1e-2\n[run]\nt_end = 2.0\noutput_interval = 0.2\n"
         );
         let scene =
             nadare::scenes::Scene::from_toml(&text, std::path::Path::new("pile"), std::path::Path::new(".")).unwrap();
@@ -246,7 +253,7 @@ fn the_spring_model_converges_to_hard_spheres_as_alpha_falls() {
         (marks, overlap)
     };
     let (hard, overlap) = run("rigid = true");
-    assert!(overlap < 1e-3, "hard spheres overlap by {overlap:e} radii");
+    assert!(overlap < 1e-3, "{integrator}: hard spheres overlap by {overlap:e} radii");
     let distance = |alpha: f64| {
         let (soft, _) = run(&format!("alpha = {alpha:e}"));
         soft.iter()
@@ -255,9 +262,10 @@ fn the_spring_model_converges_to_hard_spheres_as_alpha_falls() {
             .fold(0.0, f64::max)
     };
     let d: Vec<f64> = [1e-2, 1e-3, 1e-4].iter().map(|&alpha| distance(alpha)).collect();
-    assert!(d[0] > 0.05, "alpha = 1e-2 should differ from hard spheres: {d:?}");
+    eprintln!("{integrator}: distance to hard spheres at alpha = 1e-2, 1e-3, 1e-4: {d:?} radii");
+    assert!(d[0] > 0.05, "{integrator}: alpha = 1e-2 should differ from hard spheres: {d:?}");
     assert!(
         d[0] > 4.0 * d[1] && d[1] > 4.0 * d[2],
-        "no convergence to hard spheres: {d:?}"
+        "{integrator}: no convergence to hard spheres: {d:?}"
     );
 }

@@ -13,6 +13,7 @@ pub const SPEC: Spec = Spec {
     order: 3,
     tolerance_exponent: Some(1.0),
     pressed_piles: true,
+    hard_spheres: false,
     trials: Trials {
         pressed_piles: Trial::at(TrialStep::ContactTimes(1.0), 1e-2),
         bench_circle: &[

@@ -8,6 +8,7 @@ pub const SPEC: Spec = Spec {
     order: 1,
     tolerance_exponent: None,
     pressed_piles: true,
+    hard_spheres: false,
     trials: Trials {
         pressed_piles: Trial::fixed(TrialStep::ContactTimes(2.0)),
         bench_circle: &[

@@ -10,6 +10,7 @@ pub const SPEC: Spec = Spec {
     order: 2,
     tolerance_exponent: None,
     pressed_piles: true,
+    hard_spheres: false,
     trials: Trials {
         pressed_piles: Trial::fixed(TrialStep::ContactTimes(2.0)),
         bench_circle: &[

@@ -31,6 +31,7 @@ pub const SPEC: Spec = Spec {
     order: 1,
     tolerance_exponent: None,
     pressed_piles: false,
+    hard_spheres: false,
     trials: Trials {
         pressed_piles: Trial::fixed(TrialStep::ContactTimes(10.0)),
         bench_circle: &[

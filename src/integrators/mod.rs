@@ -231,6 +231,10 @@ pub struct Spec {
     /// to a reference there). Scenes with the slope and pair hydrodynamics
     /// refuse an integrator that does not, naming one that does.
     pub pressed_piles: bool,
+    /// Whether it takes hard spheres (`contact.rigid`: contact forces
+    /// from complementarity, no spring), which needs contacts solved
+    /// implicitly; scenes with them refuse the others.
+    pub hard_spheres: bool,
     /// Where the conformance suite and the benchmarks try it.
     pub trials: Trials,
     pub build: fn(&Settings) -> Box<dyn Integrator>,
@@ -301,6 +305,7 @@ pub static REGISTRY: &[Spec] = &[
     imex::SPEC,
     mts::SPEC,
     implicit::SPEC,
+    implicit::X2_SPEC,
 ];
 
 /// Looks an integrator up by name; the error lists the valid names.

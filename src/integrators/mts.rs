@@ -24,6 +24,7 @@ pub const SPEC: Spec = Spec {
     order: 1,
     tolerance_exponent: Some(0.5),
     pressed_piles: false,
+    hard_spheres: false,
     trials: Trials {
         pressed_piles: Trial::at(TrialStep::FlowTimes(0.01), 1e-2),
         bench_circle: &[
@@ -32,6 +33,9 @@ pub const SPEC: Spec = Spec {
             Trial::at(TrialStep::Seconds(5e-5), 1e-1),
             Trial::at(TrialStep::Seconds(2e-5), 3e-2),
             Trial::at(TrialStep::Seconds(1e-5), 1e-2),
+            // Down to the errors the second-order `implicit-x2` reaches.
+            Trial::at(TrialStep::Seconds(3e-6), 1e-2),
+            Trial::at(TrialStep::Seconds(1e-6), 1e-2),
         ],
         bench_side: &[Trial::at(TrialStep::FlowTimes(0.01), 1e-2)],
     },

@@ -44,11 +44,17 @@ pub(super) fn check_physics(v: &Validator, c: &SceneConfig) -> Result<()> {
                 "hard spheres have no spring: give contact.rigid or contact.stiffness / contact.alpha, not both".into(),
             ));
         }
-        if c.integrator.kind != "implicit" {
+        let takes: Vec<&str> = integrators::REGISTRY
+            .iter()
+            .filter(|s| s.hard_spheres)
+            .map(|s| s.name)
+            .collect();
+        if !takes.contains(&c.integrator.kind.as_str()) {
             return Err(v.invalid(
                 "contact.rigid",
                 format!(
-                    "hard spheres need the contact-implicit integrator: integrator.kind = \"implicit\", not \"{}\"",
+                    "hard spheres need a contact-implicit integrator: integrator.kind = \"{}\", not \"{}\"",
+                    takes.join("\" or \""),
                     c.integrator.kind
                 ),
             ));

@@ -1,21 +1,3 @@
-//! Contact-implicit Euler: a step set by the flow, not by the contact
-//! springs, for spheres pressed together and onto the slope.
-//!
-//! Over a step of h from y the mobility is frozen at M = M(y) and the
-//! contacts are linearised on a candidate set (pairs and slope contacts
-//! whose gap could close within the step): gap g_a + J_a dy, J the contact
-//! Jacobian. Backward Euler, dy = h M (F_ext + J^T l), with linear springs
-//! l = k max(0, -(g + J dy)) is then the convex quadratic programme
-//!
-//! ```text
-//! min 1/2 l^T (h J M J^T + I/k) l + (g + h J M F_ext)^T l,  l >= 0,
-//! ```
-//!
-//! solved matrix-free ([`super::qp`]: one mobility product per iteration).
-//! Every contact mode, the collective one of a pile's weight against the
-//! slope through the full mobility included, is implicit, so the step is
-//! stable at any length.
-//!
 //! First order. The local error is estimated as h/2 |u - u_prev|, u = dy/h
 //! the step's velocity and u_prev the last step's (small while the avalanche
 //! flows, large at an impact, where the velocity jumps), plus the gaps'
@@ -24,16 +6,28 @@
 //! whose result overlaps a pair outside its candidate set is retried with a
 //! wider set; one whose programme does not converge, or whose result is
 //! unphysical, is shrunk.
+//!
+//! `implicit-x2` is the same step extrapolated (Richardson; the order-2
+//! member of the linearly implicit Euler extrapolation of Deuflhard's
+//! LIMEX, Hairer & Wanner IV.9): one step of h and two of h/2, extrapolated
+//! as y = 2 y_h/2 - y_h: second order where the contact set holds over the step. The
+//! difference of the two is the error of the first-order result, a true
+//! estimate where `implicit`'s is a heuristic; controlling it per step and
+//! propagating the extrapolated result, the error follows the tolerance.
+//! Every stage is a backward Euler step, so contacts stay implicit and
+//! one-sided (a trapezoidal or TR-BDF2 stage would push spheres apart with
+//! an explicit spring force), and a decaying contact mode is damped every
+//! step (|R(z)| < 0.04 for z < -4.8: no multistep memory, so the elastic
+//! energy falls monotonically, which BDF2 does not give).
 
 mod near;
+mod step;
 
 use super::control::{Controller, Verdict};
-use super::qp;
 use super::{
-    Contact, Contacts, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult, Trial, TrialStep,
-    Trials,
+    Contacts, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult, Trial, TrialStep, Trials,
 };
-use near::Near;
+use step::{Frozen, Tried};
 
 pub const SPEC: Spec = Spec {
     name: "implicit",
@@ -41,6 +35,7 @@ pub const SPEC: Spec = Spec {
     order: 1,
     tolerance_exponent: Some(0.5),
     pressed_piles: true,
+    hard_spheres: true,
     trials: Trials {
         pressed_piles: Trial::at(TrialStep::ContactTimes(1.0), 1e-1),
         bench_circle: &[
@@ -57,24 +52,63 @@ pub const SPEC: Spec = Spec {
             Trial::at(TrialStep::ContactTimes(1.0), 1e-2),
         ],
     },
-    build: |s: &Settings| Box::new(Implicit::new(s)),
+    build: |s: &Settings| Box::new(Implicit::new(s, Method::Euler)),
+};
+
+pub const X2_SPEC: Spec = Spec {
+    name: "implicit-x2",
+    summary: "contact-implicit Euler extrapolated (a step against two half steps): second order, error control",
+    order: 2,
+    tolerance_exponent: Some(1.0),
+    pressed_piles: true,
+    hard_spheres: true,
+    trials: Trials {
+        pressed_piles: Trial::at(TrialStep::ContactTimes(1.0), 1e-1),
+        bench_circle: &[
+            Trial::at(TrialStep::Seconds(1e-6), 1e1),
+            Trial::at(TrialStep::Seconds(1e-6), 3e0),
+            Trial::at(TrialStep::Seconds(1e-6), 1e0),
+            Trial::at(TrialStep::Seconds(1e-6), 3e-1),
+            Trial::at(TrialStep::Seconds(1e-6), 1e-1),
+            Trial::at(TrialStep::Seconds(1e-6), 1e-2),
+        ],
+        bench_side: &[
+            Trial::at(TrialStep::ContactTimes(1.0), 1.0),
+            Trial::at(TrialStep::ContactTimes(1.0), 3e-1),
+            Trial::at(TrialStep::ContactTimes(1.0), 1e-1),
+            Trial::at(TrialStep::ContactTimes(1.0), 3e-2),
+            Trial::at(TrialStep::ContactTimes(1.0), 1e-2),
+        ],
+    },
+    build: |s: &Settings| Box::new(Implicit::new(s, Method::Extrapolated)),
 };
 
 /// The candidate set's reach beyond the predicted approach, in smallest
 /// radii.
 const SKIN: f64 = 0.1;
 /// The programme is solved to this share of the step's error (the last
-/// step's estimate, or the tolerance if smaller), in gap: it is solved
-/// more accurately than the step, whatever the tolerance.
+/// step's estimate, or the tolerance if smaller; tighter for the
+/// extrapolated variant, see `QP_FINE`), in gap: it is solved more accurately than the
+/// step, whatever the tolerance.
 const QP_SHARE: f64 = 1e-1;
-/// The error the first step's programme is solved against, in radii.
-const FIRST_ERROR: f64 = 1e-2;
-/// Products one programme may take before the step is shrunk.
-const QP_MAX_ITER: usize = 2000;
+/// The estimate, in radii, below which the extrapolated variant's
+/// programmes are solved to its square (over this).
+const QP_FINE: f64 = 1e-2;
+/// The error the first step's programme is solved against, in radii
+/// (first order; extrapolated): the first step has no estimate of its own,
+/// and an error made there does not shrink with the steps.
+const FIRST_ERROR: [f64; 2] = [1e-2, 1e-4];
 /// A missed contact deeper than this share of the tolerance widens the set.
 const MISS_SHARE: f64 = 0.1;
 
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Method {
+    Euler,
+    Extrapolated,
+}
+
 pub struct Implicit {
+    method: Method,
     tolerance: f64,
     control: Controller,
     /// The last accepted step's velocity dy/h.
@@ -84,164 +118,90 @@ pub struct Implicit {
     /// Its error estimate, in radii.
     last_error: f64,
     stats: Stats,
-    // Buffers.
-    contacts: Vec<Contact>,
-    diag: Vec<f64>,
-    gaps: Vec<f64>,
 }
 
-/// One tried step.
-struct Tried {
+/// A step taken, before it is judged.
+struct Taken {
     dy: Vec<f64>,
-    lambda: Vec<f64>,
-    /// The gaps the linearisation predicted.
-    predicted: Vec<f64>,
+    /// The error vector of the step (a displacement).
+    error: Vec<f64>,
+    /// The gaps' largest departure from their linearisation, in radii.
+    linearisation: f64,
+    /// The deepest overlap outside the candidate sets, in radii.
+    missed: f64,
     converged: bool,
+    /// The contacts and forces at the step's end, for the record and the
+    /// next warm start.
+    end: Frozen,
+    lambda: Vec<f64>,
 }
 
 impl Implicit {
-    pub fn new(s: &Settings) -> Self {
+    fn new(s: &Settings, method: Method) -> Self {
+        let estimate_order = 2;
         Implicit {
+            method,
             tolerance: s.tolerance,
-            control: Controller::new(s.dt, 2),
+            control: Controller::new(s.dt, estimate_order),
             u_prev: None,
             warm: vec![],
-            last_error: FIRST_ERROR,
+            last_error: FIRST_ERROR[method as usize],
             stats: Stats::default(),
-            contacts: vec![],
-            diag: vec![],
-            gaps: vec![],
         }
-    }
-
-    /// f = J^T l: each contact's force on its spheres.
-    fn spread(contacts: &[Contact], l: &[f64], n: usize, dims: usize, f: &mut [f64]) {
-        f.iter_mut().for_each(|x| *x = 0.0);
-        for (c, &l) in contacts.iter().zip(l) {
-            let i = c.i as usize;
-            for d in 0..dims {
-                f[d * n + i] += l * c.normal[d];
-                if let Some(j) = c.j {
-                    f[d * n + j as usize] -= l * c.normal[d];
-                }
-            }
-        }
-    }
-
-    /// out = J v: each contact's closing rate.
-    fn gather(contacts: &[Contact], v: &[f64], n: usize, dims: usize, out: &mut [f64]) {
-        for (c, o) in contacts.iter().zip(out.iter_mut()) {
-            let i = c.i as usize;
-            *o = (0..dims)
-                .map(|d| {
-                    let vj = c.j.map_or(0.0, |j| v[d * n + j as usize]);
-                    (v[d * n + i] - vj) * c.normal[d]
-                })
-                .sum();
-        }
-    }
-
-    /// The velocity at y with the springs as they are: the first step's
-    /// reference, and its candidate search's.
-    fn explicit_velocity(&mut self, c: &mut dyn Contacts, y: &[f64]) -> Vec<f64> {
-        let (n, dims) = c.shape();
-        c.prepare(y);
-        c.candidates(&vec![0.0; n * dims], 0.0, 0.0, &mut self.contacts);
-        // Springs as they are (hard spheres: none yet).
-        let k = if c.compliance() > 0.0 {
-            1.0 / c.compliance()
-        } else {
-            0.0
-        };
-        let l: Vec<f64> = self.contacts.iter().map(|ct| k * (-ct.gap).max(0.0)).collect();
-        let mut f = vec![0.0; n * dims];
-        Self::spread(&self.contacts, &l, n, dims, &mut f);
-        let mut ext = vec![0.0; n * dims];
-        c.external_force(&mut ext);
-        f.iter_mut().zip(&ext).for_each(|(a, b)| *a += b);
-        let mut v = vec![0.0; n * dims];
-        c.mobility(&f, &mut v);
-        v
     }
 
     /// One backward Euler step of `h` from `y` over the candidate set
-    /// widened by `skin` smallest radii.
-    fn try_step(&mut self, c: &mut dyn Contacts, y: &[f64], h: f64, skin: f64) -> Tried {
-        let (n, dims) = c.shape();
+    /// widened by `skin` (a length).
+    fn euler(&self, c: &mut dyn Contacts, y: &[f64], h: f64, skin: f64, tol: f64) -> Taken {
+        let u = self.u_prev.as_ref().expect("set before the first step");
         let a = c.length_scale();
-        c.prepare(y);
-        let u = self.u_prev.clone().unwrap_or_else(|| vec![0.0; n * dims]);
-        c.candidates(&u, h, skin * a, &mut self.contacts);
-        c.diagonal(&self.contacts, &mut self.diag);
-        let m = self.contacts.len();
-        let compliance = c.compliance();
-        // q = g + h J M F_ext, and the motion without contacts.
-        let mut ext = vec![0.0; n * dims];
-        c.external_force(&mut ext);
-        let mut v_ext = vec![0.0; n * dims];
-        c.mobility(&ext, &mut v_ext);
-        let mut q = vec![0.0; m];
-        Self::gather(&self.contacts, &v_ext, n, dims, &mut q);
-        for (q, ct) in q.iter_mut().zip(&self.contacts) {
-            *q = ct.gap + h * *q;
-        }
-        let d: Vec<f64> = self.diag.iter().map(|x| h * x.max(0.0) + compliance).collect();
-        // Warm start from the last step's forces of the same contacts.
-        let mut lambda: Vec<f64> = self
-            .contacts
-            .iter()
-            .map(|ct| {
-                self.warm
-                    .binary_search_by_key(&ct.key(), |w| w.0)
-                    .map_or(0.0, |k| self.warm[k].1)
-            })
-            .collect();
-        let near = Near::new(c, &self.contacts, dims, h, compliance);
-        let contacts = &self.contacts;
-        let mut f = vec![0.0; n * dims];
-        let mut v = vec![0.0; n * dims];
-        let mut apply = |x: &[f64], out: &mut [f64]| {
-            Self::spread(contacts, x, n, dims, &mut f);
-            c.mobility(&f, &mut v);
-            Self::gather(contacts, &v, n, dims, out);
-            for (o, x) in out.iter_mut().zip(x) {
-                *o = h * *o + compliance * x;
-            }
-        };
-        let tol = QP_SHARE * self.tolerance.min(self.last_error).max(1e-12) * a;
-        let outcome = if m == 0 {
-            qp::Outcome {
-                iterations: 0,
-                residual: 0.0,
-                converged: true,
-            }
-        } else {
-            let mut precondition = |free: &[bool], r: &[f64], z: &mut [f64]| near.sweep(free, r, z);
-            qp::solve(
-                &mut apply,
-                Some(&mut precondition),
-                &q,
-                &d,
-                &mut lambda,
-                tol,
-                QP_MAX_ITER,
-            )
-        };
-        // dy = h M (F_ext + J^T l).
-        Self::spread(&self.contacts, &lambda, n, dims, &mut f);
-        f.iter_mut().zip(&ext).for_each(|(a, b)| *a += b);
-        c.mobility(&f, &mut v);
-        let dy: Vec<f64> = v.iter().map(|x| h * x).collect();
-        let mut predicted = vec![0.0; m];
-        Self::gather(&self.contacts, &dy, n, dims, &mut predicted);
-        for (p, ct) in predicted.iter_mut().zip(&self.contacts) {
-            *p += ct.gap;
-        }
-        Tried {
+        let frozen = Frozen::at(c, y, u, h, skin);
+        let tried = frozen.step(c, h, step::warm_start(&frozen.contacts, &self.warm), tol);
+        let end: Vec<f64> = y.iter().zip(&tried.dy).map(|(a, b)| a + b).collect();
+        let (linearisation, missed) = frozen.check(c, &end, &tried, a);
+        let error = tried.dy.iter().zip(u).map(|(dy, u)| 0.5 * (dy - h * u)).collect();
+        let Tried {
+            dy, lambda, converged, ..
+        } = tried;
+        Taken {
             dy,
+            error,
+            linearisation,
+            missed,
+            converged,
+            end: frozen,
             lambda,
-            predicted,
-            converged: outcome.converged,
+        }
+    }
+
+    /// A step of `h` and two of `h/2` from `y`, extrapolated.
+    fn extrapolated(&self, c: &mut dyn Contacts, y: &[f64], h: f64, skin: f64, tol: f64) -> Taken {
+        let u = self.u_prev.as_ref().expect("set before the first step");
+        let a = c.length_scale();
+        let start = Frozen::at(c, y, u, h, skin);
+        let warm = step::warm_start(&start.contacts, &self.warm);
+        let coarse = start.step(c, h, warm.clone(), tol);
+        let first = start.step(c, 0.5 * h, warm, tol);
+        let at = |dy: &[f64]| -> Vec<f64> { y.iter().zip(dy).map(|(a, b)| a + b).collect() };
+        let (y_coarse, y_half) = (at(&coarse.dy), at(&first.dy));
+        let (l_coarse, m_coarse) = start.check(c, &y_coarse, &coarse, a);
+        let (l_first, m_first) = start.check(c, &y_half, &first, a);
+        let u_half: Vec<f64> = first.dy.iter().map(|d| d / (0.5 * h)).collect();
+        let middle = Frozen::at(c, &y_half, &u_half, 0.5 * h, skin);
+        let warm = step::warm_start(&middle.contacts, &step::keyed(&start.contacts, &first.lambda));
+        let second = middle.step(c, 0.5 * h, warm, tol);
+        let fine: Vec<f64> = first.dy.iter().zip(&second.dy).map(|(a, b)| a + b).collect();
+        let (l_second, m_second) = middle.check(c, &at(&fine), &second, a);
+        let error: Vec<f64> = fine.iter().zip(&coarse.dy).map(|(f, c)| f - c).collect();
+        let dy = fine.iter().zip(&error).map(|(f, e)| f + e).collect();
+        Taken {
+            dy,
+            error,
+            linearisation: l_coarse.max(l_first).max(l_second),
+            missed: m_coarse.max(m_first).max(m_second),
+            converged: coarse.converged && first.converged && second.converged,
+            end: middle,
+            lambda: second.lambda,
         }
     }
 }
@@ -255,50 +215,50 @@ impl Integrator for Implicit {
         }
         if self.u_prev.is_none() {
             let c = p.contacts().expect("checked above");
-            self.u_prev = Some(self.explicit_velocity(c, y));
+            self.u_prev = Some(step::explicit_velocity(c, y));
         }
         let mut skin = SKIN;
         let mut candidate = y.to_vec();
         loop {
             let (h, truncated) = self.control.trial(h_max);
             let c = p.contacts().expect("checked above");
-            let tried = self.try_step(c, y, h, skin);
-            for ((x, y0), dy) in candidate.iter_mut().zip(y.iter()).zip(&tried.dy) {
+            let a = c.length_scale();
+            let e = self.tolerance.min(self.last_error).max(1e-12);
+            // The extrapolated result's error is of higher order than its
+            // estimate e (radii): below QP_FINE its programmes are solved
+            // to e^2 / QP_FINE, so that their residuals stay below it as
+            // the tolerance tightens.
+            let share = match self.method {
+                Method::Euler => e,
+                Method::Extrapolated => e * (e / QP_FINE).min(1.0),
+            };
+            let tol = QP_SHARE * share * a;
+            let taken = match self.method {
+                Method::Euler => self.euler(c, y, h, skin * a, tol),
+                Method::Extrapolated => self.extrapolated(c, y, h, skin * a, tol),
+            };
+            for ((x, y0), dy) in candidate.iter_mut().zip(y.iter()).zip(&taken.dy) {
                 *x = y0 + dy;
             }
-            let a = c.length_scale();
-            let missed = c.missed(&candidate, &self.contacts);
-            c.gaps(&candidate, &self.contacts, &mut self.gaps);
-            let linearisation = self
-                .gaps
-                .iter()
-                .zip(&tried.predicted)
-                .map(|(g, p)| (g - p).abs())
-                .fold(0.0, f64::max)
-                / a;
-            if tried.converged && missed > MISS_SHARE * self.tolerance && skin < 1e3 {
+            if taken.converged && taken.missed > MISS_SHARE * self.tolerance && skin < 1e3 {
                 // A contact the set did not hold closed: widen it, same step.
                 skin *= 4.0;
                 self.stats.rejected += 1;
                 continue;
             }
-            let u_prev = self.u_prev.as_ref().expect("set above");
-            let err_vec: Vec<f64> = tried.dy.iter().zip(u_prev).map(|(dy, u)| 0.5 * (dy - h * u)).collect();
-            let estimate = p.error_norm(&err_vec).max(linearisation);
+            let estimate = p.error_norm(&taken.error).max(taken.linearisation);
             let err = estimate / self.tolerance;
-            let physical = tried.converged && p.fault(&candidate) <= p.fault_limit();
+            let physical = taken.converged && p.fault(&candidate) <= p.fault_limit();
             match self.control.judge(h, truncated, err, physical)? {
                 Verdict::Accept => {
                     let c = p.contacts().expect("checked above");
                     let (n, dims) = c.shape();
                     let mut force = vec![0.0; n * dims];
-                    Self::spread(&self.contacts, &tried.lambda, n, dims, &mut force);
+                    step::spread(&taken.end.contacts, &taken.lambda, n, dims, &mut force);
                     c.record(&force);
                     y.copy_from_slice(&candidate);
-                    self.u_prev = Some(tried.dy.iter().map(|d| d / h).collect());
-                    self.warm.clear();
-                    self.warm
-                        .extend(self.contacts.iter().zip(&tried.lambda).map(|(c, &l)| (c.key(), l)));
+                    self.u_prev = Some(taken.dy.iter().map(|d| d / h).collect());
+                    self.warm = step::keyed(&taken.end.contacts, &taken.lambda);
                     self.stats.steps += 1;
                     self.last_error = estimate;
                     return Ok(h);
@@ -328,7 +288,7 @@ impl Integrator for Implicit {
     }
 
     fn restore(&mut self, s: &Snapshot) -> Result<(), String> {
-        let saved: Saved = s.state("implicit")?;
+        let saved: Saved = s.state(if self.method == Method::Euler { "implicit" } else { "implicit-x2" })?;
         self.control.restore(saved.control);
         self.last_error = saved.last_error;
         self.u_prev = saved.u_prev;

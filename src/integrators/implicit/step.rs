@@ -1,0 +1,197 @@
+//! One contact-implicit Euler step: the contacts linearised at a
+//! configuration, the step's programme, and its solution.
+
+use super::near::Near;
+use crate::integrators::qp;
+use crate::integrators::{Contact, Contacts};
+
+/// Products one programme may take before the step is shrunk.
+const QP_MAX_ITER: usize = 2000;
+
+/// The contacts linearised at a prepared configuration: the candidate set,
+/// the diagonal of J M J^T and the closing rates without contacts. Steps of
+/// any length from that configuration share it (the extrapolated variant
+/// takes a step and a half step from one).
+pub(super) struct Frozen {
+    pub contacts: Vec<Contact>,
+    diag: Vec<f64>,
+    ext: Vec<f64>,
+    /// J M F_ext: each contact's closing rate under the external forces.
+    closing: Vec<f64>,
+}
+
+/// One tried step.
+pub(super) struct Tried {
+    pub dy: Vec<f64>,
+    pub lambda: Vec<f64>,
+    /// The gaps the linearisation predicted.
+    pub predicted: Vec<f64>,
+    pub converged: bool,
+}
+
+/// f = J^T l: each contact's force on its spheres.
+pub(super) fn spread(contacts: &[Contact], l: &[f64], n: usize, dims: usize, f: &mut [f64]) {
+    f.iter_mut().for_each(|x| *x = 0.0);
+    for (c, &l) in contacts.iter().zip(l) {
+        let i = c.i as usize;
+        for d in 0..dims {
+            f[d * n + i] += l * c.normal[d];
+            if let Some(j) = c.j {
+                f[d * n + j as usize] -= l * c.normal[d];
+            }
+        }
+    }
+}
+
+/// out = J v: each contact's closing rate.
+fn gather(contacts: &[Contact], v: &[f64], n: usize, dims: usize, out: &mut [f64]) {
+    for (c, o) in contacts.iter().zip(out.iter_mut()) {
+        let i = c.i as usize;
+        *o = (0..dims)
+            .map(|d| {
+                let vj = c.j.map_or(0.0, |j| v[d * n + j as usize]);
+                (v[d * n + i] - vj) * c.normal[d]
+            })
+            .sum();
+    }
+}
+
+/// The velocity at y with the springs as they are: the first step's
+/// reference, and its candidate search's.
+pub(super) fn explicit_velocity(c: &mut dyn Contacts, y: &[f64]) -> Vec<f64> {
+    let (n, dims) = c.shape();
+    c.prepare(y);
+    let mut contacts = vec![];
+    c.candidates(&vec![0.0; n * dims], 0.0, 0.0, &mut contacts);
+    // Springs as they are (hard spheres: none yet).
+    let k = if c.compliance() > 0.0 {
+        1.0 / c.compliance()
+    } else {
+        0.0
+    };
+    let l: Vec<f64> = contacts.iter().map(|ct| k * (-ct.gap).max(0.0)).collect();
+    let mut f = vec![0.0; n * dims];
+    spread(&contacts, &l, n, dims, &mut f);
+    let mut ext = vec![0.0; n * dims];
+    c.external_force(&mut ext);
+    f.iter_mut().zip(&ext).for_each(|(a, b)| *a += b);
+    let mut v = vec![0.0; n * dims];
+    c.mobility(&f, &mut v);
+    v
+}
+
+/// The warm start of `contacts` from forces kept by contact key (sorted).
+pub(super) fn warm_start(contacts: &[Contact], warm: &[((u32, u32), f64)]) -> Vec<f64> {
+    contacts
+        .iter()
+        .map(|ct| warm.binary_search_by_key(&ct.key(), |w| w.0).map_or(0.0, |k| warm[k].1))
+        .collect()
+}
+
+/// Forces by contact key, for a later warm start.
+pub(super) fn keyed(contacts: &[Contact], lambda: &[f64]) -> Vec<((u32, u32), f64)> {
+    contacts.iter().zip(lambda).map(|(c, &l)| (c.key(), l)).collect()
+}
+
+impl Frozen {
+    /// Prepares `y` and linearises the contacts whose gap could close
+    /// within `h` at velocity `u`, plus `skin` (a length).
+    pub(super) fn at(c: &mut dyn Contacts, y: &[f64], u: &[f64], h: f64, skin: f64) -> Frozen {
+        let (n, dims) = c.shape();
+        c.prepare(y);
+        let mut contacts = vec![];
+        c.candidates(u, h, skin, &mut contacts);
+        let mut diag = vec![];
+        c.diagonal(&contacts, &mut diag);
+        let mut ext = vec![0.0; n * dims];
+        c.external_force(&mut ext);
+        let mut v_ext = vec![0.0; n * dims];
+        c.mobility(&ext, &mut v_ext);
+        let mut closing = vec![0.0; contacts.len()];
+        gather(&contacts, &v_ext, n, dims, &mut closing);
+        Frozen {
+            contacts,
+            diag,
+            ext,
+            closing,
+        }
+    }
+
+    /// Backward Euler over `h` from the configuration `c` holds prepared
+    /// (this one's), from the warm start `lambda`, the programme solved to
+    /// `tol` (a gap).
+    pub(super) fn step(&self, c: &mut dyn Contacts, h: f64, mut lambda: Vec<f64>, tol: f64) -> Tried {
+        let (n, dims) = c.shape();
+        let m = self.contacts.len();
+        let compliance = c.compliance();
+        // q = g + h J M F_ext.
+        let q: Vec<f64> = self
+            .contacts
+            .iter()
+            .zip(&self.closing)
+            .map(|(ct, r)| ct.gap + h * r)
+            .collect();
+        let d: Vec<f64> = self.diag.iter().map(|x| h * x.max(0.0) + compliance).collect();
+        let near = Near::new(c, &self.contacts, dims, h, compliance);
+        let contacts = &self.contacts;
+        let mut f = vec![0.0; n * dims];
+        let mut v = vec![0.0; n * dims];
+        let mut apply = |x: &[f64], out: &mut [f64]| {
+            spread(contacts, x, n, dims, &mut f);
+            c.mobility(&f, &mut v);
+            gather(contacts, &v, n, dims, out);
+            for (o, x) in out.iter_mut().zip(x) {
+                *o = h * *o + compliance * x;
+            }
+        };
+        let outcome = if m == 0 {
+            qp::Outcome {
+                iterations: 0,
+                residual: 0.0,
+                converged: true,
+            }
+        } else {
+            let mut precondition = |free: &[bool], r: &[f64], z: &mut [f64]| near.sweep(free, r, z);
+            qp::solve(
+                &mut apply,
+                Some(&mut precondition),
+                &q,
+                &d,
+                &mut lambda,
+                tol,
+                QP_MAX_ITER,
+            )
+        };
+        // dy = h M (F_ext + J^T l).
+        spread(&self.contacts, &lambda, n, dims, &mut f);
+        f.iter_mut().zip(&self.ext).for_each(|(a, b)| *a += b);
+        c.mobility(&f, &mut v);
+        let dy: Vec<f64> = v.iter().map(|x| h * x).collect();
+        let mut predicted = vec![0.0; m];
+        gather(&self.contacts, &dy, n, dims, &mut predicted);
+        for (p, ct) in predicted.iter_mut().zip(&self.contacts) {
+            *p += ct.gap;
+        }
+        Tried {
+            dy,
+            lambda,
+            predicted,
+            converged: outcome.converged,
+        }
+    }
+
+    /// How far the gaps at `y` (this step's result) departed from their
+    /// linearisation, over `a`; and the deepest overlap at `y` outside
+    /// the candidate set, in radii.
+    pub(super) fn check(&self, c: &mut dyn Contacts, y: &[f64], tried: &Tried, a: f64) -> (f64, f64) {
+        let mut gaps = vec![];
+        c.gaps(y, &self.contacts, &mut gaps);
+        let linearisation = gaps
+            .iter()
+            .zip(&tried.predicted)
+            .map(|(g, p)| (g - p).abs())
+            .fold(0.0, f64::max)
+            / a;
+        (linearisation, c.missed(y, &self.contacts))
+    }
+}
