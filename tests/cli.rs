@@ -291,7 +291,32 @@ fn bad_input_gets_a_clear_error() {
         (
             "[initial]\nkind = \"spiral\"\n",
             None,
-            &["initial.kind", "spiral", "file, circle, line, triangle"],
+            &["initial.kind", "spiral", "file, circle, line, triangle, wedge"],
+        ),
+        (
+            "[scene]\nplane = \"side\"\n[initial]\nkind = \"wedge\"\n",
+            None,
+            &["initial.kind", "3D heap", "scene.plane = \"3d\""],
+        ),
+        (
+            "[scene]\nplane = \"3d\"\nwall = false\n[initial]\nkind = \"wedge\"\n",
+            None,
+            &["scene.wall", "rests on the slope"],
+        ),
+        (
+            "[scene]\nplane = \"3d\"\n[initial]\nkind = \"wedge\"\ncount = 4000\n",
+            None,
+            &["initial.count", "would fill 0.62", "volume", "0.38"],
+        ),
+        (
+            "[scene]\nplane = \"3d\"\n[initial]\nkind = \"wedge\"\nwedge_width = -0.01\n",
+            None,
+            &["initial.wedge_width", "positive"],
+        ),
+        (
+            "[initial]\nkind = \"circle\"\nwedge_base = 0.01\n",
+            None,
+            &["initial.wedge_base belongs to the wedge starter"],
         ),
     ];
     for (scene, particles, needles) in cases {
@@ -404,6 +429,46 @@ fn presets_list_the_papers_runs() {
 /// frame, one head in every frame as wide as the disk, the maps and the
 /// figures; on a folder that is not a run, an error naming the missing
 /// file.
+/// A 3D heap on the slope is analysed by its projections, both ways, and
+/// by the height of its layer: the heads across the slope, the head and
+/// tail along it, and a height field whose crest stands at the front.
+#[test]
+fn analyze_sees_a_3d_avalanche_from_above_and_from_the_side() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write(
+        dir.path(),
+        "scene.toml",
+        "[units]\nreduced = true\n[scene]\nplane = \"3d\"\n[initial]\nkind = \"wedge\"\ncount = 200\nwedge_base = 30.0\nwedge_height = 15.0\nwedge_width = 15.0\n[integrator]\nkind = \"implicit\"\ntolerance = 0.1\n[run]\nt_end = 3.0\noutput_interval = 1.0\n",
+    );
+    let out = dir.path().join("out");
+    let ran = nadare().arg("run").arg(&scene).arg("--out").arg(&out).output().unwrap();
+    assert!(ran.status.success(), "{}", String::from_utf8_lossy(&ran.stderr));
+    let done = nadare().arg("analyze").arg(&out).output().unwrap();
+    assert!(done.status.success(), "{}", String::from_utf8_lossy(&done.stderr));
+    let an = out.join("analysis");
+    for f in ["heads.csv", "heads-last.png", "side.csv", "side-pile.png", "height.csv", "height.png"] {
+        assert!(an.join(f).is_file(), "{f} missing");
+    }
+    let rows: Vec<Vec<f64>> = std::fs::read_to_string(an.join("height.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 4);
+    let a = 1e-3;
+    // The heap starts 15 a high at its upslope side and collapses.
+    assert!((rows[0][1] / a - 15.0).abs() < 2.0, "start crest {} a", rows[0][1] / a);
+    assert!(rows[3][1] < 0.8 * rows[0][1], "no collapse: {rows:?}");
+    let front = std::fs::read_to_string(an.join("front.csv")).unwrap();
+    let last_front: f64 = front.lines().last().unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    assert!(
+        (rows[3][2] - last_front).abs() < 0.5 * (rows[0][2] - last_front).abs().max(10.0 * a),
+        "the crest should travel with the front: crest at {} m, front at {last_front} m",
+        rows[3][2]
+    );
+}
+
 #[test]
 fn analyze_writes_tables_and_figures() {
     let dir = tempfile::tempdir().unwrap();

@@ -2,7 +2,9 @@
 //! snapshots and the whole run as an animated GIF, spheres to scale at true
 //! aspect, coloured by their speed, optionally in the frame moving with the
 //! front. The view follows the plane: the slope seen from above (x across,
-//! y along) for `top` and `3d`, from the side (y along, z up) for `side`.
+//! y along) for `top`, from the side (y along, z up) for `side`, and both
+//! for `3d` (the side view's pictures named `side-...`), the spheres
+//! nearest the eye drawn last.
 
 use super::frames::{read_frames, Frame};
 use crate::error::{Error, Result};
@@ -54,7 +56,6 @@ pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
     let chosen = chosen_frames(&opts.frames, frames.len(), dir)?;
     let a = frames[0].radius.iter().sum::<f64>() / frames[0].radius.len() as f64;
     let u0 = record.scene.physics().stokes_speed(plane, a);
-    let view = View::new(&frames, Axes::of(plane, opts.moving), a, u0);
     let out = dir.join("render");
     std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
     // A preset's or the demo's source is written `<preset NAME>`: the name
@@ -65,27 +66,34 @@ pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
         source.trim_start_matches('<').trim_end_matches('>'),
         frames[0].radius.len()
     );
-    // The moving frame's pictures get names of their own, so that they do
-    // not overwrite the fixed frame's.
-    let prefix = if opts.moving { "moving-" } else { "" };
+    let views: Vec<(Plane, &str)> = match plane {
+        Plane::ThreeD => vec![(Plane::Top, ""), (Plane::Side, "side-")],
+        p => vec![(p, "")],
+    };
     let mut pictures = vec![];
-    for &k in &chosen {
-        let path = out.join(format!("{prefix}frame-{k:04}.png"));
-        render::spheres(
-            &path,
-            &title,
-            WIDTH,
-            &[view.panel(&frames[k])],
-            &view.scale,
-            view.axes.labels,
-        )?;
-        pictures.push(path);
-    }
-    if opts.animate {
-        let path = out.join(format!("{prefix}animation.gif"));
-        let all: Vec<Vec<Panel>> = frames.iter().map(|f| vec![view.panel(f)]).collect();
-        render::animation(&path, &title, GIF_WIDTH, &all, &view.scale, view.axes.labels, GIF_DELAY)?;
-        pictures.push(path);
+    for (seen, side) in views {
+        let view = View::new(&frames, Axes::of(seen, plane == Plane::ThreeD, opts.moving), a, u0);
+        // The moving frame's pictures get names of their own, so that they
+        // do not overwrite the fixed frame's.
+        let prefix = format!("{side}{}", if opts.moving { "moving-" } else { "" });
+        for &k in &chosen {
+            let path = out.join(format!("{prefix}frame-{k:04}.png"));
+            render::spheres(
+                &path,
+                &title,
+                WIDTH,
+                &[view.panel(&frames[k])],
+                &view.scale,
+                view.axes.labels,
+            )?;
+            pictures.push(path);
+        }
+        if opts.animate {
+            let path = out.join(format!("{prefix}animation.gif"));
+            let all: Vec<Vec<Panel>> = frames.iter().map(|f| vec![view.panel(f)]).collect();
+            render::animation(&path, &title, GIF_WIDTH, &all, &view.scale, view.axes.labels, GIF_DELAY)?;
+            pictures.push(path);
+        }
     }
     Ok(Rendered { pictures, skipped })
 }
@@ -120,21 +128,28 @@ struct Axes {
     across: usize,
     up: usize,
     labels: (&'static str, &'static str),
+    /// The coordinate toward the eye, for a 3D state (its spheres drawn in
+    /// its order, the nearest last).
+    depth: Option<usize>,
     /// In the frame moving with the front.
     moving: bool,
 }
 
 impl Axes {
-    fn of(plane: Plane, moving: bool) -> Axes {
-        let (across, up, labels) = match plane {
+    /// The view from above (`Top`) or from the side (`Side`), of a 3D
+    /// state if `solid`.
+    fn of(seen: Plane, solid: bool, moving: bool) -> Axes {
+        let (across, up, depth, labels) = match seen {
             Plane::Side => (
                 1,
                 2,
+                0,
                 ("y (m), along the slope (downslope is left)", "z (m), above the slope"),
             ),
             _ => (
                 0,
                 1,
+                2,
                 ("x (m), across the slope", "y (m), along the slope (downslope is down)"),
             ),
         };
@@ -142,6 +157,7 @@ impl Axes {
             across,
             up,
             labels,
+            depth: solid.then_some(depth),
             moving,
         }
     }
@@ -209,6 +225,10 @@ impl View {
 
     fn panel(&self, f: &Frame) -> Panel {
         let s = self.axes.shift(f);
+        let mut order: Vec<usize> = (0..f.position.len()).collect();
+        if let Some(d) = self.axes.depth {
+            order.sort_by(|&i, &j| f.position[i][d].total_cmp(&f.position[j][d]));
+        }
         Panel {
             title: format!(
                 "t = {:.1} a/U0 ({:.3e} s){}",
@@ -222,18 +242,15 @@ impl View {
             ),
             x: self.x,
             y: self.y,
-            disks: f
-                .position
+            disks: order
                 .iter()
-                .zip(&f.velocity)
-                .zip(&f.radius)
-                .map(|((p, v), &r)| {
-                    let (x, y) = self.axes.screen(p, s);
+                .map(|&i| {
+                    let (x, y) = self.axes.screen(&f.position[i], s);
                     Disk {
                         x,
                         y,
-                        r,
-                        value: speed(v, self.u0),
+                        r: f.radius[i],
+                        value: speed(&f.velocity[i], self.u0),
                     }
                 })
                 .collect(),

@@ -2,10 +2,12 @@
 //! front), and the per-frame measures of the two views: the top view's
 //! heads (`heads.rs`) and the side view's pile, head, tail and frontal angle
 //! (`side/`), on the density fields of `grid.rs`; size segregation along
-//! the flow (`segregation.rs`).
+//! the flow (`segregation.rs`); the height of a 3D avalanche's layer
+//! (`height.rs`).
 
 pub mod grid;
 pub mod heads;
+pub mod height;
 pub mod segregation;
 pub mod side;
 

@@ -86,6 +86,41 @@ pub fn heatmap(
         hi: scale,
         diverging: true,
     };
+    draw_map(path, title, grid, labels, &palette)
+}
+
+/// A map of a grid's positive values (a height) at true aspect, in a
+/// sequential palette from zero to the largest value, colour bar labelled
+/// `unit`; white cells hold no spheres.
+pub fn positive_map(
+    path: &Path,
+    title: &str,
+    grid: &crate::measures::grid::Grid,
+    labels: (&str, &str),
+    unit: &str,
+) -> Result<()> {
+    register_font();
+    let hi = grid
+        .values
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0, |m: f64, v| m.max(*v));
+    let palette = render::Scale {
+        label: format!("{unit}; white: no spheres in the cell"),
+        lo: 0.0,
+        hi: if hi > 0.0 { hi } else { 1.0 },
+        diverging: false,
+    };
+    draw_map(path, title, grid, labels, &palette)
+}
+
+fn draw_map(
+    path: &Path,
+    title: &str,
+    grid: &crate::measures::grid::Grid,
+    labels: (&str, &str),
+    palette: &render::Scale,
+) -> Result<()> {
     let (x0, y0) = (grid.x0, grid.y0);
     let (x1, y1) = (x0 + grid.nx as f64 * grid.h, y0 + grid.ny as f64 * grid.h);
     let px = (900.0 / (x1 - x0)).min(1100.0 / (y1 - y0));
@@ -113,7 +148,6 @@ pub fn heatmap(
         .draw()
         .map_err(|e| plot_error(path, e))?;
     c.draw_series((0..grid.ny).flat_map(|iy| {
-        let palette = &palette;
         (0..grid.nx).map(move |ix| {
             let (cx, cy) = (x0 + ix as f64 * grid.h, y0 + iy as f64 * grid.h);
             let v = grid.at(ix, iy);
@@ -122,6 +156,6 @@ pub fn heatmap(
         })
     }))
     .map_err(|e| plot_error(path, e))?;
-    render::colour_bar(&bar, path, &palette, left as i32, (w - right) as i32)?;
+    render::colour_bar(&bar, path, palette, left as i32, (w - right) as i32)?;
     root.present().map_err(|e| plot_error(path, e))
 }

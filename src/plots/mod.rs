@@ -11,7 +11,7 @@ use std::sync::OnceLock;
 mod maps;
 pub mod render;
 
-pub use maps::{heatmap, panels};
+pub use maps::{heatmap, panels, positive_map};
 
 pub(crate) const FONT: &str = "sans-serif";
 

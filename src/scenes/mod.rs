@@ -27,6 +27,8 @@ use std::path::{Path, PathBuf};
 
 /// The largest area fraction a random starter is asked to fill.
 const CROWDED: f64 = 0.6;
+/// The same for a volume fraction (3D starters).
+const CROWDED_SOLID: f64 = 0.45;
 
 /// A validated scene, ready to run.
 #[derive(Debug, Clone)]
@@ -156,14 +158,13 @@ impl Scene {
     }
 
     /// A random starter's shape and size (SI) and its area fraction (the
-    /// spheres' cross-sections over its area); `None` for a particle file.
+    /// spheres' cross-sections over its area; volume fraction for the 3D
+    /// wedge); `None` for a particle file.
     pub fn starter(&self) -> Option<(String, f64)> {
         let i = &self.config.initial;
         let k = if self.config.units.reduced { i.radius } else { 1.0 };
         let shape = i.random()?.shape.scaled(k);
-        let pi = std::f64::consts::PI;
-        let sections: f64 = self.initial.radius.iter().map(|r| pi * r * r).sum();
-        Some((shape.describe(), sections / shape.area()))
+        Some((shape.describe(), shape.fraction(&self.initial.radius)))
     }
 
     /// Largest overlap of the initial configuration, in radii.
@@ -253,16 +254,30 @@ fn initial_state(
     }
     let (n, a, poly) = (r.count, c.radius, r.polydispersity);
     // Random placement without contact jams near an area fraction of 0.55
-    // (random sequential addition of disks: 0.547); a count that would
-    // cover far more is refused now, not after the placement has tried for
-    // minutes. The mean section of radii uniform in a (1 +- poly):
-    let fraction = n as f64 * std::f64::consts::PI * a * a * (1.0 + poly * poly / 3.0) * sizes / r.shape.area();
-    if fraction > CROWDED {
+    // (random sequential addition of disks: 0.547; of balls, a volume
+    // fraction of 0.38); a count that would fill far more is refused now,
+    // not after the placement has tried for minutes. The mean section (or
+    // volume) of radii uniform in a (1 +- poly):
+    let (fraction, crowded, verb, what, jams) = if r.shape.solid() {
+        let sizes = r.mixture.map_or(1.0, |m| 1.0 - m.large_fraction + m.large_fraction * m.size_ratio.powi(3));
+        let mean = n as f64 * 4.0 / 3.0 * std::f64::consts::PI * a.powi(3) * (1.0 + poly * poly) * sizes;
+        (mean / r.shape.area(), CROWDED_SOLID, "fill", "volume", 0.38)
+    } else {
+        let mean = n as f64 * std::f64::consts::PI * a * a * (1.0 + poly * poly / 3.0) * sizes;
+        (mean / r.shape.area(), CROWDED, "cover", "area", 0.55)
+    };
+    if fraction > crowded {
         return Err(v.invalid(
             "initial.count",
             format!(
-                "{n} spheres of radius {a:e} m would cover {fraction:.2} of the {kind} starter's area; random placement without contact jams near 0.55: give fewer spheres or a larger starter"
+                "{n} spheres of radius {a:e} m would {verb} {fraction:.2} of the {kind} starter's {what}; random placement without contact jams near {jams}: give fewer spheres or a larger starter"
             ),
+        ));
+    }
+    if r.shape.solid() && !wall {
+        return Err(v.invalid(
+            "scene.wall",
+            format!("the {kind} starter rests on the slope: needs scene.wall = true"),
         ));
     }
     let (positions, radius) = r.shape.place(r, a).map_err(|m| v.invalid("initial.count", m))?;

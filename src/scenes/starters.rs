@@ -105,18 +105,52 @@ pub fn triangle(
 ) -> Result<(Vec<[f64; 3]>, Vec<f64>), String> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let radius = radii(&mut rng, count, a, polydispersity, mixture);
-    let hyp = base.hypot(height);
-    place(&mut rng, radius, |rng, ai| loop {
-        let (y, z) = (-base * rng.random::<f64>(), height * rng.random::<f64>());
-        // Distance inside the hypotenuse z = height (1 + y / base).
-        let inside = (height * y - base * z + height * base) / hyp;
-        if y <= -ai && z >= ai && inside >= ai {
-            break [0.0, y, z];
-        }
+    place(&mut rng, radius, |rng, ai| {
+        let (y, z) = in_triangle(rng, ai, base, height);
+        [0.0, y, z]
     })
     .map_err(|placed| {
         let fraction = count as f64 * std::f64::consts::PI * a * a / (0.5 * base * height);
         format!("could place only {placed} of {count} spheres without contact in a triangle of {base} m by {height} m (area fraction {fraction:.2}); use fewer or smaller spheres or a larger triangle")
+    })
+}
+
+/// A centre (y, z) for a sphere of radius `ai` wholly inside the side
+/// view's triangle (legs `base` on the slope downslope from y = 0 and
+/// `height` on y = 0), drawn until one is.
+fn in_triangle(rng: &mut ChaCha8Rng, ai: f64, base: f64, height: f64) -> (f64, f64) {
+    let hyp = base.hypot(height);
+    loop {
+        let (y, z) = (-base * rng.random::<f64>(), height * rng.random::<f64>());
+        // Distance inside the hypotenuse z = height (1 + y / base).
+        let inside = (height * y - base * z + height * base) / hyp;
+        if y <= -ai && z >= ai && inside >= ai {
+            return (y, z);
+        }
+    }
+}
+
+/// `count` spheres in the triangle of [`triangle`] extruded across the
+/// slope, |x| <= width / 2 (`[base, height, width]`): a 3D heap resting on
+/// the slope, wholly inside it and touching none other.
+pub fn wedge(
+    count: usize,
+    a: f64,
+    polydispersity: f64,
+    mixture: Option<Mixture>,
+    [base, height, width]: [f64; 3],
+    seed: u64,
+) -> Result<(Vec<[f64; 3]>, Vec<f64>), String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let radius = radii(&mut rng, count, a, polydispersity, mixture);
+    place(&mut rng, radius, |rng, ai| {
+        let x = (0.5 * width - ai).max(0.0) * (2.0 * rng.random::<f64>() - 1.0);
+        let (y, z) = in_triangle(rng, ai, base, height);
+        [x, y, z]
+    })
+    .map_err(|placed| {
+        let fraction = count as f64 * 4.0 / 3.0 * std::f64::consts::PI * a.powi(3) / (0.5 * base * height * width);
+        format!("could place only {placed} of {count} spheres without contact in a wedge of {base} m by {height} m, {width} m wide (volume fraction {fraction:.2}); use fewer or smaller spheres or a larger wedge")
     })
 }
 
@@ -249,6 +283,23 @@ mod tests {
         });
         let e = triangle(3000, 1e-3, 0.0, None, base, height, 6).unwrap_err();
         assert!(e.contains("triangle"), "{e}");
+    }
+
+    #[test]
+    fn wedge_spheres_rest_inside_the_heap() {
+        let (base, height, width) = (0.03, 0.02, 0.012);
+        let (p, r) = wedge(120, 1e-3, 0.05, None, [base, height, width], 7).unwrap();
+        let hyp = f64::hypot(base, height);
+        apart_and_inside(&p, &r, |q, a| {
+            q[0].abs() + a <= 0.5 * width + 1e-15
+                && q[1] <= -a
+                && q[2] >= a
+                && (height * q[1] - base * q[2] + height * base) / hyp >= a - 1e-15
+        });
+        // Spread across the slope, not in one plane.
+        assert!(p.iter().any(|q| q[0] > 0.002) && p.iter().any(|q| q[0] < -0.002));
+        let e = wedge(3000, 1e-3, 0.0, None, [base, height, width], 7).unwrap_err();
+        assert!(e.contains("wedge") && e.contains("volume fraction"), "{e}");
     }
 
     #[test]

@@ -10,8 +10,10 @@
 //! the pile at true aspect in the frame moving with the front, spheres
 //! coloured by their along-slope velocity relative to the front (the
 //! paper's Fig. 7b), with the outline, head, tail and fitted front drawn.
-//! Here the front, for every run; each view's part in `top_view.rs` and
-//! `side_view.rs`.
+//! A 3D avalanche on the slope gets both, from its projections onto the
+//! slope and onto the side, and the height of its layer (height.csv,
+//! height.png). Here the front, for every run; each view's part in
+//! `top_view.rs` and `side_view.rs`.
 
 mod side_view;
 mod top_view;
@@ -19,6 +21,7 @@ mod top_view;
 use super::frames::{read_frames, Frame};
 use crate::error::{Error, Result};
 use crate::measures::heads::Head;
+use crate::measures::height::{crest, height_field};
 use crate::measures::side::SideProfile;
 use crate::measures::{centroid_and_front, front_mean};
 use crate::plots::{self, Axis, Series};
@@ -66,6 +69,9 @@ pub struct Findings {
     /// What was left out of the trajectory (a cut-short last frame), if
     /// anything.
     pub skipped: Option<String>,
+    /// Time, the layer's crest height, where it stands (y) and the mean
+    /// height, of every frame (3D on the slope; m).
+    pub height: Vec<(f64, f64, f64, f64)>,
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
@@ -105,15 +111,57 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
         stokes_speed,
         front: fronts.iter().zip(&speeds).map(|(&(t, y), &v)| (t, y, v)).collect(),
         skipped,
+        height: vec![],
     };
-    match plane {
-        Plane::Top => {
-            let v_front = speeds.last().copied().filter(|v| v.is_finite()).unwrap_or(0.0);
-            findings.heads = top_view::top_view(&frames, &out, a, stokes_speed, v_front, fronts[frames.len() - 1].1)?;
-        }
-        _ => findings.side = side_view::side_view(&frames, &out, a, stokes_speed)?,
+    let wall = record.scene.scene.wall.unwrap_or(plane != Plane::Top);
+    // A 3D avalanche on the slope is seen both ways, by its projections:
+    // onto the slope (heads across it) and onto the side (head and tail
+    // along it); and by the height of its layer.
+    let (top, side) = match plane {
+        Plane::Top => (true, false),
+        Plane::Side => (false, true),
+        Plane::ThreeD => (wall, true),
+    };
+    if top {
+        let v_front = speeds.last().copied().filter(|v| v.is_finite()).unwrap_or(0.0);
+        findings.heads = top_view::top_view(&frames, &out, a, stokes_speed, v_front, fronts[frames.len() - 1].1)?;
+    }
+    if side {
+        findings.side = side_view::side_view(&frames, &out, a, stokes_speed)?;
+    }
+    if plane == Plane::ThreeD && wall {
+        findings.height = height_over_time(&frames, a, &out)?;
     }
     Ok(findings)
+}
+
+/// Cell side of the height field, in mean radii.
+const HEIGHT_CELL: f64 = 4.0;
+
+/// The layer's height of every frame (height.csv), and the last frame's
+/// height field as a map (height.png).
+fn height_over_time(frames: &[Frame], a: f64, out: &Path) -> Result<Vec<(f64, f64, f64, f64)>> {
+    let mut table = String::from("time,crest_height,crest_y,mean_height\n");
+    let mut all = vec![];
+    for f in frames {
+        let g = height_field(&f.position, &f.radius, HEIGHT_CELL * a);
+        if let Some((top, y, mean)) = crest(&g) {
+            writeln!(table, "{:e},{top:e},{y:e},{mean:e}", f.time).unwrap();
+            all.push((f.time, top, y, mean));
+        }
+    }
+    write(&out.join("height.csv"), &table)?;
+    let last = frames.last().expect("at least one frame");
+    let mut g = height_field(&last.position, &last.radius, HEIGHT_CELL * a);
+    g.values.iter_mut().for_each(|v| *v /= a);
+    plots::positive_map(
+        &out.join("height.png"),
+        &format!("height of the layer, last frame (t = {:.4} s), cells of {HEIGHT_CELL} a", last.time),
+        &g,
+        ("x (m), across the slope", "y (m), along the slope (downslope: -y)"),
+        "height above the slope / a (highest sphere top in the cell)",
+    )?;
+    Ok(all)
 }
 
 /// Band width of the segregation table, in mean radii.

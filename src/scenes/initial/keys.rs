@@ -36,17 +36,26 @@ pub(super) struct Keys {
     triangle_base: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     triangle_height: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    wedge_base: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    wedge_height: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    wedge_width: Option<f64>,
 }
 
 impl Keys {
     /// The size keys that were given, with their values.
-    fn sizes(&self) -> [(&'static str, Option<f64>); 5] {
+    fn sizes(&self) -> [(&'static str, Option<f64>); 8] {
         [
             ("disk_radius", self.disk_radius),
             ("band_length", self.band_length),
             ("band_thickness", self.band_thickness),
             ("triangle_base", self.triangle_base),
             ("triangle_height", self.triangle_height),
+            ("wedge_base", self.wedge_base),
+            ("wedge_height", self.wedge_height),
+            ("wedge_width", self.wedge_width),
         ]
     }
 }
@@ -76,7 +85,7 @@ impl TryFrom<Keys> for InitialConfig {
                 ("large_fraction", k.large_fraction.is_some()),
             ] {
                 if given {
-                    return Err(foreign(key, "the random starters (circle, line, triangle)"));
+                    return Err(foreign(key, "the random starters (circle, line, triangle, wedge)"));
                 }
             }
             if let Some((key, _)) = k.sizes().iter().find(|(_, v)| v.is_some()) {
@@ -124,6 +133,11 @@ impl TryFrom<Keys> for InitialConfig {
                 triangle_base: size("triangle_base"),
                 triangle_height: size("triangle_height"),
             },
+            Shape::Wedge { .. } => Shape::Wedge {
+                wedge_base: size("wedge_base"),
+                wedge_height: size("wedge_height"),
+                wedge_width: size("wedge_width"),
+            },
         };
         let mixture = match (k.size_ratio, k.large_fraction) {
             (None, None) => None,
@@ -169,7 +183,10 @@ impl From<InitialConfig> for Keys {
                         "band_length" => &mut k.band_length,
                         "band_thickness" => &mut k.band_thickness,
                         "triangle_base" => &mut k.triangle_base,
-                        _ => &mut k.triangle_height,
+                        "triangle_height" => &mut k.triangle_height,
+                        "wedge_base" => &mut k.wedge_base,
+                        "wedge_height" => &mut k.wedge_height,
+                        _ => &mut k.wedge_width,
                     };
                     *slot = Some(v);
                 }

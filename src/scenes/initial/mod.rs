@@ -57,10 +57,17 @@ pub enum Shape {
     /// `triangle_base` (on the slope) and `triangle_height` (its vertical
     /// upslope side) (side view).
     Triangle { triangle_base: f64, triangle_height: f64 },
+    /// `wedge`: the triangle extruded `wedge_width` across the slope, a
+    /// heap resting on it (3D).
+    Wedge {
+        wedge_base: f64,
+        wedge_height: f64,
+        wedge_width: f64,
+    },
 }
 
 /// Each shape with its default sizes: the paper's small spheres.
-pub const DEFAULTS: [Shape; 3] = [
+pub const DEFAULTS: [Shape; 4] = [
     Shape::Circle { disk_radius: 0.065 },
     // The paper's "10 particles thick" band cannot hold 2000 spheres
     // without contact (area fraction 0.9): twice that.
@@ -71,6 +78,13 @@ pub const DEFAULTS: [Shape; 3] = [
     Shape::Triangle {
         triangle_base: 0.18,
         triangle_height: 0.18,
+    },
+    // 2000 spheres at a volume fraction of 0.31, below random sequential
+    // addition's 0.38.
+    Shape::Wedge {
+        wedge_base: 0.06,
+        wedge_height: 0.03,
+        wedge_width: 0.03,
     },
 ];
 
@@ -85,6 +99,7 @@ impl Shape {
             Shape::Circle { .. } => "circle",
             Shape::Line { .. } => "line",
             Shape::Triangle { .. } => "triangle",
+            Shape::Wedge { .. } => "wedge",
         }
     }
 
@@ -94,6 +109,7 @@ impl Shape {
             Shape::Circle { .. } => (Plane::Top, "a top-view disk"),
             Shape::Line { .. } => (Plane::Top, "a top-view band across the slope"),
             Shape::Triangle { .. } => (Plane::Side, "a side-view pile on the slope"),
+            Shape::Wedge { .. } => (Plane::ThreeD, "a 3D heap on the slope"),
         }
     }
 
@@ -109,6 +125,15 @@ impl Shape {
                 triangle_base,
                 triangle_height,
             } => vec![("triangle_base", triangle_base), ("triangle_height", triangle_height)],
+            Shape::Wedge {
+                wedge_base,
+                wedge_height,
+                wedge_width,
+            } => vec![
+                ("wedge_base", wedge_base),
+                ("wedge_height", wedge_height),
+                ("wedge_width", wedge_width),
+            ],
         }
     }
 
@@ -132,9 +157,37 @@ impl Shape {
                 triangle_base: triangle_base * k,
                 triangle_height: triangle_height * k,
             },
+            Shape::Wedge {
+                wedge_base,
+                wedge_height,
+                wedge_width,
+            } => Shape::Wedge {
+                wedge_base: wedge_base * k,
+                wedge_height: wedge_height * k,
+                wedge_width: wedge_width * k,
+            },
         }
     }
 
+    /// What the spheres fill: their cross-sections in an area (2D shapes)
+    /// or their volumes in a volume (3D).
+    pub fn solid(&self) -> bool {
+        matches!(self, Shape::Wedge { .. })
+    }
+
+    /// The share of the shape that spheres of these radii fill (area
+    /// fraction, or volume fraction for a solid shape).
+    pub fn fraction(&self, radius: &[f64]) -> f64 {
+        let pi = std::f64::consts::PI;
+        let filled: f64 = if self.solid() {
+            radius.iter().map(|r| 4.0 / 3.0 * pi * r.powi(3)).sum()
+        } else {
+            radius.iter().map(|r| pi * r * r).sum()
+        };
+        filled / self.area()
+    }
+
+    /// Its area, or its volume for a solid shape.
     pub fn area(&self) -> f64 {
         match *self {
             Shape::Circle { disk_radius } => std::f64::consts::PI * disk_radius * disk_radius,
@@ -146,6 +199,11 @@ impl Shape {
                 triangle_base,
                 triangle_height,
             } => 0.5 * triangle_base * triangle_height,
+            Shape::Wedge {
+                wedge_base,
+                wedge_height,
+                wedge_width,
+            } => 0.5 * wedge_base * wedge_height * wedge_width,
         }
     }
 
@@ -161,6 +219,11 @@ impl Shape {
                 triangle_base,
                 triangle_height,
             } => format!("triangle {triangle_base:.3} m x {triangle_height:.3} m"),
+            Shape::Wedge {
+                wedge_base,
+                wedge_height,
+                wedge_width,
+            } => format!("wedge {wedge_base:.3} m x {wedge_height:.3} m, {wedge_width:.3} m wide"),
         }
     }
 
@@ -178,6 +241,11 @@ impl Shape {
                 triangle_base,
                 triangle_height,
             } => starters::triangle(n, a, poly, mix, triangle_base, triangle_height, seed),
+            Shape::Wedge {
+                wedge_base,
+                wedge_height,
+                wedge_width,
+            } => starters::wedge(n, a, poly, mix, [wedge_base, wedge_height, wedge_width], seed),
         }
     }
 }
