@@ -269,3 +269,46 @@ fn converges_to_hard_spheres(integrator: &str) {
         "{integrator}: no convergence to hard spheres: {d:?}"
     );
 }
+
+/// `reproduce --beyond` on a short plan (2 % of each run): every figure
+/// BEYOND.md links is written, its numbers are rows of results.csv shown
+/// in its tables, and each of its questions has its answer. Ignored by
+/// default (about 2 CPU minutes); `cargo test --release -- --ignored`.
+#[test]
+#[ignore]
+fn reproduce_beyond_writes_its_document() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("paper");
+    let done = Command::cargo_bin("nadare")
+        .unwrap()
+        .args(["reproduce", "--sizes", "large", "--samples", "1", "--time-factor", "0.02", "--beyond", "--work"])
+        .arg(dir.path().join("runs"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(done.status.success(), "{}", String::from_utf8_lossy(&done.stderr));
+    let beyond = std::fs::read_to_string(out.join("BEYOND.md")).unwrap();
+    let mut figures = 0;
+    for link in beyond.split("](").skip(1) {
+        let name = &link[..link.find(')').unwrap()];
+        assert!(out.join(name).is_file(), "{name} is linked but not written");
+        figures += 1;
+    }
+    assert!(figures >= 15, "{figures} figures");
+    let mut rows = csv::Reader::from_path(out.join("results.csv")).unwrap();
+    let mut figs = std::collections::BTreeSet::new();
+    for r in rows.records() {
+        let r = r.unwrap();
+        if r[0].starts_with("beyond") {
+            let line = format!("| {} |", r.iter().skip(1).collect::<Vec<_>>().join(" | "));
+            assert!(beyond.contains(&line), "results.csv row {line} is not in BEYOND.md");
+            figs.insert(r[0].to_string());
+        }
+    }
+    assert_eq!(figs.len(), 3, "{figs:?}");
+    for q in ["## 1.", "## 2.", "## 3.", "## 4."] {
+        let part = &beyond[beyond.find(q).unwrap_or_else(|| panic!("no section {q}"))..];
+        assert!(q == "## 4." || part.contains("**Answer.**"), "{q} has no answer");
+    }
+}

@@ -218,15 +218,25 @@ pub(super) fn validate(quick: bool, out: &Path, reference: Option<PathBuf>) -> R
     Ok(())
 }
 
-pub(super) fn reproduce(
-    samples: usize,
-    side_samples: usize,
-    time_factor: f64,
-    sizes: &str,
-    cross_check: &str,
-    work: &Path,
-    out: &Path,
-) -> Result<()> {
+/// `reproduce`'s options that make its plan.
+pub(super) struct Planned<'a> {
+    pub samples: usize,
+    pub side_samples: usize,
+    pub time_factor: f64,
+    pub sizes: &'a str,
+    pub cross_check: &'a str,
+    pub beyond: bool,
+}
+
+pub(super) fn reproduce(p: Planned, work: &Path, out: &Path) -> Result<()> {
+    let Planned {
+        samples,
+        side_samples,
+        time_factor,
+        sizes,
+        cross_check,
+        beyond,
+    } = p;
     anyhow::ensure!(
         samples >= 1 && side_samples >= 1,
         "--samples and --side-samples must be at least 1"
@@ -268,9 +278,13 @@ pub(super) fn reproduce(
             }
             v
         },
+        beyond,
     };
     nadare::reproduce::reproduce(&plan, work, out, &mut |line| eprintln!("{line}"))?;
     println!("report in {}", out.join("REPORT.md").display());
+    if beyond {
+        println!("beyond the paper in {}", out.join("BEYOND.md").display());
+    }
     Ok(())
 }
 

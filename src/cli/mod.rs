@@ -212,6 +212,11 @@ enum Command {
         /// (comma separated; slow: hours for small spheres).
         #[arg(long, default_value = "", value_name = "LIST")]
         cross_check: String,
+        /// Also answer the paper's open questions (what sets the head size,
+        /// size mixtures, a 3D avalanche): writes BEYOND.md beside the
+        /// report (about an hour more of CPU time on 2 cores).
+        #[arg(long)]
+        beyond: bool,
         /// Where the runs go.
         #[arg(long, default_value = "reproduce-runs", value_name = "DIR")]
         work: PathBuf,
@@ -300,10 +305,22 @@ pub fn main() -> Result<()> {
             time_factor,
             sizes,
             cross_check,
+            beyond,
             work,
             out,
             ..
-        } => commands::reproduce(samples, side_samples, time_factor, &sizes, &cross_check, &work, &out),
+        } => commands::reproduce(
+            commands::Planned {
+                samples,
+                side_samples,
+                time_factor,
+                sizes: &sizes,
+                cross_check: &cross_check,
+                beyond,
+            },
+            &work,
+            &out,
+        ),
         Command::Validate {
             quick, out, reference, ..
         } => commands::validate(quick, &out, reference),

@@ -13,6 +13,7 @@
 pub mod results;
 pub mod stats;
 
+mod beyond;
 mod collapse;
 mod context;
 mod costs;
@@ -50,6 +51,8 @@ pub struct Plan {
     /// Side presets run again with `adaptive` at 1e-2 to check `implicit`
     /// against (slow: hours for the small spheres).
     pub cross_check: Vec<String>,
+    /// Also answer the paper's open questions (`BEYOND.md`).
+    pub beyond: bool,
 }
 
 impl Plan {
@@ -83,7 +86,12 @@ pub fn reproduce(plan: &Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(
     md.push_str(&side::cross_check(&mut ctx)?);
     md.push_str(&collapse::section(&mut ctx)?);
     md.push_str(&costs::costs(&ctx, started.elapsed().as_secs_f64()));
-    results::write(&out.join("results.csv"), &ctx.rows)?;
     let path = out.join("REPORT.md");
-    std::fs::write(&path, md).map_err(|e| Error::io(&path, e))
+    std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
+    if plan.beyond {
+        let md = beyond::beyond(&mut ctx)?;
+        let path = out.join("BEYOND.md");
+        std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
+    }
+    results::write(&out.join("results.csv"), &ctx.rows)
 }
