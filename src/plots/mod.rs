@@ -3,13 +3,14 @@
 //! Logarithmic axes are drawn as log10 of the values, and say so.
 
 use crate::error::{Error, Result};
-use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::OnceLock;
+use ticks::{round_ticks, Ticked, Ticks};
 
 mod maps;
 pub mod render;
+mod ticks;
 
 pub use maps::{heatmap, panels};
 
@@ -99,12 +100,21 @@ pub(crate) fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
     }
 }
 
-/// A line/marker chart of several series.
+/// A line/marker chart of several series. The axes run over the data
+/// and a margin, out to the round ticks that cover the data (so that the
+/// last label is at or past the last point).
 pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> Result<()> {
     register_font();
     let data = Plotted::of(series, &x, &y);
     let ((x0, x1), (y0, y1)) = data.range();
+    let xt = round_ticks(x0, x1, 5, x.integer).covering(x0, x1);
+    let yt = round_ticks(y0, y1, 5, y.integer).covering(y0, y1);
     let (px, py) = (0.05 * (x1 - x0), 0.08 * (y1 - y0));
+    let reach = |t: &Ticks, lo: f64, hi: f64, pad: f64| {
+        let (a, b) = t.span().unwrap_or((lo, hi));
+        (a.min(lo - pad), b.max(hi + pad))
+    };
+    let ((x0, x1), (y0, y1)) = (reach(&xt, x0, x1, px), reach(&yt, y0, y1, py));
     let root = BitMapBackend::new(path, (CHART_PLOT + CHART_LEGEND, 600)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
     let (root, legend) = root.split_horizontally(CHART_PLOT);
@@ -113,29 +123,20 @@ pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> R
         .margin(15)
         .x_label_area_size(50)
         .y_label_area_size(70)
-        .build_cartesian_2d(x0 - px..x1 + px, y0 - py..y1 + py)
+        .build_cartesian_2d(Ticked::new(x0..x1, &xt), Ticked::new(y0..y1, &yt))
         .map_err(|e| plot_error(path, e))?;
-    let labels = |axis: &Axis, span: f64| {
-        if axis.integer {
-            (span.floor() as usize + 1).clamp(2, 11)
-        } else {
-            10
-        }
-    };
     c.configure_mesh()
         .x_desc(axis_label(&x))
         .y_desc(axis_label(&y))
-        .x_labels(labels(&x, x1 - x0 + 2.0 * px))
-        .y_labels(labels(&y, y1 - y0 + 2.0 * py))
-        .x_label_formatter(&|v| tick(*v, x.integer))
-        .y_label_formatter(&|v| tick(*v, y.integer))
+        .x_label_formatter(&|v| xt.label(*v))
+        .y_label_formatter(&|v| yt.label(*v))
         .label_style((FONT, 16))
         .draw()
         .map_err(|e| plot_error(path, e))?;
     data.draw(&mut c, series, path)?;
     // About a line's width (1.5 px) in data units, for the plot area's
     // ~800 x 480 pixels.
-    let width = (1.5 * (x1 - x0 + 2.0 * px) / 800.0, 1.5 * (y1 - y0 + 2.0 * py) / 480.0);
+    let width = (1.5 * (x1 - x0) / 800.0, 1.5 * (y1 - y0) / 480.0);
     let labels: Vec<String> = series
         .iter()
         .enumerate()
@@ -146,20 +147,6 @@ pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> R
         .collect();
     chart_legend(&legend, series, &labels, path)?;
     root.present().map_err(|e| plot_error(path, e))
-}
-
-/// A tick's label: whole numbers without decimals, others to nine
-/// decimals at most, trailing zeros cut; on a count axis only whole numbers.
-fn tick(v: f64, integer: bool) -> String {
-    let r = (v * 1e9).round() / 1e9;
-    if r.fract() == 0.0 {
-        format!("{:.0}", r + 0.0)
-    } else if integer {
-        String::new()
-    } else {
-        let t = format!("{r:.9}");
-        t.trim_end_matches('0').to_string()
-    }
 }
 
 /// A label up to its first parenthesis or comma: the series' name.
@@ -259,7 +246,7 @@ impl Plotted {
     /// Each series' error bars, then its markers or line, in its colour.
     fn draw<DB: DrawingBackend>(
         &self,
-        c: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+        c: &mut ChartContext<'_, DB, Cartesian2d<Ticked, Ticked>>,
         series: &[Series],
         path: &Path,
     ) -> Result<()> {
