@@ -140,18 +140,24 @@ pub fn chart(path: &Path, title: &str, x: Axis, y: Axis, series: &[Series]) -> R
     let labels: Vec<String> = series
         .iter()
         .enumerate()
-        .map(|(k, s)| match data.covered_by(series, k, width) {
-            Some(j) => format!("{} (under {})", s.label, short(&series[j].label)),
-            None => s.label.clone(),
+        .map(|(k, s)| match data.hidden_by(series, k, width) {
+            // All of it, but for the rounding of the shares' sum.
+            Some((j, share)) if share >= 1.0 - 1e-9 => format!("{} (under {})", s.label, short(&series[j].label)),
+            // Hidden over most of its length: say so, so that the reader
+            // looks for it where it shows.
+            Some((j, share)) if share > 0.5 => {
+                format!("{} (partly under {})", s.label, short(&series[j].label))
+            }
+            _ => s.label.clone(),
         })
         .collect();
     chart_legend(&legend, series, &labels, path)?;
     root.present().map_err(|e| plot_error(path, e))
 }
 
-/// A label up to its first parenthesis or comma: the series' name.
+/// A label up to its first parenthesis, comma or colon: the series' name.
 fn short(label: &str) -> &str {
-    label.split([',', '(']).next().unwrap_or(label).trim_end()
+    label.split([',', '(', ':']).next().unwrap_or(label).trim_end()
 }
 
 /// An axis's label, saying when it shows log10 of the values.
@@ -228,19 +234,62 @@ impl Plotted {
         ((x0, x1), (y0, y1))
     }
 
-    /// A later series drawn over every point of series `k` (within
-    /// `width` in x and y), which then hides it; markers hide markers only
-    /// (a line shows between them).
-    fn covered_by(&self, series: &[Series], k: usize, width: (f64, f64)) -> Option<usize> {
-        let p = &self.points[k];
-        let near = |q: &Vec<(f64, f64)>| {
-            !p.is_empty()
-                && q.len() == p.len()
-                && p.iter()
-                    .zip(q)
-                    .all(|(a, b)| (a.0 - b.0).abs() <= width.0 && (a.1 - b.1).abs() <= width.1)
+    /// The later series drawn over most of series `k`, which it then
+    /// hides there, and the share of `k` it hides: of a line the share of
+    /// its length on screen (so that points crowded where it is hidden do
+    /// not outweigh a long stretch where it shows), of markers the share of
+    /// them. A place is hidden where a later line passes within `width` (in
+    /// x and y) of it, or a later marker sits there. Lines hide lines and
+    /// markers markers only: a line shows between markers, and markers,
+    /// wider than a line, show around one (fig6b's fit lines through their
+    /// points). The series hiding the largest share, if any.
+    fn hidden_by(&self, series: &[Series], k: usize, width: (f64, f64)) -> Option<(usize, f64)> {
+        // In units of `width`, so that "near" is a distance of at most 1.
+        let unit = |q: &(f64, f64)| (q.0 / width.0, q.1 / width.1);
+        let p: Vec<(f64, f64)> = self.points[k].iter().map(unit).collect();
+        let mut places: Vec<((f64, f64), f64)> = if series[k].markers || p.len() == 1 {
+            p.iter().map(|&a| (a, 1.0)).collect()
+        } else {
+            // About one place per unit of length, each weighing its share.
+            p.windows(2)
+                .flat_map(|w| {
+                    let (dx, dy) = (w[1].0 - w[0].0, w[1].1 - w[0].1);
+                    let len = dx.hypot(dy);
+                    let n = len.ceil().clamp(1.0, 1e4) as usize;
+                    (0..n).map(move |i| {
+                        let t = (i as f64 + 0.5) / n as f64;
+                        ((w[0].0 + t * dx, w[0].1 + t * dy), len / n as f64)
+                    })
+                })
+                .collect()
         };
-        (k + 1..self.points.len()).find(|&j| (series[k].markers || !series[j].markers) && near(&self.points[j]))
+        if places.iter().map(|q| q.1).sum::<f64>() <= 0.0 {
+            // A line that does not move on screen: its points count alike.
+            places.iter_mut().for_each(|q| q.1 = 1.0);
+        }
+        let total: f64 = places.iter().map(|q| q.1).sum();
+        if places.is_empty() {
+            return None;
+        }
+        (k + 1..self.points.len())
+            .filter(|&j| series[k].markers == series[j].markers)
+            .map(|j| {
+                let q: Vec<(f64, f64)> = self.points[j].iter().map(unit).collect();
+                let near = |a: (f64, f64)| {
+                    if series[j].markers || q.len() == 1 {
+                        q.iter().any(|&b| (a.0 - b.0).hypot(a.1 - b.1) <= 1.0)
+                    } else {
+                        q.windows(2).any(|w| segment_distance(a, w[0], w[1]) <= 1.0)
+                    }
+                };
+                let hidden: f64 = places.iter().filter(|q| near(q.0)).map(|q| q.1).sum();
+                (j, hidden / total)
+            })
+            .filter(|&(_, share)| share > 0.0)
+            .fold(None, |best: Option<(usize, f64)>, c| match best {
+                Some(b) if b.1 >= c.1 => Some(b),
+                _ => Some(c),
+            })
     }
 
     /// Each series' error bars, then its markers or line, in its colour.
@@ -267,6 +316,18 @@ impl Plotted {
         }
         Ok(())
     }
+}
+
+/// The distance from `a` to the segment from `b` to `c`.
+fn segment_distance(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> f64 {
+    let (dx, dy) = (c.0 - b.0, c.1 - b.1);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        (((a.0 - b.0) * dx + (a.1 - b.1) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a.0 - b.0 - t * dx).hypot(a.1 - b.1 - t * dy)
 }
 
 /// A chart's legend, outside the data: a marker or a line, and the label
@@ -316,4 +377,88 @@ pub(crate) fn wrap(text: &str, width: usize) -> Vec<String> {
         }
     }
     lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn axis(integer: bool) -> Axis<'static> {
+        Axis {
+            label: "",
+            log: false,
+            integer,
+        }
+    }
+
+    /// Which series of `series` the legend says are hidden, and how far:
+    /// the share of each one's points under the series named.
+    fn hidden(series: &[Series]) -> Vec<Option<(usize, f64)>> {
+        let data = Plotted::of(series, &axis(false), &axis(false));
+        (0..series.len())
+            .map(|k| data.hidden_by(series, k, (0.1, 0.1)))
+            .collect()
+    }
+
+    #[test]
+    fn a_series_under_another_over_part_of_its_length() {
+        let line = |label: &str, f: &dyn Fn(f64) -> f64| {
+            Series::line(label, (0..10).map(|k| (k as f64, f(k as f64))).collect())
+        };
+        // b equals a up to x = 6 (two thirds of its length) then parts:
+        // partly under c, which equals b throughout, b fully; a is on no
+        // later line past x = 6.
+        let a = line("a", &|x| x);
+        let b = line("b", &|x| if x <= 6.0 { x } else { 2.0 * x });
+        let c = line("c", &|x| if x <= 6.0 { x } else { 2.0 * x });
+        let h = hidden(&[a.clone(), b, c]);
+        assert_eq!(h[0].map(|(j, _)| j), Some(1));
+        assert!((0.66..0.7).contains(&h[0].unwrap().1), "{h:?}");
+        assert!(h[1].is_some_and(|(j, share)| j == 2 && share > 1.0 - 1e-9), "{h:?}");
+        assert_eq!(h[2], None);
+        // A later line sampled elsewhere still hides where it passes: the
+        // same straight line through 3 points hides all of a's 10.
+        let sparse = Series::line("d", vec![(0.0, 0.0), (4.5, 4.5), (9.0, 9.0)]);
+        let h = hidden(&[a.clone(), sparse]);
+        assert!(h[0].is_some_and(|(j, share)| j == 1 && share > 1.0 - 1e-9), "{h:?}");
+        // Many points where a line is hidden do not outweigh the long
+        // stretch where it shows (the relaxation chart's adaptive, under
+        // implicit over its first 100 of 400 tau_c).
+        let mut crowded: Vec<(f64, f64)> = (0..=100).map(|i| (i as f64 / 100.0, 0.0)).collect();
+        crowded.push((9.0, 5.0));
+        let h = hidden(&[
+            Series::line("crowded", crowded),
+            Series::line("early", vec![(0.0, 0.0), (1.0, 0.0)]),
+        ]);
+        assert!((0.05..0.15).contains(&h[0].unwrap().1), "{h:?}");
+        // A line crossing a once hides one point: too little to say.
+        let across = line("e", &|x| 9.0 - x);
+        let h = hidden(&[a, across]);
+        assert!(h[0].is_none_or(|(_, s)| s <= 0.5), "{h:?}");
+    }
+
+    /// A legend names the series hiding another by its name alone.
+    #[test]
+    fn the_hiding_series_by_its_name() {
+        assert_eq!(short("top-disk: identical in every frame (drawn at 1e-18)"), "top-disk");
+        assert_eq!(short("side-large, fit"), "side-large");
+        assert_eq!(short("implicit"), "implicit");
+    }
+
+    /// Markers hide markers and lines lines: markers over a line do not
+    /// hide it (the line shows between them), a line over markers does not
+    /// hide them (they show around it).
+    #[test]
+    fn lines_hide_lines_and_markers_markers() {
+        let pts: Vec<(f64, f64)> = (0..4).map(|k| (k as f64, 1.0)).collect();
+        let h = hidden(&[
+            Series::line("line", pts.clone()),
+            Series::markers("m1", pts.clone()),
+            Series::markers("m2", pts[..3].to_vec()),
+            Series::line("fit", pts.clone()),
+        ]);
+        assert_eq!(h[0].map(|(j, _)| j), Some(3), "a line under a line");
+        assert_eq!(h[1], Some((2, 0.75)));
+        assert_eq!(h[2], None, "markers under a line");
+    }
 }
