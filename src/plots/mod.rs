@@ -89,7 +89,8 @@ impl Series {
 pub struct Axis<'a> {
     pub label: &'a str,
     pub log: bool,
-    /// Counts: ticks at whole numbers only.
+    /// Counts: ticks at whole numbers only, and error bars that stop at 0
+    /// (a count is never negative).
     pub integer: bool,
 }
 
@@ -197,7 +198,8 @@ impl Plotted {
                 s.points
                     .iter()
                     .zip(&s.errors)
-                    .map(|(&(a, b), &e)| (tx(a), ty(b - e), ty(b + e)))
+                    // A count is never negative: its bars stop at 0.
+                    .map(|(&(a, b), &e)| (tx(a), ty(if y.integer { (b - e).max(0.0) } else { b - e }), ty(b + e)))
                     .filter(|(a, lo, hi)| a.is_finite() && lo.is_finite() && hi.is_finite())
                     .collect()
             })
@@ -460,5 +462,15 @@ mod tests {
         assert_eq!(h[0].map(|(j, _)| j), Some(3), "a line under a line");
         assert_eq!(h[1], Some((2, 0.75)));
         assert_eq!(h[2], None, "markers under a line");
+    }
+
+    /// Error bars of a count stop at 0; of other values they do not.
+    #[test]
+    fn count_bars_stop_at_zero() {
+        let s = [Series::line("n", vec![(0.0, 0.5), (1.0, 3.0)]).with_errors(vec![1.0, 1.0])];
+        let counts = Plotted::of(&s, &axis(false), &axis(true));
+        assert_eq!(counts.bars[0], vec![(0.0, 0.0, 1.5), (1.0, 2.0, 4.0)]);
+        let values = Plotted::of(&s, &axis(false), &axis(false));
+        assert_eq!(values.bars[0][0], (0.0, -0.5, 1.5));
     }
 }

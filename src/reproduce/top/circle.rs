@@ -73,7 +73,7 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
     };
     ctx.count_chart(
         "circle-heads.png",
-        "Circular starter: head count against time (mean and spread over samples)",
+        "Circular starter: head count against time (mean and SD over samples, cut at 0)",
         "t U0 / a",
         "heads",
         &c.counts,

@@ -60,7 +60,7 @@ pub fn line(ctx: &mut Context) -> Result<String> {
     }
     ctx.count_chart(
         "line-heads.png",
-        "Linear starter: head count against time (mean and spread over samples)",
+        "Linear starter: head count against time (mean and SD over samples, cut at 0)",
         "t U0 / a",
         "heads",
         &c.counts,
