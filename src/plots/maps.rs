@@ -122,6 +122,9 @@ pub fn heatmap(
         })
     }))
     .map_err(|e| plot_error(path, e))?;
-    render::colour_bar(&bar, path, &palette, left as i32, (w - right) as i32)?;
+    // The bar's text at the size of the map's labels.
+    let text = 14;
+    let label = render::wrap_px(&palette.label, text, w - left - right);
+    render::colour_bar(&bar, path, &palette, &label, (left as i32, (w - right) as i32), text)?;
     root.present().map_err(|e| plot_error(path, e))
 }

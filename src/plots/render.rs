@@ -1,10 +1,13 @@
 //! Pictures of spheres: each sphere drawn to scale as a disk at true aspect
 //! (one metre is as long across as up), coloured by a value with a colour
-//! bar, with lines and marks drawn over them. Several windows (panels) stack
-//! in one figure, all at the same scale so they compare by eye.
+//! bar, with lines and marks drawn over them. Several windows (panels) sit
+//! in a grid in one figure, all at the same scale so they compare by eye;
+//! text and margins grow with the figure so that it reads at page width.
 
+use super::ticks::{round_ticks, Ticked, Ticks};
 use super::{plot_error, register_font, FONT};
 use crate::error::Result;
+use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -95,47 +98,220 @@ impl Scale {
     }
 }
 
-const LEFT: u32 = 80;
-const RIGHT: u32 = 20;
-const CAPTION: u32 = 30;
-const X_LABELS: u32 = 45;
-const BAR: u32 = 90;
+/// Text and margins (px) in proportion to the figure's width: text 28 px
+/// high at 1800 px across, about 7 pt when the figure is printed 6.5 in
+/// wide; never below 11 px.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Sizes {
+    /// Tick labels, panel titles, the legend and the colour bar.
+    text: u32,
+    /// Axis names.
+    name: u32,
+    /// The figure's title.
+    title: u32,
+    /// Left of a panel: its y tick labels and axis name, off the edge by a
+    /// quarter of the text; right of it: room for half the last x tick
+    /// label.
+    left: u32,
+    right: u32,
+    /// Under a panel: its x tick labels and axis name.
+    below: u32,
+    /// One line of text.
+    line: u32,
+}
 
-/// The pixel layout of stacked panels: each panel's height, the legend's
-/// entries and the figure's total height.
+impl Sizes {
+    fn of(width: u32) -> Sizes {
+        let t = (width as f64 / 64.0).max(11.0);
+        let px = |k: f64| (k * t).round() as u32;
+        Sizes {
+            text: px(1.0),
+            name: px(1.1),
+            title: px(1.3),
+            left: px(6.5),
+            right: px(1.8),
+            below: px(3.3),
+            line: px(1.35),
+        }
+    }
+
+    /// The title's band at the top.
+    fn head(&self) -> u32 {
+        2 * self.title
+    }
+}
+
+/// A figure at most this many times as tall as it is wide: a portrait
+/// page's shape.
+const TALLEST: f64 = 4.0 / 3.0;
+
+/// Where everything of a figure of stacked panels goes (px).
+#[derive(Debug, Clone, PartialEq)]
 struct Layout {
+    sizes: Sizes,
+    /// Pixels per metre, the same in every panel and both directions.
     px: f64,
-    heights: Vec<u32>,
+    /// Panels per row, and the width of a row's cell.
+    cols: usize,
+    cell: u32,
+    /// Each panel's title, wrapped to its cell.
+    captions: Vec<Vec<String>>,
+    /// Each row's height, its titles included.
+    rows: Vec<u32>,
+    /// The legend's entries (label, colour) and their rows.
     legend: Vec<(String, RGBColor)>,
+    legend_rows: Vec<Vec<usize>>,
+    /// The colour bar's label, wrapped.
+    bar_label: Vec<String>,
+    width: u32,
     total: u32,
 }
 
-fn layout(width: u32, panels: &[Panel]) -> Layout {
-    let plot_w = (width - LEFT - RIGHT) as f64;
-    let metres = panels.iter().map(|p| p.x.1 - p.x.0).fold(0.0, f64::max);
-    let px = plot_w / metres;
-    let heights: Vec<u32> = panels
-        .iter()
-        .map(|p| ((p.y.1 - p.y.0) * px).round().max(20.0) as u32 + CAPTION + X_LABELS)
-        .collect();
-    let mut legend: Vec<(String, RGBColor)> = vec![];
-    for l in panels.iter().flat_map(|p| &p.lines) {
-        if !legend.iter().any(|(s, _)| *s == l.label) {
-            legend.push((l.label.clone(), l.colour));
-        }
-    }
-    let total = 40 + heights.iter().sum::<u32>() + BAR + 30 * legend.len().div_ceil(3) as u32;
-    Layout {
-        px,
-        heights,
-        legend,
-        total,
+impl Layout {
+    fn legend_height(&self) -> u32 {
+        legend_height(&self.sizes, self.legend_rows.len())
     }
 }
 
-/// Draws `panels` stacked, `width` pixels wide, all at the scale that makes
-/// the widest one fit, with a legend of the lines and a colour bar below.
-/// `labels` name the axes.
+/// The colour bar's band: the bar, its ticks' labels, its label's `lines`.
+fn bar_height(s: &Sizes, lines: usize) -> u32 {
+    3 * s.text + s.line * lines as u32 + s.text / 2
+}
+
+fn legend_height(s: &Sizes, rows: usize) -> u32 {
+    s.line * rows as u32 + s.text / 2
+}
+
+/// How wide `text` is in the shipped font at `size` px (estimated at 0.6
+/// of the size a character if the font cannot say).
+fn text_width(text: &str, size: u32) -> u32 {
+    (FONT, size)
+        .into_font()
+        .box_size(text)
+        .map(|(w, _)| w)
+        .unwrap_or((0.6 * size as f64 * text.chars().count() as f64) as u32)
+}
+
+/// `text` in lines no wider than `room` px at `size`, broken at spaces (a
+/// word wider than `room` alone on its line).
+pub(crate) fn wrap_px(text: &str, size: u32, room: u32) -> Vec<String> {
+    let mut lines: Vec<String> = vec![];
+    for word in text.split(' ') {
+        match lines.last_mut() {
+            Some(last) if text_width(&format!("{last} {word}"), size) <= room => {
+                last.push(' ');
+                last.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    lines
+}
+
+/// The legend's entries in rows across `width`: a swatch and its label.
+fn legend_rows(s: &Sizes, legend: &[(String, RGBColor)], width: u32) -> Vec<Vec<usize>> {
+    let mut rows: Vec<Vec<usize>> = vec![];
+    let mut used = width;
+    for (k, (label, _)) in legend.iter().enumerate() {
+        let w = 3 * s.text + text_width(label, s.text);
+        if used + w > width.saturating_sub(s.left) {
+            rows.push(vec![]);
+            used = 0;
+        }
+        rows.last_mut().expect("a row begun").push(k);
+        used += w;
+    }
+    rows
+}
+
+/// The layout of `panels` in a figure `width` px across: the number of
+/// columns that draws the spheres largest while the figure stays within
+/// [`TALLEST`] times its width (fewer columns where it is as good), each
+/// panel's title wrapped to its cell; a figure narrower than `width` where
+/// its height limits the scale.
+fn layout(width: u32, panels: &[Panel], bar_label: &str) -> Layout {
+    let s = Sizes::of(width);
+    let mut legend: Vec<(String, RGBColor)> = vec![];
+    for l in panels.iter().flat_map(|p| &p.lines) {
+        if !legend.iter().any(|(t, _)| *t == l.label) {
+            legend.push((l.label.clone(), l.colour));
+        }
+    }
+    let metres = panels.iter().map(|p| p.x.1 - p.x.0).fold(0.0, f64::max);
+    let n = panels.len().max(1);
+    let at = |cols: usize, cell: u32, px: f64| {
+        let captions: Vec<Vec<String>> = panels
+            .iter()
+            .map(|p| wrap_px(&p.title, s.text, cell.saturating_sub(s.right)))
+            .collect();
+        let rows: Vec<u32> = panels
+            .chunks(cols)
+            .zip(captions.chunks(cols))
+            .map(|(row, caps)| {
+                let lines = caps.iter().map(Vec::len).max().unwrap_or(0) as u32;
+                let up = row.iter().map(|p| p.y.1 - p.y.0).fold(0.0, f64::max);
+                s.line * lines + s.text / 2 + (up * px).round().max(20.0) as u32 + s.below + s.text / 2
+            })
+            .collect();
+        let width = (cell * cols as u32).min(width);
+        let legend_rows = legend_rows(&s, &legend, width);
+        let bar_label = wrap_px(bar_label, s.text, width.saturating_sub(s.left + s.right));
+        let total = s.head()
+            + rows.iter().sum::<u32>()
+            + legend_height(&s, legend_rows.len())
+            + bar_height(&s, bar_label.len());
+        Layout {
+            sizes: s,
+            px,
+            cols,
+            cell,
+            captions,
+            rows,
+            legend: legend.clone(),
+            legend_rows,
+            bar_label,
+            width,
+            total,
+        }
+    };
+    // The scale at which a layout of `cols` columns fits: across, the
+    // widest panel fills its cell; down, the figure's height (its text
+    // taken at the full cell) stays within the tallest shape.
+    let fit = |cols: usize| {
+        let cell = width / cols as u32;
+        let across = cell.saturating_sub(s.left + s.right) as f64 / metres;
+        let probe = at(cols, cell, 0.0);
+        let fixed = probe.total - probe.rows.len() as u32 * 20;
+        let up: f64 = panels
+            .chunks(cols)
+            .map(|row| row.iter().map(|p| p.y.1 - p.y.0).fold(0.0, f64::max))
+            .sum();
+        let down = (TALLEST * width as f64 - fixed as f64).max(0.0) / up;
+        (cols, across.min(down))
+    };
+    let mut best = fit(1);
+    for cols in 2..=n {
+        let c = fit(cols);
+        if c.1 > 1.01 * best.1 {
+            best = c;
+        }
+    }
+    let (cols, px) = best;
+    if !(px.is_finite() && px > 0.0) {
+        // No extent to scale (an empty or degenerate window): one column.
+        return at(1, width, 1.0);
+    }
+    // The cells only as wide as the panels need, but no narrower than half
+    // the figure (the legend and the colour bar need the room).
+    let cell = ((metres * px).ceil() as u32 + s.left + s.right)
+        .max(width / (2 * cols as u32))
+        .min(width / cols as u32);
+    at(cols, cell, px)
+}
+
+/// Draws `panels` in a grid, `width` pixels across at most, all at one
+/// scale, with a legend of the lines and a colour bar below. `labels` name
+/// the axes.
 pub fn spheres(
     path: &Path,
     title: &str,
@@ -145,9 +321,9 @@ pub fn spheres(
     labels: (&str, &str),
 ) -> Result<()> {
     register_font();
-    let l = layout(width, panels);
-    let root = BitMapBackend::new(path, (width, l.total)).into_drawing_area();
-    draw(&root, path, title, width, panels, scale, labels, &l)?;
+    let l = layout(width, panels, &scale.label);
+    let root = BitMapBackend::new(path, (l.width, l.total)).into_drawing_area();
+    draw(&root, path, title, panels, scale, labels, &l)?;
     root.present().map_err(|e| plot_error(path, e))
 }
 
@@ -167,121 +343,277 @@ pub fn animation(
     let Some(first) = frames.first() else {
         return Err(plot_error(path, "no frames to animate"));
     };
-    let l = layout(width, first);
-    let root = BitMapBackend::gif(path, (width, l.total), delay_ms)
+    let l = layout(width, first, &scale.label);
+    let root = BitMapBackend::gif(path, (l.width, l.total), delay_ms)
         .map_err(|e| plot_error(path, e))?
         .into_drawing_area();
     for panels in frames {
-        draw(&root, path, title, width, panels, scale, labels, &l)?;
+        draw(&root, path, title, panels, scale, labels, &l)?;
         root.present().map_err(|e| plot_error(path, e))?;
     }
     Ok(())
 }
 
 /// Draws one figure of [`spheres`] onto `root`.
-#[allow(clippy::too_many_arguments)]
 fn draw<DB: DrawingBackend>(
-    root: &DrawingArea<DB, plotters::coord::Shift>,
+    root: &DrawingArea<DB, Shift>,
     path: &Path,
     title: &str,
-    width: u32,
     panels: &[Panel],
     scale: &Scale,
     labels: (&str, &str),
     l: &Layout,
 ) -> Result<()> {
-    let (px, heights, legend) = (l.px, &l.heights, &l.legend);
+    let s = l.sizes;
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
-    let (head, mut rest) = root.split_vertically(40);
-    head.titled(title, (FONT, 22)).map_err(|e| plot_error(path, e))?;
-    for (p, &hgt) in panels.iter().zip(heights) {
-        let (area, below) = rest.split_vertically(hgt);
+    let (head, mut rest) = root.split_vertically(s.head());
+    head.titled(title, (FONT, s.title)).map_err(|e| plot_error(path, e))?;
+    for ((row, captions), &height) in panels.chunks(l.cols).zip(l.captions.chunks(l.cols)).zip(&l.rows) {
+        let (band, below) = rest.split_vertically(height);
         rest = below;
-        // The panel's own width at the common scale, left-aligned.
-        let w = ((p.x.1 - p.x.0) * px).round() as u32 + LEFT + RIGHT;
-        let (area, _) = area.split_horizontally(w.min(width));
-        let build = |y1: f64| {
-            ChartBuilder::on(&area)
-                .caption(&p.title, (FONT, 16))
-                .margin_right(RIGHT)
-                .x_label_area_size(X_LABELS - 10)
-                .y_label_area_size(LEFT)
-                .build_cartesian_2d(p.x.0..p.x.1, p.y.0..y1)
-                .map_err(|e| plot_error(path, e))
-        };
-        // The caption and labels take what they take: the plotting area's
-        // pixels set the ranges, so that a metre is as many pixels up as
-        // across (true aspect), the range extended upwards to fill it.
-        let probe = build(p.y.1)?;
-        let (pw, ph) = probe.plotting_area().dim_in_pixel();
-        let across = pw as f64 / (p.x.1 - p.x.0);
-        let mut c = build(p.y.0 + ph as f64 / across)?;
-        c.configure_mesh()
-            .disable_mesh()
-            .x_desc(labels.0)
-            .y_desc(labels.1)
-            .label_style((FONT, 13))
-            .x_labels(8)
-            .y_labels(4)
-            .draw()
-            .map_err(|e| plot_error(path, e))?;
-        c.draw_series(p.disks.iter().map(|d| {
-            let r = (d.r * px).round().max(1.0) as i32;
-            Circle::new((d.x, d.y), r, scale.colour(d.value).filled())
-        }))
-        .map_err(|e| plot_error(path, e))?;
-        for l in &p.lines {
-            c.draw_series(LineSeries::new(
-                l.points.iter().cloned(),
-                l.colour.stroke_width(l.width),
-            ))
-            .map_err(|e| plot_error(path, e))?;
+        let lines = captions.iter().map(Vec::len).max().unwrap_or(0) as u32;
+        for (k, (p, caption)) in row.iter().zip(captions).enumerate() {
+            let x = (k as u32 * l.cell) as i32;
+            for (j, text) in caption.iter().enumerate() {
+                band.draw(&Text::new(
+                    text.clone(),
+                    (x + 5, (j as u32 * s.line) as i32),
+                    (FONT, s.text),
+                ))
+                .map_err(|e| plot_error(path, e))?;
+            }
+            // The panel's own size at the common scale, from the top left
+            // of its cell under the row's titles.
+            let w = ((p.x.1 - p.x.0) * l.px).round() as u32 + s.left + s.right;
+            let h = ((p.y.1 - p.y.0) * l.px).round().max(20.0) as u32 + s.text / 2 + s.below;
+            let top = (s.line * lines) as i32;
+            let area = band.clone().shrink((x, top), (w.min(l.cell), h));
+            panel(&area, path, p, scale, labels, l)?;
         }
     }
-    // Legend of the lines, three to a row, then the colour bar.
-    let (leg, bar) = rest.split_vertically(30 * legend.len().div_ceil(3) as u32);
-    for (k, (label, colour)) in legend.iter().enumerate() {
-        let (x, y) = (LEFT as i32 + (k % 3) as i32 * 300, 15 + (k / 3) as i32 * 30);
-        leg.draw(&Rectangle::new([(x, y - 3), (x + 30, y + 3)], colour.filled()))
+    let (leg, bar) = rest.split_vertically(l.legend_height());
+    for (r, entries) in l.legend_rows.iter().enumerate() {
+        let mut x = s.left as i32;
+        let y = (r as u32 * s.line + s.line / 2) as i32;
+        for &k in entries {
+            let (label, colour) = &l.legend[k];
+            let swatch = (2 * s.text) as i32;
+            leg.draw(&Rectangle::new([(x, y - 3), (x + swatch, y + 3)], colour.filled()))
+                .map_err(|e| plot_error(path, e))?;
+            leg.draw(&Text::new(
+                label.clone(),
+                (x + swatch + (s.text / 2) as i32, y - (s.text / 2) as i32),
+                (FONT, s.text),
+            ))
             .map_err(|e| plot_error(path, e))?;
-        leg.draw(&Text::new(label.clone(), (x + 38, y - 8), (FONT, 15)))
-            .map_err(|e| plot_error(path, e))?;
+            x += (3 * s.text + text_width(label, s.text)) as i32;
+        }
     }
-    colour_bar(&bar, path, scale, LEFT as i32, (width - RIGHT) as i32)
+    colour_bar(
+        &bar,
+        path,
+        scale,
+        &l.bar_label,
+        (s.left as i32, (l.width - s.right) as i32),
+        s.text,
+    )
 }
 
-/// A horizontal colour bar of `scale` from pixel x0 to x1 of `area`, with
-/// five ticks and its label below.
-pub fn colour_bar<DB: DrawingBackend>(
-    area: &DrawingArea<DB, plotters::coord::Shift>,
+/// One panel of [`draw`] on its `area`: axes ticked at round values (three
+/// at least up the side), the spheres, the lines.
+fn panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
     path: &Path,
+    p: &Panel,
     scale: &Scale,
-    x0: i32,
-    x1: i32,
+    labels: (&str, &str),
+    l: &Layout,
 ) -> Result<()> {
-    for x in x0..x1 {
-        let t = (x - x0) as f64 / (x1 - x0) as f64;
-        let v = scale.lo + t * (scale.hi - scale.lo);
-        area.draw(&Rectangle::new([(x, 8), (x + 1, 28)], scale.colour(v).filled()))
-            .map_err(|e| plot_error(path, e))?;
-    }
-    area.draw(&Rectangle::new([(x0, 8), (x1, 28)], BLACK.stroke_width(1)))
+    let s = l.sizes;
+    let build = |x: Ticked, y: Ticked| {
+        ChartBuilder::on(area)
+            .margin_left(s.text / 4)
+            .margin_right(s.right)
+            .margin_top(s.text / 2)
+            .x_label_area_size(s.below)
+            .y_label_area_size(s.left - s.text / 4)
+            .build_cartesian_2d(x, y)
+            .map_err(|e| plot_error(path, e))
+    };
+    let none = Ticks {
+        step: 1.0,
+        values: vec![],
+    };
+    // The labels take what they take: the plotting area's pixels set the
+    // ranges, so that a metre is as many pixels up as across (true
+    // aspect), the range extended upwards to fill it.
+    let probe = build(Ticked::new(p.x.0..p.x.1, &none), Ticked::new(p.y.0..p.y.1, &none))?;
+    let (pw, ph) = probe.plotting_area().dim_in_pixel();
+    let y1 = p.y.0 + ph as f64 * (p.x.1 - p.x.0) / pw.max(1) as f64;
+    // About one tick label's width of room between ticks across, two
+    // lines' height up.
+    let xt = round_ticks(p.x.0, p.x.1, (pw / (12 * s.text)).clamp(3, 6) as usize, false);
+    let yt = round_ticks(p.y.0, y1, (ph / (5 * s.text)).clamp(3, 6) as usize, false);
+    let mut c = build(Ticked::new(p.x.0..p.x.1, &xt), Ticked::new(p.y.0..y1, &yt))?;
+    c.configure_mesh()
+        .disable_mesh()
+        .x_desc(labels.0)
+        .y_desc(labels.1)
+        .label_style((FONT, s.text))
+        .axis_desc_style((FONT, s.name))
+        .x_label_formatter(&|v| xt.label(*v))
+        .y_label_formatter(&|v| yt.label(*v))
+        .draw()
         .map_err(|e| plot_error(path, e))?;
-    for k in 0..=4 {
-        let t = k as f64 / 4.0;
-        let x = x0 + ((x1 - x0) as f64 * t) as i32;
-        let v = scale.lo + t * (scale.hi - scale.lo);
-        area.draw(&PathElement::new(vec![(x, 28), (x, 33)], BLACK))
-            .map_err(|e| plot_error(path, e))?;
-        area.draw(&Text::new(format!("{v:.3}"), (x - 18, 35), (FONT, 13)))
-            .map_err(|e| plot_error(path, e))?;
-    }
-    // The label under the bar, wrapped to its width (about 7.5 px a
-    // character at this size).
-    let per_line = ((x1 - x0) as f64 / 7.5).max(20.0) as usize;
-    for (k, line) in super::wrap(&scale.label, per_line).into_iter().enumerate() {
-        area.draw(&Text::new(line, (x0, 52 + 18 * k as i32), (FONT, 15)))
-            .map_err(|e| plot_error(path, e))?;
+    c.draw_series(p.disks.iter().map(|d| {
+        let r = (d.r * l.px).round().max(1.0) as i32;
+        Circle::new((d.x, d.y), r, scale.colour(d.value).filled())
+    }))
+    .map_err(|e| plot_error(path, e))?;
+    let thick = (s.text as f64 / 14.0).max(1.0);
+    for line in &p.lines {
+        let w = (line.width as f64 * thick).round() as u32;
+        c.draw_series(LineSeries::new(
+            line.points.iter().cloned(),
+            line.colour.stroke_width(w),
+        ))
+        .map_err(|e| plot_error(path, e))?;
     }
     Ok(())
+}
+
+/// Where a label `w` px wide centred on pixel `centre` starts, moved in
+/// where it would run past either edge of an area `edge` px wide.
+fn label_left(centre: i32, w: u32, edge: i32) -> i32 {
+    let w = w as i32;
+    (centre - w / 2).clamp(2, (edge - w - 2).max(2))
+}
+
+/// A horizontal colour bar of `scale` from pixel `x.0` to `x.1` of `area`,
+/// ticked at round values, with its label (already wrapped) below; text
+/// `size` px high. No tick label runs past the area's edges.
+pub fn colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    path: &Path,
+    scale: &Scale,
+    label: &[String],
+    x: (i32, i32),
+    size: u32,
+) -> Result<()> {
+    let (x0, x1) = x;
+    let (top, bar) = ((size / 3) as i32, (3 * size / 4) as i32);
+    for px in x0..x1 {
+        let t = (px - x0) as f64 / (x1 - x0) as f64;
+        let v = scale.lo + t * (scale.hi - scale.lo);
+        area.draw(&Rectangle::new(
+            [(px, top), (px + 1, top + bar)],
+            scale.colour(v).filled(),
+        ))
+        .map_err(|e| plot_error(path, e))?;
+    }
+    area.draw(&Rectangle::new([(x0, top), (x1, top + bar)], BLACK.stroke_width(1)))
+        .map_err(|e| plot_error(path, e))?;
+    let ticks = round_ticks(scale.lo, scale.hi, 4, false);
+    let edge = area.dim_in_pixel().0 as i32;
+    for &v in &ticks.values {
+        let px = x0 + ((v - scale.lo) / (scale.hi - scale.lo) * (x1 - x0) as f64).round() as i32;
+        let tick = top + bar;
+        area.draw(&PathElement::new(
+            vec![(px, tick), (px, tick + (size / 4) as i32)],
+            BLACK,
+        ))
+        .map_err(|e| plot_error(path, e))?;
+        let text = ticks.label(v);
+        let left = label_left(px, text_width(&text, size), edge);
+        area.draw(&Text::new(text, (left, tick + (size / 3) as i32), (FONT, size)))
+            .map_err(|e| plot_error(path, e))?;
+    }
+    let first = top + bar + (size / 3 + size + size / 2) as i32;
+    for (k, line) in label.iter().enumerate() {
+        area.draw(&Text::new(
+            line.clone(),
+            (x0, first + (k as f64 * 1.35 * size as f64) as i32),
+            (FONT, size),
+        ))
+        .map_err(|e| plot_error(path, e))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn panel(title: &str, w: f64, h: f64) -> Panel {
+        Panel {
+            title: title.into(),
+            x: (0.0, w),
+            y: (0.0, h),
+            disks: vec![],
+            lines: vec![],
+        }
+    }
+
+    #[test]
+    fn text_grows_with_the_figure() {
+        assert_eq!(Sizes::of(1800).text, 28);
+        assert_eq!(Sizes::of(900).text, 14);
+        assert_eq!(Sizes::of(300).text, 11);
+        let (small, large) = (Sizes::of(900), Sizes::of(1800));
+        assert!(large.left > small.left && large.below > small.below);
+    }
+
+    /// The stokes-drag head: five panels about as tall as wide went one
+    /// under another into a figure 1800 x 6520 px; side by side they fit
+    /// a page.
+    #[test]
+    fn tall_panels_go_side_by_side() {
+        register_font();
+        let panels: Vec<Panel> = (0..5).map(|k| panel(&format!("t = {k}"), 0.11, 0.08)).collect();
+        let l = layout(1800, &panels, "speed");
+        assert!(l.cols >= 2, "{} columns", l.cols);
+        assert!(l.total as f64 <= 1.05 * TALLEST * 1800.0, "{} px tall", l.total);
+        assert_eq!(l.rows.len(), 5usize.div_ceil(l.cols));
+        // Flat panels (the side view's pile) stay one under another.
+        let flat: Vec<Panel> = (0..5).map(|k| panel(&format!("t = {k}"), 0.125, 0.02)).collect();
+        assert_eq!(layout(1800, &flat, "speed").cols, 1);
+    }
+
+    /// One window much taller than wide (a top view's long front region)
+    /// makes a figure narrower than asked, not one three times as tall.
+    #[test]
+    fn a_tall_window_narrows_the_figure() {
+        register_font();
+        let l = layout(1800, &[panel("t", 0.37, 1.0)], "downslope speed -v_y / U0");
+        assert!(l.width < 1800, "{} px wide", l.width);
+        assert!(l.total as f64 <= 1.05 * TALLEST * 1800.0, "{} px tall", l.total);
+        // The window's metre is as many pixels as the scale says, both ways.
+        assert!((0.37 * l.px).round() as u32 + l.sizes.left + l.sizes.right <= l.cell);
+    }
+
+    /// Titles wrap to their cell; the colour bar's label to the figure.
+    #[test]
+    fn titles_wrap_to_their_cell() {
+        register_font();
+        let long = "t = 7.0 a/U0: head 37.9 a high, 187 a long; tail 174 a (19 % of spheres, 11.4 a thick); \
+                    front 34 deg (fit), 22 deg (chord); 270 stragglers (367 outside the window)";
+        let l = layout(1800, &[panel(long, 0.125, 0.03), panel(long, 0.125, 0.03)], long);
+        let s = l.sizes;
+        for line in l.captions.iter().flatten() {
+            assert!(text_width(line, s.text) <= l.cell, "{line}");
+        }
+        assert!(l.captions[0].len() >= 2);
+        for line in &l.bar_label {
+            assert!(text_width(line, s.text) <= l.width - s.left - s.right, "{line}");
+        }
+    }
+
+    /// A colour bar's last label (circle-small's touched the image's edge)
+    /// moves in to stay whole; one in the middle stays centred.
+    #[test]
+    fn bar_labels_stay_inside() {
+        assert_eq!(label_left(1780, 60, 1800), 1738);
+        assert_eq!(label_left(0, 60, 1800), 2);
+        assert_eq!(label_left(900, 60, 1800), 870);
+    }
 }
