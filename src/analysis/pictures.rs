@@ -61,26 +61,35 @@ pub(crate) fn side_piles(out: &Path, frames: &[Frame], piles: &[SideFrame], u0: 
         .flat_map(|(f, _)| f.position.iter().zip(&f.radius).map(|(p, r)| p[2] + r))
         .fold(0.0, f64::max)
         .min(reach / 3.0);
-    draw_side(
-        &out.join("side-pile.png"),
-        "Side view in the frame moving with the front, true aspect",
-        chosen
-            .iter()
-            .map(|(f, s)| side_panel(f, s, (-10.0 * a, reach), (-4.0 * a, top), a, u0))
-            .collect(),
-        1,
-    )?;
     let later = &chosen[1.min(chosen.len() - 1)..];
     let length = later.iter().map(|(_, s)| s.pile.head_length).fold(0.0, f64::max) + 60.0 * a;
     let height = later.iter().map(|(_, s)| s.pile.head_height).fold(0.0, f64::max) * 1.4;
+    let piles: Vec<(Panel, Vec<f64>)> = chosen
+        .iter()
+        .map(|(f, s)| side_panel(f, s, (-10.0 * a, reach), (-4.0 * a, top), a, u0))
+        .collect();
+    let heads: Vec<(Panel, Vec<f64>)> = later
+        .iter()
+        .map(|(f, s)| side_panel(f, s, (-15.0 * a, length), (-4.0 * a, height), a, u0))
+        .collect();
+    // One colour range for both pictures of the run, so that a colour is
+    // one speed in every panel of both; spanning the pile's spheres once
+    // the pile flows (not the starter's, the first panel of the pile's
+    // picture, nor the stragglers').
+    let q = symmetric(piles.iter().skip(1).chain(&heads).flat_map(|p| p.1.iter().cloned()));
+    draw_side(
+        &out.join("side-pile.png"),
+        "Side view in the frame moving with the front, true aspect",
+        piles,
+        q,
+        a,
+    )?;
     draw_side(
         &out.join("side-head.png"),
         "The head, in the frame moving with the front, true aspect",
-        later
-            .iter()
-            .map(|(f, s)| side_panel(f, s, (-15.0 * a, length), (-4.0 * a, height), a, u0))
-            .collect(),
-        0,
+        heads,
+        q,
+        a,
     )
 }
 
@@ -152,8 +161,9 @@ fn side_title(f: &Frame, p: &SideProfile, a: f64, u0: f64, outside: usize) -> St
 }
 
 /// The lines drawn over the pile `p`, in the frame moving with its front:
-/// the outline, the head and the tail as bars under the slope, the fitted
-/// front if there is one.
+/// the outline, the head and the tail as bars under the slope, the chord
+/// from the front to the head's top, the fitted front if there is one
+/// (the two frontal angles the titles give).
 fn side_lines(p: &SideProfile, a: f64) -> Vec<Line> {
     let fy = p.front_y;
     let bar = -2.0 * a;
@@ -177,6 +187,12 @@ fn side_lines(p: &SideProfile, a: f64) -> Vec<Line> {
             width: 5,
         },
     ];
+    lines.push(Line {
+        label: "front, chord to the head's top".into(),
+        points: vec![(0.0, 0.0), (p.head_y - fy, p.head_height)],
+        colour: render::GREY_LINE,
+        width: 3,
+    });
     if p.fit_slope.is_finite() {
         lines.push(Line {
             label: "front, line fit".into(),
@@ -191,20 +207,48 @@ fn side_lines(p: &SideProfile, a: f64) -> Vec<Line> {
     lines
 }
 
-/// One figure of side panels, its colours spanning the values of the
-/// pile's spheres it shows once the pile flows (not the starter's: `skip`
-/// panels; nor the stragglers').
-fn draw_side(path: &Path, title: &str, panels: Vec<(Panel, Vec<f64>)>, skip: usize) -> Result<()> {
-    let q = symmetric(panels.iter().skip(skip).flat_map(|p| p.1.iter().cloned()));
+/// One figure of side panels, its colours spanning -q..q, its window cut
+/// to the spheres it shows.
+fn draw_side(path: &Path, title: &str, panels: Vec<(Panel, Vec<f64>)>, q: f64, a: f64) -> Result<()> {
     let scale = Scale {
-        label: "(v_y - v_front) / U0: blue ahead of the front's speed, red falling behind".into(),
+        label: format!(
+            "(v_y - v_front) / U0: blue ahead of the front's speed, red falling behind; the colours span \u{b1}{}, \
+             98 % of the pile's spheres in this run's two pictures (side-pile and side-head), the rest in the end colours",
+            significant(q)
+        ),
         lo: -q,
         hi: q,
         diverging: true,
     };
-    let panels: Vec<Panel> = panels.into_iter().map(|p| p.0).collect();
+    let mut panels: Vec<Panel> = panels.into_iter().map(|p| p.0).collect();
+    fit_to_spheres(&mut panels, 3.0 * a);
     let labels = ("y - y_front (m), along the slope", "z (m)");
     render::spheres(path, title, WIDTH, &panels, &scale, labels)
+}
+
+/// `v` to three significant digits.
+fn significant(v: f64) -> String {
+    let decimals = (2.0 - v.abs().log10().floor()).max(0.0);
+    if decimals.is_finite() {
+        format!("{v:.*}", decimals as usize)
+    } else {
+        format!("{v}")
+    }
+}
+
+/// The panels' common window cut at its far ends (along the slope behind
+/// the front, and up) to `margin` past the spheres any panel holds, so
+/// that a window chosen wider than the pile draws no empty band.
+fn fit_to_spheres(panels: &mut [Panel], margin: f64) {
+    let disks = panels.iter().flat_map(|p| &p.disks);
+    let far = disks.fold((f64::MIN, f64::MIN), |m, d| (m.0.max(d.x + d.r), m.1.max(d.y + d.r)));
+    if far.0 == f64::MIN {
+        return;
+    }
+    for p in panels {
+        p.x.1 = p.x.1.min(far.0 + margin).max(p.x.0 + margin);
+        p.y.1 = p.y.1.min(far.1 + margin).max(p.y.0 + margin);
+    }
 }
 
 /// A top-view frame's front region at true aspect (from the front to 30
@@ -279,4 +323,42 @@ pub(crate) fn top_heads(path: &Path, f: &Frame, heads: &[Head], u0: f64) -> Resu
         },
         ("x (m), across the slope", "y (m), along the slope (downslope is down)"),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn windows_fit_the_spheres() {
+        let disk = |x, y| Disk {
+            x,
+            y,
+            r: 1.0,
+            value: 0.0,
+        };
+        let mut panels = vec![
+            Panel {
+                title: String::new(),
+                x: (-10.0, 100.0),
+                y: (-4.0, 80.0),
+                disks: vec![disk(0.0, 1.0), disk(40.0, 20.0)],
+                lines: vec![],
+            },
+            Panel {
+                title: String::new(),
+                x: (-10.0, 100.0),
+                y: (-4.0, 80.0),
+                disks: vec![disk(60.0, 5.0)],
+                lines: vec![],
+            },
+        ];
+        fit_to_spheres(&mut panels, 3.0);
+        for p in &panels {
+            assert_eq!((p.x, p.y), ((-10.0, 64.0), (-4.0, 24.0)));
+        }
+        assert_eq!(significant(19.2512), "19.3");
+        assert_eq!(significant(0.04123), "0.0412");
+        assert_eq!(significant(412.3), "412");
+    }
 }

@@ -55,6 +55,7 @@ pub const BLACK_LINE: RGBColor = RGBColor(0, 0, 0);
 pub const GREEN_LINE: RGBColor = RGBColor(0, 150, 60);
 pub const ORANGE_LINE: RGBColor = RGBColor(240, 130, 0);
 pub const PURPLE_LINE: RGBColor = RGBColor(130, 40, 160);
+pub const GREY_LINE: RGBColor = RGBColor(80, 80, 80);
 
 fn lerp(stops: &[(f64, [f64; 3])], t: f64) -> RGBColor {
     let t = t.clamp(0.0, 1.0);
