@@ -4,7 +4,7 @@
 use super::frames::Frame;
 use super::run::SideFrame;
 use crate::error::Result;
-use crate::measures::heads::Head;
+use crate::measures::heads::{self, Head};
 use crate::measures::side::{Part, SideProfile};
 use crate::plots::render::{self, Disk, Line, Panel, Scale};
 use std::path::Path;
@@ -254,7 +254,8 @@ fn fit_to_spheres(panels: &mut [Panel], margin: f64) {
 /// A top-view frame's front region at true aspect (from the front to 30
 /// radii behind the deepest head's dense layer), spheres coloured by their
 /// downslope speed, and each detected head's measured dense layer outlined
-/// column by column (its front and back along the slope, over its width).
+/// cell by cell (each column's front and back along the slope, over the
+/// column's width).
 pub(crate) fn top_heads(path: &Path, f: &Frame, heads: &[Head], u0: f64) -> Result<()> {
     let a = f.radius.iter().sum::<f64>() / f.radius.len() as f64;
     let (mut x0, mut x1, mut y0) = (f64::MAX, f64::MIN, f64::MAX);
@@ -271,30 +272,35 @@ pub(crate) fn top_heads(path: &Path, f: &Frame, heads: &[Head], u0: f64) -> Resu
     let (lo, hi) = speed
         .iter()
         .fold((f64::MAX, f64::MIN), |m, &v| (m.0.min(v), m.1.max(v)));
+    let cell = heads::CELL * a;
+    let label = format!("the heads' dense layers as measured, cell by cell ({})", heads.len());
     let lines = heads
         .iter()
-        .map(|h| {
-            let mut points: Vec<(f64, f64)> = h.columns.iter().map(|c| (c.0, c.1)).collect();
-            points.extend(h.columns.iter().rev().map(|c| (c.0, c.2)));
-            if let Some(&p) = points.first() {
-                points.push(p);
-            }
-            Line {
-                label: format!("the heads' dense layers, as measured ({})", heads.len()),
-                points,
-                colour: render::BLACK_LINE,
-                width: 2,
-            }
+        .flat_map(|h| cell_outline(&h.columns, cell))
+        .map(|[p, q]| Line {
+            label: label.clone(),
+            points: vec![p, q],
+            colour: render::BLACK_LINE,
+            width: 2,
         })
         .collect();
+    let apart: usize = heads.iter().map(|h| columns_apart(&h.columns)).sum();
     let outside = f.position.len() - inside.len();
     let panel = Panel {
         title: format!(
-            "t = {:.1} a/U0, {} head{}; the front region, {} spheres further upslope not drawn",
+            "t = {:.1} a/U0, {} head{}; the front region, {} spheres further upslope not drawn{}",
             f.time * u0 / a,
             heads.len(),
             if heads.len() == 1 { "" } else { "s" },
-            outside
+            outside,
+            if apart > 0 {
+                format!(
+                    "; {apart} of the heads' columns have a dense layer not joined to their head's tip (the cells \
+                     drawn apart upslope: those columns' lowest dense cells, counted in their head)"
+                )
+            } else {
+                String::new()
+            }
         ),
         x: (x0 - 5.0 * a, x1 + 5.0 * a),
         y: (y0 - 5.0 * a, y1),
@@ -321,13 +327,90 @@ pub(crate) fn top_heads(path: &Path, f: &Frame, heads: &[Head], u0: f64) -> Resu
             hi: if hi > lo { hi } else { lo + 1.0 },
             diverging: false,
         },
-        ("x (m), across the slope", "y (m), along the slope (downslope is down)"),
+        ("x (m), across the slope", "y (m), downslope is down"),
     )
+}
+
+/// The outline of a head's measured dense layer: the boundary of its
+/// columns' cells, each column `cell` wide from the front to the back of
+/// its layer, as segments. Where a column's layer does not meet its
+/// neighbour's, the two are outlined apart, so that a column whose lowest
+/// dense cells lie far upslope shows as what it is, not as a spike joined
+/// to the head.
+fn cell_outline(columns: &[(f64, f64, f64)], cell: f64) -> Vec<[(f64, f64); 2]> {
+    let half = 0.5 * cell;
+    let mut out = vec![];
+    for &(x, front, back) in columns {
+        out.push([(x - half, front), (x + half, front)]);
+        out.push([(x - half, back), (x + half, back)]);
+    }
+    // Up each column edge, where the cells on one side only are the
+    // layer's: the outer edges whole, between columns what the two layers
+    // do not share.
+    let (Some(first), Some(last)) = (columns.first(), columns.last()) else {
+        return out;
+    };
+    out.push([(first.0 - half, first.1), (first.0 - half, first.2)]);
+    out.push([(last.0 + half, last.1), (last.0 + half, last.2)]);
+    for w in columns.windows(2) {
+        let (x, (f0, b0), (f1, b1)) = (w[0].0 + half, (w[0].1, w[0].2), (w[1].1, w[1].2));
+        let parts = if b0 < f1 || b1 < f0 {
+            [(f0, b0), (f1, b1)]
+        } else {
+            [(f0.min(f1), f0.max(f1)), (b0.min(b1), b0.max(b1))]
+        };
+        for (lo, hi) in parts {
+            if hi > lo {
+                out.push([(x, lo), (x, hi)]);
+            }
+        }
+    }
+    out
+}
+
+/// How many of a head's columns hold a dense layer not joined to its
+/// tip's: beyond the first column, going out from the tip either way,
+/// whose layer does not meet its neighbour's.
+fn columns_apart(columns: &[(f64, f64, f64)]) -> usize {
+    let meet = |a: &(f64, f64, f64), b: &(f64, f64, f64)| a.1 <= b.2 && b.1 <= a.2;
+    let Some(tip) = (0..columns.len()).min_by(|&i, &j| columns[i].1.total_cmp(&columns[j].1)) else {
+        return 0;
+    };
+    let mut from = tip;
+    while from > 0 && meet(&columns[from - 1], &columns[from]) {
+        from -= 1;
+    }
+    let mut to = tip + 1;
+    while to < columns.len() && meet(&columns[to - 1], &columns[to]) {
+        to += 1;
+    }
+    columns.len() - (to - from)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Two columns whose layers meet and a third far upslope: the first
+    /// two outlined as one staircase, the third as a box of its own, no
+    /// segment across the gap between them.
+    #[test]
+    fn a_column_apart_is_outlined_apart() {
+        let columns = [(0.5, 0.0, 4.0), (1.5, 1.0, 5.0), (2.5, 10.0, 11.0)];
+        let segments = cell_outline(&columns, 1.0);
+        // Three fronts and backs, the outer edges, two steps between the
+        // first columns, both layers whole between the second and third.
+        assert_eq!(segments.len(), 6 + 2 + 2 + 2);
+        for [p, q] in &segments {
+            let (lo, hi) = (p.1.min(q.1), p.1.max(q.1));
+            assert!(hi <= 5.0 || lo >= 10.0, "{p:?} - {q:?} crosses the gap");
+        }
+        assert_eq!(columns_apart(&columns), 1);
+        // Apart from the tip's: the second, though it meets the third.
+        assert_eq!(columns_apart(&[(0.5, 0.0, 1.0), (1.5, 5.0, 6.0), (2.5, 5.5, 7.0)]), 2);
+        assert_eq!(columns_apart(&columns[..2]), 0);
+        assert_eq!(columns_apart(&[]), 0);
+    }
 
     #[test]
     fn windows_fit_the_spheres() {
