@@ -42,8 +42,10 @@ struct View {
     trend: Vec<(f64, f64)>,
     /// (preset, CPU seconds per flow time, alpha) of the ensembles timed.
     costs: Vec<(String, f64, f64)>,
-    /// The presets run, in order, for their pictures.
-    pictures: Vec<String>,
+    /// The presets run, in order, for their pictures, each with the
+    /// earlier preset that is the same scene, if one is (its pictures are
+    /// that one's, written once).
+    pictures: Vec<(String, Option<String>)>,
 }
 
 /// The paper's side view under both readings.
@@ -67,7 +69,8 @@ pub fn side_view(ctx: &mut Context) -> Result<String> {
         }
     }
     md.push_str(&table(&v.rows));
-    md.push_str(&same_scenes(&v.pictures)?);
+    let names: Vec<String> = v.pictures.iter().map(|p| p.0.clone()).collect();
+    md.push_str(&same_scenes(&names)?);
     md.push_str(&angle_text(&v.rows, &v.trend));
     md.push_str(&costs_text(&v.costs));
     charts(ctx, &v)?;
@@ -106,11 +109,26 @@ fn ensemble(ctx: &mut Context, reading: Reading, size: &str, v: &mut View) -> Re
         v.costs
             .push((name.clone(), e.cost_per_flow_time(), e.scene.physics.alpha(a)));
     }
-    for f in ["side-pile.png", "side-head.png"] {
-        ctx.copy(&e.dirs[0].join("analysis").join(f), &format!("{name}-{f}"))?;
+    let same = same_scene(&v.pictures, &name)?;
+    if same.is_none() {
+        for f in ["side-pile.png", "side-head.png"] {
+            ctx.copy(&e.dirs[0].join("analysis").join(f), &format!("{name}-{f}"))?;
+        }
     }
-    v.pictures.push(name);
+    v.pictures.push((name, same));
     Ok(())
+}
+
+/// The first of the `earlier` presets that is the same scene as `name`:
+/// its sample 1 is the same run, its pictures the same pictures.
+fn same_scene(earlier: &[(String, Option<String>)], name: &str) -> Result<Option<String>> {
+    let this = Scene::preset(name)?.config;
+    for (other, _) in earlier {
+        if Scene::preset(other)?.config == this {
+            return Ok(Some(other.clone()));
+        }
+    }
+    Ok(None)
 }
 
 /// Which of the presets run are the same scene.
@@ -237,16 +255,51 @@ fn charts(ctx: &Context, v: &View) -> Result<()> {
     )
 }
 
-/// Sample 1 of every preset at true aspect: the pile, then its head.
-fn pictures(presets: &[String]) -> String {
+/// Sample 1 of every preset at true aspect: the pile, then its head; a
+/// preset that is an earlier one's scene points at that one's pictures.
+fn pictures(presets: &[(String, Option<String>)]) -> String {
     let mut md = String::new();
-    for name in presets {
-        writeln!(
-            md,
-            "{name}, sample 1, in the frame moving with the front at true aspect: the whole pile, then its head.\n\n\
-             ![{name} pile]({name}-side-pile.png)\n\n![{name} head]({name}-side-head.png)\n"
-        )
+    for (name, same) in presets {
+        match same {
+            Some(other) => writeln!(
+                md,
+                "{name} is the same scene as {other}, its sample 1 the same run: its pictures are {other}'s above.\n"
+            ),
+            None => writeln!(
+                md,
+                "{name}, sample 1, in the frame moving with the front at true aspect: the whole pile, then its head.\n\n\
+                 ![{name} pile]({name}-side-pile.png)\n\n![{name} head]({name}-side-head.png)\n"
+            ),
+        }
         .unwrap();
     }
     md
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The diameter reading's large spheres are the radius reading's
+    /// medium ones: one scene, its pictures written once, the second
+    /// preset pointing at the first's.
+    #[test]
+    fn a_scene_run_twice_is_pictured_once() {
+        let first = vec![("side-large".to_string(), None)];
+        assert_eq!(
+            same_scene(&first, "side-medium-radius").unwrap().as_deref(),
+            Some("side-large")
+        );
+        assert_eq!(same_scene(&first, "side-small-radius").unwrap(), None);
+        let md = pictures(&[
+            ("side-large".into(), None),
+            ("side-medium-radius".into(), Some("side-large".into())),
+        ]);
+        assert!(md.contains("![side-large pile](side-large-side-pile.png)"), "{md}");
+        assert!(!md.contains("side-medium-radius-side-pile.png"), "{md}");
+        assert!(
+            md.contains("side-medium-radius is the same scene as side-large"),
+            "{md}"
+        );
+    }
 }
