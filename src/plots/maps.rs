@@ -35,7 +35,7 @@ pub fn panels(
             .caption(label, (FONT, 15))
             .margin(8)
             .x_label_area_size(35)
-            .y_label_area_size(35)
+            .y_label_area_size(45)
             .build_cartesian_2d(-extent..extent, -extent..extent)
             .map_err(|e| plot_error(path, e))?;
         c.configure_mesh()

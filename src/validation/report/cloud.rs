@@ -91,10 +91,10 @@ fn evolution(b: &mut Builder, opts: Options) -> Result<()> {
     )?;
     plots::panels(
         &b.path("cloud-below.png"),
-        &format!("Cloud of {n} seen along gravity, in cloud radii (e: along the slope, across gravity)"),
+        &format!("Cloud of {n} seen along gravity, in cloud radii (up: along the slope, across gravity)"),
         3,
         2.5,
-        ("x / R", "e / R"),
+        ("x / R", "along the slope, across g / R"),
         &below,
     )?;
     writeln!(
