@@ -35,7 +35,7 @@ pub fn panels(
             .caption(label, (FONT, 15))
             .margin(8)
             .x_label_area_size(35)
-            .y_label_area_size(35)
+            .y_label_area_size(45)
             .build_cartesian_2d(-extent..extent, -extent..extent)
             .map_err(|e| plot_error(path, e))?;
         c.configure_mesh()
@@ -156,6 +156,9 @@ fn draw_map(
         })
     }))
     .map_err(|e| plot_error(path, e))?;
-    render::colour_bar(&bar, path, palette, left as i32, (w - right) as i32)?;
+    // The bar's text at the size of the map's labels.
+    let text = 14;
+    let label = render::wrap_px(&palette.label, text, w - left - right);
+    render::colour_bar(&bar, path, palette, &label, (left as i32, (w - right) as i32), text)?;
     root.present().map_err(|e| plot_error(path, e))
 }
