@@ -25,7 +25,8 @@
 //!    that a stem or a rim one column wide does not set it), and its
 //!    particle count the spheres whose centres lie in those layers. A head
 //!    needs at least [`MIN_SPHERES`] spheres: a sliver of a few spheres that
-//!    happen to touch is not a head.
+//!    happen to touch is not a head, and its tip is dropped before the
+//!    heads are spanned, so that it bounds no neighbour as a cleft.
 
 use super::grid::Grid;
 
@@ -85,20 +86,53 @@ pub fn heads(position: &[[f64; 3]], radius: &[f64]) -> Vec<Head> {
             ix += 1;
         }
         let front: Vec<f64> = (start..ix).map(|k| layer[k].unwrap().0 as f64).collect();
-        for (from, to) in split_at_clefts(&front, PROMINENCE / CELL) {
-            let head = measure(&g, &layer, &pts, start + from, start + to);
-            if head.count >= MIN_SPHERES {
-                out.push(head);
-            }
+        let count = |from: usize, to: usize| measure(&g, &layer, &pts, start + from, start + to).count;
+        for (from, to) in split_counted(&front, PROMINENCE / CELL, count) {
+            out.push(measure(&g, &layer, &pts, start + from, start + to));
         }
     }
     out
 }
 
+/// [`split_at_clefts`] keeping only heads of at least [`MIN_SPHERES`]
+/// spheres (`count(from, to)`): a tip too small to be a head is dropped
+/// before the heads are spanned, so that it bounds no neighbour as a
+/// cleft would (its neighbour then ends by the open end's rule).
+fn split_counted(front: &[f64], prominence: f64, count: impl Fn(usize, usize) -> usize) -> Vec<(usize, usize)> {
+    let mut tips = prominent_tips(front, prominence);
+    loop {
+        let spans = spans(front, &tips, prominence);
+        let counts: Vec<usize> = spans.iter().map(|&(from, to)| count(from, to)).collect();
+        let smallest = (0..spans.len())
+            .filter(|&k| counts[k] < MIN_SPHERES)
+            .min_by_key(|&k| counts[k]);
+        match smallest {
+            Some(k) if tips.len() > 1 => {
+                tips.remove(k);
+            }
+            _ => {
+                return spans
+                    .into_iter()
+                    .zip(counts)
+                    .filter(|&(_, c)| c >= MIN_SPHERES)
+                    .map(|(s, _)| s)
+                    .collect()
+            }
+        }
+    }
+}
+
 /// Splits a front profile (row index per column; smaller is further
 /// downslope) into heads: [from, to) column ranges. Tips are kept while the
 /// clefts on both sides rise at least `prominence` rows above them.
+#[cfg(test)]
 fn split_at_clefts(front: &[f64], prominence: f64) -> Vec<(usize, usize)> {
+    spans(front, &prominent_tips(front, prominence), prominence)
+}
+
+/// The profile's tips that stand out at least `prominence` rows from the
+/// clefts beside them.
+fn prominent_tips(front: &[f64], prominence: f64) -> Vec<usize> {
     let n = front.len();
     // Candidate tips: the lowest column of each plateau that is a local minimum.
     let mut tips: Vec<usize> = (0..n)
@@ -134,8 +168,13 @@ fn split_at_clefts(front: &[f64], prominence: f64) -> Vec<(usize, usize)> {
             _ => break,
         }
     }
-    // Each head: the columns around its tip whose front lies below half the
-    // height of the lower cleft beside it.
+    tips
+}
+
+/// Each head of `tips`: the columns around its tip whose front lies below
+/// half the height of the lower cleft beside it.
+fn spans(front: &[f64], tips: &[usize], prominence: f64) -> Vec<(usize, usize)> {
+    let n = front.len();
     let clefts: Vec<f64> = tips
         .windows(2)
         .map(|w| front[w[0]..=w[1]].iter().cloned().fold(f64::MIN, f64::max))
@@ -203,6 +242,20 @@ mod tests {
     use super::*;
 
     const A: f64 = 1e-3;
+
+    /// A tip too small to be a head (no spheres) bounds no neighbour: the
+    /// head beside it ends at the step back the open end's rule stops at
+    /// (column 4, a step of 4 rows), not at half the height of the cleft
+    /// to the small tip (15 rows, which takes column 4 in).
+    #[test]
+    fn a_tip_too_small_to_be_a_head_bounds_no_neighbour() {
+        let front = [0.0, 0.0, 0.0, 2.0, 6.0, 30.0, 30.0, 30.0, 5.0, 30.0];
+        assert_eq!(split_counted(&front, 3.0, |_, _| 100), vec![(0, 5), (8, 9)]);
+        let empty_tip = |from: usize, to: usize| if (from..to).contains(&8) { 0 } else { 100 };
+        assert_eq!(split_counted(&front, 3.0, empty_tip), vec![(0, 4)]);
+        // A lone tip too small is no head.
+        assert!(split_counted(&[0.0, 5.0], 3.0, |_, _| 0).is_empty());
+    }
 
     #[test]
     fn clefts_split_prominent_tips_only() {
