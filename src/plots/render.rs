@@ -466,9 +466,17 @@ fn panel<DB: DrawingBackend>(
         .y_label_formatter(&|v| yt.label(*v))
         .draw()
         .map_err(|e| plot_error(path, e))?;
-    c.draw_series(p.disks.iter().map(|d| {
-        let r = (d.r * l.px).round().max(1.0) as i32;
+    // A disk under 2 pixels across rasterises as a '+': drawn instead as a
+    // square of its own area (at least a pixel), which reads as a dot.
+    let small = |d: &&Disk| d.r * l.px < 2.0;
+    c.draw_series(p.disks.iter().filter(|d| !small(d)).map(|d| {
+        let r = (d.r * l.px).round() as i32;
         Circle::new((d.x, d.y), r, scale.colour(d.value).filled())
+    }))
+    .map_err(|e| plot_error(path, e))?;
+    c.draw_series(p.disks.iter().filter(small).map(|d| {
+        let h = (0.5 * std::f64::consts::PI.sqrt() * d.r).max(0.5 / l.px);
+        Rectangle::new([(d.x - h, d.y - h), (d.x + h, d.y + h)], scale.colour(d.value).filled())
     }))
     .map_err(|e| plot_error(path, e))?;
     let thick = (s.text as f64 / 14.0).max(1.0);
