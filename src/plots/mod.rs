@@ -51,6 +51,9 @@ const COLORS: [RGBColor; 12] = [
 const CHART_PLOT: u32 = 900;
 const CHART_LEGEND: u32 = 380;
 
+/// Markers beyond which a series is drawn as a cloud (small, see-through).
+const CLOUD: usize = 300;
+
 /// One curve or set of markers.
 #[derive(Debug, Clone)]
 pub struct Series {
@@ -310,7 +313,10 @@ impl Plotted {
             )
             .map_err(|e| plot_error(path, e))?;
             if s.markers {
-                c.draw_series(p.iter().map(|&q| Circle::new(q, 4, color.filled())))
+                // A cloud of many points is drawn small and see-through, so
+                // that where it is dense, and what lies under it, show.
+                let (r, alpha) = if p.len() > CLOUD { (2, 0.35) } else { (4, 1.0) };
+                c.draw_series(p.iter().map(|&q| Circle::new(q, r, color.mix(alpha).filled())))
             } else {
                 c.draw_series(LineSeries::new(p.iter().cloned(), color.stroke_width(2)))
             }
