@@ -456,10 +456,11 @@ fn panel<DB: DrawingBackend>(
     let xt = round_ticks(p.x.0, p.x.1, (pw / (12 * s.text)).clamp(3, 6) as usize, false);
     let yt = round_ticks(p.y.0, y1, (ph / (5 * s.text)).clamp(3, 6) as usize, false);
     let mut c = build(Ticked::new(p.x.0..p.x.1, &xt), Ticked::new(p.y.0..y1, &yt))?;
+    let y_label = fit_label(labels.1, ph, s.name);
     c.configure_mesh()
         .disable_mesh()
         .x_desc(labels.0)
-        .y_desc(labels.1)
+        .y_desc(y_label)
         .label_style((FONT, s.text))
         .axis_desc_style((FONT, s.name))
         .x_label_formatter(&|v| xt.label(*v))
@@ -549,8 +550,28 @@ pub fn colour_bar<DB: DrawingBackend>(
     Ok(())
 }
 
+/// An axis label that fits `room` pixels at `size` px: the whole label,
+/// or its part before the first comma (the unit), so that a short panel's
+/// vertical label does not run into the title above it.
+fn fit_label(label: &str, room: u32, size: u32) -> &str {
+    // A glyph is about 0.55 of the font size wide.
+    let fits = |t: &str| (t.chars().count() as f64 * 0.55 * size as f64) <= room as f64;
+    if fits(label) {
+        label
+    } else {
+        label.split(',').next().unwrap_or(label)
+    }
+}
+
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn a_label_too_long_for_its_panel_keeps_its_unit() {
+        let label = "y (m), along the slope (downslope is down)";
+        assert_eq!(fit_label(label, 1000, 20), label);
+        assert_eq!(fit_label(label, 200, 20), "y (m)");
+    }
     use super::*;
 
     fn panel(title: &str, w: f64, h: f64) -> Panel {

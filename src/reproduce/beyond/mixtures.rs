@@ -82,10 +82,10 @@ fn top(ctx: &mut Context, md: &mut String, rows: &mut Vec<Row>) -> Result<()> {
             .iter()
             .map(|r| front_share(r, ratio, flow))
             .collect::<Result<_>>()?;
-        let last = mean_sd(&per_run.iter().map(|s| s.last().map_or(f64::NAN, |p| p.1)).collect::<Vec<_>>());
+        let last = mean_sd(&per_run.iter().map(|s| second_half(s, |p| p.1)).collect::<Vec<_>>());
         rows.push(Row {
             figure: "beyond-mixture",
-            quantity: format!("large share of the top view's front band (first {BAND:.0} mean radii), last frame, ratio {ratio}"),
+            quantity: format!("large share of the top view's front band (first {BAND:.0} mean radii), second half, ratio {ratio}"),
             size: "small".into(),
             reading: "diameter".into(),
             paper: None,
@@ -154,10 +154,10 @@ fn side(ctx: &mut Context, md: &mut String, rows: &mut Vec<Row>) -> Result<()> {
         let e = ctx.ensemble(&name, &scene, SAMPLES, &what)?;
         let shares = head_and_tail(&e, ratio)?;
         for (k, part) in ["head", "tail"].iter().enumerate() {
-            let v = mean_sd(&shares.iter().map(|s| s.last().map_or(f64::NAN, |p| p.1[k])).collect::<Vec<_>>());
+            let v = mean_sd(&shares.iter().map(|s| second_half(s, |p| p.1[k])).collect::<Vec<_>>());
             rows.push(Row {
                 figure: "beyond-mixture",
-                quantity: format!("large share of the side view's {part}, last frame, ratio {ratio}"),
+                quantity: format!("large share of the side view's {part}, second half, ratio {ratio}"),
                 size: "small".into(),
                 reading: "radius".into(),
                 paper: None,
@@ -249,6 +249,19 @@ fn head_and_tail(e: &Ensemble, ratio: f64) -> Result<Vec<Shares>> {
     Ok(all)
 }
 
+/// The mean of `value` over the second half of a series of (time, ...)
+/// (NaN values left out).
+fn second_half<T>(series: &[(f64, T)], value: impl Fn(&(f64, T)) -> f64) -> f64 {
+    let end = series.last().map_or(0.0, |p| p.0);
+    let v: Vec<f64> = series
+        .iter()
+        .filter(|p| p.0 >= 0.5 * end * (1.0 - 1e-12))
+        .map(value)
+        .filter(|v| v.is_finite())
+        .collect();
+    mean_sd(&v).0
+}
+
 /// The section.
 pub fn section(ctx: &mut Context) -> Result<String> {
     let mut md = String::from(
@@ -259,14 +272,17 @@ pub fn section(ctx: &mut Context) -> Result<String> {
     let mut rows = vec![];
     top(ctx, &mut md, &mut rows)?;
     side(ctx, &mut md, &mut rows)?;
-    md.push_str("\nLast frame, mean and spread over the samples:\n\n");
+    md.push_str(
+        "\nEach run's mean over its second half (16 to 32 flow times in the top view, 18 to 36 in the side view), then \
+         the mean and spread over the samples:\n\n",
+    );
     md.push_str(&table(&rows));
     md.push_str(&answer(&rows));
     ctx.rows.extend(rows);
     Ok(md)
 }
 
-/// The answer, from the last frame's shares against the mixture's own.
+/// The answer, from the second halves' shares against the mixture's own.
 fn answer(rows: &[Row]) -> String {
     let mut md = String::from("\n**Answer.** ");
     let sorted = |r: &Row| (r.ours - FRACTION) > 2.0 * r.spread.max(0.0) && r.ours > FRACTION;
