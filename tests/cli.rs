@@ -446,7 +446,14 @@ fn analyze_sees_a_3d_avalanche_from_above_and_from_the_side() {
     let done = nadare().arg("analyze").arg(&out).output().unwrap();
     assert!(done.status.success(), "{}", String::from_utf8_lossy(&done.stderr));
     let an = out.join("analysis");
-    for f in ["heads.csv", "heads-last.png", "side.csv", "side-pile.png", "height.csv", "height.png"] {
+    for f in [
+        "heads.csv",
+        "heads-last.png",
+        "side.csv",
+        "side-pile.png",
+        "height.csv",
+        "height.png",
+    ] {
         assert!(an.join(f).is_file(), "{f} missing");
     }
     let rows: Vec<Vec<f64>> = std::fs::read_to_string(an.join("height.csv"))
@@ -461,7 +468,15 @@ fn analyze_sees_a_3d_avalanche_from_above_and_from_the_side() {
     assert!((rows[0][1] / a - 15.0).abs() < 2.0, "start crest {} a", rows[0][1] / a);
     assert!(rows[3][1] < 0.8 * rows[0][1], "no collapse: {rows:?}");
     let front = std::fs::read_to_string(an.join("front.csv")).unwrap();
-    let last_front: f64 = front.lines().last().unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    let last_front: f64 = front
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .nth(1)
+        .unwrap()
+        .parse()
+        .unwrap();
     assert!(
         (rows[3][2] - last_front).abs() < 0.5 * (rows[0][2] - last_front).abs().max(10.0 * a),
         "the crest should travel with the front: crest at {} m, front at {last_front} m",

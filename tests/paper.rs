@@ -253,7 +253,10 @@ fn converges_to_hard_spheres(integrator: &str) {
         (marks, overlap)
     };
     let (hard, overlap) = run("rigid = true");
-    assert!(overlap < 1e-3, "{integrator}: hard spheres overlap by {overlap:e} radii");
+    assert!(
+        overlap < 1e-3,
+        "{integrator}: hard spheres overlap by {overlap:e} radii"
+    );
     let distance = |alpha: f64| {
         let (soft, _) = run(&format!("alpha = {alpha:e}"));
         soft.iter()
@@ -263,7 +266,10 @@ fn converges_to_hard_spheres(integrator: &str) {
     };
     let d: Vec<f64> = [1e-2, 1e-3, 1e-4].iter().map(|&alpha| distance(alpha)).collect();
     eprintln!("{integrator}: distance to hard spheres at alpha = 1e-2, 1e-3, 1e-4: {d:?} radii");
-    assert!(d[0] > 0.05, "{integrator}: alpha = 1e-2 should differ from hard spheres: {d:?}");
+    assert!(
+        d[0] > 0.05,
+        "{integrator}: alpha = 1e-2 should differ from hard spheres: {d:?}"
+    );
     assert!(
         d[0] > 4.0 * d[1] && d[1] > 4.0 * d[2],
         "{integrator}: no convergence to hard spheres: {d:?}"
@@ -281,7 +287,17 @@ fn reproduce_beyond_writes_its_document() {
     let out = dir.path().join("paper");
     let done = Command::cargo_bin("nadare")
         .unwrap()
-        .args(["reproduce", "--sizes", "large", "--samples", "1", "--time-factor", "0.02", "--beyond", "--work"])
+        .args([
+            "reproduce",
+            "--sizes",
+            "large",
+            "--samples",
+            "1",
+            "--time-factor",
+            "0.02",
+            "--beyond",
+            "--work",
+        ])
         .arg(dir.path().join("runs"))
         .arg("--out")
         .arg(&out)

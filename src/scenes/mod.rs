@@ -179,6 +179,44 @@ impl Scene {
     }
 }
 
+/// Refuses a random starter asked to fill more than random placement
+/// reaches (`sizes`: the mixture's mean section over a small sphere's), or
+/// a 3D one off the slope.
+fn crowding(v: &Validator, r: &Random, a: f64, sizes: f64, wall: bool) -> Result<()> {
+    let kind = r.shape.name();
+    let (n, poly) = (r.count, r.polydispersity);
+    // Random placement without contact jams near an area fraction of 0.55
+    // (random sequential addition of disks: 0.547; of balls, a volume
+    // fraction of 0.38); a count that would fill far more is refused now,
+    // not after the placement has tried for minutes. The mean section (or
+    // volume) of radii uniform in a (1 +- poly):
+    let (fraction, crowded, verb, what, jams) = if r.shape.solid() {
+        let sizes = r.mixture.map_or(1.0, |m| {
+            1.0 - m.large_fraction + m.large_fraction * m.size_ratio.powi(3)
+        });
+        let mean = n as f64 * 4.0 / 3.0 * std::f64::consts::PI * a.powi(3) * (1.0 + poly * poly) * sizes;
+        (mean / r.shape.area(), CROWDED_SOLID, "fill", "volume", 0.38)
+    } else {
+        let mean = n as f64 * std::f64::consts::PI * a * a * (1.0 + poly * poly / 3.0) * sizes;
+        (mean / r.shape.area(), CROWDED, "cover", "area", 0.55)
+    };
+    if fraction > crowded {
+        return Err(v.invalid(
+            "initial.count",
+            format!(
+                "{n} spheres of radius {a:e} m would {verb} {fraction:.2} of the {kind} starter's {what}; random placement without contact jams near {jams}: give fewer spheres or a larger starter"
+            ),
+        ));
+    }
+    if r.shape.solid() && !wall {
+        return Err(v.invalid(
+            "scene.wall",
+            format!("the {kind} starter rests on the slope: needs scene.wall = true"),
+        ));
+    }
+    Ok(())
+}
+
 /// The initial state `c` describes (sizes in SI; a particle file's
 /// positions and radii in radii when `reduced`).
 fn initial_state(
@@ -252,34 +290,8 @@ fn initial_state(
         }
         sizes = 1.0 - m.large_fraction + m.large_fraction * m.size_ratio * m.size_ratio;
     }
-    let (n, a, poly) = (r.count, c.radius, r.polydispersity);
-    // Random placement without contact jams near an area fraction of 0.55
-    // (random sequential addition of disks: 0.547; of balls, a volume
-    // fraction of 0.38); a count that would fill far more is refused now,
-    // not after the placement has tried for minutes. The mean section (or
-    // volume) of radii uniform in a (1 +- poly):
-    let (fraction, crowded, verb, what, jams) = if r.shape.solid() {
-        let sizes = r.mixture.map_or(1.0, |m| 1.0 - m.large_fraction + m.large_fraction * m.size_ratio.powi(3));
-        let mean = n as f64 * 4.0 / 3.0 * std::f64::consts::PI * a.powi(3) * (1.0 + poly * poly) * sizes;
-        (mean / r.shape.area(), CROWDED_SOLID, "fill", "volume", 0.38)
-    } else {
-        let mean = n as f64 * std::f64::consts::PI * a * a * (1.0 + poly * poly / 3.0) * sizes;
-        (mean / r.shape.area(), CROWDED, "cover", "area", 0.55)
-    };
-    if fraction > crowded {
-        return Err(v.invalid(
-            "initial.count",
-            format!(
-                "{n} spheres of radius {a:e} m would {verb} {fraction:.2} of the {kind} starter's {what}; random placement without contact jams near {jams}: give fewer spheres or a larger starter"
-            ),
-        ));
-    }
-    if r.shape.solid() && !wall {
-        return Err(v.invalid(
-            "scene.wall",
-            format!("the {kind} starter rests on the slope: needs scene.wall = true"),
-        ));
-    }
+    let a = c.radius;
+    crowding(v, r, a, sizes, wall)?;
     let (positions, radius) = r.shape.place(r, a).map_err(|m| v.invalid("initial.count", m))?;
     Ok(State::from_positions(plane, &positions, radius))
 }

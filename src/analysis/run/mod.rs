@@ -156,7 +156,10 @@ fn height_over_time(frames: &[Frame], a: f64, out: &Path) -> Result<Vec<(f64, f6
     g.values.iter_mut().for_each(|v| *v /= a);
     plots::positive_map(
         &out.join("height.png"),
-        &format!("height of the layer, last frame (t = {:.4} s), cells of {HEIGHT_CELL} a", last.time),
+        &format!(
+            "height of the layer, last frame (t = {:.4} s), cells of {HEIGHT_CELL} a",
+            last.time
+        ),
         &g,
         ("x (m), across the slope", "y (m), along the slope (downslope: -y)"),
         "height above the slope / a (highest sphere top in the cell)",

@@ -288,7 +288,11 @@ impl Integrator for Implicit {
     }
 
     fn restore(&mut self, s: &Snapshot) -> Result<(), String> {
-        let saved: Saved = s.state(if self.method == Method::Euler { "implicit" } else { "implicit-x2" })?;
+        let saved: Saved = s.state(if self.method == Method::Euler {
+            "implicit"
+        } else {
+            "implicit-x2"
+        })?;
         self.control.restore(saved.control);
         self.last_error = saved.last_error;
         self.u_prev = saved.u_prev;

@@ -3,12 +3,12 @@
 
 use crate::analysis::run::Findings;
 use crate::error::Result;
+use crate::measures::heads::{MIN_SPHERES, PROMINENCE};
 use crate::plots::Series;
 use crate::reproduce::context::{Context, Ensemble};
 use crate::reproduce::results::{number, table, Row};
 use crate::reproduce::stats::{fit, mean_sd, Fit};
 use crate::reproduce::{preset_name, PAPER_PRESETS_ARE_RANDOM};
-use crate::measures::heads::{MIN_SPHERES, PROMINENCE};
 use crate::scenes::{Reading, Scene, Shape};
 use std::fmt::Write as _;
 
@@ -52,9 +52,16 @@ fn band(base: &Scene) -> (f64, f64, usize) {
 /// radii (NaN without heads).
 fn late_heads(r: &Findings) -> (f64, f64, f64) {
     let end = r.heads.last().map_or(0.0, |h| h.0);
-    let late: Vec<_> = r.heads.iter().filter(|(t, _)| *t >= 0.5 * end * (1.0 - 1e-12)).collect();
+    let late: Vec<_> = r
+        .heads
+        .iter()
+        .filter(|(t, _)| *t >= 0.5 * end * (1.0 - 1e-12))
+        .collect();
     let counts: Vec<f64> = late.iter().map(|(_, h)| h.len() as f64).collect();
-    let widths: Vec<f64> = late.iter().flat_map(|(_, h)| h.iter().map(|x| x.width / r.radius)).collect();
+    let widths: Vec<f64> = late
+        .iter()
+        .flat_map(|(_, h)| h.iter().map(|x| x.width / r.radius))
+        .collect();
     let depths: Vec<f64> = late
         .iter()
         .flat_map(|(_, h)| h.iter().map(|x| x.thickness / r.radius))
@@ -125,7 +132,11 @@ fn point(ctx: &mut Context, base: &Scene, size: &str, fl: f64, fw: f64, fa: f64)
 fn power_fit(points: &[Point], pick: impl Fn(&Point) -> Option<(f64, f64)>) -> Fit {
     let pts: Vec<(f64, f64)> = points
         .iter()
-        .filter_map(|p| pick(p).filter(|(x, y)| *x > 0.0 && *y > 0.0).map(|(x, y)| (x.ln(), y.ln())))
+        .filter_map(|p| {
+            pick(p)
+                .filter(|(x, y)| *x > 0.0 && *y > 0.0)
+                .map(|(x, y)| (x.ln(), y.ln()))
+        })
         .collect();
     fit(&pts)
 }
@@ -161,7 +172,9 @@ pub fn section(ctx: &mut Context) -> Result<String> {
     let count_w = power_fit(&points, |p| at_l0(p).then_some((p.thickness, p.count)));
     // The preset's band and thicker ones: where a spacing set by the
     // thickness would show.
-    let count_thick = power_fit(&points, |p| (at_l0(p) && p.thickness >= w0 * (1.0 - 1e-9)).then_some((p.thickness, p.count)));
+    let count_thick = power_fit(&points, |p| {
+        (at_l0(p) && p.thickness >= w0 * (1.0 - 1e-9)).then_some((p.thickness, p.count))
+    });
     let count_a = power_fit(&points, |p| at_band(p).then_some((p.alpha, p.count)));
     let width_l = power_fit(&points, |p| at_w0(p).then_some((p.length, p.width)));
     let width_w = power_fit(&points, |p| at_l0(p).then_some((p.thickness, p.width)));
@@ -178,16 +191,32 @@ pub fn section(ctx: &mut Context) -> Result<String> {
         samples: n,
     };
     let rows = vec![
-        fitted("exponent of the head count in L/a (band thickness fixed)", &count_l, samples(&at_w0)),
-        fitted("exponent of the head count in the band thickness (L fixed)", &count_w, samples(&at_l0)),
+        fitted(
+            "exponent of the head count in L/a (band thickness fixed)",
+            &count_l,
+            samples(&at_w0),
+        ),
+        fitted(
+            "exponent of the head count in the band thickness (L fixed)",
+            &count_w,
+            samples(&at_l0),
+        ),
         fitted(
             &format!("exponent of the head count in the band thickness, W >= {w0:.0} a (L fixed)"),
             &count_thick,
             samples(&|p| at_l0(p) && p.thickness >= w0 * (1.0 - 1e-9)),
         ),
-        fitted("exponent of the head count in alpha (band fixed)", &count_a, samples(&at_band)),
+        fitted(
+            "exponent of the head count in alpha (band fixed)",
+            &count_a,
+            samples(&at_band),
+        ),
         fitted("exponent of the head width in L/a", &width_l, samples(&at_w0)),
-        fitted("exponent of the head width in the band thickness", &width_w, samples(&at_l0)),
+        fitted(
+            "exponent of the head width in the band thickness",
+            &width_w,
+            samples(&at_l0),
+        ),
         fitted("exponent of the head width in alpha", &width_a, samples(&at_band)),
     ];
     let mut md = format!(
@@ -207,12 +236,66 @@ pub fn section(ctx: &mut Context) -> Result<String> {
          **Fits.** Powers, fitted in logarithms over the runs (errors: standard errors of the fit):\n\n"
     );
     md.push_str(&table(&rows));
+    let (point_rows, spacing) = per_point(&points, size, (l0, w0, n0));
+    md.push_str("\nThe head count at each point (mean and spread over its samples):\n\n");
+    md.push_str(&table(&point_rows));
+    md.push_str("\nThe heads' spacing, width and thickness at each point (mean and spread over all heads of the second halves):\n");
+    md.push_str(&spacing);
+    ctx.rows.extend(point_rows);
+    let spacing_at = |pick: &dyn Fn(&Point) -> bool| {
+        let at: Vec<&Point> = points.iter().filter(|p| pick(p)).collect();
+        let c = mean_sd(&at.iter().map(|p| p.count).collect::<Vec<_>>()).0;
+        at.first().map_or(f64::NAN, |p| p.length / c)
+    };
+    let thinnest = THICKNESSES[0] * w0;
+    let facts = Facts {
+        count_l,
+        count_thick,
+        count_a,
+        width_w,
+        width_a,
+        w0,
+        spacing: [
+            (
+                l0 * LENGTHS[0],
+                spacing_at(&|p| at_w0(p) && (p.length - l0 * LENGTHS[0]).abs() < 1e-6 * l0),
+            ),
+            (
+                l0 * LENGTHS[4],
+                spacing_at(&|p| at_w0(p) && (p.length - l0 * LENGTHS[4]).abs() < 1e-6 * l0),
+            ),
+        ],
+        per_thickness: THICKNESSES
+            .iter()
+            .map(|f| {
+                (
+                    w0 * f,
+                    spacing_at(&|p| at_l0(p) && (p.thickness - w0 * f).abs() < 1e-6 * w0),
+                )
+            })
+            .collect(),
+        thinnest,
+    };
+    md.push_str(&answer(&facts));
+    charts(ctx, &points, at_w0, at_l0)?;
+    md.push_str("\n![head count against band length](beyond-law-length.png)\n\n![head count and width against band thickness](beyond-law-thickness.png)\n\n");
+    for f in THICKNESSES.iter().filter(|&&f| f < 1.0) {
+        let w = w0 * f;
+        writeln!(md, "The band {w:.0} a thick, sample 1, last frame, the heads the criterion found outlined:\n\n![W = {w:.0} a](beyond-law-W{w:.0}-heads.png)\n").unwrap();
+    }
+    ctx.rows.extend(rows);
+    Ok(md)
+}
+
+/// The head count at each point of the plan as rows, and a table of the
+/// heads' spacing, width and thickness there.
+fn per_point(points: &[Point], size: &str, (l0, w0, n0): (f64, f64, usize)) -> (Vec<Row>, String) {
     let mut point_rows = vec![];
     let mut spacing = String::from(
         "\n| L / a | W / a | N | alpha | L / heads (a) | head width / a | head thickness / a |\n|---|---|---|---|---|---|---|\n",
     );
     let mut keys: Vec<(f64, f64, f64)> = vec![];
-    for p in &points {
+    for p in points {
         if !keys.contains(&(p.length, p.thickness, p.alpha)) {
             keys.push((p.length, p.thickness, p.alpha));
         }
@@ -248,43 +331,7 @@ pub fn section(ctx: &mut Context) -> Result<String> {
             samples: at.len(),
         });
     }
-    md.push_str("\nThe head count at each point (mean and spread over its samples):\n\n");
-    md.push_str(&table(&point_rows));
-    md.push_str("\nThe heads' spacing, width and thickness at each point (mean and spread over all heads of the second halves):\n");
-    md.push_str(&spacing);
-    ctx.rows.extend(point_rows);
-    let spacing_at = |pick: &dyn Fn(&Point) -> bool| {
-        let at: Vec<&Point> = points.iter().filter(|p| pick(p)).collect();
-        let c = mean_sd(&at.iter().map(|p| p.count).collect::<Vec<_>>()).0;
-        at.first().map_or(f64::NAN, |p| p.length / c)
-    };
-    let thinnest = THICKNESSES[0] * w0;
-    let facts = Facts {
-        count_l,
-        count_thick,
-        count_a,
-        width_w,
-        width_a,
-        w0,
-        spacing: [
-            (l0 * LENGTHS[0], spacing_at(&|p| at_w0(p) && (p.length - l0 * LENGTHS[0]).abs() < 1e-6 * l0)),
-            (l0 * LENGTHS[4], spacing_at(&|p| at_w0(p) && (p.length - l0 * LENGTHS[4]).abs() < 1e-6 * l0)),
-        ],
-        per_thickness: THICKNESSES
-            .iter()
-            .map(|f| (w0 * f, spacing_at(&|p| at_l0(p) && (p.thickness - w0 * f).abs() < 1e-6 * w0)))
-            .collect(),
-        thinnest,
-    };
-    md.push_str(&answer(&facts));
-    charts(ctx, &points, at_w0, at_l0)?;
-    md.push_str("\n![head count against band length](beyond-law-length.png)\n\n![head count and width against band thickness](beyond-law-thickness.png)\n\n");
-    for f in THICKNESSES.iter().filter(|&&f| f < 1.0) {
-        let w = w0 * f;
-        writeln!(md, "The band {w:.0} a thick, sample 1, last frame, the heads the criterion found outlined:\n\n![W = {w:.0} a](beyond-law-W{w:.0}-heads.png)\n").unwrap();
-    }
-    ctx.rows.extend(rows);
-    Ok(md)
+    (point_rows, spacing)
 }
 
 /// What the answer is made of.
@@ -312,7 +359,11 @@ fn answer(f: &Facts) -> String {
         "At a fixed thickness the head count grows with the band's length as L^{} ({} proportionality within two \
          standard errors; the spacing L / heads is {} a at L = {:.0} a and {} a at L = {:.0} a). ",
         say(&f.count_l),
-        if within(&f.count_l, 1.0) { "consistent with" } else { "not" },
+        if within(&f.count_l, 1.0) {
+            "consistent with"
+        } else {
+            "not"
+        },
         number(f.spacing[0].1),
         f.spacing[0].0,
         number(f.spacing[1].1),
@@ -331,7 +382,11 @@ fn answer(f: &Facts) -> String {
         ratios.join(", "),
         f.w0,
         say(&f.count_thick),
-        if within(&f.count_thick, -1.0) { "consistent with" } else { "not" },
+        if within(&f.count_thick, -1.0) {
+            "consistent with"
+        } else {
+            "not"
+        },
         if within(&f.count_thick, -1.0) {
             ": there the suggested law heads ~ (L/a)^2 / N, at a fixed area fraction heads ~ L / W, holds, with a \
              spacing of about two band thicknesses"
@@ -342,7 +397,12 @@ fn answer(f: &Facts) -> String {
     .unwrap();
     // The law's spacing per thickness, from the preset's band up; a thinner
     // band off it by more than half breaks it.
-    let thick: Vec<f64> = f.per_thickness.iter().filter(|p| p.0 >= f.w0 * (1.0 - 1e-9)).map(|p| p.1 / p.0).collect();
+    let thick: Vec<f64> = f
+        .per_thickness
+        .iter()
+        .filter(|p| p.0 >= f.w0 * (1.0 - 1e-9))
+        .map(|p| p.1 / p.0)
+        .collect();
     let k = mean_sd(&thick).0;
     let off: Vec<String> = f
         .per_thickness
@@ -351,7 +411,13 @@ fn answer(f: &Facts) -> String {
         .map(|p| format!("W = {:.0} a", p.0))
         .collect();
     if off.is_empty() {
-        write!(md, "The thinner bands, down to W = {:.0} a, keep a spacing within half of {} W. ", f.thinnest, number(k)).unwrap();
+        write!(
+            md,
+            "The thinner bands, down to W = {:.0} a, keep a spacing within half of {} W. ",
+            f.thinnest,
+            number(k)
+        )
+        .unwrap();
     } else {
         // Their fingers are thinner and looser than the criterion's heads
         // (a dense tip of MIN_SPHERES standing PROMINENCE out): the
@@ -387,10 +453,27 @@ fn answer(f: &Facts) -> String {
 
 /// The count against L at W fixed, and the count and width against W at L
 /// fixed, on logarithmic axes with their fits.
-fn charts(ctx: &Context, points: &[Point], at_w0: impl Fn(&Point) -> bool, at_l0: impl Fn(&Point) -> bool) -> Result<()> {
-    let by_l: Vec<(f64, f64)> = points.iter().filter(|p| at_w0(p)).map(|p| (p.length, p.count)).collect();
-    let by_w: Vec<(f64, f64)> = points.iter().filter(|p| at_l0(p)).map(|p| (p.thickness, p.count)).collect();
-    let width_w: Vec<(f64, f64)> = points.iter().filter(|p| at_l0(p)).map(|p| (p.thickness, p.width)).collect();
+fn charts(
+    ctx: &Context,
+    points: &[Point],
+    at_w0: impl Fn(&Point) -> bool,
+    at_l0: impl Fn(&Point) -> bool,
+) -> Result<()> {
+    let by_l: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| at_w0(p))
+        .map(|p| (p.length, p.count))
+        .collect();
+    let by_w: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| at_l0(p))
+        .map(|p| (p.thickness, p.count))
+        .collect();
+    let width_w: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| at_l0(p))
+        .map(|p| (p.thickness, p.width))
+        .collect();
     let power = |label: &str, pts: &[(f64, f64)]| {
         let logs: Vec<(f64, f64)> = pts
             .iter()

@@ -52,9 +52,14 @@ fn front_share(r: &Findings, ratio: f64, flow: f64) -> Result<Vec<(f64, f64)>> {
         let cells: Vec<f64> = line.split(',').map(|c| c.parse().unwrap_or(f64::NAN)).collect();
         let bad = || Error::Data {
             path: path.clone(),
-            message: format!("row {}: expected time,from_front_over_a,spheres,mean_radius_over_a", k + 2),
+            message: format!(
+                "row {}: expected time,from_front_over_a,spheres,mean_radius_over_a",
+                k + 2
+            ),
         };
-        let [t, from, _, mean] = cells[..] else { return Err(bad()) };
+        let [t, from, _, mean] = cells[..] else {
+            return Err(bad());
+        };
         if from == 0.0 {
             out.push((t / flow, large_share(mean, ratio)));
         }
@@ -74,7 +79,10 @@ fn top(ctx: &mut Context, md: &mut String, rows: &mut Vec<Row>) -> Result<()> {
         });
         let scene = Scene::from_config(config, &base.source, &base.base)?;
         let name = format!("circle-small-mix-{ratio}");
-        let what = format!("circle-small, {:.0} % of the spheres {ratio} times larger", 100.0 * FRACTION);
+        let what = format!(
+            "circle-small, {:.0} % of the spheres {ratio} times larger",
+            100.0 * FRACTION
+        );
         let e = ctx.ensemble(&name, &scene, SAMPLES, &what)?;
         let flow = e.flow_time();
         let per_run: Vec<Vec<(f64, f64)>> = e
@@ -85,7 +93,9 @@ fn top(ctx: &mut Context, md: &mut String, rows: &mut Vec<Row>) -> Result<()> {
         let last = mean_sd(&per_run.iter().map(|s| second_half(s, |p| p.1)).collect::<Vec<_>>());
         rows.push(Row {
             figure: "beyond-mixture",
-            quantity: format!("large share of the top view's front band (first {BAND:.0} mean radii), second half, ratio {ratio}"),
+            quantity: format!(
+                "large share of the top view's front band (first {BAND:.0} mean radii), second half, ratio {ratio}"
+            ),
             size: "small".into(),
             reading: "diameter".into(),
             paper: None,
@@ -137,8 +147,18 @@ fn side(ctx: &mut Context, md: &mut String, rows: &mut Vec<Row>) -> Result<()> {
         config.initial.set_random(
             SIDE_COUNT,
             Shape::Triangle {
-                triangle_base: legs * if config.units.reduced { 1.0 } else { config.initial.radius },
-                triangle_height: legs * if config.units.reduced { 1.0 } else { config.initial.radius },
+                triangle_base: legs
+                    * if config.units.reduced {
+                        1.0
+                    } else {
+                        config.initial.radius
+                    },
+                triangle_height: legs
+                    * if config.units.reduced {
+                        1.0
+                    } else {
+                        config.initial.radius
+                    },
             },
         );
         config.initial.random_mut().expect(PAPER_PRESETS_ARE_RANDOM).mixture = Some(Mixture {
@@ -176,7 +196,10 @@ fn side(ctx: &mut Context, md: &mut String, rows: &mut Vec<Row>) -> Result<()> {
             }
             series.push(Series::line(format!("{part}, size ratio {ratio}"), points).with_errors(errors));
         }
-        ctx.copy(&e.dirs[0].join("analysis/side-pile.png"), &format!("beyond-{name}-pile.png"))?;
+        ctx.copy(
+            &e.dirs[0].join("analysis/side-pile.png"),
+            &format!("beyond-{name}-pile.png"),
+        )?;
     }
     series.push(Series::line(
         format!("no sorting ({:.0} %)", 100.0 * FRACTION),

@@ -30,7 +30,11 @@ pub fn beyond(ctx: &mut Context) -> Result<String> {
     md.push_str(INERTIA);
     md.push_str("\n## Runs\n\n| ensemble | samples | wall (s) | runs timed | runs reused | threads | what |\n|---|---|---|---|---|---|---|\n");
     for (name, samples, wall, timed, reused, threads, what) in &ctx.ran[before..] {
-        writeln!(md, "| {name} | {samples} | {wall:.1} | {timed} | {reused} | {threads} | {what} |").unwrap();
+        writeln!(
+            md,
+            "| {name} | {samples} | {wall:.1} | {timed} | {reused} | {threads} | {what} |"
+        )
+        .unwrap();
     }
     md.push_str(
         "\nWall times are those recorded when each run was made (a reused run keeps its own); the threads are the \

@@ -44,6 +44,58 @@ fn late<T>(series: &[T], time: impl Fn(&T) -> f64, f: impl Fn(&T) -> f64) -> f64
     mean_sd(&v).0
 }
 
+/// The ensemble's measures, each run's mean over its second half, then
+/// their mean and spread over the samples.
+fn rows_of(e: &crate::reproduce::context::Ensemble, mobility: &str) -> Vec<Row> {
+    let a = e.radius();
+    let each = |f: &dyn Fn(&Findings) -> f64| mean_sd(&e.runs.iter().map(f).collect::<Vec<_>>());
+    let measures: [(&str, (f64, f64)); 6] = [
+        (
+            "heads across the slope (second half)",
+            each(&|r| late(&r.heads, |h| h.0, |h| h.1.len() as f64)),
+        ),
+        (
+            "head width / a (second half)",
+            each(&|r| {
+                late(
+                    &r.heads,
+                    |h| h.0,
+                    |h| mean_sd(&h.1.iter().map(|x| x.width / a).collect::<Vec<_>>()).0,
+                )
+            }),
+        ),
+        (
+            "side projection: head height / a (second half)",
+            each(&|r| late(&r.side, |s| s.time, |s| s.pile.head_height / a)),
+        ),
+        (
+            "side projection: tail length / a (second half)",
+            each(&|r| late(&r.side, |s| s.time, |s| s.pile.tail_length / a)),
+        ),
+        (
+            "side projection: tail share of the spheres (second half)",
+            each(&|r| late(&r.side, |s| s.time, |s| s.pile.tail_count as f64 / r.spheres as f64)),
+        ),
+        (
+            "layer crest height / a (second half)",
+            each(&|r| late(&r.height, |h| h.0, |h| h.1 / a)),
+        ),
+    ];
+    measures
+        .into_iter()
+        .map(|(q, v)| Row {
+            figure: "beyond-3d",
+            quantity: q.into(),
+            size: "small".into(),
+            reading: mobility.into(),
+            paper: None,
+            ours: v.0,
+            spread: v.1,
+            samples: e.runs.len(),
+        })
+        .collect()
+}
+
 /// The section.
 pub fn section(ctx: &mut Context) -> Result<String> {
     let mut md = format!(
@@ -67,37 +119,7 @@ pub fn section(ctx: &mut Context) -> Result<String> {
         let e = ctx.ensemble(&name, &base, SAMPLES, &what)?;
         let a = e.radius();
         let flow = e.flow_time();
-        let each = |f: &dyn Fn(&Findings) -> f64| mean_sd(&e.runs.iter().map(f).collect::<Vec<_>>());
-        let measures: [(&str, (f64, f64)); 6] = [
-            ("heads across the slope (second half)", each(&|r| late(&r.heads, |h| h.0, |h| h.1.len() as f64))),
-            (
-                "head width / a (second half)",
-                each(&|r| {
-                    late(&r.heads, |h| h.0, |h| {
-                        mean_sd(&h.1.iter().map(|x| x.width / a).collect::<Vec<_>>()).0
-                    })
-                }),
-            ),
-            ("side projection: head height / a (second half)", each(&|r| late(&r.side, |s| s.time, |s| s.pile.head_height / a))),
-            ("side projection: tail length / a (second half)", each(&|r| late(&r.side, |s| s.time, |s| s.pile.tail_length / a))),
-            (
-                "side projection: tail share of the spheres (second half)",
-                each(&|r| late(&r.side, |s| s.time, |s| s.pile.tail_count as f64 / r.spheres as f64)),
-            ),
-            ("layer crest height / a (second half)", each(&|r| late(&r.height, |h| h.0, |h| h.1 / a))),
-        ];
-        for (q, v) in measures {
-            rows.push(Row {
-                figure: "beyond-3d",
-                quantity: q.into(),
-                size: "small".into(),
-                reading: mobility.into(),
-                paper: None,
-                ours: v.0,
-                spread: v.1,
-                samples: e.runs.len(),
-            });
-        }
+        rows.extend(rows_of(&e, mobility));
         let r0 = &e.runs[0];
         heads.push(Series::line(
             format!("heads, {mobility}"),
