@@ -1,7 +1,7 @@
 //! The equal-alpha collapse: the model's one parameter is alpha, so two
 //! scenes of equal alpha at radii a and 2 a must agree in reduced units.
 
-use super::context::Context;
+use super::context::{Context, Cost};
 use crate::driver;
 use crate::error::Result;
 use crate::plots::Series;
@@ -72,15 +72,16 @@ pub fn section(ctx: &mut Context) -> Result<String> {
     let flow_times = COLLAPSE_FLOW_TIMES * ctx.plan.time_factor;
     let c = collapse(flow_times)?;
     let wall = started.elapsed().as_secs_f64();
-    ctx.ran.push((
-        "collapse".into(),
-        2,
+    ctx.ran.push(Cost {
+        name: "collapse".into(),
+        samples: 2,
         wall,
-        2,
-        0,
-        rayon::current_num_threads(),
-        "the equal-alpha pair below".into(),
-    ));
+        cpu: wall * rayon::current_num_threads() as f64,
+        fastest: wall * rayon::current_num_threads() as f64 / 2.0,
+        timed: 2,
+        reused: 0,
+        what: "the equal-alpha pair below".into(),
+    });
     ctx.chart(
         "collapse.png",
         "Equal alpha: front in radii against time in flow times",

@@ -30,6 +30,8 @@ pub(crate) struct Ensemble {
     pub reused: usize,
     /// Threads the runs used (the last run's record).
     pub threads: usize,
+    /// CPU seconds of each timed run: its wall time times its threads.
+    pub cpu: Vec<f64>,
     /// What the ensemble is, for the table of runs.
     pub what: String,
 }
@@ -66,6 +68,35 @@ impl Ensemble {
     }
 }
 
+/// What one ensemble cost, for the tables of runs.
+pub(crate) struct Cost {
+    pub name: String,
+    pub samples: usize,
+    /// Wall time (s) of the runs timed, and their CPU seconds (each run's
+    /// wall time times its threads).
+    pub wall: f64,
+    pub cpu: f64,
+    /// The CPU seconds of its fastest timed run (infinite with none).
+    pub fastest: f64,
+    pub timed: usize,
+    pub reused: usize,
+    pub what: String,
+}
+
+impl Cost {
+    /// The row of the tables of runs.
+    pub fn row(&self) -> String {
+        format!(
+            "| {} | {} | {:.1} | {:.1} | {} | {} | {} |",
+            self.name, self.samples, self.wall, self.cpu, self.timed, self.reused, self.what
+        )
+    }
+}
+
+/// The header of the tables of runs.
+pub(crate) const COST_HEADER: &str =
+    "| ensemble | samples | wall (s) | CPU (s) | runs timed | runs reused | what |\n|---|---|---|---|---|---|---|\n";
+
 /// What a run folder holds for a planned scene.
 enum Previous {
     Done(Option<f64>),
@@ -101,7 +132,7 @@ pub(crate) struct Context<'a> {
     pub out: &'a Path,
     progress: &'a mut dyn FnMut(&str),
     /// Every ensemble run, for the table of costs.
-    pub ran: Vec<(String, usize, f64, usize, usize, usize, String)>,
+    pub ran: Vec<Cost>,
     pub rows: Vec<Row>,
 }
 
@@ -129,6 +160,7 @@ impl<'a> Context<'a> {
             timed: 0,
             reused: 0,
             threads: rayon::current_num_threads(),
+            cpu: vec![],
             what: what.into(),
         };
         for k in 0..samples {
@@ -156,12 +188,13 @@ impl<'a> Context<'a> {
                     (Some(wall), format!("{wall:.1} s"))
                 }
             };
+            if let Ok(r) = read_record(&dir) {
+                e.threads = r.nadare.threads;
+            }
             if let Some(w) = wall {
                 e.wall += w;
                 e.timed += 1;
-            }
-            if let Ok(r) = read_record(&dir) {
-                e.threads = r.nadare.threads;
+                e.cpu.push(w * e.threads as f64);
             }
             e.runs.push(analyze(&dir)?);
             e.dirs.push(dir);
@@ -170,17 +203,18 @@ impl<'a> Context<'a> {
         // An ensemble asked for again (a section reading sample 1 of one
         // run before) is listed, and its cost counted, once: with the most
         // samples asked for.
-        let entry = (
-            e.name.clone(),
+        let entry = Cost {
+            name: e.name.clone(),
             samples,
-            e.wall,
-            e.timed,
-            e.reused,
-            e.threads,
-            e.what.clone(),
-        );
-        match self.ran.iter_mut().find(|r| r.0 == e.name) {
-            Some(r) if r.1 < samples => *r = entry,
+            wall: e.wall,
+            cpu: e.cpu.iter().sum(),
+            fastest: e.cpu.iter().cloned().fold(f64::INFINITY, f64::min),
+            timed: e.timed,
+            reused: e.reused,
+            what: e.what.clone(),
+        };
+        match self.ran.iter_mut().find(|r| r.name == e.name) {
+            Some(r) if r.samples < samples => *r = entry,
             Some(_) => {}
             None => self.ran.push(entry),
         }

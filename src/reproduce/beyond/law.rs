@@ -277,7 +277,7 @@ pub fn section(ctx: &mut Context) -> Result<String> {
         thinnest,
     };
     md.push_str(&answer(&facts));
-    charts(ctx, &points, at_w0, at_l0)?;
+    charts(ctx, &points, w0, at_w0, at_l0)?;
     md.push_str("\n![head count against band length](beyond-law-length.png)\n\n![head count and width against band thickness](beyond-law-thickness.png)\n\n");
     for f in THICKNESSES.iter().filter(|&&f| f < 1.0) {
         let w = w0 * f;
@@ -456,6 +456,7 @@ fn answer(f: &Facts) -> String {
 fn charts(
     ctx: &Context,
     points: &[Point],
+    w0: f64,
     at_w0: impl Fn(&Point) -> bool,
     at_l0: impl Fn(&Point) -> bool,
 ) -> Result<()> {
@@ -469,6 +470,9 @@ fn charts(
         .filter(|p| at_l0(p))
         .map(|p| (p.thickness, p.count))
         .collect();
+    // The count's fit from the preset's thickness up, where the law is
+    // tested (below it the criterion misses thin fingers).
+    let thick_w: Vec<(f64, f64)> = by_w.iter().filter(|p| p.0 >= w0 * (1.0 - 1e-9)).cloned().collect();
     let width_w: Vec<(f64, f64)> = points
         .iter()
         .filter(|p| at_l0(p))
@@ -506,7 +510,7 @@ fn charts(
         "heads (second half); head width / a",
         &[
             Series::markers("head count, runs", by_w.clone()),
-            power("count", &by_w),
+            power(&format!("count from W = {w0:.0} a"), &thick_w),
             Series::markers("head width / a, runs", width_w.clone()),
             power("width", &width_w),
         ],

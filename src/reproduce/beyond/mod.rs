@@ -8,7 +8,7 @@ mod law;
 mod mixtures;
 mod three_d;
 
-use super::context::Context;
+use super::context::{Context, COST_HEADER};
 use crate::error::Result;
 use std::fmt::Write as _;
 
@@ -28,17 +28,14 @@ pub fn beyond(ctx: &mut Context) -> Result<String> {
     md.push_str(&mixtures::section(ctx)?);
     md.push_str(&three_d::section(ctx)?);
     md.push_str(INERTIA);
-    md.push_str("\n## Runs\n\n| ensemble | samples | wall (s) | runs timed | runs reused | threads | what |\n|---|---|---|---|---|---|---|\n");
-    for (name, samples, wall, timed, reused, threads, what) in &ctx.ran[before..] {
-        writeln!(
-            md,
-            "| {name} | {samples} | {wall:.1} | {timed} | {reused} | {threads} | {what} |"
-        )
-        .unwrap();
+    md.push_str("\n## Runs\n\n");
+    md.push_str(COST_HEADER);
+    for c in &ctx.ran[before..] {
+        writeln!(md, "{}", c.row()).unwrap();
     }
     md.push_str(
-        "\nWall times are those recorded when each run was made (a reused run keeps its own); the threads are the \
-         pair sums' (`--threads`).\n",
+        "\nWall times are those recorded when each run was made (a reused run keeps its own, and a run made beside \
+         other jobs records a longer time than it needs); CPU seconds are each run's wall time times its threads.\n",
     );
     Ok(md)
 }

@@ -49,10 +49,18 @@ fn late<T>(series: &[T], time: impl Fn(&T) -> f64, f: impl Fn(&T) -> f64) -> f64
 fn rows_of(e: &crate::reproduce::context::Ensemble, mobility: &str) -> Vec<Row> {
     let a = e.radius();
     let each = |f: &dyn Fn(&Findings) -> f64| mean_sd(&e.runs.iter().map(f).collect::<Vec<_>>());
-    let measures: [(&str, (f64, f64)); 6] = [
+    let measures: [(&str, (f64, f64)); 8] = [
         (
             "heads across the slope (second half)",
             each(&|r| late(&r.heads, |h| h.0, |h| h.1.len() as f64)),
+        ),
+        (
+            "heads across the slope (last frame)",
+            each(&|r| r.heads.last().map_or(f64::NAN, |h| h.1.len() as f64)),
+        ),
+        (
+            "side projection: frames with a head and tail (second half, the side view's criterion)",
+            each(&|r| late(&r.side, |s| s.time, |s| f64::from(crate::reproduce::side::head_tail(s)))),
         ),
         (
             "head width / a (second half)",
@@ -197,18 +205,26 @@ fn answer(rows: &[Row]) -> String {
                 .find(|r| r.reading == mobility && r.quantity.starts_with(q))
                 .map_or(f64::NAN, |r| r.ours)
         };
-        let (h, tail) = (get("heads across"), get("side projection: tail share"));
+        let (h, last, tail, both) = (
+            get("heads across the slope (second half)"),
+            get("heads across the slope (last frame)"),
+            get("side projection: tail share"),
+            get("side projection: frames with a head and tail"),
+        );
         write!(
             md,
-            "With `{mobility}` the front holds {} heads across the slope and the side projection a tail of {} of \
-             the spheres: {}. ",
+            "With `{mobility}` the front holds {} heads across the slope over the second half ({} in the last frame) \
+             and the side projection a tail of {} of the spheres, with a head and tail by the side view's criterion \
+             (a tail at least as long as the head and at most half its height) in {} of the second half's frames: {}. ",
             number(h),
+            number(last),
             number(tail),
-            match (h > 1.5, tail > 0.05) {
+            number(both),
+            match (h > 1.5, both >= 0.5) {
                 (true, true) => "heads across and a head and tail along, at once",
-                (true, false) => "heads across, but no tail along",
+                (true, false) => "heads across, but no steady head and tail along",
                 (false, true) => "a head and tail along, but one head across",
-                (false, false) => "neither",
+                (false, false) => "neither heads across nor a steady head and tail along",
             }
         )
         .unwrap();

@@ -101,10 +101,12 @@ impl Ensemble {
         self.runs.first().map_or(0, |r| r.spheres)
     }
 
-    /// CPU seconds per flow time of one run (wall time times threads).
+    /// CPU seconds per flow time of its fastest timed run (wall time times
+    /// threads): runs made beside other jobs record longer times than they
+    /// need, the fastest the least.
     fn cost_per_flow_time(&self) -> f64 {
         let flow_times = self.scene.t_end / self.flow_time();
-        self.wall * self.threads as f64 / (self.timed as f64 * flow_times)
+        self.cpu.iter().cloned().fold(f64::INFINITY, f64::min) / flow_times
     }
 }
 

@@ -215,7 +215,7 @@ fn angle_text(rows: &[Row], trend: &[(f64, f64)]) -> String {
 fn costs_text(costs: &[(String, f64, f64)]) -> String {
     let mut md = String::new();
     if !costs.is_empty() {
-        md.push_str("Cost per flow time of one run (`implicit` at tolerance 0.1 radii; CPU seconds: wall time times threads), against alpha:\n\n| preset | alpha | CPU s per flow time |\n|---|---|---|\n");
+        md.push_str("Cost per flow time of one run (`implicit` at tolerance 0.1 radii; CPU seconds: wall time times threads, of the fastest run of each preset), against alpha:\n\n| preset | alpha | CPU s per flow time |\n|---|---|---|\n");
         for (name, cost, alpha) in costs {
             writeln!(md, "| {name} | {alpha:.2e} | {cost:.1} |").unwrap();
         }
