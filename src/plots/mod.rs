@@ -251,7 +251,26 @@ impl Plotted {
     fn hidden_by(&self, series: &[Series], k: usize, width: (f64, f64)) -> Option<(usize, f64)> {
         // In units of `width`, so that "near" is a distance of at most 1.
         let unit = |q: &(f64, f64)| (q.0 / width.0, q.1 / width.1);
-        let p: Vec<(f64, f64)> = self.points[k].iter().map(unit).collect();
+        // A line at the screen's resolution (its points half a width
+        // apart at least), so that a series of 10^5 points costs what its
+        // picture does.
+        let line = |pts: &[(f64, f64)]| -> Vec<(f64, f64)> {
+            let mut out: Vec<(f64, f64)> = vec![];
+            for (i, q) in pts.iter().map(unit).enumerate() {
+                let far = out
+                    .last()
+                    .is_none_or(|l: &(f64, f64)| (q.0 - l.0).hypot(q.1 - l.1) >= 0.5);
+                if far || i + 1 == pts.len() {
+                    out.push(q);
+                }
+            }
+            out
+        };
+        let p: Vec<(f64, f64)> = if series[k].markers {
+            self.points[k].iter().map(unit).collect()
+        } else {
+            line(&self.points[k])
+        };
         let mut places: Vec<((f64, f64), f64)> = if series[k].markers || p.len() == 1 {
             p.iter().map(|&a| (a, 1.0)).collect()
         } else {
@@ -279,7 +298,11 @@ impl Plotted {
         (k + 1..self.points.len())
             .filter(|&j| series[k].markers == series[j].markers)
             .map(|j| {
-                let q: Vec<(f64, f64)> = self.points[j].iter().map(unit).collect();
+                let q: Vec<(f64, f64)> = if series[j].markers {
+                    self.points[j].iter().map(unit).collect()
+                } else {
+                    line(&self.points[j])
+                };
                 let near = |a: (f64, f64)| {
                     if series[j].markers || q.len() == 1 {
                         q.iter().any(|&b| (a.0 - b.0).hypot(a.1 - b.1) <= 1.0)

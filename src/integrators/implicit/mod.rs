@@ -94,6 +94,9 @@ const QP_SHARE: f64 = 1e-1;
 /// The estimate, in radii, below which the extrapolated variant's
 /// programmes are solved to its square (over this).
 const QP_FINE: f64 = 1e-2;
+/// The finest share a programme is solved to, in radii: about a thousand
+/// times the rounding of a gap.
+const QP_FLOOR: f64 = 1e-13;
 /// The error the first step's programme is solved against, in radii
 /// (first order; extrapolated): the first step has no estimate of its own,
 /// and an error made there does not shrink with the steps.
@@ -230,7 +233,9 @@ impl Integrator for Implicit {
             // the tolerance tightens.
             let share = match self.method {
                 Method::Euler => e,
-                Method::Extrapolated => e * (e / QP_FINE).min(1.0),
+                // Not below what the gaps' rounding resolves: a programme
+                // asked for less never converges.
+                Method::Extrapolated => (e * (e / QP_FINE).min(1.0)).max(QP_FLOOR),
             };
             let tol = QP_SHARE * share * a;
             let taken = match self.method {
