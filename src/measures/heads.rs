@@ -86,37 +86,39 @@ pub fn heads(position: &[[f64; 3]], radius: &[f64]) -> Vec<Head> {
             ix += 1;
         }
         let front: Vec<f64> = (start..ix).map(|k| layer[k].unwrap().0 as f64).collect();
-        let count = |from: usize, to: usize| measure(&g, &layer, &pts, start + from, start + to).count;
-        for (from, to) in split_counted(&front, PROMINENCE / CELL, count) {
-            out.push(measure(&g, &layer, &pts, start + from, start + to));
-        }
+        let head = |from: usize, to: usize| measure(&g, &layer, &pts, start + from, start + to);
+        out.extend(split_counted(&front, PROMINENCE / CELL, head, |h| h.count));
     }
     out
 }
 
-/// [`split_at_clefts`] keeping only heads of at least [`MIN_SPHERES`]
-/// spheres (`count(from, to)`): a tip too small to be a head is dropped
-/// before the heads are spanned, so that it bounds no neighbour as a
-/// cleft would (its neighbour then ends by the open end's rule).
-fn split_counted(front: &[f64], prominence: f64, count: impl Fn(usize, usize) -> usize) -> Vec<(usize, usize)> {
+/// The heads of [`split_at_clefts`] (`head(from, to)` measures one) that
+/// hold at least [`MIN_SPHERES`] spheres (`count`): a tip too small to be
+/// a head is dropped before the heads are spanned, so that it bounds no
+/// neighbour as a cleft would (its neighbour then ends by the open end's
+/// rule).
+fn split_counted<T>(
+    front: &[f64],
+    prominence: f64,
+    head: impl Fn(usize, usize) -> T,
+    count: impl Fn(&T) -> usize,
+) -> Vec<T> {
     let mut tips = prominent_tips(front, prominence);
     loop {
-        let spans = spans(front, &tips, prominence);
-        let counts: Vec<usize> = spans.iter().map(|&(from, to)| count(from, to)).collect();
-        let smallest = (0..spans.len())
-            .filter(|&k| counts[k] < MIN_SPHERES)
-            .min_by_key(|&k| counts[k]);
+        let mut heads: Vec<T> = spans(front, &tips, prominence)
+            .into_iter()
+            .map(|(from, to)| head(from, to))
+            .collect();
+        let smallest = (0..heads.len())
+            .filter(|&k| count(&heads[k]) < MIN_SPHERES)
+            .min_by_key(|&k| count(&heads[k]));
         match smallest {
             Some(k) if tips.len() > 1 => {
                 tips.remove(k);
             }
             _ => {
-                return spans
-                    .into_iter()
-                    .zip(counts)
-                    .filter(|&(_, c)| c >= MIN_SPHERES)
-                    .map(|(s, _)| s)
-                    .collect()
+                heads.retain(|h| count(h) >= MIN_SPHERES);
+                return heads;
             }
         }
     }
@@ -250,11 +252,12 @@ mod tests {
     #[test]
     fn a_tip_too_small_to_be_a_head_bounds_no_neighbour() {
         let front = [0.0, 0.0, 0.0, 2.0, 6.0, 30.0, 30.0, 30.0, 5.0, 30.0];
-        assert_eq!(split_counted(&front, 3.0, |_, _| 100), vec![(0, 5), (8, 9)]);
-        let empty_tip = |from: usize, to: usize| if (from..to).contains(&8) { 0 } else { 100 };
-        assert_eq!(split_counted(&front, 3.0, empty_tip), vec![(0, 4)]);
+        let span = |from: usize, to: usize| (from, to);
+        assert_eq!(split_counted(&front, 3.0, span, |_| 100), vec![(0, 5), (8, 9)]);
+        let empty_tip = |&(from, to): &(usize, usize)| if (from..to).contains(&8) { 0 } else { 100 };
+        assert_eq!(split_counted(&front, 3.0, span, empty_tip), vec![(0, 4)]);
         // A lone tip too small is no head.
-        assert!(split_counted(&[0.0, 5.0], 3.0, |_, _| 0).is_empty());
+        assert!(split_counted(&[0.0, 5.0], 3.0, span, |_| 0).is_empty());
     }
 
     #[test]

@@ -44,6 +44,27 @@ pub fn number(x: f64) -> String {
 }
 
 impl Row {
+    /// A number measured here (the paper gives none): `v` its mean and
+    /// spread over `samples`.
+    pub fn measured(
+        figure: &'static str,
+        quantity: impl Into<String>,
+        (size, reading): (&str, &str),
+        v: (f64, f64),
+        samples: usize,
+    ) -> Row {
+        Row {
+            figure,
+            quantity: quantity.into(),
+            size: size.into(),
+            reading: reading.into(),
+            paper: None,
+            ours: v.0,
+            spread: v.1,
+            samples,
+        }
+    }
+
     fn cells(&self) -> [String; 7] {
         [
             self.quantity.clone(),

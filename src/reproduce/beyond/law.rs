@@ -180,15 +180,8 @@ pub fn section(ctx: &mut Context) -> Result<String> {
     let width_w = power_fit(&points, |p| at_l0(p).then_some((p.thickness, p.width)));
     let width_a = power_fit(&points, |p| at_band(p).then_some((p.alpha, p.width)));
     let samples = |pick: &dyn Fn(&Point) -> bool| points.iter().filter(|p| pick(p)).count();
-    let fitted = |quantity: &str, f: &Fit, n: usize| Row {
-        figure: "beyond-law",
-        quantity: quantity.into(),
-        size: size.into(),
-        reading: "diameter".into(),
-        paper: None,
-        ours: f.slope,
-        spread: f.slope_se,
-        samples: n,
+    let fitted = |quantity: &str, f: &Fit, n: usize| {
+        Row::measured("beyond-law", quantity, (size, "diameter"), (f.slope, f.slope_se), n)
     };
     let rows = vec![
         fitted(
@@ -320,16 +313,13 @@ fn per_point(points: &[Point], size: &str, (l0, w0, n0): (f64, f64, usize)) -> (
             number(ds)
         )
         .unwrap();
-        point_rows.push(Row {
-            figure: "beyond-law",
-            quantity: format!("heads (second half) at L/a = {l:.0}, W/a = {w:.0}, alpha = {alpha:.2e}"),
-            size: size.into(),
-            reading: "diameter".into(),
-            paper: None,
-            ours: c,
-            spread: cs,
-            samples: at.len(),
-        });
+        point_rows.push(Row::measured(
+            "beyond-law",
+            format!("heads (second half) at L/a = {l:.0}, W/a = {w:.0}, alpha = {alpha:.2e}"),
+            (size, "diameter"),
+            (c, cs),
+            at.len(),
+        ));
     }
     (point_rows, spacing)
 }

@@ -91,18 +91,15 @@ fn top(ctx: &mut Context, md: &mut String, rows: &mut Vec<Row>) -> Result<()> {
             .map(|r| front_share(r, ratio, flow))
             .collect::<Result<_>>()?;
         let last = mean_sd(&per_run.iter().map(|s| second_half(s, |p| p.1)).collect::<Vec<_>>());
-        rows.push(Row {
-            figure: "beyond-mixture",
-            quantity: format!(
+        rows.push(Row::measured(
+            "beyond-mixture",
+            format!(
                 "large share of the top view's front band (first {BAND:.0} mean radii), second half, ratio {ratio}"
             ),
-            size: "small".into(),
-            reading: "diameter".into(),
-            paper: None,
-            ours: last.0,
-            spread: last.1,
-            samples: e.runs.len(),
-        });
+            ("small", "diameter"),
+            last,
+            e.runs.len(),
+        ));
         let frames = per_run.iter().map(|s| s.len()).min().unwrap_or(0);
         let (mut points, mut errors) = (vec![], vec![]);
         for k in 0..frames {
@@ -175,16 +172,13 @@ fn side(ctx: &mut Context, md: &mut String, rows: &mut Vec<Row>) -> Result<()> {
         let shares = head_and_tail(&e, ratio)?;
         for (k, part) in ["head", "tail"].iter().enumerate() {
             let v = mean_sd(&shares.iter().map(|s| second_half(s, |p| p.1[k])).collect::<Vec<_>>());
-            rows.push(Row {
-                figure: "beyond-mixture",
-                quantity: format!("large share of the side view's {part}, second half, ratio {ratio}"),
-                size: "small".into(),
-                reading: "radius".into(),
-                paper: None,
-                ours: v.0,
-                spread: v.1,
-                samples: e.runs.len(),
-            });
+            rows.push(Row::measured(
+                "beyond-mixture",
+                format!("large share of the side view's {part}, second half, ratio {ratio}"),
+                ("small", "radius"),
+                v,
+                e.runs.len(),
+            ));
         }
         let frames = shares.iter().map(|s| s.len()).min().unwrap_or(0);
         for (k, part) in ["head", "tail"].iter().enumerate() {

@@ -91,16 +91,7 @@ fn rows_of(e: &crate::reproduce::context::Ensemble, mobility: &str) -> Vec<Row> 
     ];
     measures
         .into_iter()
-        .map(|(q, v)| Row {
-            figure: "beyond-3d",
-            quantity: q.into(),
-            size: "small".into(),
-            reading: mobility.into(),
-            paper: None,
-            ours: v.0,
-            spread: v.1,
-            samples: e.runs.len(),
-        })
+        .map(|(q, v)| Row::measured("beyond-3d", q, ("small", mobility), v, e.runs.len()))
         .collect()
 }
 

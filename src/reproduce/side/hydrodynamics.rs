@@ -49,16 +49,7 @@ pub fn hydrodynamics(ctx: &mut Context) -> Result<String> {
         for (q, v) in [("front travel / a", each(&travel)), ("front speed / U0", each(&speed))] {
             r.insert(
                 0,
-                Row {
-                    figure: "side-hydrodynamics",
-                    quantity: q.into(),
-                    size: "small".into(),
-                    reading: mobility.into(),
-                    paper: None,
-                    ours: v.0,
-                    spread: v.1,
-                    samples: e.runs.len(),
-                },
+                Row::measured("side-hydrodynamics", q, ("small", mobility), v, e.runs.len()),
             );
         }
         rows.extend(r);

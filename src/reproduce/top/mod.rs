@@ -67,14 +67,8 @@ fn row(
     n: usize,
 ) -> Row {
     Row {
-        figure,
-        quantity: quantity.into(),
-        size: size.into(),
-        reading: reading.into(),
         paper,
-        ours: v.0,
-        spread: v.1,
-        samples: n,
+        ..Row::measured(figure, quantity, (size, reading), v, n)
     }
 }
 
