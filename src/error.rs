@@ -55,6 +55,10 @@ pub enum Error {
     /// A figure could not be drawn.
     #[error("{}: drawing failed: {message}", path.display())]
     Plot { path: PathBuf, message: String },
+    /// The ranks of an MPI run hold different states, which every rank
+    /// running the same steps on the same data rules out.
+    #[error("the {ranks} MPI ranks hold different {what}: a bug in nadare (every rank runs the same steps)")]
+    Diverged { what: &'static str, ranks: usize },
     /// Something failed that no input can fix (a bug in nadare, or a
     /// benchmark's own reference run).
     #[error("{0}")]

@@ -4,7 +4,8 @@
 //!
 //! Data flow: [`scenes`] -> [`state`] -> [`forces`] -> [`mobility`] ->
 //! [`integrators`] -> [`io`]; [`system`] joins forces and mobility into the
-//! right-hand side, [`driver`] runs it.
+//! right-hand side, [`driver`] runs it; [`ranks`] spreads the pair sum and
+//! the contacts over MPI ranks (the `mpi` feature).
 
 pub mod analysis;
 pub mod bench;
@@ -18,6 +19,7 @@ pub mod mobility;
 pub mod neighbours;
 pub mod physics;
 pub mod plots;
+pub mod ranks;
 pub mod reproduce;
 pub mod rundir;
 pub mod scenes;

@@ -8,7 +8,7 @@ use std::path::Path;
 /// The layers, bottom first; docs/design.md draws the same.
 const LAYERS: &[&[&str]] = &[
     &["error"],
-    &["state", "integrators"],
+    &["state", "integrators", "ranks"],
     &["physics", "neighbours"],
     &["forces", "mobility"],
     &["system", "io"],
