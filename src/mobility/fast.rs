@@ -10,7 +10,8 @@
 //! checks); elsewhere the portable lanes are used.
 //!
 //! Each row is summed by one thread in a fixed order, so the result does
-//! not depend on the thread count.
+//! not depend on the thread count; nor on the MPI rank count, each rank
+//! summing its block of rows ([`crate::ranks`]).
 
 use super::MobilityKind;
 use crate::neighbours::Pair;
@@ -67,8 +68,12 @@ pub fn pair_sum(kind: MobilityKind, input: &Input, pad: &mut Padded, rows: &mut 
     } = *input;
     pad.load(dims, radius, coords, forces);
     let p = &*pad;
-    rows.par_chunks_mut(ROWS_PER_TASK).enumerate().for_each(|(chunk, out)| {
-        let start = chunk * ROWS_PER_TASK;
+    // This rank's rows only; the gather below brings the others'.
+    let ranks = crate::ranks::world();
+    let block = ranks.block(rows.len());
+    let own = &mut rows[block.clone()];
+    own.par_chunks_mut(ROWS_PER_TASK).enumerate().for_each(|(chunk, out)| {
+        let start = block.start + chunk * ROWS_PER_TASK;
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU has AVX-512F, checked just above.
@@ -87,7 +92,9 @@ pub fn pair_sum(kind: MobilityKind, input: &Input, pad: &mut Padded, rows: &mut 
             far_rows_3d(p, start, out)
         }
     });
-    // The masked pairs, exactly: few, so serial (and so in a fixed order).
+    ranks.all_gather(rows.as_flattened_mut(), 3);
+    // The masked pairs, exactly: few, so serial (and so in a fixed order);
+    // every rank adds all of them, so all hold the same rows.
     let n = radius.len();
     for pr in near {
         let (i, j) = (pr.i as usize, pr.j as usize);

@@ -10,16 +10,21 @@ use super::fast::{Padded, LANES, ROWS_PER_TASK};
 use super::kernels;
 use rayon::prelude::*;
 
-/// `rows[i] += sum_j mu W_ij F_j` over all j, i included.
+/// `rows[i] += sum_j mu W_ij F_j` over all j, i included; each MPI rank
+/// sums its block of rows ([`crate::ranks`]), then all get every row.
 pub fn add(dims: usize, pad: &Padded, rows: &mut [[f64; 3]]) {
-    rows.par_chunks_mut(ROWS_PER_TASK).enumerate().for_each(|(chunk, out)| {
-        let start = chunk * ROWS_PER_TASK;
+    let ranks = crate::ranks::world();
+    let block = ranks.block(rows.len());
+    let own = &mut rows[block.clone()];
+    own.par_chunks_mut(ROWS_PER_TASK).enumerate().for_each(|(chunk, out)| {
+        let start = block.start + chunk * ROWS_PER_TASK;
         if dims == 2 {
             rows_2d(pad, start, out)
         } else {
             rows_3d(pad, start, out)
         }
     });
+    ranks.all_gather(rows.as_flattened_mut(), 3);
 }
 
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
