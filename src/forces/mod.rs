@@ -29,6 +29,80 @@ pub struct ForceField {
     gravity: Vec<f64>,
     /// Scratch space, per sphere.
     scratch: Vec<f64>,
+    /// Several MPI ranks: every pair's [`Spring`], gathered.
+    records: Vec<f64>,
+}
+
+/// One touching pair's spring: its overlap, its centre distance and the
+/// force on sphere i (j feels the opposite).
+struct Spring {
+    i: usize,
+    j: usize,
+    overlap: f64,
+    r: f64,
+    force: [f64; 3],
+}
+
+impl Spring {
+    fn new(k: f64, dims: usize, radius: &[f64], coords: &[f64], p: &Pair) -> Spring {
+        let (i, j) = (p.i as usize, p.j as usize);
+        let (dx, r2) = separation(dims, coords, radius.len(), i, j);
+        let r = r2.sqrt();
+        let overlap = radius[i] + radius[j] - r;
+        let mut force = [0.0; 3];
+        // Coincident centres have no contact normal: no force, rather than NaN.
+        if r > 0.0 {
+            let s = k * overlap / r;
+            for d in 0..dims {
+                force[d] = s * dx[d];
+            }
+        }
+        Spring {
+            i,
+            j,
+            overlap,
+            r,
+            force,
+        }
+    }
+
+    /// Numbers per pair, as gathered between ranks.
+    fn width(dims: usize) -> usize {
+        2 + dims
+    }
+
+    fn store(&self, rec: &mut [f64]) {
+        let dims = rec.len() - 2;
+        rec[0] = self.overlap;
+        rec[1] = self.r;
+        rec[2..].copy_from_slice(&self.force[..dims]);
+    }
+
+    fn load(p: &Pair, rec: &[f64]) -> Spring {
+        let mut force = [0.0; 3];
+        force[..rec.len() - 2].copy_from_slice(&rec[2..]);
+        Spring {
+            i: p.i as usize,
+            j: p.j as usize,
+            overlap: rec[0],
+            r: rec[1],
+            force,
+        }
+    }
+
+    /// Adds the pair's elastic energy, overlap and forces (`out` packed,
+    /// `dims` numbers per sphere).
+    fn add(&self, k: f64, dims: usize, radius: &[f64], stats: &mut ContactStats, out: &mut [f64]) {
+        let (i, j, n) = (self.i, self.j, radius.len());
+        stats.elastic_energy += 0.5 * k * self.overlap * self.overlap;
+        stats.max_overlap_ratio = stats.max_overlap_ratio.max(self.overlap / radius[i].min(radius[j]));
+        if self.r > 0.0 {
+            for d in 0..dims {
+                out[d * n + i] += self.force[d];
+                out[d * n + j] -= self.force[d];
+            }
+        }
+    }
 }
 
 impl ForceField {
@@ -51,6 +125,7 @@ impl ForceField {
             wall_slot: if wall { plane.slot(2) } else { None },
             gravity,
             scratch: Vec::new(),
+            records: Vec::new(),
         }
     }
 
@@ -122,27 +197,34 @@ impl ForceField {
 
     /// Total force on every sphere at `coords`, with its touching `pairs`,
     /// written to `out` (packed).
-    pub fn evaluate(&self, radius: &[f64], coords: &[f64], pairs: &[Pair], out: &mut [f64]) -> ContactStats {
+    ///
+    /// With several MPI ranks each evaluates a block of the pairs and all
+    /// of them add every pair's force in pair order, as one rank does, so
+    /// the sums are bitwise the same for any rank count.
+    pub fn evaluate(&mut self, radius: &[f64], coords: &[f64], pairs: &[Pair], out: &mut [f64]) -> ContactStats {
         let n = radius.len();
         let dims = self.dims;
         out.copy_from_slice(&self.gravity);
         let mut stats = ContactStats::default();
         let k = self.stiffness;
-
-        for p in pairs {
-            let (i, j) = (p.i as usize, p.j as usize);
-            let (dx, r2) = separation(dims, coords, n, i, j);
-            let r = r2.sqrt();
-            let overlap = radius[i] + radius[j] - r;
-            stats.elastic_energy += 0.5 * k * overlap * overlap;
-            stats.max_overlap_ratio = stats.max_overlap_ratio.max(overlap / radius[i].min(radius[j]));
-            // Coincident centres have no contact normal: no force, rather than NaN.
-            if r > 0.0 {
-                let s = k * overlap / r;
-                for d in 0..dims {
-                    out[d * n + i] += s * dx[d];
-                    out[d * n + j] -= s * dx[d];
-                }
+        let spring = |p: &Pair| Spring::new(k, dims, radius, coords, p);
+        let ranks = crate::ranks::world();
+        if ranks.size() == 1 {
+            for p in pairs {
+                spring(p).add(k, dims, radius, &mut stats, out);
+            }
+        } else {
+            let width = Spring::width(dims);
+            self.records.clear();
+            self.records.resize(width * pairs.len(), 0.0);
+            let block = ranks.block(pairs.len());
+            let own = self.records[block.start * width..block.end * width].chunks_exact_mut(width);
+            for (p, rec) in pairs[block].iter().zip(own) {
+                spring(p).store(rec);
+            }
+            ranks.all_gather(&mut self.records, width);
+            for (p, rec) in pairs.iter().zip(self.records.chunks_exact(width)) {
+                Spring::load(p, rec).add(k, dims, radius, &mut stats, out);
             }
         }
 
