@@ -5,6 +5,7 @@ use crate::error::{Error, Result};
 use crate::integrators::{Integrator, Problem, Stats};
 use crate::io::checkpoint::Checkpoint;
 use crate::measures::{Observation, Summary};
+use crate::ranks;
 use crate::rundir::outputs::{self, Checkpoints, FinalState, Frame, Lengths, Output, SummaryTable, Trajectory};
 use crate::rundir::{self, Derived, RunInfo, RunOptions, RunRecord, CHECKPOINT, LAST_GOOD};
 use crate::scenes::Scene;
@@ -162,6 +163,7 @@ fn record(scene: &Scene, opts: RunOptions) -> RunRecord {
         nadare: RunInfo {
             version: env!("CARGO_PKG_VERSION").into(),
             threads: rayon::current_num_threads(),
+            ranks: ranks::world().size(),
             source: scene.source.clone(),
             base: std::path::absolute(&scene.base).unwrap_or_else(|_| scene.base.clone()),
             seed: scene.config.initial.random().map(|r| r.seed),
@@ -225,6 +227,11 @@ pub fn run_with(
             ),
         });
     }
+    let mut sim = Simulation::new(scene);
+    // With several MPI ranks, all step the same state; the first writes.
+    if !ranks::world().is_root() {
+        return drive(scene, &mut sim, out_dir, &mut [], 0, on_frame);
+    }
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
     rundir::write_record(out_dir, &record(scene, opts))?;
     let growing: [Box<dyn Output>; 2] = [
@@ -241,7 +248,6 @@ pub fn run_with(
         &start,
         scene.physics.particle_density,
     )?;
-    let mut sim = Simulation::new(scene);
     drive(scene, &mut sim, out_dir, &mut outs, 0, on_frame)
 }
 
@@ -261,6 +267,9 @@ pub fn resume(out_dir: &Path, on_frame: impl FnMut(&Summary)) -> Result<RunRepor
     let c = Checkpoint::read(&checkpoint_path)?;
     let mut sim = Simulation::new(&scene);
     sim.restore(&c, &checkpoint_path)?;
+    if !ranks::world().is_root() {
+        return drive(&scene, &mut sim, out_dir, &mut [], c.frame + 1, on_frame);
+    }
     let growing: [Box<dyn Output>; 2] = [
         Box::new(Trajectory::reopen(out_dir, c.trajectory_len)?),
         Box::new(SummaryTable::reopen(out_dir, c.summary_len)?),
@@ -284,8 +293,13 @@ fn drive(
         let t = (k as f64 * scene.output_interval).min(scene.t_end);
         if let Err(mut e) = sim.advance_to(t) {
             let path = dir.join(LAST_GOOD);
+            // Every rank observes (it is collective); the first writes, and
+            // the others wait for it before reporting the file.
             let position = sim.observe().position;
-            outputs::write_positions_file(&path, &sim.system.radius, &position)?;
+            if ranks::world().is_root() {
+                outputs::write_positions_file(&path, &sim.system.radius, &position)?;
+            }
+            ranks::world().check_agree("last good states", &sim.coords)?;
             if let Error::Stopped { last_good, .. } = &mut e {
                 *last_good = Some(path);
             }
@@ -314,6 +328,9 @@ fn drive(
     for out in outs.iter_mut() {
         out.finish(&frame)?;
     }
+    // Every rank stepped the same state; a difference would be a bug
+    // (one rank's data not reaching the others).
+    ranks::world().check_agree("final states", &sim.coords)?;
     Ok(RunReport {
         stats: sim.stats(),
         frames: (frames + 1) as usize,

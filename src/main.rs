@@ -1,10 +1,25 @@
 mod cli;
 
 fn main() -> std::process::ExitCode {
+    // MPI, when built with it, lives as long as the program.
+    let session = match nadare::ranks::init() {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return std::process::ExitCode::FAILURE;
+        }
+    };
     match cli::main() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            let ranks = nadare::ranks::world();
+            let who = if ranks.is_root() {
+                String::new()
+            } else {
+                format!("rank {}: ", ranks.rank())
+            };
+            eprintln!("{who}error: {e:#}");
+            session.abort_if_shared();
             std::process::ExitCode::FAILURE
         }
     }

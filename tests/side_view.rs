@@ -70,6 +70,7 @@ fn analyze_finds_the_head_at_the_front_despite_stragglers() {
         nadare: RunInfo {
             version: "synthetic".into(),
             threads: 1,
+            ranks: 1,
             source: "synthetic".into(),
             base: ".".into(),
             seed: Some(1),

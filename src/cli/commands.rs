@@ -16,16 +16,23 @@ use std::time::Instant;
 pub(super) fn run(scene: Option<&Path>, preset: Option<&str>, out: &Path, opts: RunOptions) -> Result<()> {
     let scene = load(scene, preset)?;
     let a = scene.initial.radius.iter().sum::<f64>() / scene.initial.len() as f64;
-    eprintln!(
-        "{}: {} spheres, plane {}, mobility {}, integrator {}, t_end {:e} s, alpha = F_g/(k a) = {:.3e}",
-        scene.source.display(),
-        scene.initial.len(),
-        scene.plane.name(),
-        scene.mobility.name(),
-        scene.integrator.name,
-        scene.t_end,
-        scene.physics.alpha(a),
-    );
+    let ranks = nadare::ranks::world();
+    if ranks.is_root() {
+        let spread = match ranks.size() {
+            1 => String::new(),
+            n => format!(", {n} MPI ranks"),
+        };
+        eprintln!(
+            "{}: {} spheres, plane {}, mobility {}, integrator {}, t_end {:e} s, alpha = F_g/(k a) = {:.3e}{spread}",
+            scene.source.display(),
+            scene.initial.len(),
+            scene.plane.name(),
+            scene.mobility.name(),
+            scene.integrator.name,
+            scene.t_end,
+            scene.physics.alpha(a),
+        );
+    }
     let mut progress = Progress::new();
     let started = Instant::now();
     let report = driver::run(&scene, out, opts, |row| {
@@ -48,11 +55,14 @@ pub(super) fn resume(dir: &Path) -> Result<()> {
 pub(super) fn velocities(scene: &Path, out: Option<&Path>) -> Result<()> {
     let scene = load(Some(scene), None)?;
     let overlap = scene.initial_overlap();
-    if overlap > INITIAL_OVERLAP_LIMIT {
+    if overlap > INITIAL_OVERLAP_LIMIT && nadare::ranks::world().is_root() {
         eprintln!("warning: the spheres overlap by up to {overlap:.3} radii; evaluating them anyway");
     }
     let mut sim = Simulation::new(&scene);
     let obs = sim.observe();
+    if !nadare::ranks::world().is_root() {
+        return Ok(());
+    }
     let mut text = Vec::new();
     tables::write_velocities(&mut text, &sim.system.radius, &obs.position, &obs.force, &obs.velocity)?;
     match out {
@@ -294,13 +304,18 @@ fn load(scene: Option<&Path>, preset: Option<&str>) -> Result<Scene> {
         (None, Some(name)) => Scene::preset(name)?,
         (None, None) => Scene::demo(),
     };
-    for w in &scene.warnings {
-        eprintln!("warning: {w}");
+    if nadare::ranks::world().is_root() {
+        for w in &scene.warnings {
+            eprintln!("warning: {w}");
+        }
     }
     Ok(scene)
 }
 
 fn report_run(report: &RunReport, started: Instant, out: &Path) {
+    if !nadare::ranks::world().is_root() {
+        return;
+    }
     let s = report.stats;
     let inner = if s.substeps > 0 {
         format!(" ({} inner)", s.substeps)
@@ -320,10 +335,12 @@ fn report_run(report: &RunReport, started: Instant, out: &Path) {
 }
 
 /// A run's progress: a bar on a terminal; otherwise (a batch job, a log
-/// file) a line on stderr every [`Progress::EVERY`] seconds.
+/// file) a line on stderr every [`Progress::EVERY`] seconds. Only the first
+/// MPI rank shows it.
 struct Progress {
     bar: ProgressBar,
-    terminal: bool,
+    /// Lines instead of the bar.
+    lines: bool,
     started: Instant,
     last: Instant,
 }
@@ -333,9 +350,10 @@ impl Progress {
 
     fn new() -> Progress {
         let now = Instant::now();
+        let root = nadare::ranks::world().is_root();
         Progress {
-            bar: progress_bar(),
-            terminal: std::io::stderr().is_terminal(),
+            bar: if root { progress_bar() } else { ProgressBar::hidden() },
+            lines: root && !std::io::stderr().is_terminal(),
             started: now,
             last: now,
         }
@@ -347,7 +365,7 @@ impl Progress {
             self.bar.set_position((1000.0 * t / end) as u64);
         }
         self.bar.set_message(format!("t = {t:.3e} s, dt = {dt:.2e} s"));
-        if !self.terminal && self.last.elapsed().as_secs_f64() >= Self::EVERY {
+        if self.lines && self.last.elapsed().as_secs_f64() >= Self::EVERY {
             self.last = Instant::now();
             let share = t_end.map_or(String::new(), |end| format!("{:.0} %: ", 100.0 * t / end));
             eprintln!(

@@ -239,6 +239,15 @@ impl Bench {
 }
 
 impl Command {
+    /// Whether the subcommand runs one simulation, which several MPI ranks
+    /// can share; the others would repeat their work on every rank.
+    fn spreads(&self) -> bool {
+        matches!(
+            self,
+            Command::Run { .. } | Command::Resume { .. } | Command::Velocities { .. }
+        )
+    }
+
     /// The subcommand's own `--threads`, or its name where it takes none.
     fn threads(&self) -> std::result::Result<Threads, &'static str> {
         match self {
@@ -280,6 +289,10 @@ fn set_threads(before: Option<usize>, own: std::result::Result<Threads, &str>) -
 pub fn main() -> Result<()> {
     let cli = Cli::parse();
     set_threads(cli.threads, cli.command.threads())?;
+    anyhow::ensure!(
+        nadare::ranks::world().size() == 1 || cli.command.spreads(),
+        "only `nadare run`, `resume` and `velocities` spread over MPI ranks; run this one without mpiexec"
+    );
     match cli.command {
         Command::Run {
             scene,

@@ -75,6 +75,9 @@ pub struct Derived {
 pub struct RunInfo {
     pub version: String,
     pub threads: usize,
+    /// MPI ranks (the `mpi` feature); written only when more than one.
+    #[serde(default = "one_rank", skip_serializing_if = "is_one_rank")]
+    pub ranks: usize,
     /// The scene file (or the embedded demo's name).
     pub source: PathBuf,
     /// The folder the scene's particle file is relative to.
@@ -82,6 +85,14 @@ pub struct RunInfo {
     /// The random starter's seed (none for a particle file).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
+}
+
+fn one_rank() -> usize {
+    1
+}
+
+fn is_one_rank(ranks: &usize) -> bool {
+    *ranks == 1
 }
 
 /// Writes `run.toml` in `dir`.
