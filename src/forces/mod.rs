@@ -43,7 +43,11 @@ struct Spring {
     force: [f64; 3],
 }
 
+// Inlined: called in two places, `new` and `add` were not, and one rank's
+// springs took 15 % longer than the loop they replaced (measured, 8000
+// touching spheres without hydrodynamics).
 impl Spring {
+    #[inline(always)]
     fn new(k: f64, dims: usize, radius: &[f64], coords: &[f64], p: &Pair) -> Spring {
         let (i, j) = (p.i as usize, p.j as usize);
         let (dx, r2) = separation(dims, coords, radius.len(), i, j);
@@ -92,6 +96,7 @@ impl Spring {
 
     /// Adds the pair's elastic energy, overlap and forces (`out` packed,
     /// `dims` numbers per sphere).
+    #[inline(always)]
     fn add(&self, k: f64, dims: usize, radius: &[f64], stats: &mut ContactStats, out: &mut [f64]) {
         let (i, j, n) = (self.i, self.j, radius.len());
         stats.elastic_energy += 0.5 * k * self.overlap * self.overlap;
