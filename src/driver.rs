@@ -35,7 +35,9 @@ impl Simulation {
                 scene.initial.radius.clone(),
             )
             .with_overlap_limit(scene.max_overlap)
-            .with_rigid(scene.rigid),
+            .with_rigid(scene.rigid)
+            .with_far_field(scene.far_field)
+            .expect("the scene's checks refuse a far field its mobility cannot take"),
             coords: scene.initial.coords.clone(),
             time: 0.0,
             last_dt: 0.0,

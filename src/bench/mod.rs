@@ -2,6 +2,7 @@
 //! and wall time against error for every integrator on the benchmark scene.
 //! Timings belong here, never in tests.
 
+pub mod scaling;
 pub mod stability;
 mod work_precision;
 

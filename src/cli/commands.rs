@@ -152,6 +152,25 @@ pub(super) fn render(dir: &Path, frames: Vec<i64>, moving: bool, animate: bool) 
 pub(super) fn bench(what: Bench) -> Result<()> {
     use nadare::bench;
     match what {
+        Bench::Mobility {
+            scaling: true,
+            max_n,
+            accuracies,
+            out,
+            ..
+        } => {
+            let accuracies = accuracies
+                .split(',')
+                .map(|e| {
+                    e.trim()
+                        .parse::<f64>()
+                        .map_err(|_| anyhow::anyhow!("--accuracies: `{e}` is not a number"))
+                })
+                .collect::<Result<Vec<f64>>>()?;
+            let points = bench::scaling::write(&out, max_n, &accuracies, &mut |line| eprintln!("{line}"))?;
+            println!("{} rows; table in {}", points.len(), out.join("scaling.csv").display());
+            Ok(())
+        }
         Bench::Mobility { n, plane, mobility, .. } => {
             use nadare::mobility::MobilityKind;
             use nadare::state::Plane;
@@ -206,10 +225,15 @@ pub(super) fn bench(what: Bench) -> Result<()> {
     }
 }
 
-pub(super) fn validate(quick: bool, out: &Path, reference: Option<PathBuf>) -> Result<()> {
+pub(super) fn validate(
+    quick: bool,
+    far_field: nadare::mobility::FarField,
+    out: &Path,
+    reference: Option<PathBuf>,
+) -> Result<()> {
     let reference = reference.unwrap_or_else(nadare::validation::references::default_dir);
     let report = nadare::validation::report::validate(
-        nadare::validation::report::Options { quick },
+        nadare::validation::report::Options { quick, far_field },
         out,
         &reference,
         &mut |section| eprintln!("validate: {section}"),

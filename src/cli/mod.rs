@@ -31,6 +31,26 @@ struct Threads {
     threads: Option<usize>,
 }
 
+/// `direct` or `fmm`, as a scene's `hydrodynamics.far_field` names them.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum FarFieldArg {
+    Direct,
+    Fmm,
+}
+
+impl FarFieldArg {
+    /// With the accuracy, checked as a scene's is.
+    fn with(self, accuracy: f64) -> anyhow::Result<nadare::mobility::FarField> {
+        use nadare::mobility::{FarField, Mobility, MobilityKind};
+        let far_field = match self {
+            FarFieldArg::Direct => FarField::Direct,
+            FarFieldArg::Fmm => FarField::Fmm { accuracy },
+        };
+        Mobility::new(MobilityKind::Rpy, 1.0).with_far_field(far_field)?;
+        Ok(far_field)
+    }
+}
+
 #[derive(Subcommand)]
 enum Bench {
     /// Pairs per second of the RPY pair sum: nadare's kernel and the plain sum.
@@ -46,6 +66,20 @@ enum Bench {
         /// radius above the wall).
         #[arg(long, value_name = "KIND", default_value = "rpy")]
         mobility: nadare::mobility::MobilityKind,
+        /// Instead: the cost of one rpy product as N grows, direct and fmm,
+        /// in 3d and top, with fmm's sampled error and memory per sphere;
+        /// writes OUT/scaling.csv and OUT/scaling.png.
+        #[arg(long)]
+        scaling: bool,
+        /// --scaling: the largest N (sizes 1e3, 3e3, ... up to it).
+        #[arg(long, default_value_t = 1_000_000, value_name = "N")]
+        max_n: usize,
+        /// --scaling: fmm's accuracies, comma-separated.
+        #[arg(long, default_value = "1e-3,1e-4,1e-6", value_name = "E,E")]
+        accuracies: String,
+        /// --scaling: output folder.
+        #[arg(long, default_value = "bench-out", value_name = "DIR")]
+        out: PathBuf,
         #[command(flatten)]
         threads: Threads,
     },
@@ -184,6 +218,13 @@ enum Command {
         /// Folder with the reference data (default: the source tree's reference/).
         #[arg(long, value_name = "DIR")]
         reference: Option<PathBuf>,
+        /// Evaluate every rpy and rp-paper pair sum by `fmm` (the fast
+        /// multipole method) instead of `direct`; rpy-wall stays direct.
+        #[arg(long, default_value = "direct", value_name = "HOW")]
+        far_field: FarFieldArg,
+        /// The fast multipole method's accuracy (relative 2-norm error of the pair sum).
+        #[arg(long, default_value_t = nadare::mobility::FarField::DEFAULT_ACCURACY, value_name = "E")]
+        accuracy: f64,
         #[command(flatten)]
         threads: Threads,
     },
@@ -335,8 +376,13 @@ pub fn main() -> Result<()> {
             &out,
         ),
         Command::Validate {
-            quick, out, reference, ..
-        } => commands::validate(quick, &out, reference),
+            quick,
+            out,
+            reference,
+            far_field,
+            accuracy,
+            ..
+        } => commands::validate(quick, far_field.with(accuracy)?, &out, reference),
         Command::Presets => commands::presets(),
         Command::Render {
             dir,

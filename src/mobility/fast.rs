@@ -72,29 +72,58 @@ pub fn pair_sum(kind: MobilityKind, input: &Input, pad: &mut Padded, rows: &mut 
     let ranks = crate::ranks::world();
     let block = ranks.block(rows.len());
     let own = &mut rows[block.clone()];
-    own.par_chunks_mut(ROWS_PER_TASK).enumerate().for_each(|(chunk, out)| {
-        let start = block.start + chunk * ROWS_PER_TASK;
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU has AVX-512F, checked just above.
-            unsafe {
-                if dims == 2 {
-                    avx512::far_rows::<2>(p, start, out)
-                } else {
-                    avx512::far_rows::<3>(p, start, out)
-                }
-            }
-            return;
-        }
-        if dims == 2 {
-            far_rows_2d(p, start, out)
-        } else {
-            far_rows_3d(p, start, out)
-        }
-    });
+    own.par_chunks_mut(ROWS_PER_TASK)
+        .enumerate()
+        .for_each(|(chunk, out)| far_rows_against(dims, p, p, block.start + chunk * ROWS_PER_TASK, out));
     ranks.all_gather(rows.as_flattened_mut(), 3);
-    // The masked pairs, exactly: few, so serial (and so in a fixed order);
-    // every rank adds all of them, so all hold the same rows.
+    // Every rank adds all the touching pairs, so all hold the same rows.
+    add_touching(kind, dims, radius, coords, forces, near, rows);
+}
+
+/// The far-field part of rows start..start + out.len() alone, as
+/// [`pair_sum`] computes them: a benchmark's sample of the O(N^2) sum.
+pub fn sample_rows(dims: usize, radius: &[f64], coords: &[f64], forces: &[f64], start: usize, out: &mut [[f64; 3]]) {
+    let mut pad = Padded::default();
+    pad.load(dims, radius, coords, forces);
+    out.par_chunks_mut(ROWS_PER_TASK)
+        .enumerate()
+        .for_each(|(chunk, rows)| far_rows_against(dims, &pad, &pad, start + chunk * ROWS_PER_TASK, rows));
+}
+
+/// out[k] += sum_j mu M_ij F_j over the spheres j of `sources`, for the
+/// target sphere i = start + k of `targets`, far pairs only (pairs closer
+/// than a_i + a_j, the self pair among them, are masked).
+pub(super) fn far_rows_against(dims: usize, targets: &Padded, sources: &Padded, start: usize, out: &mut [[f64; 3]]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the CPU has AVX-512F, checked just above.
+        unsafe {
+            if dims == 2 {
+                avx512::far_rows::<2>(targets, sources, start, out)
+            } else {
+                avx512::far_rows::<3>(targets, sources, start, out)
+            }
+        }
+        return;
+    }
+    if dims == 2 {
+        far_rows_2d(targets, sources, start, out)
+    } else {
+        far_rows_3d(targets, sources, start, out)
+    }
+}
+
+/// The pairs closer than a_i + a_j (masked in the lanes) with the exact
+/// tensor: few, so serial (and so in a fixed order).
+pub(super) fn add_touching(
+    kind: MobilityKind,
+    dims: usize,
+    radius: &[f64],
+    coords: &[f64],
+    forces: &[f64],
+    near: &[Pair],
+    rows: &mut [[f64; 3]],
+) {
     let n = radius.len();
     for pr in near {
         let (i, j) = (pr.i as usize, pr.j as usize);
@@ -115,23 +144,23 @@ pub fn pair_sum(kind: MobilityKind, input: &Input, pad: &mut Padded, rows: &mut 
 }
 
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
-fn far_rows_2d(p: &Padded, start: usize, out: &mut [[f64; 3]]) {
-    far_rows::<2>(p, start, out)
+fn far_rows_2d(t: &Padded, p: &Padded, start: usize, out: &mut [[f64; 3]]) {
+    far_rows::<2>(t, p, start, out)
 }
 
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
-fn far_rows_3d(p: &Padded, start: usize, out: &mut [[f64; 3]]) {
-    far_rows::<3>(p, start, out)
+fn far_rows_3d(t: &Padded, p: &Padded, start: usize, out: &mut [[f64; 3]]) {
+    far_rows::<3>(t, p, start, out)
 }
 
 #[inline(always)]
-fn far_rows<const D: usize>(p: &Padded, start: usize, out: &mut [[f64; 3]]) {
+fn far_rows<const D: usize>(t: &Padded, p: &Padded, start: usize, out: &mut [[f64; 3]]) {
     let c8 = 1.0 / (8.0 * PI);
     let len = p.a.len();
     for (k, row) in out.iter_mut().enumerate() {
         let i = start + k;
-        let xi: [f64; D] = std::array::from_fn(|d| p.x[d][i]);
-        let ai = p.a[i];
+        let xi: [f64; D] = std::array::from_fn(|d| t.x[d][i]);
+        let ai = t.a[i];
         let mut acc = [[0.0f64; LANES]; D];
         let mut j = 0;
         while j < len {
@@ -163,9 +192,8 @@ fn far_rows<const D: usize>(p: &Padded, start: usize, out: &mut [[f64; 3]]) {
             }
             j += LANES;
         }
-        *row = [0.0; 3];
         for d in 0..D {
-            row[d] = acc[d].iter().sum();
+            row[d] += acc[d].iter().sum::<f64>();
         }
     }
 }
@@ -181,7 +209,7 @@ mod avx512 {
     /// # Safety
     /// The CPU must support AVX-512F.
     #[target_feature(enable = "avx512f")]
-    pub unsafe fn far_rows<const D: usize>(p: &Padded, start: usize, out: &mut [[f64; 3]]) {
+    pub unsafe fn far_rows<const D: usize>(t: &Padded, p: &Padded, start: usize, out: &mut [[f64; 3]]) {
         let len = p.a.len();
         let c8 = _mm512_set1_pd(1.0 / (8.0 * PI));
         let third = _mm512_set1_pd(1.0 / 3.0);
@@ -190,8 +218,8 @@ mod avx512 {
         let three_halves = _mm512_set1_pd(1.5);
         for (k, row) in out.iter_mut().enumerate() {
             let i = start + k;
-            let xi: [__m512d; D] = std::array::from_fn(|d| _mm512_set1_pd(p.x[d][i]));
-            let ai = _mm512_set1_pd(p.a[i]);
+            let xi: [__m512d; D] = std::array::from_fn(|d| _mm512_set1_pd(t.x[d][i]));
+            let ai = _mm512_set1_pd(t.a[i]);
             let ai2 = _mm512_mul_pd(ai, ai);
             let mut acc = [_mm512_setzero_pd(); D];
             let mut j = 0;
@@ -243,9 +271,8 @@ mod avx512 {
                 }
                 j += LANES;
             }
-            *row = [0.0; 3];
             for d in 0..D {
-                row[d] = _mm512_reduce_add_pd(acc[d]);
+                row[d] += _mm512_reduce_add_pd(acc[d]);
             }
         }
     }
@@ -278,9 +305,9 @@ mod tests {
             pad.load(dims, &radius, &coords, &forces);
             let mut rows = vec![[0.0; 3]; n];
             if dims == 2 {
-                far_rows::<2>(&pad, 0, &mut rows);
+                far_rows::<2>(&pad, &pad, 0, &mut rows);
             } else {
-                far_rows::<3>(&pad, 0, &mut rows);
+                far_rows::<3>(&pad, &pad, 0, &mut rows);
             }
             for i in 0..n {
                 let mut want = [0.0; 3];
@@ -308,9 +335,9 @@ mod tests {
                     // SAFETY: the CPU has AVX-512F, checked just above.
                     unsafe {
                         if dims == 2 {
-                            avx512::far_rows::<2>(&pad, 0, &mut fast)
+                            avx512::far_rows::<2>(&pad, &pad, 0, &mut fast)
                         } else {
-                            avx512::far_rows::<3>(&pad, 0, &mut fast)
+                            avx512::far_rows::<3>(&pad, &pad, 0, &mut fast)
                         }
                     }
                     for d in 0..dims {

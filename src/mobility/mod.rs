@@ -8,6 +8,7 @@
 
 pub mod dense;
 pub mod fast;
+pub mod fmm;
 pub mod kernels;
 pub mod wall;
 
@@ -77,7 +78,51 @@ impl MobilityKind {
     }
 }
 
-/// Rows per parallel task of the plain sum.
+/// How the pair sum is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FarField {
+    /// Every pair, O(N^2): bitwise reproducible against the plain sum.
+    Direct,
+    /// The fast multipole method ([`fmm`]), O(N), with the pair sum's
+    /// relative 2-norm error below `accuracy`; `rpy` and `rp-paper` only.
+    Fmm { accuracy: f64 },
+}
+
+impl FarField {
+    /// The accuracy `fmm` takes when a scene names none.
+    pub const DEFAULT_ACCURACY: f64 = 1e-3;
+
+    pub fn name(self) -> &'static str {
+        match self {
+            FarField::Direct => "direct",
+            FarField::Fmm { .. } => "fmm",
+        }
+    }
+}
+
+/// The far field every new [`Mobility`] of `rpy` or `rp-paper` takes
+/// (`rpy-wall` and `stokes-drag` stay direct); `direct` unless a
+/// [`DefaultFarField`] is alive. `nadare validate --far-field fmm` runs its
+/// whole suite so.
+static DEFAULT_FAR_FIELD: std::sync::Mutex<FarField> = std::sync::Mutex::new(FarField::Direct);
+
+/// Sets the default far field while it lives; dropping it restores the
+/// one before.
+pub struct DefaultFarField(FarField);
+
+impl DefaultFarField {
+    pub fn set(far_field: FarField) -> DefaultFarField {
+        let mut current = DEFAULT_FAR_FIELD.lock().unwrap_or_else(|e| e.into_inner());
+        DefaultFarField(std::mem::replace(&mut *current, far_field))
+    }
+}
+
+impl Drop for DefaultFarField {
+    fn drop(&mut self) {
+        *DEFAULT_FAR_FIELD.lock().unwrap_or_else(|e| e.into_inner()) = self.0;
+    }
+}
+
 /// By name, as scene files and the command line write it.
 impl serde::Serialize for MobilityKind {
     fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
@@ -99,6 +144,7 @@ impl std::str::FromStr for MobilityKind {
     }
 }
 
+/// Rows per parallel task of the plain sum.
 const ROWS_PER_TASK: usize = 32;
 
 /// A mobility with its scratch space.
@@ -114,6 +160,8 @@ const ROWS_PER_TASK: usize = 32;
 pub struct Mobility {
     pub kind: MobilityKind,
     pub viscosity: f64,
+    far_field: FarField,
+    fmm: fmm::Fmm,
     rows: Vec<[f64; 3]>,
     pad: fast::Padded,
     cells: CellList,
@@ -129,6 +177,13 @@ impl Mobility {
         Mobility {
             kind,
             viscosity,
+            far_field: match kind {
+                MobilityKind::Rpy | MobilityKind::RpPaper => {
+                    *DEFAULT_FAR_FIELD.lock().unwrap_or_else(|e| e.into_inner())
+                }
+                _ => FarField::Direct,
+            },
+            fmm: fmm::Fmm::default(),
             rows: Vec::new(),
             pad: fast::Padded::default(),
             cells: CellList::default(),
@@ -137,6 +192,39 @@ impl Mobility {
             raised: Vec::new(),
             damped: Vec::new(),
         }
+    }
+
+    /// The same mobility with its pair sum evaluated by `far_field`; the
+    /// fast multipole method takes `rpy` and `rp-paper` (the wall's image
+    /// sum has no fast evaluation here) and an accuracy within
+    /// [`fmm::ACCURACY_RANGE`].
+    pub fn with_far_field(mut self, far_field: FarField) -> Result<Self> {
+        if let FarField::Fmm { accuracy } = far_field {
+            let (lo, hi) = fmm::ACCURACY_RANGE;
+            if self.kind == MobilityKind::RpyWall {
+                return Err(Error::Argument {
+                    option: "hydrodynamics.far_field",
+                    message: "`fmm` evaluates the free-space sum of `rpy` and `rp-paper`, not the slope's images of `rpy-wall`; use `direct`".into(),
+                });
+            }
+            if !(lo..=hi).contains(&accuracy) {
+                return Err(Error::Argument {
+                    option: "hydrodynamics.accuracy",
+                    message: format!("{accuracy:e} is outside [{lo:e}, {hi:e}]"),
+                });
+            }
+        }
+        self.far_field = far_field;
+        Ok(self)
+    }
+
+    pub fn far_field(&self) -> FarField {
+        self.far_field
+    }
+
+    /// The fast far field's work in the last product (`fmm` only).
+    pub fn fmm_stats(&self) -> Option<fmm::Stats> {
+        matches!(self.far_field, FarField::Fmm { .. }).then(|| self.fmm.stats())
     }
 
     /// v = M F for `dims` packed coordinates per sphere; finds the
@@ -167,15 +255,30 @@ impl Mobility {
         }
         self.rows.clear();
         self.rows.resize(radius.len(), [0.0; 3]);
-        if self.kind != MobilityKind::StokesDrag {
-            let input = fast::Input {
-                dims,
-                radius,
-                coords,
-                forces,
-                near,
-            };
-            fast::pair_sum(self.kind, &input, &mut self.pad, &mut self.rows);
+        match self.far_field {
+            _ if self.kind == MobilityKind::StokesDrag => {}
+            FarField::Fmm { accuracy } => {
+                let input = fmm::Input {
+                    kind: self.kind,
+                    params: fmm::Params::for_accuracy(accuracy, dims),
+                    dims,
+                    radius,
+                    coords,
+                    forces,
+                    near,
+                };
+                self.fmm.pair_sum(&input, &mut self.rows);
+            }
+            FarField::Direct => {
+                let input = fast::Input {
+                    dims,
+                    radius,
+                    coords,
+                    forces,
+                    near,
+                };
+                fast::pair_sum(self.kind, &input, &mut self.pad, &mut self.rows);
+            }
         }
         self.finish(dims, radius, forces, v);
     }

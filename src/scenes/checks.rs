@@ -1,9 +1,10 @@
 //! The scene's checks: each names the file and the key it refuses.
 
+use super::schema::FarFieldKind;
 use super::SceneConfig;
 use crate::error::{Error, Result};
 use crate::integrators::{self, Spec};
-use crate::mobility::MobilityKind;
+use crate::mobility::{FarField, Mobility, MobilityKind};
 use crate::physics::Physics;
 use crate::state::Plane;
 use std::path::Path;
@@ -85,6 +86,30 @@ pub(super) fn in_si(v: &Validator, config: &SceneConfig, physics: &Physics) -> R
     r.run.output_interval = r.run.output_interval.map(|t| t * flow);
     r.integrator.dt = r.integrator.dt.map(|t| t * flow);
     Ok(r)
+}
+
+/// How the pair sum is evaluated, and whether it fits the mobility.
+pub(super) fn far_field(v: &Validator, c: &SceneConfig) -> Result<FarField> {
+    let h = &c.hydrodynamics;
+    let far_field = match (h.far_field, h.accuracy) {
+        (FarFieldKind::Direct, Some(_)) => {
+            return Err(v.invalid(
+                "hydrodynamics.accuracy",
+                "the accuracy is the fast multipole method's; set far_field = \"fmm\" or remove it".into(),
+            ))
+        }
+        (FarFieldKind::Direct, None) => FarField::Direct,
+        (FarFieldKind::Fmm, accuracy) => FarField::Fmm {
+            accuracy: accuracy.unwrap_or(FarField::DEFAULT_ACCURACY),
+        },
+    };
+    Mobility::new(h.mobility, 1.0)
+        .with_far_field(far_field)
+        .map_err(|e| match e {
+            Error::Argument { option, message } => v.invalid(option, message),
+            other => other,
+        })?;
+    Ok(far_field)
 }
 
 /// The mobility and the integrator, and whether they fit the scene.

@@ -19,7 +19,7 @@ pub use schema::*;
 use crate::error::{Error, Result};
 use crate::integrators::{Settings, Spec};
 use crate::io::particles;
-use crate::mobility::MobilityKind;
+use crate::mobility::{FarField, MobilityKind};
 use crate::physics::Physics;
 use crate::state::{Plane, State};
 use checks::{check_fixed_step, check_physics, check_positions, check_run, in_si, methods, Validator};
@@ -42,6 +42,8 @@ pub struct Scene {
     pub plane: Plane,
     pub wall: bool,
     pub mobility: MobilityKind,
+    /// How the mobility's pair sum is evaluated.
+    pub far_field: FarField,
     pub initial: State,
     pub integrator: &'static Spec,
     pub settings: Settings,
@@ -111,6 +113,7 @@ impl Scene {
             ));
         }
         let (mobility, integrator) = methods(&v, c, wall)?;
+        let far_field = checks::far_field(&v, c)?;
         check_run(&v, c)?;
         let mut warnings = vec![];
         if c.particles.density < c.fluid.density {
@@ -138,6 +141,7 @@ impl Scene {
             plane,
             wall,
             mobility,
+            far_field,
             initial,
             integrator,
             settings,

@@ -84,6 +84,20 @@ pub struct PlaneConfig {
 #[serde(deny_unknown_fields, default)]
 pub struct HydrodynamicsConfig {
     pub mobility: MobilityKind,
+    /// How the pair sum is evaluated: every pair, or the fast multipole
+    /// method (`rpy` and `rp-paper`).
+    pub far_field: FarFieldKind,
+    /// `fmm` only: the bound on the pair sum's relative 2-norm error
+    /// (default 1e-3).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub accuracy: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FarFieldKind {
+    Direct,
+    Fmm,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -147,6 +161,8 @@ impl Default for HydrodynamicsConfig {
     fn default() -> Self {
         HydrodynamicsConfig {
             mobility: MobilityKind::Rpy,
+            far_field: FarFieldKind::Direct,
+            accuracy: None,
         }
     }
 }

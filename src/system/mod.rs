@@ -5,7 +5,7 @@ mod contacts;
 use crate::forces::stiffness::Stiffness;
 use crate::forces::{ContactStats, ForceField};
 use crate::integrators::{Contacts, Problem, StepError};
-use crate::mobility::{Mobility, MobilityKind};
+use crate::mobility::{FarField, Mobility, MobilityKind};
 use crate::neighbours::{CellList, Neighbours, Pair};
 use crate::physics::Physics;
 use crate::state::Plane;
@@ -87,6 +87,13 @@ impl System {
     pub fn with_overlap_limit(mut self, limit: f64) -> Self {
         self.overlap_limit = limit;
         self
+    }
+
+    /// The pair sum evaluated by `far_field` (see
+    /// [`Mobility::with_far_field`], whose refusals it returns).
+    pub fn with_far_field(mut self, far_field: FarField) -> crate::error::Result<Self> {
+        self.mobility = self.mobility.with_far_field(far_field)?;
+        Ok(self)
     }
 
     /// A system for spheres at full 3D `positions`, with their packed

@@ -8,6 +8,7 @@ mod tools;
 
 use super::Case;
 use crate::error::{Error, Result};
+use crate::mobility::FarField;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
@@ -16,6 +17,9 @@ use std::time::Instant;
 #[derive(Debug, Clone, Copy)]
 pub struct Options {
     pub quick: bool,
+    /// How every `rpy` and `rp-paper` pair sum is evaluated (`rpy-wall`
+    /// stays direct): the suite passes with the fast far field too.
+    pub far_field: FarField,
 }
 
 /// The finished report.
@@ -82,6 +86,7 @@ impl Builder<'_> {
 pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn FnMut(&str)) -> Result<Report> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let started = Instant::now();
+    let _far_field = crate::mobility::DefaultFarField::set(opts.far_field);
     let mut b = Builder {
         out,
         md: String::new(),
@@ -105,7 +110,10 @@ pub fn validate(opts: Options, out: &Path, reference: &Path, progress: &mut dyn 
 
 /// The title and the summary line, written once every case has run.
 fn head(opts: Options, b: &Builder, started: Instant) -> String {
-    let mode = if opts.quick { "validate --quick" } else { "validate" };
+    let mut mode = if opts.quick { "validate --quick" } else { "validate" }.to_string();
+    if let FarField::Fmm { accuracy } = opts.far_field {
+        write!(mode, " --far-field fmm --accuracy {accuracy:e}").unwrap();
+    }
     let failures = b.cases.iter().filter(|(_, c)| !c.pass()).count();
     let mut head = String::new();
     writeln!(

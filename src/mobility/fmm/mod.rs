@@ -1,0 +1,463 @@
+//! The fast far field: the Rotne-Prager-Yamakawa pair sum in O(N) work by
+//! a fast multipole method over Laplace potentials, with the near pairs
+//! summed exactly.
+//!
+//! The far-field tensor of two spheres (r > a_i + a_j) is
+//! (1 + a_i^2/6 lap_x)(1 + a_j^2/6 lap_y) of the Stokeslet, and the Stokeslet
+//! is four harmonic potentials (Tornberg & Greengard, J. Comput. Phys. 227,
+//! 1613, 2008): with phi_l = sum_j f_jl / |x - y_j| and chi = sum_j
+//! (y_j . f_j) / |x - y_j| + (a_j^2 / 3) f_j . grad_y (1 / |x - y_j|),
+//!
+//! 8 pi u_k = phi_k - x_l d_k phi_l + d_k chi - (a_i^2 / 3) d_k d_l phi_l.
+//!
+//! The a_j^2 term is chi's dipoles, the a_i^2 term the Hessian of phi. In a
+//! 2D scene f_z = 0 and every point lies in z = 0: three potentials, and
+//! expansions in x and y only.
+//!
+//! Boxes are far when (reach_A + reach_B) <= theta d and no sphere of one
+//! can touch a sphere of the other; every other pair of leaves is summed
+//! with the exact tensor (Zuk's overlap branches included). Every box's
+//! expansions and every sphere's row are computed by one task in a fixed
+//! order, so the result does not depend on the thread count.
+//!
+//! Accuracy: `accuracy` e bounds the relative 2-norm error of the pair sum,
+//! ||rows - rows_direct|| <= e ||rows_direct||, by the order and opening
+//! angle of [`Params::for_accuracy`] (measured, see `tests/far_field.rs`);
+//! [`sampled_error`] measures it on a sample of rows summed directly.
+
+mod expansion;
+mod near;
+mod tree;
+
+use super::{fast, MobilityKind};
+use crate::neighbours::Pair;
+use expansion::Indices;
+use rayon::prelude::*;
+use std::f64::consts::PI;
+use tree::Tree;
+
+/// Expansion order, opening angle and leaf size.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Params {
+    pub order: usize,
+    pub theta: f64,
+    pub leaf: usize,
+}
+
+/// The least and greatest accuracy the parameter tables cover.
+pub const ACCURACY_RANGE: (f64, f64) = (1e-10, 1e-2);
+
+/// Per accuracy (relative 2-norm error of the pair sum): expansion order
+/// and opening angle. Each row is the cheapest whose worst error over the
+/// random, crowded and mixture configurations of 20000 spheres, with and
+/// without a net force (the ignored test `calibrate` in
+/// `tests/far_field.rs`, seed 7), was at most a third of the accuracy.
+/// Forces without a net part (contact forces) are the hard case: their
+/// monopoles cancel, and the same absolute error is a larger relative one.
+const TABLE_2D: [(f64, usize, f64); 9] = [
+    (1e-2, 4, 0.5),
+    (1e-3, 7, 0.5),
+    (1e-4, 8, 0.4),
+    (1e-5, 10, 0.4),
+    (1e-6, 9, 0.3),
+    (1e-7, 11, 0.3),
+    (1e-8, 13, 0.3),
+    (1e-9, 14, 0.3),
+    (1e-10, 16, 0.3),
+];
+const TABLE_3D: [(f64, usize, f64); 9] = [
+    (1e-2, 5, 0.6),
+    (1e-3, 8, 0.6),
+    (1e-4, 7, 0.4),
+    (1e-5, 8, 0.3),
+    (1e-6, 9, 0.25),
+    (1e-7, 9, 0.25),
+    (1e-8, 10, 0.25),
+    (1e-9, 11, 0.25),
+    (1e-10, 12, 0.25),
+];
+
+impl Params {
+    /// The parameters for `accuracy` in a scene of `dims` packed
+    /// coordinates: the tables' row for the largest accuracy at most the
+    /// one asked for.
+    pub fn for_accuracy(accuracy: f64, dims: usize) -> Params {
+        let table = if dims == 2 { &TABLE_2D } else { &TABLE_3D };
+        let &(_, order, theta) = table
+            .iter()
+            .find(|row| row.0 <= accuracy * (1.0 + 1e-9))
+            .unwrap_or(&table[table.len() - 1]);
+        Params { order, theta, leaf: 64 }
+    }
+}
+
+/// The fast far field's scratch: the tree and the expansions of the last
+/// product.
+#[derive(Debug, Clone, Default)]
+pub struct Fmm {
+    indices: Option<Indices>,
+    tree: Tree,
+    /// Tree-order copies: positions scaled into the unit box (expansions),
+    /// real positions and radii (near sums), scaled radii, forces.
+    scaled: Vec<[f64; 3]>,
+    x: Vec<[f64; 3]>,
+    a: Vec<f64>,
+    scaled_a: Vec<f64>,
+    f: Vec<[f64; 3]>,
+    multipoles: Vec<f64>,
+    locals: Vec<f64>,
+    sorted_rows: Vec<[f64; 3]>,
+}
+
+/// What one product reads: packed coordinates and forces, and every pair
+/// closer than a_i + a_j.
+pub struct Input<'a> {
+    pub kind: MobilityKind,
+    pub params: Params,
+    pub dims: usize,
+    pub radius: &'a [f64],
+    pub coords: &'a [f64],
+    pub forces: &'a [f64],
+    pub near: &'a [Pair],
+}
+
+/// The work of the last product.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stats {
+    pub boxes: usize,
+    /// Multipole-to-local translations.
+    pub translations: usize,
+    /// Sphere pairs summed directly.
+    pub direct_pairs: usize,
+    /// Bytes the scratch holds (tree, copies, expansions).
+    pub bytes: usize,
+}
+
+impl Fmm {
+    pub fn stats(&self) -> Stats {
+        let t = &self.tree;
+        let count = |b: u32| t.nodes[b as usize].hi - t.nodes[b as usize].lo;
+        let direct_pairs = t
+            .near
+            .iter()
+            .enumerate()
+            .map(|(a, l)| count(a as u32) * l.iter().map(|&b| count(b)).sum::<usize>())
+            .sum();
+        let lists: usize = t.far.iter().chain(&t.near).map(|l| l.capacity() * 4 + 24).sum();
+        let nodes = t
+            .nodes
+            .iter()
+            .map(|b| std::mem::size_of_val(b) + b.children.capacity() * 4)
+            .sum::<usize>();
+        let f64s = self.multipoles.capacity() + self.locals.capacity() + self.a.capacity() + self.scaled_a.capacity();
+        let triples = self.scaled.capacity() + self.x.capacity() + self.f.capacity() + self.sorted_rows.capacity();
+        Stats {
+            boxes: t.nodes.len(),
+            translations: t.far.iter().map(|l| l.len()).sum(),
+            direct_pairs,
+            bytes: lists + nodes + t.order.capacity() * 8 + f64s * 8 + triples * 24,
+        }
+    }
+
+    /// rows[i] = sum_{j != i} mu M_ij F_j by the fast multipole method.
+    pub fn pair_sum(&mut self, input: &Input, rows: &mut [[f64; 3]]) {
+        let Input {
+            kind,
+            params,
+            dims,
+            radius,
+            coords,
+            forces,
+            near,
+        } = *input;
+        let n = radius.len();
+        if n == 0 {
+            return;
+        }
+        let planar = dims == 2;
+        if self
+            .indices
+            .as_ref()
+            .is_none_or(|ix| ix.order != params.order || ix_planar(ix) != planar)
+        {
+            self.indices = Some(Indices::new(params.order, planar));
+        }
+        // Expansions work in the unit box about the centre of the bounding
+        // box, so that high orders neither overflow nor underflow, and the
+        // potential's x_l d_k phi_l cancels as little as possible.
+        let (origin, scale) = bounds(dims, n, coords);
+        let inv = 1.0 / scale;
+        let point = |i: usize, shift: [f64; 3], by: f64| -> [f64; 3] {
+            std::array::from_fn(|d| {
+                if d < dims {
+                    (coords[d * n + i] - shift[d]) * by
+                } else {
+                    0.0
+                }
+            })
+        };
+        let pos: Vec<[f64; 3]> = (0..n).map(|i| point(i, origin, inv)).collect();
+        let scaled_radius: Vec<f64> = radius.iter().map(|a| a * inv).collect();
+        // Measured on this project's machines: one pair of the near sum
+        // costs about as much as 4 coefficient-field products of an M2L.
+        let ix = self.indices.as_ref().expect("set above");
+        let direct_below = (ix.m2l_len() * (dims + 1)) as f64 / 4.0;
+        self.tree = Tree::build(&pos, &scaled_radius, planar, params.leaf, params.theta, direct_below);
+        let order = &self.tree.order;
+        self.scaled = order.iter().map(|&i| pos[i]).collect();
+        self.x = order.iter().map(|&i| point(i, [0.0; 3], 1.0)).collect();
+        self.a = order.iter().map(|&i| radius[i]).collect();
+        self.scaled_a = order.iter().map(|&i| scaled_radius[i]).collect();
+        self.f = order
+            .iter()
+            .map(|&i| std::array::from_fn(|d| if d < dims { forces[d * n + i] } else { 0.0 }))
+            .collect();
+        let ix = self.indices.take().expect("set above");
+        if planar {
+            self.passes::<3>(&ix, dims, inv);
+        } else {
+            self.passes::<4>(&ix, dims, inv);
+        }
+        self.indices = Some(ix);
+        for (k, &i) in self.tree.order.iter().enumerate() {
+            rows[i] = self.sorted_rows[k];
+        }
+        fast::add_touching(kind, dims, radius, coords, forces, near, rows);
+    }
+
+    /// F fields: dims potentials phi_l and chi.
+    fn passes<const F: usize>(&mut self, ix: &Indices, dims: usize, inv: f64) {
+        let stride = F * ix.len();
+        // Without a single translation (small N, or a tight accuracy) the
+        // expansions would all be zero: only the near sums are done.
+        let expand = self.tree.far.iter().any(|l| !l.is_empty());
+        if expand {
+            self.upward::<F>(ix, stride);
+            self.downward::<F>(ix, stride);
+        }
+        self.leaves::<F>(ix, stride, dims, inv, expand);
+    }
+
+    /// Multipoles of every box, leaves first.
+    fn upward<const F: usize>(&mut self, ix: &Indices, stride: usize) {
+        let tree = &self.tree;
+        self.multipoles.clear();
+        self.multipoles.resize(tree.nodes.len() * stride, 0.0);
+        let len = ix.len();
+        for level in tree.levels.iter().rev() {
+            let done = &self.multipoles;
+            let made: Vec<Vec<f64>> = level
+                .par_iter()
+                .map(|&id| {
+                    let node = &tree.nodes[id as usize];
+                    let mut m = vec![0.0; stride];
+                    let mut w = vec![0.0; len];
+                    if node.is_leaf() {
+                        for k in node.lo..node.hi {
+                            let y = self.scaled[k];
+                            let rel = std::array::from_fn(|d| y[d] - node.centre[d]);
+                            let f = self.f[k];
+                            let a2 = self.scaled_a[k] * self.scaled_a[k] / 3.0;
+                            // phi_l's charges f_l, chi's y . f and dipole a^2 f / 3.
+                            let q: [f64; F] = std::array::from_fn(|l| {
+                                if l + 1 < F {
+                                    f[l]
+                                } else {
+                                    y[0] * f[0] + y[1] * f[1] + y[2] * f[2]
+                                }
+                            });
+                            ix.add_source::<F>(rel, q, f.map(|c| a2 * c), &mut w, &mut m);
+                        }
+                    } else {
+                        for &c in &node.children {
+                            let child = &tree.nodes[c as usize];
+                            let delta = std::array::from_fn(|d| child.centre[d] - node.centre[d]);
+                            let cm = &done[c as usize * stride..(c as usize + 1) * stride];
+                            ix.m2m::<F>(cm, delta, &mut w, &mut m);
+                        }
+                    }
+                    m
+                })
+                .collect();
+            for (&id, m) in level.iter().zip(made) {
+                self.multipoles[id as usize * stride..(id as usize + 1) * stride].copy_from_slice(&m);
+            }
+        }
+    }
+
+    /// Local expansions of every box, root first: the parent's shifted,
+    /// plus the far boxes'.
+    fn downward<const F: usize>(&mut self, ix: &Indices, stride: usize) {
+        let tree = &self.tree;
+        self.locals.clear();
+        self.locals.resize(tree.nodes.len() * stride, 0.0);
+        let len = ix.len();
+        for level in &tree.levels {
+            let done = &self.locals;
+            let multipoles = &self.multipoles;
+            let made: Vec<Vec<f64>> = level
+                .par_iter()
+                .map(|&id| {
+                    let node = &tree.nodes[id as usize];
+                    let mut l = vec![0.0; stride];
+                    let mut w = vec![0.0; len];
+                    let mut scaled = vec![0.0; stride];
+                    if node.parent != u32::MAX {
+                        let p = node.parent as usize;
+                        let parent = &tree.nodes[p];
+                        let delta = std::array::from_fn(|d| node.centre[d] - parent.centre[d]);
+                        ix.l2l::<F>(&done[p * stride..(p + 1) * stride], delta, &mut w, &mut l);
+                    }
+                    for &b in &tree.far[id as usize] {
+                        let src = &tree.nodes[b as usize];
+                        let r = std::array::from_fn(|d| node.centre[d] - src.centre[d]);
+                        ix.m2l::<F>(
+                            &multipoles[b as usize * stride..(b as usize + 1) * stride],
+                            r,
+                            &mut w,
+                            &mut scaled,
+                            &mut l,
+                        );
+                    }
+                    l
+                })
+                .collect();
+            for (&id, l) in level.iter().zip(made) {
+                self.locals[id as usize * stride..(id as usize + 1) * stride].copy_from_slice(&l);
+            }
+        }
+    }
+
+    /// Every sphere's row: its leaf's local expansion (scaled units, so
+    /// times `inv`), and the near leaves summed directly (real units).
+    fn leaves<const F: usize>(&mut self, ix: &Indices, stride: usize, dims: usize, inv: f64, expand: bool) {
+        let tree = &self.tree;
+        let leaves: Vec<u32> = (0..tree.nodes.len() as u32)
+            .filter(|&id| tree.nodes[id as usize].is_leaf())
+            .collect();
+        let far_scale = inv / (8.0 * PI);
+        let (scaled, scaled_a, locals) = (&self.scaled, &self.scaled_a, &self.locals);
+        let (x, a, f) = (&self.x, &self.a, &self.f);
+        let made: Vec<Vec<[f64; 3]>> = leaves
+            .par_iter()
+            .map(|&id| {
+                let node = &tree.nodes[id as usize];
+                let mut out = vec![[0.0; 3]; node.hi - node.lo];
+                if expand {
+                    local_rows::<F>(
+                        ix,
+                        &locals[id as usize * stride..(id as usize + 1) * stride],
+                        node,
+                        scaled,
+                        scaled_a,
+                        dims,
+                        far_scale,
+                        &mut out,
+                    );
+                }
+                let (mut targets, mut sources) = (fast::Padded::default(), fast::Padded::default());
+                near::gather(dims, std::iter::once((node.lo, node.hi)), x, f, a, &mut targets);
+                let ranges = tree.near[id as usize].iter().map(|&b| {
+                    let s = &tree.nodes[b as usize];
+                    (s.lo, s.hi)
+                });
+                near::gather(dims, ranges, x, f, a, &mut sources);
+                fast::far_rows_against(dims, &targets, &sources, 0, &mut out);
+                out
+            })
+            .collect();
+        self.sorted_rows.clear();
+        self.sorted_rows.resize(x.len(), [0.0; 3]);
+        for (&id, rows) in leaves.iter().zip(made) {
+            let lo = tree.nodes[id as usize].lo;
+            self.sorted_rows[lo..lo + rows.len()].copy_from_slice(&rows);
+        }
+    }
+}
+
+/// A leaf's rows from its local expansion (scaled units, times
+/// `far_scale`).
+#[allow(clippy::too_many_arguments)]
+fn local_rows<const F: usize>(
+    ix: &Indices,
+    l: &[f64],
+    node: &tree::Node,
+    scaled: &[[f64; 3]],
+    scaled_a: &[f64],
+    dims: usize,
+    far_scale: f64,
+    out: &mut [[f64; 3]],
+) {
+    let mut w = vec![0.0; ix.len()];
+    for (i, row) in (node.lo..node.hi).zip(out.iter_mut()) {
+        let xi = scaled[i];
+        ix.monomials(std::array::from_fn(|d| xi[d] - node.centre[d]), &mut w);
+        let (value, grad, hess) = ix.evaluate::<F>(l, &w);
+        // 8 pi u_k = phi_k - x_l d_k phi_l + d_k chi - (a^2/3) d_k d_l phi_l.
+        let a2 = scaled_a[i] * scaled_a[i] / 3.0;
+        for k in 0..dims {
+            let mut uk = value[k] + grad[F - 1][k];
+            for p in 0..dims {
+                uk -= xi[p] * grad[p][k] + a2 * hess[p][k][p];
+            }
+            row[k] = uk * far_scale;
+        }
+    }
+}
+
+fn ix_planar(ix: &Indices) -> bool {
+    ix.list.iter().all(|m| m[2] == 0)
+}
+
+/// The centre of the bounding box and its largest half-width (at least a
+/// tiny positive length, so that one sphere or coincident ones scale).
+fn bounds(dims: usize, n: usize, coords: &[f64]) -> ([f64; 3], f64) {
+    let mut origin = [0.0; 3];
+    let mut half: f64 = 0.0;
+    for d in 0..dims {
+        let c = &coords[d * n..(d + 1) * n];
+        let lo = c.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = c.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        origin[d] = 0.5 * (lo + hi);
+        half = half.max(0.5 * (hi - lo));
+    }
+    (origin, if half > 0.0 { half } else { 1.0 })
+}
+
+/// The relative 2-norm error of `rows` against the direct sum over `sample`
+/// evenly spaced rows (all when there are fewer).
+pub fn sampled_error(
+    kind: MobilityKind,
+    dims: usize,
+    radius: &[f64],
+    coords: &[f64],
+    forces: &[f64],
+    rows: &[[f64; 3]],
+    sample: usize,
+) -> f64 {
+    let n = radius.len();
+    let m = sample.min(n).max(1);
+    let picks: Vec<usize> = (0..m).map(|k| k * n / m).collect();
+    let (num, den) = picks
+        .par_iter()
+        .map(|&i| {
+            let mut want = [0.0; 3];
+            for j in (0..n).filter(|&j| j != i) {
+                let (dx, r2) = crate::state::separation(dims, coords, n, i, j);
+                let (a, b) = kind.pair(radius[i], radius[j], r2).unwrap_or((0.0, 0.0));
+                let rf: f64 = (0..dims).map(|d| dx[d] * forces[d * n + j]).sum();
+                for d in 0..dims {
+                    want[d] += a * forces[d * n + j] + b * rf * dx[d];
+                }
+            }
+            let err: f64 = (0..dims).map(|d| (rows[i][d] - want[d]).powi(2)).sum();
+            let norm: f64 = (0..dims).map(|d| want[d] * want[d]).sum();
+            (err, norm)
+        })
+        .reduce(|| (0.0, 0.0), |p, q| (p.0 + q.0, p.1 + q.1));
+    if den > 0.0 {
+        (num / den).sqrt()
+    } else {
+        num.sqrt()
+    }
+}
