@@ -117,6 +117,17 @@ impl DefaultFarField {
     }
 }
 
+impl DefaultFarField {
+    /// The accuracy new `rpy` mobilities are held to: `None` while the
+    /// default is `direct` (exact to rounding).
+    pub fn accuracy() -> Option<f64> {
+        match *DEFAULT_FAR_FIELD.lock().unwrap_or_else(|e| e.into_inner()) {
+            FarField::Fmm { accuracy } => Some(accuracy),
+            FarField::Direct => None,
+        }
+    }
+}
+
 impl Drop for DefaultFarField {
     fn drop(&mut self) {
         *DEFAULT_FAR_FIELD.lock().unwrap_or_else(|e| e.into_inner()) = self.0;

@@ -3,7 +3,7 @@
 
 use super::{plane_of, velocities, Velocities};
 use crate::error::Result;
-use crate::mobility::MobilityKind;
+use crate::mobility::{DefaultFarField, MobilityKind};
 use crate::validation::{Bound, Case};
 use std::path::Path;
 
@@ -20,16 +20,20 @@ pub fn pystokes_case(dir: &Path, name: &str) -> Result<Case> {
     let plane = plane_of(name);
     let v = velocities(&path, plane, MobilityKind::Rpy)?;
     let (n, worst) = (v.rows.len(), v.worst_relative());
+    // Under `validate --far-field fmm` the velocities are as exact as the
+    // accuracy asked for.
+    let fmm = DefaultFarField::accuracy();
     Ok(Case {
         id: format!("pystokes/{name}"),
         checks: format!(
-            "RPY velocities of {n} equal separated spheres ({}) for random forces",
-            plane.name()
+            "RPY velocities of {n} equal separated spheres ({}) for random forces{}",
+            plane.name(),
+            fmm.map(|e| format!(", pair sum by fmm at accuracy {e:e}")).unwrap_or_default()
         ),
         truth: "pystokes 2.3.2, pystokes.unbounded.Rbm.mobilityTT, reference/pystokes".into(),
         measured: worst,
         unit: "relative",
-        bound: Bound::AtMost(1e-10),
+        bound: Bound::AtMost(fmm.unwrap_or(0.0).max(1e-10)),
     })
 }
 
