@@ -195,6 +195,23 @@ fn the_sampled_error_is_the_whole_error() {
     }
 }
 
+/// rp-paper (the far-field tensor at every distance, touching pairs
+/// included) by the same method.
+#[test]
+fn fmm_takes_rp_paper() {
+    let c = config("crowded balanced", 3, 4000, 9);
+    let run = |far_field: FarField| {
+        let mut v = vec![0.0; c.coords.len()];
+        Mobility::new(MobilityKind::RpPaper, MU)
+            .with_far_field(far_field)
+            .unwrap()
+            .apply(c.dims, &c.radius, &c.coords, &c.forces, &mut v);
+        v
+    };
+    let e = relative_error(&c, &run(fmm(1e-6)), &run(FarField::Direct));
+    assert!(e <= 1e-6, "measured {e:.3e}");
+}
+
 /// The same bits for one thread and two.
 #[test]
 fn fmm_does_not_depend_on_the_thread_count() {

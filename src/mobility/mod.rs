@@ -5,6 +5,8 @@
 //! `rpy-wall` adds the slope's image terms ([`wall`]) to `rpy`.
 //! The pair sum runs over rows in parallel; each row is summed by one thread
 //! in a fixed order, so the result is bitwise the same for any thread count.
+//! With `far_field = fmm` (see [`FarField`]) the `rpy` and `rp-paper` sum
+//! is evaluated in O(N) by [`fmm`] instead, to a requested accuracy.
 
 pub mod dense;
 pub mod fast;
@@ -115,9 +117,7 @@ impl DefaultFarField {
         let mut current = DEFAULT_FAR_FIELD.lock().unwrap_or_else(|e| e.into_inner());
         DefaultFarField(std::mem::replace(&mut *current, far_field))
     }
-}
 
-impl DefaultFarField {
     /// The accuracy new `rpy` mobilities are held to: `None` while the
     /// default is `direct` (exact to rounding).
     pub fn accuracy() -> Option<f64> {
@@ -227,10 +227,6 @@ impl Mobility {
         }
         self.far_field = far_field;
         Ok(self)
-    }
-
-    pub fn far_field(&self) -> FarField {
-        self.far_field
     }
 
     /// The fast far field's work in the last product (`fmm` only).

@@ -15,8 +15,9 @@
 //! expansions in x and y only.
 //!
 //! Boxes are far when (reach_A + reach_B) <= theta d and no sphere of one
-//! can touch a sphere of the other; every other pair of leaves is summed
-//! with the exact tensor (Zuk's overlap branches included). Every box's
+//! can touch a sphere of the other; every other pair of leaves, and far
+//! boxes with fewer pairs than an expansion costs, is summed with the
+//! exact tensor (Zuk's overlap branches included). Every box's
 //! expansions and every sphere's row are computed by one task in a fixed
 //! order, so the result does not depend on the thread count.
 //!

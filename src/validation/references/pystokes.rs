@@ -28,7 +28,8 @@ pub fn pystokes_case(dir: &Path, name: &str) -> Result<Case> {
         checks: format!(
             "RPY velocities of {n} equal separated spheres ({}) for random forces{}",
             plane.name(),
-            fmm.map(|e| format!(", pair sum by fmm at accuracy {e:e}")).unwrap_or_default()
+            fmm.map(|e| format!(", pair sum by fmm at accuracy {e:e}"))
+                .unwrap_or_default()
         ),
         truth: "pystokes 2.3.2, pystokes.unbounded.Rbm.mobilityTT, reference/pystokes".into(),
         measured: worst,
