@@ -99,18 +99,26 @@ impl Simulation {
     /// Forces and velocities at the current state (not counted as an
     /// integrator evaluation).
     pub fn observe(&mut self) -> Observation {
+        self.observe_checked().0
+    }
+
+    /// [`Simulation::observe`], and with `fmm` the pair sum's error there
+    /// measured on rows summed directly, with the accuracy asked for.
+    fn observe_checked(&mut self) -> (Observation, Option<(f64, f64)>) {
         let n = self.system.len();
         let dims = self.system.plane.dims();
         let mut f = vec![0.0; dims * n];
         let mut v = vec![0.0; dims * n];
         let contacts = self.system.evaluate(&self.coords, &mut f, &mut v);
+        let error = self.system.far_field_error(&self.coords, &f, &v);
         let plane = self.system.plane;
-        Observation {
+        let obs = Observation {
             position: (0..n).map(|i| expand(plane, &self.coords, n, i)).collect(),
             force: (0..n).map(|i| expand(plane, &f, n, i)).collect(),
             velocity: (0..n).map(|i| expand(plane, &v, n, i)).collect(),
             contacts,
-        }
+        };
+        (obs, error)
     }
 
     fn frame<'a>(&'a self, index: u64, last: bool, summary: &'a Summary, observation: &'a Observation) -> Frame<'a> {
@@ -307,7 +315,17 @@ fn drive(
             }
             return Err(e);
         }
-        let obs = sim.observe();
+        let (obs, error) = sim.observe_checked();
+        // No silent wrong answers: a fast far field that misses its
+        // accuracy stops the run (the frames so far are written).
+        if let Some((measured, accuracy)) = error.filter(|(e, a)| e.is_nan() || e > a) {
+            return Err(Error::FarField {
+                time: sim.time,
+                rows: crate::mobility::CHECK_ROWS,
+                measured,
+                accuracy,
+            });
+        }
         let row = sim.summary(&obs);
         let frame = sim.frame(k, k == frames, &row, &obs);
         let mut lengths = Lengths::new();

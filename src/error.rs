@@ -42,6 +42,15 @@ pub enum Error {
         cause: StepError,
         last_good: Option<PathBuf>,
     },
+    /// The fast multipole method missed its accuracy in a run, as measured
+    /// on rows summed directly at an output frame.
+    #[error("at t = {time:e} s: the fast multipole method's error, measured on {rows} rows summed directly, is {measured:.2e}, above hydrodynamics.accuracy = {accuracy:e}; ask for a smaller accuracy or far_field = \"direct\"")]
+    FarField {
+        time: f64,
+        rows: usize,
+        measured: f64,
+        accuracy: f64,
+    },
     /// A checkpoint that does not fit the run it is to continue.
     #[error("{}: {message}", path.display())]
     Checkpoint { path: PathBuf, message: String },

@@ -257,6 +257,41 @@ fn fmm_takes_degenerate_configurations() {
     }
 }
 
+/// A run checks the fast far field at every frame on rows summed directly:
+/// velocities as the method gives them pass, and the same velocities with
+/// their pair part off by 1 % do not.
+#[test]
+fn the_far_field_check_catches_a_missed_accuracy() {
+    let c = config("crowded balanced", 3, 3000, 4);
+    let m = Mobility::new(MobilityKind::Rpy, MU).with_far_field(fmm(1e-3)).unwrap();
+    let mut m = m;
+    let mut v = vec![0.0; c.coords.len()];
+    m.apply(c.dims, &c.radius, &c.coords, &c.forces, &mut v);
+    let (e, asked) = m.far_field_error(c.dims, &c.radius, &c.coords, &c.forces, &v).unwrap();
+    assert!(e <= asked, "{e:e}");
+    let pair = pair_part(&c, &v);
+    let off: Vec<f64> = v.iter().zip(&pair).map(|(vk, pk)| vk + 0.01 * pk).collect();
+    let (e, asked) = m
+        .far_field_error(c.dims, &c.radius, &c.coords, &c.forces, &off)
+        .unwrap();
+    assert!(e > asked && (e - 0.01).abs() < 1e-3, "{e:e}");
+    let direct = Mobility::new(MobilityKind::Rpy, MU);
+    assert!(direct
+        .far_field_error(c.dims, &c.radius, &c.coords, &c.forces, &v)
+        .is_none());
+}
+
+/// A run with the fast far field goes through its frame checks.
+#[test]
+fn a_run_with_the_fast_far_field_passes_its_checks() {
+    let text = "[hydrodynamics]\nfar_field = \"fmm\"\n[initial]\ncount = 3000\ndisk_radius = 0.1\n[run]\nt_end = 2e-5\noutput_interval = 1e-5\n";
+    let scene =
+        nadare::scenes::Scene::from_toml(text, std::path::Path::new("fmm.toml"), std::path::Path::new(".")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let report = nadare::driver::run(&scene, dir.path(), Default::default(), |_| {}).unwrap();
+    assert_eq!(report.frames, 3);
+}
+
 /// What `fmm` cannot do, it refuses, naming the key.
 #[test]
 fn fmm_refuses_what_it_cannot_evaluate() {

@@ -158,6 +158,10 @@ impl std::str::FromStr for MobilityKind {
 /// Rows per parallel task of the plain sum.
 const ROWS_PER_TASK: usize = 32;
 
+/// Rows a run sums directly at each output frame to check `fmm`'s error
+/// (128 N pairs, against the O(N) products between frames).
+pub const CHECK_ROWS: usize = 128;
+
 /// A mobility with its scratch space.
 ///
 /// `rpy-wall` treats a sphere that dips into the wall (centre height z_i
@@ -227,6 +231,37 @@ impl Mobility {
         }
         self.far_field = far_field;
         Ok(self)
+    }
+
+    /// `fmm` only: the relative error of the pair sum in velocities `v`
+    /// (for forces `forces`) measured on [`CHECK_ROWS`] rows summed
+    /// directly, and the accuracy asked for.
+    pub fn far_field_error(
+        &self,
+        dims: usize,
+        radius: &[f64],
+        coords: &[f64],
+        forces: &[f64],
+        v: &[f64],
+    ) -> Option<(f64, f64)> {
+        let FarField::Fmm { accuracy } = self.far_field else {
+            return None;
+        };
+        let n = radius.len();
+        let rows: Vec<[f64; 3]> = (0..n)
+            .map(|i| {
+                std::array::from_fn(|d| {
+                    if d < dims {
+                        let k = d * n + i;
+                        self.viscosity * v[k] - forces[k] / (6.0 * PI * radius[i])
+                    } else {
+                        0.0
+                    }
+                })
+            })
+            .collect();
+        let measured = fmm::sampled_error(self.kind, dims, radius, coords, forces, &rows, CHECK_ROWS);
+        Some((measured, accuracy))
     }
 
     /// The fast far field's work in the last product (`fmm` only).

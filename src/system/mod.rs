@@ -132,6 +132,14 @@ impl System {
         self.forces.evaluate(&self.radius, coords, pairs, f)
     }
 
+    /// `fmm` only: the pair sum's error in velocities `v` at `coords` with
+    /// forces `f` (from [`System::evaluate`]), measured on rows summed
+    /// directly, and the accuracy asked for.
+    pub fn far_field_error(&self, coords: &[f64], f: &[f64], v: &[f64]) -> Option<(f64, f64)> {
+        self.mobility
+            .far_field_error(self.plane.dims(), &self.radius, coords, f, v)
+    }
+
     /// Forces and velocities at `coords` (for output): does not count as
     /// an integrator's evaluation. Hard spheres report the contact forces
     /// of the last step (none before the first).
