@@ -160,7 +160,7 @@ impl Fmm {
         }
     }
 
-    /// rows[i] = sum_{j != i} mu M_ij F_j by the fast multipole method.
+    /// `rows[i] = sum_{j != i} mu M_ij F_j` by the fast multipole method.
     pub fn pair_sum(&mut self, input: &Input, rows: &mut [[f64; 3]]) {
         let Input {
             kind,
