@@ -267,17 +267,19 @@ fn the_far_field_check_catches_a_missed_accuracy() {
     let mut m = m;
     let mut v = vec![0.0; c.coords.len()];
     m.apply(c.dims, &c.radius, &c.coords, &c.forces, &mut v);
-    let (e, asked) = m.far_field_error(c.dims, &c.radius, &c.coords, &c.forces, &v).unwrap();
+    let (e, asked) = m
+        .far_field_error(c.dims, &c.radius, &c.coords, &c.forces, &v, 128)
+        .unwrap();
     assert!(e <= asked, "{e:e}");
     let pair = pair_part(&c, &v);
     let off: Vec<f64> = v.iter().zip(&pair).map(|(vk, pk)| vk + 0.01 * pk).collect();
     let (e, asked) = m
-        .far_field_error(c.dims, &c.radius, &c.coords, &c.forces, &off)
+        .far_field_error(c.dims, &c.radius, &c.coords, &c.forces, &off, 128)
         .unwrap();
     assert!(e > asked && (e - 0.01).abs() < 1e-3, "{e:e}");
     let direct = Mobility::new(MobilityKind::Rpy, MU);
     assert!(direct
-        .far_field_error(c.dims, &c.radius, &c.coords, &c.forces, &v)
+        .far_field_error(c.dims, &c.radius, &c.coords, &c.forces, &v, 128)
         .is_none());
 }
 

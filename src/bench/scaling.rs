@@ -5,7 +5,7 @@
 
 use super::time_per_call;
 use crate::error::{Error, Result};
-use crate::mobility::{fast, fmm, FarField, Mobility, MobilityKind};
+use crate::mobility::{fast, FarField, Mobility, MobilityKind};
 use crate::neighbours::CellList;
 use crate::plots::{chart, Axis, Series};
 use crate::scenes::starters;
@@ -105,16 +105,9 @@ pub fn write(out: &Path, max_n: usize, accuracies: &[f64], progress: &mut dyn Fn
                     m.apply_with_pairs(dims, &state.radius, &state.coords, &f, &near, &mut v)
                 });
                 let stats = m.fmm_stats().expect("an fmm mobility");
-                let rows = pair_rows(dims, &state, &f, &v);
-                let error = fmm::sampled_error(
-                    MobilityKind::Rpy,
-                    dims,
-                    &state.radius,
-                    &state.coords,
-                    &f,
-                    &rows,
-                    ERROR_SAMPLE_ROWS,
-                );
+                let (error, _) = m
+                    .far_field_error(dims, &state.radius, &state.coords, &f, &v, ERROR_SAMPLE_ROWS)
+                    .expect("an fmm mobility");
                 progress(&format!(
                     "{} N={n}: fmm {accuracy:e}: {seconds:.3e} s, sampled error {error:.2e}, {} translations, {:.2e} direct pairs",
                     plane.name(),
@@ -136,25 +129,6 @@ pub fn write(out: &Path, max_n: usize, accuracies: &[f64], progress: &mut dyn Fn
     write_csv(out, &points)?;
     plot(out, &points, accuracies)?;
     Ok(points)
-}
-
-/// mu M F's pair part per sphere, from velocities (the self term taken
-/// out), as the pair sum returns it.
-fn pair_rows(dims: usize, state: &State, f: &[f64], v: &[f64]) -> Vec<[f64; 3]> {
-    let n = state.radius.len();
-    let mu = 1.82e-5;
-    (0..n)
-        .map(|i| {
-            std::array::from_fn(|d| {
-                if d < dims {
-                    let k = d * n + i;
-                    mu * v[k] - f[k] / (6.0 * std::f64::consts::PI * state.radius[i])
-                } else {
-                    0.0
-                }
-            })
-        })
-        .collect()
 }
 
 fn label(f: FarField) -> String {

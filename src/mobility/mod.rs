@@ -234,8 +234,9 @@ impl Mobility {
     }
 
     /// `fmm` only: the relative error of the pair sum in velocities `v`
-    /// (for forces `forces`) measured on [`CHECK_ROWS`] rows summed
+    /// (for forces `forces`) measured on `sample` rows summed
     /// directly, and the accuracy asked for.
+    #[allow(clippy::too_many_arguments)]
     pub fn far_field_error(
         &self,
         dims: usize,
@@ -243,6 +244,7 @@ impl Mobility {
         coords: &[f64],
         forces: &[f64],
         v: &[f64],
+        sample: usize,
     ) -> Option<(f64, f64)> {
         let FarField::Fmm { accuracy } = self.far_field else {
             return None;
@@ -260,7 +262,7 @@ impl Mobility {
                 })
             })
             .collect();
-        let measured = fmm::sampled_error(self.kind, dims, radius, coords, forces, &rows, CHECK_ROWS);
+        let measured = fmm::sampled_error(self.kind, dims, radius, coords, forces, &rows, sample);
         Some((measured, accuracy))
     }
 

@@ -136,8 +136,14 @@ impl System {
     /// forces `f` (from [`System::evaluate`]), measured on rows summed
     /// directly, and the accuracy asked for.
     pub fn far_field_error(&self, coords: &[f64], f: &[f64], v: &[f64]) -> Option<(f64, f64)> {
-        self.mobility
-            .far_field_error(self.plane.dims(), &self.radius, coords, f, v)
+        self.mobility.far_field_error(
+            self.plane.dims(),
+            &self.radius,
+            coords,
+            f,
+            v,
+            crate::mobility::CHECK_ROWS,
+        )
     }
 
     /// Forces and velocities at `coords` (for output): does not count as

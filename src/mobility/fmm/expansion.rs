@@ -23,6 +23,8 @@ const NONE: u32 = u32::MAX;
 #[derive(Debug, Clone)]
 pub struct Indices {
     pub order: usize,
+    /// Only the indices with m_z = 0.
+    pub planar: bool,
     /// Multi-indices, by degree.
     pub list: Vec<[u8; 3]>,
     /// For index m > 0: (index of m - e_i, i) for the first i with m_i >= 1,
@@ -122,6 +124,7 @@ impl Indices {
         }
         Indices {
             order,
+            planar,
             list,
             parent,
             down1,

@@ -179,7 +179,7 @@ impl Fmm {
         if self
             .indices
             .as_ref()
-            .is_none_or(|ix| ix.order != params.order || ix_planar(ix) != planar)
+            .is_none_or(|ix| ix.order != params.order || ix.planar != planar)
         {
             self.indices = Some(Indices::new(params.order, planar));
         }
@@ -404,10 +404,6 @@ fn local_rows<const F: usize>(
             row[k] = uk * far_scale;
         }
     }
-}
-
-fn ix_planar(ix: &Indices) -> bool {
-    ix.list.iter().all(|m| m[2] == 0)
 }
 
 /// The centre of the bounding box and its largest half-width (at least a
