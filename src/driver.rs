@@ -76,6 +76,12 @@ impl Simulation {
 
     /// Steps until `t`, landing on it exactly.
     pub fn advance_to(&mut self, t: f64) -> Result<()> {
+        self.advance_watched(t, &mut |_, _| {})
+    }
+
+    /// [`Simulation::advance_to`], calling `on_step(time, dt)` after each
+    /// step.
+    fn advance_watched(&mut self, t: f64, on_step: &mut dyn FnMut(f64, f64)) -> Result<()> {
         loop {
             let remaining = t - self.time;
             if remaining <= 1e-12 * t.abs() {
@@ -93,6 +99,7 @@ impl Simulation {
                 })?;
             self.last_dt = h;
             self.time = if h >= remaining { t } else { self.time + h };
+            on_step(self.time, h);
         }
     }
 
@@ -209,13 +216,33 @@ fn outputs(
     ]
 }
 
+/// What a run reports as it goes: each frame's summary row and, for a
+/// display between frames, each step. A closure over the row is a `Watch`
+/// of the frames alone; `()` watches nothing.
+pub trait Watch {
+    fn frame(&mut self, row: &Summary);
+    /// After each step: the time reached and the step's length.
+    fn step(&mut self, _time: f64, _dt: f64) {}
+}
+
+/// Nothing watched.
+impl Watch for () {
+    fn frame(&mut self, _row: &Summary) {}
+}
+
+impl<F: FnMut(&Summary)> Watch for F {
+    fn frame(&mut self, row: &Summary) {
+        self(row)
+    }
+}
+
 /// Runs a scene to its end in `out_dir`: `run.toml`, `trajectory.lammpstrj`,
 /// `summary.csv`, `final.csv`, `initial.data` and `final.data` (LAMMPS data
-/// files) and, if asked, `checkpoint.bin`. `on_frame`
-/// sees each summary row (for a progress display). Input errors are found
+/// files) and, if asked, `checkpoint.bin`. `watch`
+/// sees each summary row and each step (for a progress display). Input errors are found
 /// before anything is written.
-pub fn run(scene: &Scene, out_dir: &Path, opts: RunOptions, on_frame: impl FnMut(&Summary)) -> Result<RunReport> {
-    run_with(scene, out_dir, opts, vec![], on_frame)
+pub fn run(scene: &Scene, out_dir: &Path, opts: RunOptions, watch: impl Watch) -> Result<RunReport> {
+    run_with(scene, out_dir, opts, vec![], watch)
 }
 
 /// [`run`], with `extra` outputs written after the standard ones (each
@@ -225,7 +252,7 @@ pub fn run_with(
     out_dir: &Path,
     opts: RunOptions,
     extra: Vec<Box<dyn Output>>,
-    on_frame: impl FnMut(&Summary),
+    watch: impl Watch,
 ) -> Result<RunReport> {
     let overlap = scene.initial_overlap();
     if overlap > INITIAL_OVERLAP_LIMIT && !opts.allow_overlap {
@@ -240,7 +267,7 @@ pub fn run_with(
     let mut sim = Simulation::new(scene);
     // With several MPI ranks, all step the same state; the first writes.
     if !ranks::world().is_root() {
-        return drive(scene, &mut sim, out_dir, &mut [], 0, on_frame);
+        return drive(scene, &mut sim, out_dir, &mut [], 0, watch);
     }
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
     rundir::write_record(out_dir, &record(scene, opts))?;
@@ -258,13 +285,13 @@ pub fn run_with(
         &start,
         scene.physics.particle_density,
     )?;
-    drive(scene, &mut sim, out_dir, &mut outs, 0, on_frame)
+    drive(scene, &mut sim, out_dir, &mut outs, 0, watch)
 }
 
 /// Continues the run in `out_dir` from its last checkpoint. The files are
 /// cut back to that checkpoint, so the result is the same, bit for bit, as
 /// a run that was never stopped.
-pub fn resume(out_dir: &Path, on_frame: impl FnMut(&Summary)) -> Result<RunReport> {
+pub fn resume(out_dir: &Path, watch: impl Watch) -> Result<RunReport> {
     let record = rundir::read_record(out_dir)?;
     let scene = Scene::from_config(record.scene, &record.nadare.source, &record.nadare.base)?;
     let checkpoint_path = out_dir.join(CHECKPOINT);
@@ -278,14 +305,14 @@ pub fn resume(out_dir: &Path, on_frame: impl FnMut(&Summary)) -> Result<RunRepor
     let mut sim = Simulation::new(&scene);
     sim.restore(&c, &checkpoint_path)?;
     if !ranks::world().is_root() {
-        return drive(&scene, &mut sim, out_dir, &mut [], c.frame + 1, on_frame);
+        return drive(&scene, &mut sim, out_dir, &mut [], c.frame + 1, watch);
     }
     let growing: [Box<dyn Output>; 2] = [
         Box::new(Trajectory::reopen(out_dir, c.trajectory_len)?),
         Box::new(SummaryTable::reopen(out_dir, c.summary_len)?),
     ];
     let mut outs = outputs(&scene, out_dir, growing, record.options.checkpoint_every, false);
-    drive(&scene, &mut sim, out_dir, &mut outs, c.frame + 1, on_frame)
+    drive(&scene, &mut sim, out_dir, &mut outs, c.frame + 1, watch)
 }
 
 /// The frame loop shared by `run` and `resume`.
@@ -295,13 +322,13 @@ fn drive(
     dir: &Path,
     outs: &mut [Box<dyn Output>],
     first: u64,
-    mut on_frame: impl FnMut(&Summary),
+    mut watch: impl Watch,
 ) -> Result<RunReport> {
     let frames = frame_count(scene);
     let mut last = None;
     for k in first..=frames {
         let t = (k as f64 * scene.output_interval).min(scene.t_end);
-        if let Err(mut e) = sim.advance_to(t) {
+        if let Err(mut e) = sim.advance_watched(t, &mut |time, dt| watch.step(time, dt)) {
             let path = dir.join(LAST_GOOD);
             // Every rank observes (it is collective); the first writes, and
             // the others wait for it before reporting the file.
@@ -333,7 +360,7 @@ fn drive(
             out.frame(&frame, &lengths)?;
             lengths.extend(out.length());
         }
-        on_frame(&row);
+        watch.frame(&row);
         last = Some((row, obs));
     }
     let (last, obs) = match last {

@@ -337,7 +337,13 @@ fn the_embedded_demo_is_valid_and_its_front_moves_downslope() {
     scene.output_interval = 1e-4;
     let dir = tempfile::tempdir().unwrap();
     let mut fronts = vec![];
-    let report = nadare::driver::run(&scene, dir.path(), Default::default(), |row| fronts.push(row.front_y)).unwrap();
+    let report = nadare::driver::run(
+        &scene,
+        dir.path(),
+        Default::default(),
+        |row: &nadare::measures::Summary| fronts.push(row.front_y),
+    )
+    .unwrap();
     assert_eq!(report.frames, 3);
     assert!(fronts[2] < fronts[0] - 1e-3, "front {fronts:?}");
 }

@@ -45,7 +45,7 @@ fn a_throwaway_output_sees_every_frame_and_the_end() {
         seen: seen.clone(),
         finished: finished.clone(),
     };
-    let report = driver::run_with(&scene, dir.path(), Default::default(), vec![Box::new(spread)], |_| {}).unwrap();
+    let report = driver::run_with(&scene, dir.path(), Default::default(), vec![Box::new(spread)], ()).unwrap();
     let seen = seen.lock().unwrap();
     assert_eq!(seen.len(), report.frames, "{seen:?}");
     assert_eq!(*finished.lock().unwrap(), 1);

@@ -290,7 +290,7 @@ fn a_run_with_the_fast_far_field_passes_its_checks() {
     let scene =
         nadare::scenes::Scene::from_toml(text, std::path::Path::new("fmm.toml"), std::path::Path::new(".")).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    let report = nadare::driver::run(&scene, dir.path(), Default::default(), |_| {}).unwrap();
+    let report = nadare::driver::run(&scene, dir.path(), Default::default(), ()).unwrap();
     assert_eq!(report.frames, 3);
 }
 
@@ -344,7 +344,7 @@ fn calibrate() {
             let want = velocities(&c, FarField::Direct);
             let mut near = Vec::new();
             CellList::default().contacts(c.dims, &c.coords, &c.radius, 0.0, &mut near);
-            for theta in [0.25, 0.3, 0.4, 0.5, 0.6] {
+            for theta in [0.25, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8] {
                 for order in 3usize..=16 {
                     if theta > 0.35 && order > 14 || theta < 0.35 && order < 8 {
                         continue;

@@ -53,7 +53,7 @@ fn golden(name: &str) {
     let dir = golden_dir(name);
     let scene = Scene::from_file(&dir.join("scene.toml")).unwrap();
     let out = tempfile::tempdir().unwrap();
-    let report = driver::run(&scene, out.path(), Default::default(), |_| {}).unwrap();
+    let report = driver::run(&scene, out.path(), Default::default(), ()).unwrap();
     let frames = read_dump(&out.path().join("trajectory.lammpstrj"));
     assert_eq!(frames.len(), report.frames);
 

@@ -33,11 +33,9 @@ pub(super) fn run(scene: Option<&Path>, preset: Option<&str>, out: &Path, opts: 
             scene.physics.alpha(a),
         );
     }
-    let mut progress = Progress::new();
+    let mut progress = Progress::new(Some(scene.t_end));
     let started = Instant::now();
-    let report = driver::run(&scene, out, opts, |row| {
-        progress.update(row.time, Some(scene.t_end), row.dt)
-    })?;
+    let report = driver::run(&scene, out, opts, &mut progress)?;
     progress.finish();
     report_run(&report, started, out);
     Ok(())
@@ -45,8 +43,8 @@ pub(super) fn run(scene: Option<&Path>, preset: Option<&str>, out: &Path, opts: 
 
 pub(super) fn resume(dir: &Path) -> Result<()> {
     let started = Instant::now();
-    let mut progress = Progress::new();
-    let report = driver::resume(dir, |row| progress.update(row.time, None, row.dt))?;
+    let mut progress = Progress::new(None);
+    let report = driver::resume(dir, &mut progress)?;
     progress.finish();
     report_run(&report, started, dir);
     Ok(())
@@ -358,11 +356,14 @@ fn report_run(report: &RunReport, started: Instant, out: &Path) {
     );
 }
 
-/// A run's progress: a bar on a terminal; otherwise (a batch job, a log
-/// file) a line on stderr every [`Progress::EVERY`] seconds. Only the first
-/// MPI rank shows it.
+/// A run's progress, after every step: a bar on a terminal; otherwise (a
+/// batch job, a log file) a line on stderr every [`Progress::EVERY`]
+/// seconds, with the steps taken (a large scene may take minutes per
+/// frame). Only the first MPI rank shows it.
 struct Progress {
     bar: ProgressBar,
+    t_end: Option<f64>,
+    steps: u64,
     /// Lines instead of the bar.
     lines: bool,
     started: Instant,
@@ -372,28 +373,35 @@ struct Progress {
 impl Progress {
     const EVERY: f64 = 10.0;
 
-    fn new() -> Progress {
+    /// For a run to `t_end`, when known.
+    fn new(t_end: Option<f64>) -> Progress {
         let now = Instant::now();
         let root = nadare::ranks::world().is_root();
         Progress {
             bar: if root { progress_bar() } else { ProgressBar::hidden() },
+            t_end,
+            steps: 0,
             lines: root && !std::io::stderr().is_terminal(),
             started: now,
             last: now,
         }
     }
 
-    /// At simulated time `t` of `t_end` (when known), with step `dt`.
-    fn update(&mut self, t: f64, t_end: Option<f64>, dt: f64) {
-        if let Some(end) = t_end {
+    /// At simulated time `t`, with step `dt`.
+    fn update(&mut self, t: f64, dt: f64) {
+        if let Some(end) = self.t_end {
             self.bar.set_position((1000.0 * t / end) as u64);
         }
-        self.bar.set_message(format!("t = {t:.3e} s, dt = {dt:.2e} s"));
+        self.bar
+            .set_message(format!("t = {t:.3e} s, dt = {dt:.2e} s, {} steps", self.steps));
         if self.lines && self.last.elapsed().as_secs_f64() >= Self::EVERY {
             self.last = Instant::now();
-            let share = t_end.map_or(String::new(), |end| format!("{:.0} %: ", 100.0 * t / end));
+            let share = self
+                .t_end
+                .map_or(String::new(), |end| format!("{:.1} %: ", 100.0 * t / end));
             eprintln!(
-                "progress: {share}t = {t:.3e} s, dt = {dt:.2e} s, {:.0} s elapsed",
+                "progress: {share}t = {t:.3e} s, dt = {dt:.2e} s, {} steps, {:.0} s elapsed",
+                self.steps,
                 self.started.elapsed().as_secs_f64()
             );
         }
@@ -401,6 +409,17 @@ impl Progress {
 
     fn finish(&self) {
         self.bar.finish_and_clear();
+    }
+}
+
+impl driver::Watch for &mut Progress {
+    fn frame(&mut self, row: &nadare::measures::Summary) {
+        self.update(row.time, row.dt);
+    }
+
+    fn step(&mut self, time: f64, dt: f64) {
+        self.steps += 1;
+        self.update(time, dt);
     }
 }
 

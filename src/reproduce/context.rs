@@ -176,12 +176,12 @@ impl<'a> Context<'a> {
                     (wall, "reused".to_string())
                 }
                 Previous::Stopped => {
-                    driver::resume(&dir, |_| {})?;
+                    driver::resume(&dir, ())?;
                     (None, format!("resumed, {:.1} s", started.elapsed().as_secs_f64()))
                 }
                 Previous::Nothing => {
                     let scene = Scene::from_config(config, &base.source, &base.base)?;
-                    driver::run(&scene, &dir, RunOptions::default(), |_| {})?;
+                    driver::run(&scene, &dir, RunOptions::default(), ())?;
                     let wall = started.elapsed().as_secs_f64();
                     std::fs::write(dir.join(WALL), format!("{wall}\n"))
                         .map_err(|err| Error::io(dir.join(WALL), err))?;

@@ -34,6 +34,8 @@ pub struct Indices {
     /// m - 2 e_i or NONE), i = 0..3.
     down1: Vec<[u32; 3]>,
     down2: Vec<[u32; 3]>,
+    /// The recurrence's coefficients per m: ((2 s - 1) / s, (s - 1) / s).
+    recurrence: Vec<(f64, f64)>,
     /// Index of m + e_i, or NONE past the order (or out of the plane).
     up: Vec<[u32; 3]>,
     /// M2L in factorial-scaled form, L_n n! = sum_k (m! T_m)|_{m = n + k}
@@ -97,6 +99,17 @@ impl Indices {
                 None => (NONE, 0),
             });
         }
+        let recurrence = list
+            .iter()
+            .map(|m| {
+                let s = (m[0] + m[1] + m[2]) as f64;
+                if s == 0.0 {
+                    (0.0, 0.0)
+                } else {
+                    ((2.0 * s - 1.0) / s, (s - 1.0) / s)
+                }
+            })
+            .collect();
         assert!(list.len() < u16::MAX as usize, "expansion order {order} is too high");
         let factorial = |m: [u8; 3]| -> f64 { m.iter().map(|&c| (1..=c).map(f64::from).product::<f64>()).product() };
         let fact: Vec<f64> = list.iter().map(|&m| factorial(m)).collect();
@@ -129,6 +142,7 @@ impl Indices {
             parent,
             down1,
             down2,
+            recurrence,
             up,
             m2l,
             m2l_start,
@@ -153,31 +167,6 @@ impl Indices {
         for m in 1..self.len() {
             let (p, d) = self.parent[m];
             w[m] = w[p as usize] * x[d as usize];
-        }
-    }
-
-    /// T_m(R) for every index.
-    #[allow(clippy::needless_range_loop)] // three axes, indexed alike
-    pub fn derivatives(&self, r: [f64; 3], t: &mut [f64]) {
-        let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-        let inv_r2 = 1.0 / r2;
-        t[0] = inv_r2.sqrt();
-        for m in 1..self.len() {
-            let mm = self.list[m];
-            let s = (mm[0] + mm[1] + mm[2]) as f64;
-            let mut one = 0.0;
-            let mut two = 0.0;
-            for d in 0..3 {
-                let a = self.down1[m][d];
-                if a != NONE {
-                    one += r[d] * t[a as usize];
-                }
-                let b = self.down2[m][d];
-                if b != NONE {
-                    two += t[b as usize];
-                }
-            }
-            t[m] = -((2.0 * s - 1.0) * one + (s - 1.0) * two) * inv_r2 / s;
         }
     }
 
@@ -228,76 +217,199 @@ impl Indices {
         }
     }
 
-    /// L += the local expansion of multipoles `m` about a centre at
-    /// R = target - source; `t` and `scaled` are scratch (one and F
-    /// coefficients per index).
-    pub fn m2l<const F: usize>(&self, m: &[f64], r: [f64; 3], t: &mut [f64], scaled: &mut [f64], l: &mut [f64]) {
-        self.derivatives(r, t);
-        for (tm, f) in t.iter_mut().zip(&self.fact) {
-            *tm *= f;
-        }
-        for (k, s) in self.sign_fact.iter().enumerate() {
-            for f in 0..F {
-                scaled[k * F + f] = m[k * F + f] * s;
-            }
-        }
-        for n in 0..self.len() {
-            let mut acc = [0.0; F];
-            for &(k, nk) in &self.m2l[self.m2l_start[n]..self.m2l_start[n + 1]] {
-                let g = t[nk as usize];
-                let k = k as usize * F;
-                for f in 0..F {
-                    acc[f] += g * scaled[k + f];
+    /// T_m(R) for every index, for `BATCH` separations at once (lanes).
+    #[allow(clippy::needless_range_loop)] // three axes, indexed alike
+    fn derivatives_batch(&self, r: &[[f64; BATCH]; 3], t: &mut [[f64; BATCH]]) {
+        let r2: [f64; BATCH] = std::array::from_fn(|b| r[0][b] * r[0][b] + r[1][b] * r[1][b] + r[2][b] * r[2][b]);
+        let inv_r2 = r2.map(|x| 1.0 / x);
+        t[0] = inv_r2.map(f64::sqrt);
+        for m in 1..self.len() {
+            let (c1, c2) = self.recurrence[m];
+            let mut one = [0.0; BATCH];
+            let mut two = [0.0; BATCH];
+            for d in 0..3 {
+                let a = self.down1[m][d];
+                if a != NONE {
+                    let ta = t[a as usize];
+                    for b in 0..BATCH {
+                        one[b] += r[d][b] * ta[b];
+                    }
                 }
-            }
-            let inv = 1.0 / self.fact[n];
-            for f in 0..F {
-                l[n * F + f] += acc[f] * inv;
-            }
-        }
-    }
-
-    /// Value, gradient and Hessian of every field's local expansion at x
-    /// (relative to its centre), given x's monomials `w`.
-    #[allow(clippy::type_complexity, clippy::needless_range_loop)]
-    pub fn evaluate<const F: usize>(&self, l: &[f64], w: &[f64]) -> ([f64; F], [[f64; 3]; F], [[[f64; 3]; 3]; F]) {
-        let mut value = [0.0; F];
-        let mut grad = [[0.0; 3]; F];
-        let mut hess = [[[0.0; 3]; 3]; F];
-        for (q, &wq) in w.iter().enumerate() {
-            for f in 0..F {
-                value[f] += l[q * F + f] * wq;
-            }
-            let qq = self.list[q];
-            for i in 0..3 {
-                let a = self.up[q][i];
-                if a == NONE {
-                    continue;
-                }
-                let ci = qq[i] as f64 + 1.0;
-                for f in 0..F {
-                    grad[f][i] += ci * l[a as usize * F + f] * wq;
-                }
-                for j in i..3 {
-                    let b = self.up[a as usize][j];
-                    if b != NONE {
-                        // n = q + e_i + e_j: d_i d_j x^n = n_i (n_j - delta_ij) x^q.
-                        let cj = if i == j { ci + 1.0 } else { qq[j] as f64 + 1.0 };
-                        for f in 0..F {
-                            hess[f][i][j] += ci * cj * l[b as usize * F + f] * wq;
-                        }
+                let i = self.down2[m][d];
+                if i != NONE {
+                    let ti = t[i as usize];
+                    for b in 0..BATCH {
+                        two[b] += ti[b];
                     }
                 }
             }
+            t[m] = std::array::from_fn(|b| -(c1 * one[b] + c2 * two[b]) * inv_r2[b]);
         }
-        for h in hess.iter_mut() {
-            for i in 0..3 {
-                for j in 0..i {
-                    h[i][j] = h[j][i];
+    }
+
+    /// L += the local expansions of up to `BATCH` multipole sets about a
+    /// centre at R_b = target - source_b, summed (`m(b)` gives set b's
+    /// coefficients, `r[d][b]` its separation; `count` sets are used).
+    /// Vectorised over the sets: every coefficient product of the M2L is
+    /// one lane-wide multiply-add. `scratch` is reused between calls.
+    pub fn m2l_batch<'a, const F: usize>(
+        &self,
+        m: impl Fn(usize) -> &'a [f64],
+        mut r: [[f64; BATCH]; 3],
+        count: usize,
+        scratch: &mut M2lScratch<F>,
+        l: &mut [f64],
+    ) {
+        let len = self.len();
+        // Unused lanes: a harmless separation and zero multipoles.
+        for (d, axis) in r.iter_mut().enumerate() {
+            axis[count..].fill(if d == 0 { 1.0 } else { 0.0 });
+        }
+        scratch.t.resize(len, [0.0; BATCH]);
+        scratch.scaled.resize(len, [[0.0; BATCH]; F]);
+        self.derivatives_batch(&r, &mut scratch.t);
+        for (tm, &f) in scratch.t.iter_mut().zip(&self.fact) {
+            for x in tm.iter_mut() {
+                *x *= f;
+            }
+        }
+        for s in scratch.scaled.iter_mut() {
+            *s = [[0.0; BATCH]; F];
+        }
+        for b in 0..count {
+            let mb = m(b);
+            for (k, &s) in self.sign_fact.iter().enumerate() {
+                for f in 0..F {
+                    scratch.scaled[k][f][b] = mb[k * F + f] * s;
                 }
             }
         }
-        (value, grad, hess)
+        m2l_lanes::<F>(&self.m2l, &self.m2l_start, &self.fact, &scratch.t, &scratch.scaled, l);
+    }
+
+    /// d_i x^(q + e_i) = c x^q: the index of q + e_i and c = q_i + 1, or
+    /// None past the order (or out of the plane). A local expansion's
+    /// derivative along i has coefficient c L_{q + e_i} at q.
+    pub fn raised(&self, q: usize, i: usize) -> Option<(usize, f64)> {
+        let a = self.up[q][i];
+        (a != NONE).then(|| (a as usize, self.list[q][i] as f64 + 1.0))
+    }
+}
+
+/// Translations vectorised together in one M2L.
+pub const BATCH: usize = 8;
+
+/// The batched M2L's scratch: scaled derivatives and multipoles (F fields),
+/// by lane.
+#[derive(Debug)]
+pub struct M2lScratch<const F: usize> {
+    t: Vec<[f64; BATCH]>,
+    scaled: Vec<[[f64; BATCH]; F]>,
+}
+
+impl<const F: usize> Default for M2lScratch<F> {
+    fn default() -> Self {
+        M2lScratch {
+            t: Vec::new(),
+            scaled: Vec::new(),
+        }
+    }
+}
+
+/// L_n n! += sum over lanes and pairs (k, n + k) of T_{n+k} M_k: with
+/// AVX-512 one vector per field, else the portable lanes (the same bits:
+/// both fuse each multiply-add, and sum the lanes in the same order).
+fn m2l_lanes<const F: usize>(
+    pairs: &[(u16, u16)],
+    start: &[usize],
+    fact: &[f64],
+    t: &[[f64; BATCH]],
+    scaled: &[[[f64; BATCH]; F]],
+    l: &mut [f64],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the CPU has AVX-512F, checked just above.
+        unsafe { avx512::m2l_lanes::<F>(pairs, start, fact, t, scaled, l) };
+        return;
+    }
+    m2l_portable::<F>(pairs, start, fact, t, scaled, l)
+}
+
+/// [`m2l_lanes`] without explicit vectors (compiled with FMA where the CPU
+/// has it, so that `mul_add` is one instruction).
+#[multiversion::multiversion(targets("x86_64+avx2+fma"))]
+fn m2l_portable<const F: usize>(
+    pairs: &[(u16, u16)],
+    start: &[usize],
+    fact: &[f64],
+    t: &[[f64; BATCH]],
+    scaled: &[[[f64; BATCH]; F]],
+    l: &mut [f64],
+) {
+    for n in 0..start.len() - 1 {
+        let mut acc = [[0.0; BATCH]; F];
+        for &(k, nk) in &pairs[start[n]..start[n + 1]] {
+            let g = &t[nk as usize];
+            let s = &scaled[k as usize];
+            for f in 0..F {
+                for b in 0..BATCH {
+                    acc[f][b] = g[b].mul_add(s[f][b], acc[f][b]);
+                }
+            }
+        }
+        let inv = 1.0 / fact[n];
+        for f in 0..F {
+            l[n * F + f] += lane_sum(acc[f]) * inv;
+        }
+    }
+}
+
+/// The lanes summed pairwise, as AVX-512's reduction does.
+fn lane_sum(x: [f64; BATCH]) -> f64 {
+    let h: [f64; 4] = std::array::from_fn(|i| x[i] + x[i + 4]);
+    let q = [h[0] + h[2], h[1] + h[3]];
+    q[0] + q[1]
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::BATCH;
+    use std::arch::x86_64::*;
+
+    /// [`super::m2l_lanes`] in 8-lane vectors.
+    ///
+    /// # Safety
+    /// The CPU must support AVX-512F.
+    #[target_feature(enable = "avx512f")]
+    pub unsafe fn m2l_lanes<const F: usize>(
+        pairs: &[(u16, u16)],
+        start: &[usize],
+        fact: &[f64],
+        t: &[[f64; BATCH]],
+        scaled: &[[[f64; BATCH]; F]],
+        l: &mut [f64],
+    ) {
+        for n in 0..start.len() - 1 {
+            let mut acc = [_mm512_setzero_pd(); F];
+            for &(k, nk) in &pairs[start[n]..start[n + 1]] {
+                let g = &t[nk as usize];
+                let s = &scaled[k as usize];
+                // SAFETY: each load reads one [f64; 8].
+                let gv = unsafe { _mm512_loadu_pd(g.as_ptr()) };
+                for f in 0..F {
+                    let sv = unsafe { _mm512_loadu_pd(s[f].as_ptr()) };
+                    acc[f] = _mm512_fmadd_pd(gv, sv, acc[f]);
+                }
+            }
+            let inv = 1.0 / fact[n];
+            for f in 0..F {
+                let mut x = [0.0; BATCH];
+                // SAFETY: stores one [f64; 8].
+                unsafe { _mm512_storeu_pd(x.as_mut_ptr(), acc[f]) };
+                l[n * F + f] += super::lane_sum(x) * inv;
+            }
+        }
     }
 }
 
@@ -318,29 +430,56 @@ mod tests {
             .sum()
     }
 
-    /// The recurrence against derivatives written out.
+    /// The AVX-512 M2L kernel gives the portable lanes' bits.
+    #[test]
+    fn m2l_kernels_agree_bitwise() {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            let ix = Indices::new(6, false);
+            let len = ix.len();
+            let wave = |i: usize| ((i * 7919) % 1013) as f64 / 1013.0 - 0.5;
+            let t: Vec<[f64; BATCH]> = (0..len).map(|m| std::array::from_fn(|b| wave(m * BATCH + b))).collect();
+            let scaled: Vec<[[f64; BATCH]; 4]> = (0..len)
+                .map(|k| std::array::from_fn(|f| std::array::from_fn(|b| wave(3 + (k * 4 + f) * BATCH + b))))
+                .collect();
+            let (mut fast, mut plain) = (vec![0.0; len * 4], vec![0.0; len * 4]);
+            // SAFETY: the CPU has AVX-512F, checked above.
+            unsafe { avx512::m2l_lanes::<4>(&ix.m2l, &ix.m2l_start, &ix.fact, &t, &scaled, &mut fast) };
+            m2l_portable::<4>(&ix.m2l, &ix.m2l_start, &ix.fact, &t, &scaled, &mut plain);
+            assert!(fast.iter().any(|&x| x != 0.0));
+            assert!(fast.iter().zip(&plain).all(|(a, b)| a.to_bits() == b.to_bits()));
+        }
+    }
+
+    /// The recurrence against derivatives written out, in every lane of
+    /// a batch (each lane its own separation).
     #[test]
     fn derivatives_are_those_of_one_over_r() {
         let ix = Indices::new(3, false);
-        let r = [0.3, -0.7, 1.1];
-        let mut t = vec![0.0; ix.len()];
-        ix.derivatives(r, &mut t);
-        let r2: f64 = r.iter().map(|v| v * v).sum();
-        let rn = r2.sqrt();
-        let at = |m: [u8; 3]| t[ix.list.iter().position(|&q| q == m).unwrap()];
-        assert!((at([0, 0, 0]) - 1.0 / rn).abs() < 1e-15);
-        assert!((at([1, 0, 0]) + r[0] / rn.powi(3)).abs() < 1e-15);
-        // (1/2) d_x^2 (1/r) = (3 x^2 - r^2) / (2 r^5)
-        assert!((at([2, 0, 0]) - (3.0 * r[0] * r[0] - r2) / (2.0 * rn.powi(5))).abs() < 1e-14);
-        // d_x d_y (1/r) = 3 x y / r^5
-        assert!((at([1, 1, 0]) - 3.0 * r[0] * r[1] / rn.powi(5)).abs() < 1e-14);
-        // d_x d_y d_z (1/r) = -15 x y z / r^7
-        assert!((at([1, 1, 1]) + 15.0 * r[0] * r[1] * r[2] / rn.powi(7)).abs() < 1e-14);
+        let lanes: [[f64; 3]; BATCH] = std::array::from_fn(|b| [0.3 + 0.1 * b as f64, -0.7, 1.1 - 0.3 * b as f64]);
+        let r: [[f64; BATCH]; 3] = std::array::from_fn(|d| std::array::from_fn(|b| lanes[b][d]));
+        let mut t = vec![[0.0; BATCH]; ix.len()];
+        ix.derivatives_batch(&r, &mut t);
+        for (b, r) in lanes.iter().enumerate() {
+            let r2: f64 = r.iter().map(|v| v * v).sum();
+            let rn = r2.sqrt();
+            let at = |m: [u8; 3]| t[ix.list.iter().position(|&q| q == m).unwrap()][b];
+            assert!((at([0, 0, 0]) - 1.0 / rn).abs() < 1e-15);
+            assert!((at([1, 0, 0]) + r[0] / rn.powi(3)).abs() < 1e-15);
+            // (1/2) d_x^2 (1/r) = (3 x^2 - r^2) / (2 r^5)
+            assert!((at([2, 0, 0]) - (3.0 * r[0] * r[0] - r2) / (2.0 * rn.powi(5))).abs() < 1e-14);
+            // d_x d_y (1/r) = 3 x y / r^5
+            assert!((at([1, 1, 0]) - 3.0 * r[0] * r[1] / rn.powi(5)).abs() < 1e-14);
+            // d_x d_y d_z (1/r) = -15 x y z / r^7
+            assert!((at([1, 1, 1]) + 15.0 * r[0] * r[1] * r[2] / rn.powi(7)).abs() < 1e-14);
+        }
     }
 
     /// P2M, M2M, M2L, L2L and L2P in a chain against the direct potential
     /// and its derivatives (by central differences): the error falls with
-    /// the order as the separation ratio's power.
+    /// the order as the separation ratio's power. The sources lie in two
+    /// boxes: one shifted to its parent first, both translated in one
+    /// batch.
     #[test]
     fn the_expansion_chain_converges_with_its_order() {
         let sources: Vec<([f64; 3], f64, [f64; 3])> = (0..20)
@@ -354,6 +493,9 @@ mod tests {
             })
             .collect();
         let child = [0.1, -0.1, 0.05];
+        // The second box's sources, about its own centre.
+        let other = [-0.2, 0.3, 0.1];
+        let (near_other, far_other): (Vec<_>, Vec<_>) = sources.iter().enumerate().partition(|(i, _)| i % 3 != 0);
         let (target_parent, target_child) = ([4.0, 1.0, -0.5], [4.2, 0.9, -0.4]);
         let x = [4.35, 1.1, -0.3];
         let mut errors = Vec::new();
@@ -361,21 +503,43 @@ mod tests {
             let ix = Indices::new(order, false);
             let len = ix.len();
             let mut w = vec![0.0; len];
-            let mut mc = vec![0.0; len];
-            for &(y, q, d) in &sources {
+            let (mut mc, mut mo) = (vec![0.0; len], vec![0.0; len]);
+            for (_, &(y, q, d)) in &near_other {
                 ix.add_source::<1>(std::array::from_fn(|k| y[k] - child[k]), [q], d, &mut w, &mut mc);
+            }
+            for (_, &(y, q, d)) in &far_other {
+                ix.add_source::<1>(std::array::from_fn(|k| y[k] - other[k]), [q], d, &mut w, &mut mo);
             }
             let mut mp = vec![0.0; len];
             ix.m2m::<1>(&mc, child, &mut w, &mut mp); // the parent is the origin
             let mut lp = vec![0.0; len];
-            let (mut t, mut scaled) = (vec![0.0; len], vec![0.0; len]);
-            ix.m2l::<1>(&mp, target_parent, &mut t, &mut scaled, &mut lp);
+            let r = std::array::from_fn(|d| {
+                let mut lanes = [0.0; BATCH];
+                lanes[0] = target_parent[d];
+                lanes[1] = target_parent[d] - other[d];
+                lanes
+            });
+            let sets = [&mp, &mo];
+            ix.m2l_batch::<1>(|b| sets[b], r, 2, &mut M2lScratch::default(), &mut lp);
             let mut lc = vec![0.0; len];
             let delta = std::array::from_fn(|k| target_child[k] - target_parent[k]);
             ix.l2l::<1>(&lp, delta, &mut w, &mut lc);
             ix.monomials(std::array::from_fn(|k| x[k] - target_child[k]), &mut w);
-            let (v, g, h) = ix.evaluate::<1>(&lc, &w);
-            let (v, g, h) = (v[0], g[0], h[0]);
+            // The value, gradient and Hessian's diagonal of the local
+            // expansion, by its raised indices.
+            let v: f64 = w.iter().zip(&lc).map(|(w, l)| w * l).sum();
+            let mut g = [0.0; 3];
+            let mut h = [0.0; 3];
+            for (q, &wq) in w.iter().enumerate() {
+                for i in 0..3 {
+                    if let Some((a, c)) = ix.raised(q, i) {
+                        g[i] += c * lc[a] * wq;
+                        if let Some((b, c2)) = ix.raised(a, i) {
+                            h[i] += c * c2 * lc[b] * wq;
+                        }
+                    }
+                }
+            }
             let e = 1e-4;
             let at = |dx: [f64; 3]| potential(&sources, std::array::from_fn(|k| x[k] + dx[k]));
             let want_v = at([0.0; 3]);
@@ -387,7 +551,7 @@ mod tests {
                 let gi = (at(p) - at(m)) / (2.0 * e);
                 err = err.max((g[i] - gi).abs() / want_v.abs());
                 let hii = (at(p) - 2.0 * want_v + at(m)) / (e * e);
-                err = err.max((h[i][i] - hii).abs() / want_v.abs());
+                err = err.max((h[i] - hii).abs() / want_v.abs());
             }
             errors.push(err);
         }

@@ -32,7 +32,7 @@ mod tree;
 
 use super::{fast, MobilityKind};
 use crate::neighbours::Pair;
-use expansion::Indices;
+use expansion::{Indices, M2lScratch, BATCH};
 use rayon::prelude::*;
 use std::f64::consts::PI;
 use tree::Tree;
@@ -199,8 +199,10 @@ impl Fmm {
         };
         let pos: Vec<[f64; 3]> = (0..n).map(|i| point(i, origin, inv)).collect();
         let scaled_radius: Vec<f64> = radius.iter().map(|a| a * inv).collect();
-        // Measured on this project's machines: one pair of the near sum
-        // costs about as much as 4 coefficient-field products of an M2L.
+        // Far boxes with fewer pairs than this are summed directly. The
+        // divisor was measured on this project's machines (3D, 1e-3): 4, 6
+        // and 8 cost the same within noise at N = 1e5, 4 is the fastest at
+        // 3e4, and the tables were fitted with it.
         let ix = self.indices.as_ref().expect("set above");
         let direct_below = (ix.m2l_len() * (dims + 1)) as f64 / 4.0;
         self.tree = Tree::build(&pos, &scaled_radius, planar, params.leaf, params.theta, direct_below);
@@ -302,23 +304,26 @@ impl Fmm {
                     let node = &tree.nodes[id as usize];
                     let mut l = vec![0.0; stride];
                     let mut w = vec![0.0; len];
-                    let mut scaled = vec![0.0; stride];
                     if node.parent != u32::MAX {
                         let p = node.parent as usize;
                         let parent = &tree.nodes[p];
                         let delta = std::array::from_fn(|d| node.centre[d] - parent.centre[d]);
                         ix.l2l::<F>(&done[p * stride..(p + 1) * stride], delta, &mut w, &mut l);
                     }
-                    for &b in &tree.far[id as usize] {
-                        let src = &tree.nodes[b as usize];
-                        let r = std::array::from_fn(|d| node.centre[d] - src.centre[d]);
-                        ix.m2l::<F>(
-                            &multipoles[b as usize * stride..(b as usize + 1) * stride],
-                            r,
-                            &mut w,
-                            &mut scaled,
-                            &mut l,
-                        );
+                    let mut scratch = M2lScratch::default();
+                    for batch in tree.far[id as usize].chunks(BATCH) {
+                        let r = std::array::from_fn(|d| {
+                            let mut lanes = [0.0; BATCH];
+                            for (lane, &b) in lanes.iter_mut().zip(batch) {
+                                *lane = node.centre[d] - tree.nodes[b as usize].centre[d];
+                            }
+                            lanes
+                        });
+                        let source = |k: usize| {
+                            let b = batch[k] as usize;
+                            &multipoles[b * stride..(b + 1) * stride]
+                        };
+                        ix.m2l_batch::<F>(source, r, batch.len(), &mut scratch, &mut l);
                     }
                     l
                 })
@@ -376,6 +381,33 @@ impl Fmm {
     }
 }
 
+/// The polynomials a leaf's velocities are evaluated from, per
+/// coefficient q: with V_k = phi_k + d_k chi, G_pk = d_k phi_p and H_k =
+/// sum_p d_k d_p phi_p, 8 pi u_k = V_k - x_p G_pk - (a^2/3) H_k. Slots:
+/// V_k at k, G_pk at dims + p dims + k, H_k at dims + dims^2 + k.
+const TERMS: usize = 16;
+
+/// Every term's local coefficients at q from the leaf's fields `l`
+/// (F per q, chi last).
+fn velocity_terms<const F: usize>(ix: &Indices, l: &[f64], dims: usize, out: &mut Vec<[f64; TERMS]>) {
+    out.clear();
+    out.resize(ix.len(), [0.0; TERMS]);
+    for (q, t) in out.iter_mut().enumerate() {
+        for k in 0..dims {
+            t[k] = l[q * F + k];
+            if let Some((a, c)) = ix.raised(q, k) {
+                t[k] += c * l[a * F + F - 1];
+                for p in 0..dims {
+                    t[dims + p * dims + k] = c * l[a * F + p];
+                    if let Some((b, c2)) = ix.raised(a, p) {
+                        t[dims + dims * dims + k] += c * c2 * l[b * F + p];
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// A leaf's rows from its local expansion (scaled units, times
 /// `far_scale`).
 #[allow(clippy::too_many_arguments)]
@@ -389,17 +421,23 @@ fn local_rows<const F: usize>(
     far_scale: f64,
     out: &mut [[f64; 3]],
 ) {
+    let mut terms = Vec::new();
+    velocity_terms::<F>(ix, l, dims, &mut terms);
     let mut w = vec![0.0; ix.len()];
     for (i, row) in (node.lo..node.hi).zip(out.iter_mut()) {
         let xi = scaled[i];
         ix.monomials(std::array::from_fn(|d| xi[d] - node.centre[d]), &mut w);
-        let (value, grad, hess) = ix.evaluate::<F>(l, &w);
-        // 8 pi u_k = phi_k - x_l d_k phi_l + d_k chi - (a^2/3) d_k d_l phi_l.
+        let mut sum = [0.0; TERMS];
+        for (t, &wq) in terms.iter().zip(&w) {
+            for (s, c) in sum.iter_mut().zip(t) {
+                *s += c * wq;
+            }
+        }
         let a2 = scaled_a[i] * scaled_a[i] / 3.0;
         for k in 0..dims {
-            let mut uk = value[k] + grad[F - 1][k];
+            let mut uk = sum[k] - a2 * sum[dims + dims * dims + k];
             for p in 0..dims {
-                uk -= xi[p] * grad[p][k] + a2 * hess[p][k][p];
+                uk -= xi[p] * sum[dims + p * dims + k];
             }
             row[k] = uk * far_scale;
         }
