@@ -577,3 +577,37 @@ fn analyze_writes_tables_and_figures() {
     let err = String::from_utf8(bad.stderr).unwrap();
     assert!(err.contains("run.toml") && !err.contains("panicked"), "{err}");
 }
+
+/// A watch sees every step (for progress between frames), in order, landing
+/// on each frame's time.
+#[test]
+fn a_run_reports_every_step_to_its_watch() {
+    struct Count {
+        steps: Vec<(f64, f64)>,
+        frames: Vec<f64>,
+    }
+    impl nadare::driver::Watch for &mut Count {
+        fn frame(&mut self, row: &nadare::measures::Summary) {
+            self.frames.push(row.time);
+        }
+        fn step(&mut self, time: f64, dt: f64) {
+            self.steps.push((time, dt));
+        }
+    }
+    let mut scene = nadare::scenes::Scene::demo();
+    scene.t_end = 1e-4;
+    scene.output_interval = 5e-5;
+    let dir = tempfile::tempdir().unwrap();
+    let mut count = Count {
+        steps: vec![],
+        frames: vec![],
+    };
+    let report = nadare::driver::run(&scene, dir.path(), Default::default(), &mut count).unwrap();
+    assert_eq!(count.steps.len() as u64, report.stats.steps, "{:?}", report.stats);
+    assert!(count.steps.len() > 2);
+    assert!(count.steps.windows(2).all(|w| w[1].0 > w[0].0 && w[1].1 > 0.0));
+    assert_eq!(count.frames.len(), 3);
+    for &t in &count.frames[1..] {
+        assert!(count.steps.iter().any(|s| s.0 == t), "no step lands on frame {t}");
+    }
+}
