@@ -231,8 +231,8 @@ impl View {
         }
         Panel {
             title: format!(
-                "t = {:.1} a/U0 ({:.3e} s){}",
-                f.time * self.u0 / self.a,
+                "t = {} a/U0 ({:.3e} s){}",
+                flow_time(f.time * self.u0 / self.a),
                 f.time,
                 if self.axes.moving {
                     ", in the frame moving with the front"
@@ -262,4 +262,14 @@ impl View {
 /// A velocity's magnitude, in U0.
 fn speed(v: &[f64; 3], u0: f64) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() / u0
+}
+
+/// A flow time for a title: one decimal, or three significant digits below
+/// 1 (a large 3D run's frames are hundredths of a flow time apart).
+fn flow_time(t: f64) -> String {
+    if t == 0.0 || t >= 1.0 {
+        format!("{t:.1}")
+    } else {
+        format!("{t:.2e}")
+    }
 }
