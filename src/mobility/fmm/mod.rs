@@ -98,13 +98,15 @@ impl Params {
 pub struct Fmm {
     indices: Option<Indices>,
     tree: Tree,
-    /// Tree-order copies: positions scaled into the unit box (expansions),
-    /// real positions and radii (near sums), scaled radii, forces.
+    /// Tree-order copies: positions scaled into the unit box, scaled radii
+    /// and forces (expansions); real positions, radii and forces by axis
+    /// (near sums, which gather them in runs).
     scaled: Vec<[f64; 3]>,
-    x: Vec<[f64; 3]>,
-    a: Vec<f64>,
     scaled_a: Vec<f64>,
     f: Vec<[f64; 3]>,
+    near_x: [Vec<f64>; 3],
+    a: Vec<f64>,
+    near_f: [Vec<f64>; 3],
     multipoles: Vec<f64>,
     locals: Vec<f64>,
     sorted_rows: Vec<[f64; 3]>,
@@ -150,8 +152,13 @@ impl Fmm {
             .iter()
             .map(|b| std::mem::size_of_val(b) + b.children.capacity() * 4)
             .sum::<usize>();
-        let f64s = self.multipoles.capacity() + self.locals.capacity() + self.a.capacity() + self.scaled_a.capacity();
-        let triples = self.scaled.capacity() + self.x.capacity() + self.f.capacity() + self.sorted_rows.capacity();
+        let by_axis: usize = self.near_x.iter().chain(&self.near_f).map(Vec::capacity).sum();
+        let f64s = self.multipoles.capacity()
+            + self.locals.capacity()
+            + self.a.capacity()
+            + self.scaled_a.capacity()
+            + by_axis;
+        let triples = self.scaled.capacity() + self.f.capacity() + self.sorted_rows.capacity();
         Stats {
             boxes: t.nodes.len(),
             translations: t.far.iter().map(|l| l.len()).sum(),
@@ -188,16 +195,17 @@ impl Fmm {
         // potential's x_l d_k phi_l cancels as little as possible.
         let (origin, scale) = bounds(dims, n, coords);
         let inv = 1.0 / scale;
-        let point = |i: usize, shift: [f64; 3], by: f64| -> [f64; 3] {
-            std::array::from_fn(|d| {
-                if d < dims {
-                    (coords[d * n + i] - shift[d]) * by
-                } else {
-                    0.0
-                }
+        let pos: Vec<[f64; 3]> = (0..n)
+            .map(|i| {
+                std::array::from_fn(|d| {
+                    if d < dims {
+                        (coords[d * n + i] - origin[d]) * inv
+                    } else {
+                        0.0
+                    }
+                })
             })
-        };
-        let pos: Vec<[f64; 3]> = (0..n).map(|i| point(i, origin, inv)).collect();
+            .collect();
         let scaled_radius: Vec<f64> = radius.iter().map(|a| a * inv).collect();
         // Far boxes with fewer pairs than this are summed directly. The
         // divisor was measured on this project's machines (3D, 1e-3): 4, 6
@@ -208,7 +216,16 @@ impl Fmm {
         self.tree = Tree::build(&pos, &scaled_radius, planar, params.leaf, params.theta, direct_below);
         let order = &self.tree.order;
         self.scaled = order.iter().map(|&i| pos[i]).collect();
-        self.x = order.iter().map(|&i| point(i, [0.0; 3], 1.0)).collect();
+        for d in 0..3 {
+            self.near_x[d] = order
+                .iter()
+                .map(|&i| if d < dims { coords[d * n + i] } else { 0.0 })
+                .collect();
+            self.near_f[d] = order
+                .iter()
+                .map(|&i| if d < dims { forces[d * n + i] } else { 0.0 })
+                .collect();
+        }
         self.a = order.iter().map(|&i| radius[i]).collect();
         self.scaled_a = order.iter().map(|&i| scaled_radius[i]).collect();
         self.f = order
@@ -343,37 +360,40 @@ impl Fmm {
             .collect();
         let far_scale = inv / (8.0 * PI);
         let (scaled, scaled_a, locals) = (&self.scaled, &self.scaled_a, &self.locals);
-        let (x, a, f) = (&self.x, &self.a, &self.f);
+        let (x, a, f) = (&self.near_x, &self.a, &self.near_f);
+        // Each worker reuses its gathering buffers.
         let made: Vec<Vec<[f64; 3]>> = leaves
             .par_iter()
-            .map(|&id| {
-                let node = &tree.nodes[id as usize];
-                let mut out = vec![[0.0; 3]; node.hi - node.lo];
-                if expand {
-                    local_rows::<F>(
-                        ix,
-                        &locals[id as usize * stride..(id as usize + 1) * stride],
-                        node,
-                        scaled,
-                        scaled_a,
-                        dims,
-                        far_scale,
-                        &mut out,
-                    );
-                }
-                let (mut targets, mut sources) = (fast::Padded::default(), fast::Padded::default());
-                near::gather(dims, std::iter::once((node.lo, node.hi)), x, f, a, &mut targets);
-                let ranges = tree.near[id as usize].iter().map(|&b| {
-                    let s = &tree.nodes[b as usize];
-                    (s.lo, s.hi)
-                });
-                near::gather(dims, ranges, x, f, a, &mut sources);
-                fast::far_rows_against(dims, &targets, &sources, 0, &mut out);
-                out
-            })
+            .map_init(
+                || (fast::Padded::default(), fast::Padded::default()),
+                |(targets, sources), &id| {
+                    let node = &tree.nodes[id as usize];
+                    let mut out = vec![[0.0; 3]; node.hi - node.lo];
+                    if expand {
+                        local_rows::<F>(
+                            ix,
+                            &locals[id as usize * stride..(id as usize + 1) * stride],
+                            node,
+                            scaled,
+                            scaled_a,
+                            dims,
+                            far_scale,
+                            &mut out,
+                        );
+                    }
+                    near::gather(dims, std::iter::once((node.lo, node.hi)), x, f, a, targets);
+                    let ranges = tree.near[id as usize].iter().map(|&b| {
+                        let s = &tree.nodes[b as usize];
+                        (s.lo, s.hi)
+                    });
+                    near::gather(dims, ranges, x, f, a, sources);
+                    fast::far_rows_against(dims, targets, sources, 0, &mut out);
+                    out
+                },
+            )
             .collect();
         self.sorted_rows.clear();
-        self.sorted_rows.resize(x.len(), [0.0; 3]);
+        self.sorted_rows.resize(a.len(), [0.0; 3]);
         for (&id, rows) in leaves.iter().zip(made) {
             let lo = tree.nodes[id as usize].lo;
             self.sorted_rows[lo..lo + rows.len()].copy_from_slice(&rows);

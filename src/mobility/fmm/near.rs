@@ -5,12 +5,13 @@
 
 use crate::mobility::fast::{Padded, LANES};
 
-/// The near leaves' spheres, gathered (real coordinates, forces, radii).
+/// The near leaves' spheres, gathered (real coordinates and forces by
+/// axis, radii; runs of tree order, so each is a copy).
 pub(super) fn gather(
     dims: usize,
     ranges: impl Iterator<Item = (usize, usize)>,
-    x: &[[f64; 3]],
-    f: &[[f64; 3]],
+    x: &[Vec<f64>; 3],
+    f: &[Vec<f64>; 3],
     a: &[f64],
     pad: &mut Padded,
 ) {
@@ -21,8 +22,8 @@ pub(super) fn gather(
     pad.a.clear();
     for (lo, hi) in ranges {
         for d in 0..dims {
-            pad.x[d].extend(x[lo..hi].iter().map(|p| p[d]));
-            pad.f[d].extend(f[lo..hi].iter().map(|p| p[d]));
+            pad.x[d].extend_from_slice(&x[d][lo..hi]);
+            pad.f[d].extend_from_slice(&f[d][lo..hi]);
         }
         pad.a.extend_from_slice(&a[lo..hi]);
     }
