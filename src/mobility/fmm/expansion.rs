@@ -247,11 +247,23 @@ impl Indices {
         }
     }
 
+    /// A box's multipoles (F fields, interleaved) in the form the M2L takes
+    /// them, M_k (-1)^|k| / k!: done once per box, after the upward pass,
+    /// rather than at each of its translations.
+    pub fn to_m2l_source<const F: usize>(&self, m: &mut [f64]) {
+        for (mk, &s) in m.chunks_exact_mut(F).zip(&self.sign_fact) {
+            for x in mk {
+                *x *= s;
+            }
+        }
+    }
+
     /// L += the local expansions of up to `BATCH` multipole sets about a
     /// centre at R_b = target - source_b, summed (`m(b)` gives set b's
-    /// coefficients, `r[d][b]` its separation; `count` sets are used).
-    /// Vectorised over the sets: every coefficient product of the M2L is
-    /// one lane-wide multiply-add. `scratch` is reused between calls.
+    /// coefficients in the form of [`Indices::to_m2l_source`], `r[d][b]`
+    /// its separation; `count` sets are used). Vectorised over the sets:
+    /// every coefficient product of the M2L is one lane-wide multiply-add.
+    /// `scratch` is reused between calls.
     pub fn m2l_batch<'a, const F: usize>(
         &self,
         m: impl Fn(usize) -> &'a [f64],
@@ -273,14 +285,10 @@ impl Indices {
                 *x *= f;
             }
         }
-        for s in scratch.scaled.iter_mut() {
-            *s = [[0.0; BATCH]; F];
-        }
-        for b in 0..count {
-            let mb = m(b);
-            for (k, &s) in self.sign_fact.iter().enumerate() {
-                for f in 0..F {
-                    scratch.scaled[k][f][b] = mb[k * F + f] * s;
+        for (b, lane) in (0..BATCH).map(|b| (b, (b < count).then(|| m(b)))) {
+            for (k, sk) in scratch.scaled.iter_mut().enumerate() {
+                for (f, sf) in sk.iter_mut().enumerate() {
+                    sf[b] = lane.map_or(0.0, |mb| mb[k * F + f]);
                 }
             }
         }
@@ -519,6 +527,8 @@ mod tests {
                 lanes[1] = target_parent[d] - other[d];
                 lanes
             });
+            ix.to_m2l_source::<1>(&mut mp);
+            ix.to_m2l_source::<1>(&mut mo);
             let sets = [&mp, &mo];
             ix.m2l_batch::<1>(|b| sets[b], r, 2, &mut M2lScratch::default(), &mut lp);
             let mut lc = vec![0.0; len];

@@ -253,6 +253,9 @@ impl Fmm {
         let expand = self.tree.far.iter().any(|l| !l.is_empty());
         if expand {
             self.upward::<F>(ix, stride);
+            for m in self.multipoles.chunks_exact_mut(stride) {
+                ix.to_m2l_source::<F>(m);
+            }
             self.downward::<F>(ix, stride);
         }
         self.leaves::<F>(ix, stride, dims, inv, expand);
