@@ -349,7 +349,12 @@ fn calibrate() {
                     if theta > 0.35 && order > 14 || theta < 0.35 && order < 8 {
                         continue;
                     }
-                    let params = Params { order, theta, leaf: 64 };
+                    let params = Params {
+                        order,
+                        theta,
+                        leaf: 64,
+                        newton: fmm::Newton::Two,
+                    };
                     let mut rows = vec![[0.0; 3]; c.radius.len()];
                     let input = fmm::Input {
                         kind: MobilityKind::Rpy,

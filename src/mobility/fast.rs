@@ -74,7 +74,7 @@ pub fn pair_sum(kind: MobilityKind, input: &Input, pad: &mut Padded, rows: &mut 
     let own = &mut rows[block.clone()];
     own.par_chunks_mut(ROWS_PER_TASK)
         .enumerate()
-        .for_each(|(chunk, out)| far_rows_against(dims, p, p, block.start + chunk * ROWS_PER_TASK, out));
+        .for_each(|(chunk, out)| far_rows_against(dims, p, p, block.start + chunk * ROWS_PER_TASK, Newton::Two, out));
     ranks.all_gather(rows.as_flattened_mut(), 3);
     // Every rank adds all the touching pairs, so all hold the same rows.
     add_touching(kind, dims, radius, coords, forces, near, rows);
@@ -87,21 +87,39 @@ pub fn sample_rows(dims: usize, radius: &[f64], coords: &[f64], forces: &[f64], 
     pad.load(dims, radius, coords, forces);
     out.par_chunks_mut(ROWS_PER_TASK)
         .enumerate()
-        .for_each(|(chunk, rows)| far_rows_against(dims, &pad, &pad, start + chunk * ROWS_PER_TASK, rows));
+        .for_each(|(chunk, rows)| far_rows_against(dims, &pad, &pad, start + chunk * ROWS_PER_TASK, Newton::Two, rows));
+}
+
+/// Newton steps on the AVX-512 kernel's 14-bit reciprocal square root:
+/// two leave a relative error of about 1e-16 in 1/r, one about 6e-9
+/// (1.5 * 2^-28), which a sum asked for to 1e-5 or coarser can take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Newton {
+    One,
+    #[default]
+    Two,
 }
 
 /// out[k] += sum_j mu M_ij F_j over the spheres j of `sources`, for the
 /// target sphere i = start + k of `targets`, far pairs only (pairs closer
 /// than a_i + a_j, the self pair among them, are masked).
-pub(super) fn far_rows_against(dims: usize, targets: &Padded, sources: &Padded, start: usize, out: &mut [[f64; 3]]) {
+pub(super) fn far_rows_against(
+    dims: usize,
+    targets: &Padded,
+    sources: &Padded,
+    start: usize,
+    newton: Newton,
+    out: &mut [[f64; 3]],
+) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx512f") {
         // SAFETY: the CPU has AVX-512F, checked just above.
         unsafe {
-            if dims == 2 {
-                avx512::far_rows::<2>(targets, sources, start, out)
-            } else {
-                avx512::far_rows::<3>(targets, sources, start, out)
+            match (dims, newton) {
+                (2, Newton::One) => avx512::far_rows::<2, 1>(targets, sources, start, out),
+                (2, Newton::Two) => avx512::far_rows::<2, 2>(targets, sources, start, out),
+                (_, Newton::One) => avx512::far_rows::<3, 1>(targets, sources, start, out),
+                (_, Newton::Two) => avx512::far_rows::<3, 2>(targets, sources, start, out),
             }
         }
         return;
@@ -209,7 +227,12 @@ mod avx512 {
     /// # Safety
     /// The CPU must support AVX-512F.
     #[target_feature(enable = "avx512f")]
-    pub unsafe fn far_rows<const D: usize>(t: &Padded, p: &Padded, start: usize, out: &mut [[f64; 3]]) {
+    pub unsafe fn far_rows<const D: usize, const NEWTON: usize>(
+        t: &Padded,
+        p: &Padded,
+        start: usize,
+        out: &mut [[f64; 3]],
+    ) {
         let len = p.a.len();
         let c8 = _mm512_set1_pd(1.0 / (8.0 * PI));
         let third = _mm512_set1_pd(1.0 / 3.0);
@@ -252,10 +275,10 @@ mod avx512 {
                 }
                 let reach = _mm512_add_pd(ai, aj);
                 let far = _mm512_cmp_pd_mask::<_CMP_GE_OQ>(r2, _mm512_mul_pd(reach, reach));
-                // 1/r: 14-bit estimate, two Newton steps y (3/2 - r2 y^2 / 2).
+                // 1/r: 14-bit estimate, Newton steps y (3/2 - r2 y^2 / 2).
                 let mut y = _mm512_rsqrt14_pd(r2);
                 let hr2 = _mm512_mul_pd(half, r2);
-                for _ in 0..2 {
+                for _ in 0..NEWTON {
                     y = _mm512_mul_pd(y, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(y, y), three_halves));
                 }
                 let inv_r2 = _mm512_mul_pd(y, y);
@@ -335,13 +358,24 @@ mod tests {
                     // SAFETY: the CPU has AVX-512F, checked just above.
                     unsafe {
                         if dims == 2 {
-                            avx512::far_rows::<2>(&pad, &pad, 0, &mut fast)
+                            avx512::far_rows::<2, 2>(&pad, &pad, 0, &mut fast)
                         } else {
-                            avx512::far_rows::<3>(&pad, &pad, 0, &mut fast)
+                            avx512::far_rows::<3, 2>(&pad, &pad, 0, &mut fast)
+                        }
+                    }
+                    // One Newton step: 1/r to about 6e-9, each term to 2e-8.
+                    let mut rough = vec![[0.0; 3]; n];
+                    // SAFETY: as above.
+                    unsafe {
+                        if dims == 2 {
+                            avx512::far_rows::<2, 1>(&pad, &pad, 0, &mut rough)
+                        } else {
+                            avx512::far_rows::<3, 1>(&pad, &pad, 0, &mut rough)
                         }
                     }
                     for d in 0..dims {
                         assert!((fast[i][d] - want[d]).abs() <= 1e-12 * want[d].abs().max(1.0));
+                        assert!((rough[i][d] - want[d]).abs() <= 1e-7 * want[d].abs().max(1.0));
                     }
                 }
             }

@@ -11,7 +11,14 @@
 //! T follows from the recurrence of Lindsay & Krasny (J. Comput. Phys. 172,
 //! 879, 2001), written for derivatives in R:
 //! s |R|^2 T_m + (2 s - 1) sum_i R_i T_{m - e_i} + (s - 1) sum_i T_{m - 2 e_i} = 0,
-//! s = |m|.
+//! s = |m|; the M2L takes D_m = m! T_m = d^m (1/|R|), for which it reads
+//! |R|^2 D_m = -sum_i m_i [(2 s - 1) R_i D_{m - e_i} + (s - 1)(m_i - 1) D_{m - 2 e_i}] / s.
+//!
+//! In 3D the M2L sums over half the indices: 1/|R| is harmonic, so
+//! d_z^2 = -(d_x^2 + d_y^2) folds every source moment with k_z >= 2 onto
+//! ones with k_z <= 1, and the local coefficients with n_z >= 2 follow
+//! from those with n_z <= 1 (the truncated local expansion is harmonic
+//! too, each degree on its own).
 //!
 //! A planar set (every point and centre at z = 0) needs only the indices
 //! with m_z = 0: the others' moments vanish and their local terms are never
@@ -30,21 +37,22 @@ pub struct Indices {
     /// For index m > 0: (index of m - e_i, i) for the first i with m_i >= 1,
     /// so that w_m = w_{m - e_i} x_i builds monomials.
     parent: Vec<(u32, u8)>,
-    /// T's recurrence: per m, (index of m - e_i or NONE) and (index of
-    /// m - 2 e_i or NONE), i = 0..3.
-    down1: Vec<[u32; 3]>,
-    down2: Vec<[u32; 3]>,
-    /// The recurrence's coefficients per m: ((2 s - 1) / s, (s - 1) / s).
-    recurrence: Vec<(f64, f64)>,
+    /// D's recurrence's coefficients per m, of D_{m - e_i} and
+    /// D_{m - 2 e_i}: (2 s - 1) m_i / s and (s - 1) m_i (m_i - 1) / s.
+    rec1: Vec<[f64; 3]>,
+    rec2: Vec<[f64; 3]>,
     /// Index of m + e_i, or NONE past the order (or out of the plane).
     up: Vec<[u32; 3]>,
-    /// M2L in factorial-scaled form, L_n n! = sum_k (m! T_m)|_{m = n + k}
-    /// (-1)^|k| M_k / k!: per n, the pairs (k, n + k) in
-    /// `m2l[m2l_start[n]..m2l_start[n + 1]]`; `fact` is m!, `sign_fact`
-    /// (-1)^|k| / k!.
-    m2l: Vec<(u16, u16)>,
-    m2l_start: Vec<usize>,
-    fact: Vec<f64>,
+    /// M2L in factorial-scaled form, L_n n! = sum_k D_{n + k} (-1)^|k| M_k
+    /// / k!; `inv_fact` is 1 / n!, `sign_fact` (-1)^|k| / k!.
+    m2l: M2l,
+    /// The harmonic reduction, for every index k with k_z >= 2 and the two
+    /// of its degree with two fewer z: `fold` (highest k_z first) moves a
+    /// source's -M_k onto them; `fill` (lowest first) gives a local
+    /// expansion's L_k n! from theirs.
+    fold: Vec<(u32, [u32; 2])>,
+    fill: Vec<(u32, [u32; 2])>,
+    inv_fact: Vec<f64>,
     sign_fact: Vec<f64>,
     /// M2M and L2L: (high m, low n, m - n, C(m, n)) for every n <= m.
     shift: Vec<(u32, u32, u32, f64)>,
@@ -99,55 +107,85 @@ impl Indices {
                 None => (NONE, 0),
             });
         }
-        let recurrence = list
+        let degree = |m: &[u8; 3]| (m[0] + m[1] + m[2]) as f64;
+        let rec1 = list
             .iter()
             .map(|m| {
-                let s = (m[0] + m[1] + m[2]) as f64;
-                if s == 0.0 {
-                    (0.0, 0.0)
-                } else {
-                    ((2.0 * s - 1.0) / s, (s - 1.0) / s)
-                }
+                m.map(|c| {
+                    if c == 0 {
+                        0.0
+                    } else {
+                        (2.0 * degree(m) - 1.0) * c as f64 / degree(m)
+                    }
+                })
+            })
+            .collect();
+        let rec2 = list
+            .iter()
+            .map(|m| {
+                m.map(|c| {
+                    if c < 2 {
+                        0.0
+                    } else {
+                        (degree(m) - 1.0) * (c * (c - 1)) as f64 / degree(m)
+                    }
+                })
             })
             .collect();
         assert!(list.len() < u16::MAX as usize, "expansion order {order} is too high");
         let factorial = |m: [u8; 3]| -> f64 { m.iter().map(|&c| (1..=c).map(f64::from).product::<f64>()).product() };
-        let fact: Vec<f64> = list.iter().map(|&m| factorial(m)).collect();
+        let inv_fact = list.iter().map(|&m| 1.0 / factorial(m)).collect();
         let sign_fact: Vec<f64> = list
             .iter()
             .map(|&k| if (k[0] + k[1] + k[2]) % 2 == 0 { 1.0 } else { -1.0 } / factorial(k))
             .collect();
-        let mut m2l = Vec::new();
-        let mut m2l_start = vec![0];
         let mut shift = Vec::new();
         for (ni, &n) in list.iter().enumerate() {
             for (ki, &k) in list.iter().enumerate() {
-                let sum = [n[0] + k[0], n[1] + k[1], n[2] + k[2]];
-                let nk = find(signed(sum));
-                if nk != NONE {
-                    m2l.push((ki as u16, nk as u16));
-                }
                 if (0..3).all(|d| k[d] <= n[d]) {
                     let diff = find(std::array::from_fn(|d| n[d] as i32 - k[d] as i32));
                     let c: f64 = (0..3).map(|d| binomial(n[d], k[d])).product();
                     shift.push((ni as u32, ki as u32, diff, c));
                 }
             }
-            m2l_start.push(m2l.len());
         }
+        // d_z^2 (1/r) = -(d_x^2 + d_y^2)(1/r): an index with m_z >= 2 is
+        // two of the same degree with two fewer z, down to m_z <= 1.
+        let lowered = |m: [u8; 3]| -> [u32; 2] {
+            let mut s = signed(m);
+            s[2] -= 2;
+            [0, 1].map(|d| {
+                let mut t = s;
+                t[d] += 2;
+                find(t)
+            })
+        };
+        let by_z = |rev: bool| {
+            let mut v: Vec<(u32, [u32; 2])> = (0..list.len())
+                .filter(|&i| list[i][2] >= 2)
+                .map(|i| (i as u32, lowered(list[i])))
+                .collect();
+            v.sort_by_key(|&(i, _)| (list[i as usize][2], i));
+            if rev {
+                v.reverse();
+            }
+            v
+        };
+        let m2l = M2l::new(&list, find, &down1, &down2);
+        let (fold, fill) = (by_z(true), by_z(false));
         Indices {
             order,
             planar,
             list,
             parent,
-            down1,
-            down2,
-            recurrence,
+            rec1,
+            rec2,
             up,
             m2l,
-            m2l_start,
-            fact,
+            fold,
+            fill,
             sign_fact,
+            inv_fact,
             shift,
         }
     }
@@ -158,7 +196,7 @@ impl Indices {
 
     /// Coefficient products of one field's M2L.
     pub fn m2l_len(&self) -> usize {
-        self.m2l.len()
+        self.m2l.sum.len()
     }
 
     /// w_m = x^m for every index.
@@ -217,82 +255,123 @@ impl Indices {
         }
     }
 
-    /// T_m(R) for every index, for `BATCH` separations at once (lanes).
+    /// D_m(R) = d^m (1/|R|) for every index the M2L reads (m_z <= 2: sums
+    /// of kept indices), by position in `summed` (so that the M2L's
+    /// working set stays in the first-level cache), for `BATCH` separations
+    /// at once (lanes); the recurrence lowers m, so these need no others.
     #[allow(clippy::needless_range_loop)] // three axes, indexed alike
     fn derivatives_batch(&self, r: &[[f64; BATCH]; 3], t: &mut [[f64; BATCH]]) {
         let r2: [f64; BATCH] = std::array::from_fn(|b| r[0][b] * r[0][b] + r[1][b] * r[1][b] + r[2][b] * r[2][b]);
         let inv_r2 = r2.map(|x| 1.0 / x);
         t[0] = inv_r2.map(f64::sqrt);
-        for m in 1..self.len() {
-            let (c1, c2) = self.recurrence[m];
-            let mut one = [0.0; BATCH];
-            let mut two = [0.0; BATCH];
+        let m2l = &self.m2l;
+        for (q, &m) in m2l.summed.iter().enumerate().skip(1) {
+            let m = m as usize;
+            let mut sum = [0.0; BATCH];
             for d in 0..3 {
-                let a = self.down1[m][d];
+                let a = m2l.down1[q][d];
                 if a != NONE {
-                    let ta = t[a as usize];
+                    let (c, ta) = (self.rec1[m][d], t[a as usize]);
                     for b in 0..BATCH {
-                        one[b] += r[d][b] * ta[b];
+                        sum[b] += c * r[d][b] * ta[b];
                     }
                 }
-                let i = self.down2[m][d];
+                let i = m2l.down2[q][d];
                 if i != NONE {
-                    let ti = t[i as usize];
+                    let (c, ti) = (self.rec2[m][d], t[i as usize]);
                     for b in 0..BATCH {
-                        two[b] += ti[b];
+                        sum[b] += c * ti[b];
                     }
                 }
             }
-            t[m] = std::array::from_fn(|b| -(c1 * one[b] + c2 * two[b]) * inv_r2[b]);
+            t[q] = std::array::from_fn(|b| -sum[b] * inv_r2[b]);
         }
     }
 
     /// A box's multipoles (F fields, interleaved) in the form the M2L takes
     /// them, M_k (-1)^|k| / k!: done once per box, after the upward pass,
-    /// rather than at each of its translations.
+    /// rather than at each of its translations. The M2L reads only the
+    /// first `kept` coefficients of the result.
+    /// In 3D the harmonic reduction then leaves the indices with k_z <= 1
+    /// to sum over: about half the M2L's products.
     pub fn to_m2l_source<const F: usize>(&self, m: &mut [f64]) {
         for (mk, &s) in m.chunks_exact_mut(F).zip(&self.sign_fact) {
             for x in mk {
                 *x *= s;
             }
         }
+        for &(k, low) in &self.fold {
+            for f in 0..F {
+                let v = m[k as usize * F + f];
+                for &j in &low {
+                    m[j as usize * F + f] -= v;
+                }
+            }
+        }
+        // The kept coefficients to the front (in place: the q-th kept index
+        // is at least q), where the M2L reads them in one run.
+        for (q, &k) in self.m2l.kept.iter().enumerate() {
+            for f in 0..F {
+                m[q * F + f] = m[k as usize * F + f];
+            }
+        }
     }
 
-    /// L += the local expansions of up to `BATCH` multipole sets about a
-    /// centre at R_b = target - source_b, summed (`m(b)` gives set b's
-    /// coefficients in the form of [`Indices::to_m2l_source`], `r[d][b]`
-    /// its separation; `count` sets are used). Vectorised over the sets:
-    /// every coefficient product of the M2L is one lane-wide multiply-add.
-    /// `scratch` is reused between calls.
+    /// Adds to `scratch` the local expansions of up to `BATCH` multipole
+    /// sets about a centre at R_b = target - source_b (`m(b)` gives set
+    /// b's coefficients in the form of [`Indices::to_m2l_source`], `r[d][b]`
+    /// its separation; `count` sets are used), for
+    /// [`Indices::m2l_finish`] to add to a local expansion. Vectorised over
+    /// the sets: every coefficient product of the M2L is one lane-wide
+    /// multiply-add.
     pub fn m2l_batch<'a, const F: usize>(
         &self,
         m: impl Fn(usize) -> &'a [f64],
         mut r: [[f64; BATCH]; 3],
         count: usize,
         scratch: &mut M2lScratch<F>,
-        l: &mut [f64],
     ) {
         let len = self.len();
         // Unused lanes: a harmless separation and zero multipoles.
         for (d, axis) in r.iter_mut().enumerate() {
             axis[count..].fill(if d == 0 { 1.0 } else { 0.0 });
         }
-        scratch.t.resize(len, [0.0; BATCH]);
-        scratch.scaled.resize(len, [[0.0; BATCH]; F]);
+        let kept = &self.m2l.kept;
+        scratch.t.resize(self.m2l.summed.len(), [0.0; BATCH]);
+        scratch.scaled.resize(kept.len(), [[0.0; BATCH]; F]);
+        scratch.lam.resize(len * F, 0.0);
         self.derivatives_batch(&r, &mut scratch.t);
-        for (tm, &f) in scratch.t.iter_mut().zip(&self.fact) {
-            for x in tm.iter_mut() {
-                *x *= f;
+        // By kept coefficient, the eight sets' values side by side (unused
+        // lanes read zeros).
+        let run = kept.len() * F;
+        scratch.zeros.resize(run, 0.0);
+        let sets: [&[f64]; BATCH] =
+            std::array::from_fn(|b| if b < count { &m(b)[..run] } else { &scratch.zeros[..run] });
+        for (idx, lanes) in scratch.scaled.as_flattened_mut().iter_mut().enumerate() {
+            *lanes = std::array::from_fn(|b| sets[b][idx]);
+        }
+        m2l_lanes::<F>(&self.m2l, &scratch.t, &scratch.scaled, &mut scratch.lam);
+    }
+
+    /// L += the batches' sum since the last call (their n! L_n for the
+    /// kept n, the others by harmonicity), which is then cleared: once per
+    /// box, not per batch.
+    pub fn m2l_finish<const F: usize>(&self, scratch: &mut M2lScratch<F>, l: &mut [f64]) {
+        let lam = &mut scratch.lam;
+        if lam.is_empty() {
+            return;
+        }
+        for &(k, [a, b]) in &self.fill {
+            for f in 0..F {
+                lam[k as usize * F + f] = -lam[a as usize * F + f] - lam[b as usize * F + f];
             }
         }
-        for (b, lane) in (0..BATCH).map(|b| (b, (b < count).then(|| m(b)))) {
-            for (k, sk) in scratch.scaled.iter_mut().enumerate() {
-                for (f, sf) in sk.iter_mut().enumerate() {
-                    sf[b] = lane.map_or(0.0, |mb| mb[k * F + f]);
-                }
+        for ((lk, mk), &inv) in l.chunks_exact_mut(F).zip(lam.chunks_exact(F)).zip(&self.inv_fact) {
+            for (x, y) in lk.iter_mut().zip(mk) {
+                *x += y * inv;
             }
         }
-        m2l_lanes::<F>(&self.m2l, &self.m2l_start, &self.fact, &scratch.t, &scratch.scaled, l);
+        lam.fill(0.0);
     }
 
     /// d_i x^(q + e_i) = c x^q: the index of q + e_i and c = q_i + 1, or
@@ -313,6 +392,8 @@ pub const BATCH: usize = 8;
 pub struct M2lScratch<const F: usize> {
     t: Vec<[f64; BATCH]>,
     scaled: Vec<[[f64; BATCH]; F]>,
+    zeros: Vec<f64>,
+    lam: Vec<f64>,
 }
 
 impl<const F: usize> Default for M2lScratch<F> {
@@ -320,55 +401,117 @@ impl<const F: usize> Default for M2lScratch<F> {
         M2lScratch {
             t: Vec::new(),
             scaled: Vec::new(),
+            zeros: Vec::new(),
+            lam: Vec::new(),
         }
     }
 }
 
-/// L_n n! += sum over lanes and pairs (k, n + k) of T_{n+k} M_k: with
-/// AVX-512 one vector per field, else the portable lanes (the same bits:
-/// both fuse each multiply-add, and sum the lanes in the same order).
-fn m2l_lanes<const F: usize>(
-    pairs: &[(u16, u16)],
-    start: &[usize],
-    fact: &[f64],
-    t: &[[f64; BATCH]],
-    scaled: &[[[f64; BATCH]; F]],
-    l: &mut [f64],
-) {
+/// The M2L's sums over the indices with z-index at most 1 (targets and
+/// sources; every index in a planar set): for the target at position q of
+/// `kept`, the indices n + k (by position in `summed`) of the sources k at
+/// positions 0, 1, ... with |n + k| <= p in `sum[start[q]..start[q + 1]]`; the targets of degree s
+/// are at positions `degree[s]..degree[s + 1]`, and all have the same k.
+#[derive(Debug, Clone)]
+struct M2l {
+    kept: Vec<u16>,
+    /// Every n + k, in index order, and its recurrence's m - e_i and
+    /// m - 2 e_i by position in this list (NONE where absent).
+    summed: Vec<u16>,
+    down1: Vec<[u32; 3]>,
+    down2: Vec<[u32; 3]>,
+    sum: Vec<u16>,
+    start: Vec<usize>,
+    degree: Vec<usize>,
+}
+
+impl M2l {
+    fn new(list: &[[u8; 3]], find: impl Fn([i32; 3]) -> u32, down1: &[[u32; 3]], down2: &[[u32; 3]]) -> M2l {
+        let kept: Vec<u16> = (0..list.len()).filter(|&i| list[i][2] <= 1).map(|i| i as u16).collect();
+        let summed: Vec<u16> = (0..list.len()).filter(|&i| list[i][2] <= 2).map(|i| i as u16).collect();
+        let mut at = vec![NONE; list.len()];
+        for (q, &m) in summed.iter().enumerate() {
+            at[m as usize] = q as u32;
+        }
+        let position = |i: u32| if i == NONE { NONE } else { at[i as usize] };
+        let mut m2l = M2l {
+            down1: summed.iter().map(|&m| down1[m as usize].map(position)).collect(),
+            down2: summed.iter().map(|&m| down2[m as usize].map(position)).collect(),
+            summed,
+            sum: Vec::new(),
+            start: vec![0],
+            degree: vec![0],
+            kept,
+        };
+        let degree = |i: u16| list[i as usize].iter().sum::<u8>();
+        for (q, &ni) in m2l.kept.iter().enumerate() {
+            let n = list[ni as usize];
+            for (p, &ki) in m2l.kept.iter().enumerate() {
+                let k = list[ki as usize];
+                let nk = find(std::array::from_fn(|d| (n[d] + k[d]) as i32));
+                if nk != NONE {
+                    // The k with |n + k| <= p come first, by degree.
+                    assert_eq!(p, m2l.sum.len() - m2l.start[q]);
+                    m2l.sum.push(at[nk as usize] as u16);
+                }
+            }
+            m2l.start.push(m2l.sum.len());
+            if m2l.kept.get(q + 1).is_none_or(|&next| degree(next) > degree(ni)) {
+                m2l.degree.push(q + 1);
+            }
+        }
+        m2l
+    }
+
+    /// Blocks of up to `ROWS` targets of one degree: (first position, count).
+    fn blocks(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.degree
+            .windows(2)
+            .flat_map(|d| (d[0]..d[1]).step_by(ROWS).map(move |q| (q, (d[1] - q).min(ROWS))))
+    }
+
+    /// Per target of the block at position q: its n + k, for every k.
+    fn rows<const R: usize>(&self, q: usize) -> [&[u16]; R] {
+        std::array::from_fn(|r| &self.sum[self.start[q + r]..self.start[q + r + 1]])
+    }
+}
+
+/// Targets of one degree summed together, so that each source coefficient
+/// is loaded once for all of them (the kernel is bound by loads).
+const ROWS: usize = 4;
+
+/// lam_n += L_n n! = sum over lanes and k of D_{n+k} M_k for the kept
+/// targets n: with AVX-512 one vector per field, else the portable lanes
+/// (the same bits: both fuse each multiply-add, in the same order, and sum
+/// the lanes in the same order).
+fn m2l_lanes<const F: usize>(m2l: &M2l, t: &[[f64; BATCH]], scaled: &[[[f64; BATCH]; F]], lam: &mut [f64]) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx512f") {
         // SAFETY: the CPU has AVX-512F, checked just above.
-        unsafe { avx512::m2l_lanes::<F>(pairs, start, fact, t, scaled, l) };
+        unsafe { avx512::m2l_lanes::<F>(m2l, t, scaled, lam) };
         return;
     }
-    m2l_portable::<F>(pairs, start, fact, t, scaled, l)
+    m2l_portable::<F>(m2l, t, scaled, lam)
 }
 
 /// [`m2l_lanes`] without explicit vectors (compiled with FMA where the CPU
 /// has it, so that `mul_add` is one instruction).
 #[multiversion::multiversion(targets("x86_64+avx2+fma"))]
-fn m2l_portable<const F: usize>(
-    pairs: &[(u16, u16)],
-    start: &[usize],
-    fact: &[f64],
-    t: &[[f64; BATCH]],
-    scaled: &[[[f64; BATCH]; F]],
-    l: &mut [f64],
-) {
-    for n in 0..start.len() - 1 {
+fn m2l_portable<const F: usize>(m2l: &M2l, t: &[[f64; BATCH]], scaled: &[[[f64; BATCH]; F]], lam: &mut [f64]) {
+    // One target at a time: each target's chain over k is the same as in
+    // the blocked kernel, so blocking changes no bits.
+    for (q, &n) in m2l.kept.iter().enumerate() {
         let mut acc = [[0.0; BATCH]; F];
-        for &(k, nk) in &pairs[start[n]..start[n + 1]] {
+        for (s, &nk) in scaled.iter().zip(&m2l.sum[m2l.start[q]..m2l.start[q + 1]]) {
             let g = &t[nk as usize];
-            let s = &scaled[k as usize];
             for f in 0..F {
                 for b in 0..BATCH {
                     acc[f][b] = g[b].mul_add(s[f][b], acc[f][b]);
                 }
             }
         }
-        let inv = 1.0 / fact[n];
         for f in 0..F {
-            l[n * F + f] += lane_sum(acc[f]) * inv;
+            lam[n as usize * F + f] += lane_sum(acc[f]);
         }
     }
 }
@@ -382,7 +525,7 @@ fn lane_sum(x: [f64; BATCH]) -> f64 {
 
 #[cfg(target_arch = "x86_64")]
 mod avx512 {
-    use super::BATCH;
+    use super::{M2l, BATCH};
     use std::arch::x86_64::*;
 
     /// [`super::m2l_lanes`] in 8-lane vectors.
@@ -391,31 +534,54 @@ mod avx512 {
     /// The CPU must support AVX-512F.
     #[target_feature(enable = "avx512f")]
     pub unsafe fn m2l_lanes<const F: usize>(
-        pairs: &[(u16, u16)],
-        start: &[usize],
-        fact: &[f64],
+        m2l: &M2l,
         t: &[[f64; BATCH]],
         scaled: &[[[f64; BATCH]; F]],
-        l: &mut [f64],
+        lam: &mut [f64],
     ) {
-        for n in 0..start.len() - 1 {
-            let mut acc = [_mm512_setzero_pd(); F];
-            for &(k, nk) in &pairs[start[n]..start[n + 1]] {
-                let g = &t[nk as usize];
-                let s = &scaled[k as usize];
-                // SAFETY: each load reads one [f64; 8].
-                let gv = unsafe { _mm512_loadu_pd(g.as_ptr()) };
-                for f in 0..F {
-                    let sv = unsafe { _mm512_loadu_pd(s[f].as_ptr()) };
-                    acc[f] = _mm512_fmadd_pd(gv, sv, acc[f]);
+        for (q, count) in m2l.blocks() {
+            // SAFETY: the CPU has AVX-512F (this function's contract).
+            unsafe {
+                match count {
+                    4 => block::<F, 4>(m2l, q, t, scaled, lam),
+                    3 => block::<F, 3>(m2l, q, t, scaled, lam),
+                    2 => block::<F, 2>(m2l, q, t, scaled, lam),
+                    _ => block::<F, 1>(m2l, q, t, scaled, lam),
                 }
             }
-            let inv = 1.0 / fact[n];
+        }
+    }
+
+    /// R targets from position q on, of one degree.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    unsafe fn block<const F: usize, const R: usize>(
+        m2l: &M2l,
+        q: usize,
+        t: &[[f64; BATCH]],
+        scaled: &[[[f64; BATCH]; F]],
+        lam: &mut [f64],
+    ) {
+        let sums = m2l.rows::<R>(q);
+        let mut acc = [[_mm512_setzero_pd(); F]; R];
+        for (k, s) in scaled[..sums[0].len()].iter().enumerate() {
+            // SAFETY: each load reads one [f64; 8].
+            let sv: [__m512d; F] = std::array::from_fn(|f| unsafe { _mm512_loadu_pd(s[f].as_ptr()) });
+            for r in 0..R {
+                let g = &t[sums[r][k] as usize];
+                let gv = unsafe { _mm512_loadu_pd(g.as_ptr()) };
+                for f in 0..F {
+                    acc[r][f] = _mm512_fmadd_pd(gv, sv[f], acc[r][f]);
+                }
+            }
+        }
+        for (acc, &n) in acc.iter().zip(&m2l.kept[q..q + R]) {
+            let n = n as usize;
             for f in 0..F {
                 let mut x = [0.0; BATCH];
                 // SAFETY: stores one [f64; 8].
                 unsafe { _mm512_storeu_pd(x.as_mut_ptr(), acc[f]) };
-                l[n * F + f] += super::lane_sum(x) * inv;
+                lam[n * F + f] += super::lane_sum(x);
             }
         }
     }
@@ -452,8 +618,8 @@ mod tests {
                 .collect();
             let (mut fast, mut plain) = (vec![0.0; len * 4], vec![0.0; len * 4]);
             // SAFETY: the CPU has AVX-512F, checked above.
-            unsafe { avx512::m2l_lanes::<4>(&ix.m2l, &ix.m2l_start, &ix.fact, &t, &scaled, &mut fast) };
-            m2l_portable::<4>(&ix.m2l, &ix.m2l_start, &ix.fact, &t, &scaled, &mut plain);
+            unsafe { avx512::m2l_lanes::<4>(&ix.m2l, &t, &scaled, &mut fast) };
+            m2l_portable::<4>(&ix.m2l, &t, &scaled, &mut plain);
             assert!(fast.iter().any(|&x| x != 0.0));
             assert!(fast.iter().zip(&plain).all(|(a, b)| a.to_bits() == b.to_bits()));
         }
@@ -466,16 +632,19 @@ mod tests {
         let ix = Indices::new(3, false);
         let lanes: [[f64; 3]; BATCH] = std::array::from_fn(|b| [0.3 + 0.1 * b as f64, -0.7, 1.1 - 0.3 * b as f64]);
         let r: [[f64; BATCH]; 3] = std::array::from_fn(|d| std::array::from_fn(|b| lanes[b][d]));
-        let mut t = vec![[0.0; BATCH]; ix.len()];
+        let mut t = vec![[0.0; BATCH]; ix.m2l.summed.len()];
         ix.derivatives_batch(&r, &mut t);
         for (b, r) in lanes.iter().enumerate() {
             let r2: f64 = r.iter().map(|v| v * v).sum();
             let rn = r2.sqrt();
-            let at = |m: [u8; 3]| t[ix.list.iter().position(|&q| q == m).unwrap()][b];
+            let at = |m: [u8; 3]| {
+                let i = ix.list.iter().position(|&q| q == m).unwrap();
+                t[ix.m2l.summed.iter().position(|&q| q as usize == i).unwrap()][b]
+            };
             assert!((at([0, 0, 0]) - 1.0 / rn).abs() < 1e-15);
             assert!((at([1, 0, 0]) + r[0] / rn.powi(3)).abs() < 1e-15);
-            // (1/2) d_x^2 (1/r) = (3 x^2 - r^2) / (2 r^5)
-            assert!((at([2, 0, 0]) - (3.0 * r[0] * r[0] - r2) / (2.0 * rn.powi(5))).abs() < 1e-14);
+            // d_x^2 (1/r) = (3 x^2 - r^2) / r^5
+            assert!((at([2, 0, 0]) - (3.0 * r[0] * r[0] - r2) / rn.powi(5)).abs() < 1e-14);
             // d_x d_y (1/r) = 3 x y / r^5
             assert!((at([1, 1, 0]) - 3.0 * r[0] * r[1] / rn.powi(5)).abs() < 1e-14);
             // d_x d_y d_z (1/r) = -15 x y z / r^7
@@ -530,7 +699,9 @@ mod tests {
             ix.to_m2l_source::<1>(&mut mp);
             ix.to_m2l_source::<1>(&mut mo);
             let sets = [&mp, &mo];
-            ix.m2l_batch::<1>(|b| sets[b], r, 2, &mut M2lScratch::default(), &mut lp);
+            let mut scratch = M2lScratch::default();
+            ix.m2l_batch::<1>(|b| sets[b], r, 2, &mut scratch);
+            ix.m2l_finish::<1>(&mut scratch, &mut lp);
             let mut lc = vec![0.0; len];
             let delta = std::array::from_fn(|k| target_child[k] - target_parent[k]);
             ix.l2l::<1>(&lp, delta, &mut w, &mut lc);

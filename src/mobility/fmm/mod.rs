@@ -33,16 +33,19 @@ mod tree;
 use super::{fast, MobilityKind};
 use crate::neighbours::Pair;
 use expansion::{Indices, M2lScratch, BATCH};
+pub use fast::Newton;
 use rayon::prelude::*;
 use std::f64::consts::PI;
 use tree::Tree;
 
-/// Expansion order, opening angle and leaf size.
+/// Expansion order, opening angle, leaf size, and the Newton steps of the
+/// near sums' 1/r.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Params {
     pub order: usize,
     pub theta: f64,
     pub leaf: usize,
+    pub newton: Newton,
 }
 
 /// The least and greatest accuracy the parameter tables cover.
@@ -55,6 +58,10 @@ pub const ACCURACY_RANGE: (f64, f64) = (1e-10, 1e-2);
 /// `tests/far_field.rs`, seed 7), was at most a third of the accuracy.
 /// Forces without a net part (contact forces) are the hard case: their
 /// monopoles cancel, and the same absolute error is a larger relative one.
+/// The 3D rows were checked again after the M2L's harmonic reduction
+/// (which sends more far boxes through expansions, see `direct_below`):
+/// four rows whose worst error had crossed a third of the accuracy, or
+/// sat on it, were moved to the next cheapest that holds.
 const TABLE_2D: [(f64, usize, f64); 9] = [
     (1e-2, 4, 0.5),
     (1e-3, 7, 0.5),
@@ -67,15 +74,15 @@ const TABLE_2D: [(f64, usize, f64); 9] = [
     (1e-10, 16, 0.3),
 ];
 const TABLE_3D: [(f64, usize, f64); 9] = [
-    (1e-2, 5, 0.6),
+    (1e-2, 7, 0.7),
     (1e-3, 8, 0.6),
-    (1e-4, 7, 0.4),
+    (1e-4, 9, 0.5),
     (1e-5, 8, 0.3),
     (1e-6, 9, 0.25),
     (1e-7, 9, 0.25),
     (1e-8, 10, 0.25),
-    (1e-9, 11, 0.25),
-    (1e-10, 12, 0.25),
+    (1e-9, 12, 0.25),
+    (1e-10, 13, 0.25),
 ];
 
 impl Params {
@@ -88,7 +95,14 @@ impl Params {
             .iter()
             .find(|row| row.0 <= accuracy * (1.0 + 1e-9))
             .unwrap_or(&table[table.len() - 1]);
-        Params { order, theta, leaf: 64 }
+        // One step errs by under 3e-8 per pair, a three-hundredth of 1e-5.
+        let newton = if accuracy >= 1e-5 { Newton::One } else { Newton::Two };
+        Params {
+            order,
+            theta,
+            leaf: 64,
+            newton,
+        }
     }
 }
 
@@ -110,6 +124,7 @@ pub struct Fmm {
     multipoles: Vec<f64>,
     locals: Vec<f64>,
     sorted_rows: Vec<[f64; 3]>,
+    newton: Newton,
 }
 
 /// What one product reads: packed coordinates and forces, and every pair
@@ -210,7 +225,9 @@ impl Fmm {
         // Far boxes with fewer pairs than this are summed directly. The
         // divisor was measured on this project's machines (3D, 1e-3): 4, 6
         // and 8 cost the same within noise at N = 1e5, 4 is the fastest at
-        // 3e4, and the tables were fitted with it.
+        // 3e4, and the tables were fitted with it. With the harmonic
+        // reduction an M2L has fewer products (1365 for 3003 at order 8),
+        // and 4 and 8 again cost the same at N = 1e5.
         let ix = self.indices.as_ref().expect("set above");
         let direct_below = (ix.m2l_len() * (dims + 1)) as f64 / 4.0;
         self.tree = Tree::build(&pos, &scaled_radius, planar, params.leaf, params.theta, direct_below);
@@ -232,6 +249,7 @@ impl Fmm {
             .iter()
             .map(|&i| std::array::from_fn(|d| if d < dims { forces[d * n + i] } else { 0.0 }))
             .collect();
+        self.newton = params.newton;
         let ix = self.indices.take().expect("set above");
         if planar {
             self.passes::<3>(&ix, dims, inv);
@@ -269,38 +287,42 @@ impl Fmm {
         let len = ix.len();
         for level in tree.levels.iter().rev() {
             let done = &self.multipoles;
+            // Each worker reuses its scratch; each box's multipoles are
+            // written once, after the level.
             let made: Vec<Vec<f64>> = level
                 .par_iter()
-                .map(|&id| {
-                    let node = &tree.nodes[id as usize];
-                    let mut m = vec![0.0; stride];
-                    let mut w = vec![0.0; len];
-                    if node.is_leaf() {
-                        for k in node.lo..node.hi {
-                            let y = self.scaled[k];
-                            let rel = std::array::from_fn(|d| y[d] - node.centre[d]);
-                            let f = self.f[k];
-                            let a2 = self.scaled_a[k] * self.scaled_a[k] / 3.0;
-                            // phi_l's charges f_l, chi's y . f and dipole a^2 f / 3.
-                            let q: [f64; F] = std::array::from_fn(|l| {
-                                if l + 1 < F {
-                                    f[l]
-                                } else {
-                                    y[0] * f[0] + y[1] * f[1] + y[2] * f[2]
-                                }
-                            });
-                            ix.add_source::<F>(rel, q, f.map(|c| a2 * c), &mut w, &mut m);
+                .map_init(
+                    || vec![0.0; len],
+                    |w, &id| {
+                        let node = &tree.nodes[id as usize];
+                        let mut m = vec![0.0; stride];
+                        if node.is_leaf() {
+                            for k in node.lo..node.hi {
+                                let y = self.scaled[k];
+                                let rel = std::array::from_fn(|d| y[d] - node.centre[d]);
+                                let f = self.f[k];
+                                let a2 = self.scaled_a[k] * self.scaled_a[k] / 3.0;
+                                // phi_l's charges f_l, chi's y . f and dipole a^2 f / 3.
+                                let q: [f64; F] = std::array::from_fn(|l| {
+                                    if l + 1 < F {
+                                        f[l]
+                                    } else {
+                                        y[0] * f[0] + y[1] * f[1] + y[2] * f[2]
+                                    }
+                                });
+                                ix.add_source::<F>(rel, q, f.map(|c| a2 * c), w, &mut m);
+                            }
+                        } else {
+                            for &c in &node.children {
+                                let child = &tree.nodes[c as usize];
+                                let delta = std::array::from_fn(|d| child.centre[d] - node.centre[d]);
+                                let cm = &done[c as usize * stride..(c as usize + 1) * stride];
+                                ix.m2m::<F>(cm, delta, w, &mut m);
+                            }
                         }
-                    } else {
-                        for &c in &node.children {
-                            let child = &tree.nodes[c as usize];
-                            let delta = std::array::from_fn(|d| child.centre[d] - node.centre[d]);
-                            let cm = &done[c as usize * stride..(c as usize + 1) * stride];
-                            ix.m2m::<F>(cm, delta, &mut w, &mut m);
-                        }
-                    }
-                    m
-                })
+                        m
+                    },
+                )
                 .collect();
             for (&id, m) in level.iter().zip(made) {
                 self.multipoles[id as usize * stride..(id as usize + 1) * stride].copy_from_slice(&m);
@@ -320,33 +342,35 @@ impl Fmm {
             let multipoles = &self.multipoles;
             let made: Vec<Vec<f64>> = level
                 .par_iter()
-                .map(|&id| {
-                    let node = &tree.nodes[id as usize];
-                    let mut l = vec![0.0; stride];
-                    let mut w = vec![0.0; len];
-                    if node.parent != u32::MAX {
-                        let p = node.parent as usize;
-                        let parent = &tree.nodes[p];
-                        let delta = std::array::from_fn(|d| node.centre[d] - parent.centre[d]);
-                        ix.l2l::<F>(&done[p * stride..(p + 1) * stride], delta, &mut w, &mut l);
-                    }
-                    let mut scratch = M2lScratch::default();
-                    for batch in tree.far[id as usize].chunks(BATCH) {
-                        let r = std::array::from_fn(|d| {
-                            let mut lanes = [0.0; BATCH];
-                            for (lane, &b) in lanes.iter_mut().zip(batch) {
-                                *lane = node.centre[d] - tree.nodes[b as usize].centre[d];
-                            }
-                            lanes
-                        });
-                        let source = |k: usize| {
-                            let b = batch[k] as usize;
-                            &multipoles[b * stride..(b + 1) * stride]
-                        };
-                        ix.m2l_batch::<F>(source, r, batch.len(), &mut scratch, &mut l);
-                    }
-                    l
-                })
+                .map_init(
+                    || (vec![0.0; len], M2lScratch::default()),
+                    |(w, scratch), &id| {
+                        let node = &tree.nodes[id as usize];
+                        let mut l = vec![0.0; stride];
+                        if node.parent != u32::MAX {
+                            let p = node.parent as usize;
+                            let parent = &tree.nodes[p];
+                            let delta = std::array::from_fn(|d| node.centre[d] - parent.centre[d]);
+                            ix.l2l::<F>(&done[p * stride..(p + 1) * stride], delta, w, &mut l);
+                        }
+                        for batch in tree.far[id as usize].chunks(BATCH) {
+                            let r = std::array::from_fn(|d| {
+                                let mut lanes = [0.0; BATCH];
+                                for (lane, &b) in lanes.iter_mut().zip(batch) {
+                                    *lane = node.centre[d] - tree.nodes[b as usize].centre[d];
+                                }
+                                lanes
+                            });
+                            let source = |k: usize| {
+                                let b = batch[k] as usize;
+                                &multipoles[b * stride..(b + 1) * stride]
+                            };
+                            ix.m2l_batch::<F>(source, r, batch.len(), scratch);
+                        }
+                        ix.m2l_finish::<F>(scratch, &mut l);
+                        l
+                    },
+                )
                 .collect();
             for (&id, l) in level.iter().zip(made) {
                 self.locals[id as usize * stride..(id as usize + 1) * stride].copy_from_slice(&l);
@@ -364,6 +388,7 @@ impl Fmm {
         let far_scale = inv / (8.0 * PI);
         let (scaled, scaled_a, locals) = (&self.scaled, &self.scaled_a, &self.locals);
         let (x, a, f) = (&self.near_x, &self.a, &self.near_f);
+        let newton = self.newton;
         // Each worker reuses its gathering buffers.
         let made: Vec<Vec<[f64; 3]>> = leaves
             .par_iter()
@@ -390,7 +415,7 @@ impl Fmm {
                         (s.lo, s.hi)
                     });
                     near::gather(dims, ranges, x, f, a, sources);
-                    fast::far_rows_against(dims, targets, sources, 0, &mut out);
+                    fast::far_rows_against(dims, targets, sources, 0, newton, &mut out);
                     out
                 },
             )
