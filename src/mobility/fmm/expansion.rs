@@ -43,6 +43,9 @@ pub struct Indices {
     rec2: Vec<[f64; 3]>,
     /// Index of m + e_i, or NONE past the order (or out of the plane).
     up: Vec<[u32; 3]>,
+    /// P2M's dipole terms: (low, low + e_i, i, low_i + 1) for every low
+    /// and i with low + e_i within the order.
+    dipole: Vec<(u32, u32, u8, f64)>,
     /// M2L in factorial-scaled form, L_n n! = sum_k D_{n + k} (-1)^|k| M_k
     /// / k!; `inv_fact` is 1 / n!, `sign_fact` (-1)^|k| / k!.
     m2l: M2l,
@@ -172,6 +175,11 @@ impl Indices {
             v
         };
         let m2l = M2l::new(&list, find, &down1, &down2);
+        let dipole = (0..list.len())
+            .flat_map(|low| (0..3).map(move |d| (low, d)))
+            .filter(|&(low, d)| up[low][d] != NONE)
+            .map(|(low, d)| (low as u32, up[low][d], d as u8, list[low][d] as f64 + 1.0))
+            .collect();
         let (fold, fill) = (by_z(true), by_z(false));
         Indices {
             order,
@@ -180,6 +188,7 @@ impl Indices {
             parent,
             rec1,
             rec2,
+            dipole,
             up,
             m2l,
             fold,
@@ -200,6 +209,7 @@ impl Indices {
     }
 
     /// w_m = x^m for every index.
+    #[inline(always)]
     pub fn monomials(&self, x: [f64; 3], w: &mut [f64]) {
         w[0] = 1.0;
         for m in 1..self.len() {
@@ -211,38 +221,37 @@ impl Indices {
     /// M += q_f x^k for every field f, and d . grad x^k for the last
     /// field, for one source at x (relative to the centre). Coefficients
     /// are interleaved by field: M[k F + f]. `w` is scratch.
+    #[inline(always)]
     pub fn add_source<const F: usize>(&self, x: [f64; 3], q: [f64; F], dipole: [f64; 3], w: &mut [f64], m: &mut [f64]) {
         self.monomials(x, w);
-        for (k, &wk) in w.iter().enumerate() {
-            for f in 0..F {
-                m[k * F + f] += q[f] * wk;
+        for (mk, &wk) in m.chunks_exact_mut(F).zip(w.iter()) {
+            for (v, qf) in mk.iter_mut().zip(q) {
+                *v += qf * wk;
             }
         }
-        // d_i k_i x^(k - e_i): the term sits at k = q + e_i for low q.
-        for (low, &wl) in w.iter().enumerate() {
-            for (d, &dd) in dipole.iter().enumerate() {
-                let k = self.up[low][d];
-                if k != NONE {
-                    m[k as usize * F + F - 1] += dd * (self.list[low][d] as f64 + 1.0) * wl;
-                }
-            }
+        // d_i k_i x^(k - e_i): the term sits at k = low + e_i.
+        for &(low, k, d, c) in &self.dipole {
+            m[k as usize * F + F - 1] += dipole[d as usize] * c * w[low as usize];
         }
     }
 
     /// Multipoles about a parent from a child's (`delta` = child - parent):
     /// M_k += sum_{m <= k} C(k, m) M^c_m delta^(k - m).
+    #[inline(always)]
     pub fn m2m<const F: usize>(&self, child: &[f64], delta: [f64; 3], w: &mut [f64], parent: &mut [f64]) {
         self.shift::<F>(child, delta, w, parent, true)
     }
 
     /// Local expansion about a child from its parent's (`delta` = child -
     /// parent): L^c_n += sum_{m >= n} C(m, n) L_m delta^(m - n).
+    #[inline(always)]
     pub fn l2l<const F: usize>(&self, parent: &[f64], delta: [f64; 3], w: &mut [f64], child: &mut [f64]) {
         self.shift::<F>(parent, delta, w, child, false)
     }
 
     /// Both binomial shifts over the pairs (high, low): `up` adds low's
     /// source coefficients into high's (M2M), else high's into low's (L2L).
+    #[inline(always)]
     fn shift<const F: usize>(&self, src: &[f64], delta: [f64; 3], w: &mut [f64], dst: &mut [f64], up: bool) {
         self.monomials(delta, w);
         for &(high, low, diff, c) in &self.shift {
@@ -260,6 +269,7 @@ impl Indices {
     /// working set stays in the first-level cache), for `BATCH` separations
     /// at once (lanes); the recurrence lowers m, so these need no others.
     #[allow(clippy::needless_range_loop)] // three axes, indexed alike
+    #[inline(always)]
     fn derivatives_batch(&self, r: &[[f64; BATCH]; 3], t: &mut [[f64; BATCH]]) {
         let r2: [f64; BATCH] = std::array::from_fn(|b| r[0][b] * r[0][b] + r[1][b] * r[1][b] + r[2][b] * r[2][b]);
         let inv_r2 = r2.map(|x| 1.0 / x);
@@ -324,6 +334,7 @@ impl Indices {
     /// [`Indices::m2l_finish`] to add to a local expansion. Vectorised over
     /// the sets: every coefficient product of the M2L is one lane-wide
     /// multiply-add.
+    #[inline(always)]
     pub fn m2l_batch<'a, const F: usize>(
         &self,
         m: impl Fn(usize) -> &'a [f64],
@@ -347,15 +358,14 @@ impl Indices {
         scratch.zeros.resize(run, 0.0);
         let sets: [&[f64]; BATCH] =
             std::array::from_fn(|b| if b < count { &m(b)[..run] } else { &scratch.zeros[..run] });
-        for (idx, lanes) in scratch.scaled.as_flattened_mut().iter_mut().enumerate() {
-            *lanes = std::array::from_fn(|b| sets[b][idx]);
-        }
+        transpose(&sets, scratch.scaled.as_flattened_mut());
         m2l_lanes::<F>(&self.m2l, &scratch.t, &scratch.scaled, &mut scratch.lam);
     }
 
     /// L += the batches' sum since the last call (their n! L_n for the
     /// kept n, the others by harmonicity), which is then cleared: once per
     /// box, not per batch.
+    #[inline(always)]
     pub fn m2l_finish<const F: usize>(&self, scratch: &mut M2lScratch<F>, l: &mut [f64]) {
         let lam = &mut scratch.lam;
         if lam.is_empty() {
@@ -377,6 +387,7 @@ impl Indices {
     /// d_i x^(q + e_i) = c x^q: the index of q + e_i and c = q_i + 1, or
     /// None past the order (or out of the plane). A local expansion's
     /// derivative along i has coefficient c L_{q + e_i} at q.
+    #[inline(always)]
     pub fn raised(&self, q: usize, i: usize) -> Option<(usize, f64)> {
         let a = self.up[q][i];
         (a != NONE).then(|| (a as usize, self.list[q][i] as f64 + 1.0))
@@ -516,6 +527,20 @@ fn m2l_portable<const F: usize>(m2l: &M2l, t: &[[f64; BATCH]], scaled: &[[[f64; 
     }
 }
 
+/// out[i][b] = sets[b][i]: with AVX-512 by 8 x 8 blocks of shuffles (the
+/// compiler's gathers are slow on some CPUs), else element by element.
+fn transpose(sets: &[&[f64]; BATCH], out: &mut [[f64; BATCH]]) {
+    let mut done = 0;
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the CPU has AVX-512F, checked just above.
+        done = unsafe { avx512::transpose(sets, out) };
+    }
+    for (i, lanes) in out.iter_mut().enumerate().skip(done) {
+        *lanes = std::array::from_fn(|b| sets[b][i]);
+    }
+}
+
 /// The lanes summed pairwise, as AVX-512's reduction does.
 fn lane_sum(x: [f64; BATCH]) -> f64 {
     let h: [f64; 4] = std::array::from_fn(|i| x[i] + x[i + 4]);
@@ -550,6 +575,57 @@ mod avx512 {
                 }
             }
         }
+    }
+
+    /// [`super::transpose`]'s whole blocks of eight; returns how many
+    /// entries it wrote.
+    ///
+    /// # Safety
+    /// The CPU must support AVX-512F.
+    #[target_feature(enable = "avx512f")]
+    pub unsafe fn transpose(sets: &[&[f64]; BATCH], out: &mut [[f64; BATCH]]) -> usize {
+        let n = out.len().min(sets.iter().map(|s| s.len()).min().unwrap_or(0));
+        let whole = n / BATCH * BATCH;
+        for (block, cols) in out[..whole].chunks_exact_mut(BATCH).enumerate() {
+            let at = block * BATCH;
+            // SAFETY: at + 8 <= the length of every set.
+            let r: [__m512d; BATCH] = std::array::from_fn(|b| unsafe { _mm512_loadu_pd(sets[b].as_ptr().add(at)) });
+            // Pairs of rows interleaved, then 128-bit halves, then 256-bit.
+            let t: [__m512d; BATCH] = std::array::from_fn(|k| {
+                let (a, b) = (r[k / 2 * 2], r[k / 2 * 2 + 1]);
+                if k % 2 == 0 {
+                    _mm512_unpacklo_pd(a, b)
+                } else {
+                    _mm512_unpackhi_pd(a, b)
+                }
+            });
+            // Even or odd 128-bit halves of two vectors.
+            let halves = |a, b, odd: bool| {
+                if odd {
+                    _mm512_shuffle_f64x2::<0xDD>(a, b)
+                } else {
+                    _mm512_shuffle_f64x2::<0x88>(a, b)
+                }
+            };
+            let pairs = [(0, 2), (1, 3), (4, 6), (5, 7)];
+            let s: [__m512d; BATCH] = std::array::from_fn(|k| {
+                let (a, b) = pairs[k / 2];
+                halves(t[a], t[b], k % 2 == 1)
+            });
+            // Element j of every row: j = 0 and 4 sit in s[0] and s[4],
+            // 1 and 5 in s[2] and s[6], 2 and 6 in s[1] and s[5], 3 and 7
+            // in s[3] and s[7].
+            let from = [(0, 4), (2, 6), (1, 5), (3, 7)];
+            let columns: [__m512d; BATCH] = std::array::from_fn(|j| {
+                let (a, b) = from[j % 4];
+                halves(s[a], s[b], j >= 4)
+            });
+            for (col, v) in cols.iter_mut().zip(columns) {
+                // SAFETY: stores one [f64; 8].
+                unsafe { _mm512_storeu_pd(col.as_mut_ptr(), v) };
+            }
+        }
+        whole
     }
 
     /// R targets from position q on, of one degree.
@@ -622,6 +698,23 @@ mod tests {
             m2l_portable::<4>(&ix.m2l, &t, &scaled, &mut plain);
             assert!(fast.iter().any(|&x| x != 0.0));
             assert!(fast.iter().zip(&plain).all(|(a, b)| a.to_bits() == b.to_bits()));
+        }
+    }
+
+    /// The AVX-512 transpose against the definition, over whole blocks and
+    /// a remainder.
+    #[test]
+    fn transpose_is_a_transpose() {
+        let rows: Vec<Vec<f64>> = (0..BATCH)
+            .map(|b| (0..21).map(|i| (b * 100 + i) as f64).collect())
+            .collect();
+        let sets: [&[f64]; BATCH] = std::array::from_fn(|b| &rows[b][..]);
+        let mut out = vec![[0.0; BATCH]; 21];
+        transpose(&sets, &mut out);
+        for (i, lanes) in out.iter().enumerate() {
+            for (b, &v) in lanes.iter().enumerate() {
+                assert_eq!(v, (b * 100 + i) as f64, "entry {i}, lane {b}");
+            }
         }
     }
 

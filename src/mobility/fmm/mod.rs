@@ -286,42 +286,13 @@ impl Fmm {
         self.multipoles.resize(tree.nodes.len() * stride, 0.0);
         let len = ix.len();
         for level in tree.levels.iter().rev() {
-            let done = &self.multipoles;
             // Each worker reuses its scratch; each box's multipoles are
             // written once, after the level.
             let made: Vec<Vec<f64>> = level
                 .par_iter()
                 .map_init(
                     || vec![0.0; len],
-                    |w, &id| {
-                        let node = &tree.nodes[id as usize];
-                        let mut m = vec![0.0; stride];
-                        if node.is_leaf() {
-                            for k in node.lo..node.hi {
-                                let y = self.scaled[k];
-                                let rel = std::array::from_fn(|d| y[d] - node.centre[d]);
-                                let f = self.f[k];
-                                let a2 = self.scaled_a[k] * self.scaled_a[k] / 3.0;
-                                // phi_l's charges f_l, chi's y . f and dipole a^2 f / 3.
-                                let q: [f64; F] = std::array::from_fn(|l| {
-                                    if l + 1 < F {
-                                        f[l]
-                                    } else {
-                                        y[0] * f[0] + y[1] * f[1] + y[2] * f[2]
-                                    }
-                                });
-                                ix.add_source::<F>(rel, q, f.map(|c| a2 * c), w, &mut m);
-                            }
-                        } else {
-                            for &c in &node.children {
-                                let child = &tree.nodes[c as usize];
-                                let delta = std::array::from_fn(|d| child.centre[d] - node.centre[d]);
-                                let cm = &done[c as usize * stride..(c as usize + 1) * stride];
-                                ix.m2m::<F>(cm, delta, w, &mut m);
-                            }
-                        }
-                        m
-                    },
+                    |w, &id| upward_box::<F>(self, ix, id as usize, stride, w),
                 )
                 .collect();
             for (&id, m) in level.iter().zip(made) {
@@ -338,38 +309,11 @@ impl Fmm {
         self.locals.resize(tree.nodes.len() * stride, 0.0);
         let len = ix.len();
         for level in &tree.levels {
-            let done = &self.locals;
-            let multipoles = &self.multipoles;
             let made: Vec<Vec<f64>> = level
                 .par_iter()
                 .map_init(
                     || (vec![0.0; len], M2lScratch::default()),
-                    |(w, scratch), &id| {
-                        let node = &tree.nodes[id as usize];
-                        let mut l = vec![0.0; stride];
-                        if node.parent != u32::MAX {
-                            let p = node.parent as usize;
-                            let parent = &tree.nodes[p];
-                            let delta = std::array::from_fn(|d| node.centre[d] - parent.centre[d]);
-                            ix.l2l::<F>(&done[p * stride..(p + 1) * stride], delta, w, &mut l);
-                        }
-                        for batch in tree.far[id as usize].chunks(BATCH) {
-                            let r = std::array::from_fn(|d| {
-                                let mut lanes = [0.0; BATCH];
-                                for (lane, &b) in lanes.iter_mut().zip(batch) {
-                                    *lane = node.centre[d] - tree.nodes[b as usize].centre[d];
-                                }
-                                lanes
-                            });
-                            let source = |k: usize| {
-                                let b = batch[k] as usize;
-                                &multipoles[b * stride..(b + 1) * stride]
-                            };
-                            ix.m2l_batch::<F>(source, r, batch.len(), scratch);
-                        }
-                        ix.m2l_finish::<F>(scratch, &mut l);
-                        l
-                    },
+                    |(w, scratch), &id| downward_box::<F>(self, ix, id as usize, stride, w, scratch),
                 )
                 .collect();
             for (&id, l) in level.iter().zip(made) {
@@ -429,6 +373,78 @@ impl Fmm {
     }
 }
 
+/// One box's multipoles: its spheres' (a leaf) or its children's, shifted.
+/// Compiled for AVX-512 and AVX2 too, with the expansions' loops inlined.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
+fn upward_box<const F: usize>(fmm: &Fmm, ix: &Indices, id: usize, stride: usize, w: &mut [f64]) -> Vec<f64> {
+    let tree = &fmm.tree;
+    let node = &tree.nodes[id];
+    let mut m = vec![0.0; stride];
+    if node.is_leaf() {
+        for k in node.lo..node.hi {
+            let y = fmm.scaled[k];
+            let rel = std::array::from_fn(|d| y[d] - node.centre[d]);
+            let f = fmm.f[k];
+            let a2 = fmm.scaled_a[k] * fmm.scaled_a[k] / 3.0;
+            // phi_l's charges f_l, chi's y . f and dipole a^2 f / 3.
+            let q: [f64; F] = std::array::from_fn(|l| {
+                if l + 1 < F {
+                    f[l]
+                } else {
+                    y[0] * f[0] + y[1] * f[1] + y[2] * f[2]
+                }
+            });
+            ix.add_source::<F>(rel, q, f.map(|c| a2 * c), w, &mut m);
+        }
+    } else {
+        for &c in &node.children {
+            let child = &tree.nodes[c as usize];
+            let delta = std::array::from_fn(|d| child.centre[d] - node.centre[d]);
+            let cm = &fmm.multipoles[c as usize * stride..(c as usize + 1) * stride];
+            ix.m2m::<F>(cm, delta, w, &mut m);
+        }
+    }
+    m
+}
+
+/// One box's local expansion: its parent's shifted, plus its far boxes'
+/// (compiled as [`upward_box`]).
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
+fn downward_box<const F: usize>(
+    fmm: &Fmm,
+    ix: &Indices,
+    id: usize,
+    stride: usize,
+    w: &mut [f64],
+    scratch: &mut M2lScratch<F>,
+) -> Vec<f64> {
+    let tree = &fmm.tree;
+    let node = &tree.nodes[id];
+    let mut l = vec![0.0; stride];
+    if node.parent != u32::MAX {
+        let p = node.parent as usize;
+        let parent = &tree.nodes[p];
+        let delta = std::array::from_fn(|d| node.centre[d] - parent.centre[d]);
+        ix.l2l::<F>(&fmm.locals[p * stride..(p + 1) * stride], delta, w, &mut l);
+    }
+    for batch in tree.far[id].chunks(BATCH) {
+        let r = std::array::from_fn(|d| {
+            let mut lanes = [0.0; BATCH];
+            for (lane, &b) in lanes.iter_mut().zip(batch) {
+                *lane = node.centre[d] - tree.nodes[b as usize].centre[d];
+            }
+            lanes
+        });
+        let source = |k: usize| {
+            let b = batch[k] as usize;
+            &fmm.multipoles[b * stride..(b + 1) * stride]
+        };
+        ix.m2l_batch::<F>(source, r, batch.len(), scratch);
+    }
+    ix.m2l_finish::<F>(scratch, &mut l);
+    l
+}
+
 /// The polynomials a leaf's velocities are evaluated from, per
 /// coefficient q: with V_k = phi_k + d_k chi, G_pk = d_k phi_p and H_k =
 /// sum_p d_k d_p phi_p, 8 pi u_k = V_k - x_p G_pk - (a^2/3) H_k. Slots:
@@ -437,6 +453,7 @@ const TERMS: usize = 16;
 
 /// Every term's local coefficients at q from the leaf's fields `l`
 /// (F per q, chi last).
+#[inline(always)]
 fn velocity_terms<const F: usize>(ix: &Indices, l: &[f64], dims: usize, out: &mut Vec<[f64; TERMS]>) {
     out.clear();
     out.resize(ix.len(), [0.0; TERMS]);
@@ -457,8 +474,9 @@ fn velocity_terms<const F: usize>(ix: &Indices, l: &[f64], dims: usize, out: &mu
 }
 
 /// A leaf's rows from its local expansion (scaled units, times
-/// `far_scale`).
+/// `far_scale`), compiled as [`upward_box`].
 #[allow(clippy::too_many_arguments)]
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
 fn local_rows<const F: usize>(
     ix: &Indices,
     l: &[f64],
