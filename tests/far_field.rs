@@ -324,6 +324,25 @@ fn fmm_refuses_what_it_cannot_evaluate() {
     assert_eq!(ok.far_field, fmm(FarField::DEFAULT_ACCURACY));
 }
 
+/// The closed-form two-sphere case of `nadare validate` holds under fmm
+/// at the default accuracy (the separated pair through the near sum, one
+/// Newton step on 1/r, each term to 3e-8) and, exact to rounding, under
+/// the direct sum; the one-step error is there to be bounded.
+#[test]
+fn the_two_sphere_case_holds_under_fmm() {
+    use nadare::validation::analytic::two_sphere_closed_form_with;
+    let (fast, branches) = two_sphere_closed_form_with(fmm(FarField::DEFAULT_ACCURACY));
+    assert!(branches.iter().all(|&b| b > 0), "{branches:?}");
+    assert!(fast.pass(), "{}: {:e}", fast.id, fast.measured);
+    assert!(
+        fast.measured > 1e-12,
+        "one Newton step left no error: {:e}",
+        fast.measured
+    );
+    let (direct, _) = two_sphere_closed_form_with(FarField::Direct);
+    assert!(direct.pass() && direct.measured <= 1e-12, "{:e}", direct.measured);
+}
+
 /// Prints error and time over orders and opening angles as CSV (how the
 /// table in `Params::for_accuracy` was chosen): `cargo test --release
 /// --test far_field calibrate -- --ignored --nocapture`.

@@ -100,6 +100,18 @@ pub enum Newton {
     Two,
 }
 
+impl Newton {
+    /// A bound on each pair term's relative error: with y = 1/r to e, the
+    /// tensor's y^3 (1 - s y^2) errs by at most 5 e (s y^2 <= 1/2 for
+    /// separated spheres), e = 1.5 (2^-14)^2 after one step.
+    pub fn pair_error(self) -> f64 {
+        match self {
+            Newton::One => 3e-8,
+            Newton::Two => 1e-15,
+        }
+    }
+}
+
 /// out[k] += sum_j mu M_ij F_j over the spheres j of `sources`, for the
 /// target sphere i = start + k of `targets`, far pairs only (pairs closer
 /// than a_i + a_j, the self pair among them, are masked).

@@ -3,7 +3,7 @@
 
 use super::{Bound, Case};
 use crate::integrators::{Problem, Settings, Spec};
-use crate::mobility::{dense, Mobility, MobilityKind};
+use crate::mobility::{dense, fmm, DefaultFarField, FarField, Mobility, MobilityKind};
 use crate::physics::Physics;
 use crate::state::{expand, Plane, State};
 use crate::system::System;
@@ -72,9 +72,15 @@ fn unit(rng: &mut ChaCha8Rng) -> [f64; 3] {
 
 /// Velocities of two spheres for random forces and orientations, r/a from
 /// 0.3 to 10 (all three branches), equal and unequal radii, through the
-/// packed product, against [`zuk`]. Also reports how many pairs fell in
-/// each branch.
+/// packed product with the default far field, against [`zuk`]. Also
+/// reports how many pairs fell in each branch.
 pub fn two_sphere_closed_form() -> (Case, [usize; 3]) {
+    let far_field = DefaultFarField::accuracy().map_or(FarField::Direct, |accuracy| FarField::Fmm { accuracy });
+    two_sphere_closed_form_with(far_field)
+}
+
+/// [`two_sphere_closed_form`] with the pair sum by `far_field`.
+pub fn two_sphere_closed_form_with(far_field: FarField) -> (Case, [usize; 3]) {
     let mu = Physics::default().viscosity;
     let mut rng = ChaCha8Rng::seed_from_u64(2);
     let a = 1e-3;
@@ -92,7 +98,10 @@ pub fn two_sphere_closed_form() -> (Case, [usize; 3]) {
             let coords: Vec<f64> = (0..3).flat_map(|d| [pos[0][d], pos[1][d]]).collect();
             let forces: Vec<f64> = (0..3).flat_map(|d| [f[0][d], f[1][d]]).collect();
             let mut v = vec![0.0; 6];
-            Mobility::new(MobilityKind::Rpy, mu).apply(3, &[a1, a2], &coords, &forces, &mut v);
+            Mobility::new(MobilityKind::Rpy, mu)
+                .with_far_field(far_field)
+                .expect("rpy takes both far fields")
+                .apply(3, &[a1, a2], &coords, &forces, &mut v);
             let (c_iso, c_rr) = zuk(a1, a2, r, mu);
             branches[if r > a1 + a2 {
                 0
@@ -111,13 +120,25 @@ pub fn two_sphere_closed_form() -> (Case, [usize; 3]) {
             }
         }
     }
+    // Under `validate --far-field fmm` the separated pair goes through the
+    // near sums, whose 1/r takes one Newton step at coarse accuracies.
+    let newton = match far_field {
+        FarField::Fmm { accuracy } => Some(fmm::Params::for_accuracy(accuracy, 3).newton),
+        FarField::Direct => None,
+    };
     let case = Case {
         id: "analytic/rpy-two-spheres".into(),
-        checks: "two-sphere velocities for r/a = 0.3..10, equal and unequal radii, all three RPY branches".into(),
+        checks: format!(
+            "two-sphere velocities for r/a = 0.3..10, equal and unequal radii, all three RPY branches{}",
+            match newton {
+                Some(n) => format!(" (fmm's near sum: {n:?} Newton step(s) on 1/r)"),
+                None => String::new(),
+            }
+        ),
         truth: "closed-form RPY tensor of Zuk, Wajnryb, Mizerski & Szymczak, JFM 741 R5 (2014)".into(),
         measured: worst,
         unit: "relative",
-        bound: Bound::AtMost(1e-12),
+        bound: Bound::AtMost(newton.map_or(0.0, |n| n.pair_error()).max(1e-12)),
     };
     (case, branches)
 }

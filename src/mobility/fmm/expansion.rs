@@ -44,7 +44,8 @@ pub struct Indices {
     /// Index of m + e_i, or NONE past the order (or out of the plane).
     up: Vec<[u32; 3]>,
     /// P2M's dipole terms: (low, low + e_i, i, low_i + 1) for every low
-    /// and i with low + e_i within the order.
+    /// and i with low + e_i within the order, since d_i grad_i x^k =
+    /// k_i d_i x^(k - e_i).
     dipole: Vec<(u32, u32, u8, f64)>,
     /// M2L in factorial-scaled form, L_n n! = sum_k D_{n + k} (-1)^|k| M_k
     /// / k!; `inv_fact` is 1 / n!, `sign_fact` (-1)^|k| / k!.
@@ -218,21 +219,40 @@ impl Indices {
         }
     }
 
-    /// M += q_f x^k for every field f, and d . grad x^k for the last
-    /// field, for one source at x (relative to the centre). Coefficients
-    /// are interleaved by field: M[k F + f]. `w` is scratch.
+    /// M += q_f x^k for every field f, for one source at x (relative to
+    /// the centre), and E += d_i x^k, its dipole's moments, which
+    /// [`Indices::add_dipoles`] turns into the last field's d . grad x^k
+    /// once per box. Coefficients are interleaved: M[k F + f], E[3 k + i].
+    /// `w` is scratch.
     #[inline(always)]
-    pub fn add_source<const F: usize>(&self, x: [f64; 3], q: [f64; F], dipole: [f64; 3], w: &mut [f64], m: &mut [f64]) {
+    pub fn add_source<const F: usize>(
+        &self,
+        x: [f64; 3],
+        q: [f64; F],
+        dipole: [f64; 3],
+        w: &mut [f64],
+        m: &mut [f64],
+        e: &mut [f64],
+    ) {
         self.monomials(x, w);
-        for (mk, &wk) in m.chunks_exact_mut(F).zip(w.iter()) {
+        for ((mk, ek), &wk) in m.chunks_exact_mut(F).zip(e.chunks_exact_mut(3)).zip(w.iter()) {
             for (v, qf) in mk.iter_mut().zip(q) {
                 *v += qf * wk;
             }
+            for (v, di) in ek.iter_mut().zip(dipole) {
+                *v += di * wk;
+            }
         }
-        // d_i k_i x^(k - e_i): the term sits at k = low + e_i.
+    }
+
+    /// M's last field += sum_i k_i E_i[k - e_i] (d_i grad_i x^k summed over
+    /// a box's sources), and E is cleared.
+    #[inline(always)]
+    pub fn add_dipoles<const F: usize>(&self, e: &mut [f64], m: &mut [f64]) {
         for &(low, k, d, c) in &self.dipole {
-            m[k as usize * F + F - 1] += dipole[d as usize] * c * w[low as usize];
+            m[k as usize * F + F - 1] += c * e[low as usize * 3 + d as usize];
         }
+        e.fill(0.0);
     }
 
     /// Multipoles about a parent from a child's (`delta` = child - parent):
@@ -774,11 +794,13 @@ mod tests {
             let len = ix.len();
             let mut w = vec![0.0; len];
             let (mut mc, mut mo) = (vec![0.0; len], vec![0.0; len]);
-            for (_, &(y, q, d)) in &near_other {
-                ix.add_source::<1>(std::array::from_fn(|k| y[k] - child[k]), [q], d, &mut w, &mut mc);
-            }
-            for (_, &(y, q, d)) in &far_other {
-                ix.add_source::<1>(std::array::from_fn(|k| y[k] - other[k]), [q], d, &mut w, &mut mo);
+            let mut e = vec![0.0; 3 * len];
+            for (set, centre, m) in [(&near_other, child, &mut mc), (&far_other, other, &mut mo)] {
+                for (_, &(y, q, d)) in set {
+                    let x = std::array::from_fn(|k| y[k] - centre[k]);
+                    ix.add_source::<1>(x, [q], d, &mut w, m, &mut e);
+                }
+                ix.add_dipoles::<1>(&mut e, m);
             }
             let mut mp = vec![0.0; len];
             ix.m2m::<1>(&mc, child, &mut w, &mut mp); // the parent is the origin

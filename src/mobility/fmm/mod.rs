@@ -291,8 +291,8 @@ impl Fmm {
             let made: Vec<Vec<f64>> = level
                 .par_iter()
                 .map_init(
-                    || vec![0.0; len],
-                    |w, &id| upward_box::<F>(self, ix, id as usize, stride, w),
+                    || (vec![0.0; len], vec![0.0; 3 * len]),
+                    |(w, e), &id| upward_box::<F>(self, ix, id as usize, stride, w, e),
                 )
                 .collect();
             for (&id, m) in level.iter().zip(made) {
@@ -376,7 +376,14 @@ impl Fmm {
 /// One box's multipoles: its spheres' (a leaf) or its children's, shifted.
 /// Compiled for AVX-512 and AVX2 too, with the expansions' loops inlined.
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
-fn upward_box<const F: usize>(fmm: &Fmm, ix: &Indices, id: usize, stride: usize, w: &mut [f64]) -> Vec<f64> {
+fn upward_box<const F: usize>(
+    fmm: &Fmm,
+    ix: &Indices,
+    id: usize,
+    stride: usize,
+    w: &mut [f64],
+    e: &mut [f64],
+) -> Vec<f64> {
     let tree = &fmm.tree;
     let node = &tree.nodes[id];
     let mut m = vec![0.0; stride];
@@ -394,8 +401,9 @@ fn upward_box<const F: usize>(fmm: &Fmm, ix: &Indices, id: usize, stride: usize,
                     y[0] * f[0] + y[1] * f[1] + y[2] * f[2]
                 }
             });
-            ix.add_source::<F>(rel, q, f.map(|c| a2 * c), w, &mut m);
+            ix.add_source::<F>(rel, q, f.map(|c| a2 * c), w, &mut m, e);
         }
+        ix.add_dipoles::<F>(e, &mut m);
     } else {
         for &c in &node.children {
             let child = &tree.nodes[c as usize];
