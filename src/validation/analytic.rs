@@ -131,7 +131,8 @@ pub fn two_sphere_closed_form_with(far_field: FarField) -> (Case, [usize; 3]) {
         checks: format!(
             "two-sphere velocities for r/a = 0.3..10, equal and unequal radii, all three RPY branches{}",
             match newton {
-                Some(n) => format!(" (fmm's near sum: {n:?} Newton step(s) on 1/r)"),
+                Some(fmm::Newton::One) => ", by fmm's near sum: one Newton step on 1/r".into(),
+                Some(fmm::Newton::Two) => ", by fmm's near sum".into(),
                 None => String::new(),
             }
         ),
