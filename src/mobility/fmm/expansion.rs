@@ -320,10 +320,10 @@ impl Indices {
 
     /// A box's multipoles (F fields, interleaved) in the form the M2L takes
     /// them, M_k (-1)^|k| / k!: done once per box, after the upward pass,
-    /// rather than at each of its translations. The M2L reads only the
-    /// first `kept` coefficients of the result.
-    /// In 3D the harmonic reduction then leaves the indices with k_z <= 1
-    /// to sum over: about half the M2L's products.
+    /// rather than at each of its translations. In 3D the harmonic
+    /// reduction then folds the moments with k_z >= 2 onto the kept
+    /// indices (k_z <= 1; about half the M2L's products), and the kept
+    /// coefficients move to the front, where the M2L reads them.
     pub fn to_m2l_source<const F: usize>(&self, m: &mut [f64]) {
         for (mk, &s) in m.chunks_exact_mut(F).zip(&self.sign_fact) {
             for x in mk {
@@ -384,13 +384,10 @@ impl Indices {
 
     /// L += the batches' sum since the last call (their n! L_n for the
     /// kept n, the others by harmonicity), which is then cleared: once per
-    /// box, not per batch.
+    /// box with far boxes, after its batches.
     #[inline(always)]
     pub fn m2l_finish<const F: usize>(&self, scratch: &mut M2lScratch<F>, l: &mut [f64]) {
         let lam = &mut scratch.lam;
-        if lam.is_empty() {
-            return;
-        }
         for &(k, [a, b]) in &self.fill {
             for f in 0..F {
                 lam[k as usize * F + f] = -lam[a as usize * F + f] - lam[b as usize * F + f];
@@ -441,8 +438,9 @@ impl<const F: usize> Default for M2lScratch<F> {
 /// The M2L's sums over the indices with z-index at most 1 (targets and
 /// sources; every index in a planar set): for the target at position q of
 /// `kept`, the indices n + k (by position in `summed`) of the sources k at
-/// positions 0, 1, ... with |n + k| <= p in `sum[start[q]..start[q + 1]]`; the targets of degree s
-/// are at positions `degree[s]..degree[s + 1]`, and all have the same k.
+/// positions 0, 1, ... with |n + k| <= p in `sum[start[q]..start[q + 1]]`;
+/// the targets of degree s are at positions `degree[s]..degree[s + 1]`,
+/// and all have the same k.
 #[derive(Debug, Clone)]
 struct M2l {
     kept: Vec<u16>,

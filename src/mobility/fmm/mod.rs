@@ -449,7 +449,9 @@ fn downward_box<const F: usize>(
         };
         ix.m2l_batch::<F>(source, r, batch.len(), scratch);
     }
-    ix.m2l_finish::<F>(scratch, &mut l);
+    if !tree.far[id].is_empty() {
+        ix.m2l_finish::<F>(scratch, &mut l);
+    }
     l
 }
 
