@@ -375,7 +375,7 @@ mod tests {
                             avx512::far_rows::<3, 2>(&pad, &pad, 0, &mut fast)
                         }
                     }
-                    // One Newton step: 1/r to about 6e-9, each term to 2e-8.
+                    // One Newton step: 1/r to about 6e-9, each term to under 3e-8.
                     let mut rough = vec![[0.0; 3]; n];
                     // SAFETY: as above.
                     unsafe {
