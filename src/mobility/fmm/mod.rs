@@ -112,19 +112,18 @@ impl Params {
 pub struct Fmm {
     indices: Option<Indices>,
     tree: Tree,
-    /// Tree-order copies: positions scaled into the unit box, scaled radii
-    /// and forces (expansions); real positions, radii and forces by axis
-    /// (near sums, which gather them in runs).
+    /// Tree-order copies: positions scaled into the unit box and scaled
+    /// radii (expansions); real positions, radii and forces by axis (near
+    /// sums, which gather them in runs; the expansions read the forces
+    /// too).
     scaled: Vec<[f64; 3]>,
     scaled_a: Vec<f64>,
-    f: Vec<[f64; 3]>,
     near_x: [Vec<f64>; 3],
     a: Vec<f64>,
     near_f: [Vec<f64>; 3],
     multipoles: Vec<f64>,
     locals: Vec<f64>,
     sorted_rows: Vec<[f64; 3]>,
-    newton: Newton,
 }
 
 /// What one product reads: packed coordinates and forces, and every pair
@@ -173,7 +172,7 @@ impl Fmm {
             + self.a.capacity()
             + self.scaled_a.capacity()
             + by_axis;
-        let triples = self.scaled.capacity() + self.f.capacity() + self.sorted_rows.capacity();
+        let triples = self.scaled.capacity() + self.sorted_rows.capacity();
         Stats {
             boxes: t.nodes.len(),
             translations: t.far.iter().map(|l| l.len()).sum(),
@@ -245,16 +244,11 @@ impl Fmm {
         }
         self.a = order.iter().map(|&i| radius[i]).collect();
         self.scaled_a = order.iter().map(|&i| scaled_radius[i]).collect();
-        self.f = order
-            .iter()
-            .map(|&i| std::array::from_fn(|d| if d < dims { forces[d * n + i] } else { 0.0 }))
-            .collect();
-        self.newton = params.newton;
         let ix = self.indices.take().expect("set above");
         if planar {
-            self.passes::<3>(&ix, dims, inv);
+            self.passes::<3>(&ix, dims, inv, params.newton);
         } else {
-            self.passes::<4>(&ix, dims, inv);
+            self.passes::<4>(&ix, dims, inv, params.newton);
         }
         self.indices = Some(ix);
         for (k, &i) in self.tree.order.iter().enumerate() {
@@ -264,19 +258,19 @@ impl Fmm {
     }
 
     /// F fields: dims potentials phi_l and chi.
-    fn passes<const F: usize>(&mut self, ix: &Indices, dims: usize, inv: f64) {
+    fn passes<const F: usize>(&mut self, ix: &Indices, dims: usize, inv: f64, newton: Newton) {
         let stride = F * ix.len();
         // Without a single translation (small N, or a tight accuracy) the
         // expansions would all be zero: only the near sums are done.
         let expand = self.tree.far.iter().any(|l| !l.is_empty());
         if expand {
             self.upward::<F>(ix, stride);
-            for m in self.multipoles.chunks_exact_mut(stride) {
-                ix.to_m2l_source::<F>(m);
-            }
+            self.multipoles
+                .par_chunks_exact_mut(stride)
+                .for_each(|m| ix.to_m2l_source::<F>(m));
             self.downward::<F>(ix, stride);
         }
-        self.leaves::<F>(ix, stride, dims, inv, expand);
+        self.leaves::<F>(ix, stride, dims, inv, expand, newton);
     }
 
     /// Multipoles of every box, leaves first.
@@ -324,7 +318,15 @@ impl Fmm {
 
     /// Every sphere's row: its leaf's local expansion (scaled units, so
     /// times `inv`), and the near leaves summed directly (real units).
-    fn leaves<const F: usize>(&mut self, ix: &Indices, stride: usize, dims: usize, inv: f64, expand: bool) {
+    fn leaves<const F: usize>(
+        &mut self,
+        ix: &Indices,
+        stride: usize,
+        dims: usize,
+        inv: f64,
+        expand: bool,
+        newton: Newton,
+    ) {
         let tree = &self.tree;
         let leaves: Vec<u32> = (0..tree.nodes.len() as u32)
             .filter(|&id| tree.nodes[id as usize].is_leaf())
@@ -332,7 +334,6 @@ impl Fmm {
         let far_scale = inv / (8.0 * PI);
         let (scaled, scaled_a, locals) = (&self.scaled, &self.scaled_a, &self.locals);
         let (x, a, f) = (&self.near_x, &self.a, &self.near_f);
-        let newton = self.newton;
         // Each worker reuses its gathering buffers.
         let made: Vec<Vec<[f64; 3]>> = leaves
             .par_iter()
@@ -391,7 +392,7 @@ fn upward_box<const F: usize>(
         for k in node.lo..node.hi {
             let y = fmm.scaled[k];
             let rel = std::array::from_fn(|d| y[d] - node.centre[d]);
-            let f = fmm.f[k];
+            let f: [f64; 3] = std::array::from_fn(|d| fmm.near_f[d][k]);
             let a2 = fmm.scaled_a[k] * fmm.scaled_a[k] / 3.0;
             // phi_l's charges f_l, chi's y . f and dipole a^2 f / 3.
             let q: [f64; F] = std::array::from_fn(|l| {
