@@ -76,17 +76,17 @@ impl Simulation {
 
     /// Steps until `t`, landing on it exactly.
     pub fn advance_to(&mut self, t: f64) -> Result<()> {
-        self.advance_watched(t, &mut |_, _| {})
+        self.advance_watched(t, &mut |_, _| true).map(|_| ())
     }
 
     /// [`Simulation::advance_to`], calling `on_step(time, dt)` after each
-    /// step.
-    fn advance_watched(&mut self, t: f64, on_step: &mut dyn FnMut(f64, f64)) -> Result<()> {
+    /// step; it returns whether to go on, and `Ok(false)` says it stopped.
+    fn advance_watched(&mut self, t: f64, on_step: &mut dyn FnMut(f64, f64) -> bool) -> Result<bool> {
         loop {
             let remaining = t - self.time;
             if remaining <= 1e-12 * t.abs() {
                 self.time = self.time.max(t);
-                return Ok(());
+                return Ok(true);
             }
             let h = self
                 .integrator
@@ -99,7 +99,9 @@ impl Simulation {
                 })?;
             self.last_dt = h;
             self.time = if h >= remaining { t } else { self.time + h };
-            on_step(self.time, h);
+            if !on_step(self.time, h) {
+                return Ok(false);
+            }
         }
     }
 
@@ -223,6 +225,12 @@ pub trait Watch {
     fn frame(&mut self, row: &Summary);
     /// After each step: the time reached and the step's length.
     fn step(&mut self, _time: f64, _dt: f64) {}
+    /// Asked after each step and each frame: true stops the run with
+    /// [`Error::Interrupted`], leaving the last frame's checkpoint to
+    /// resume from.
+    fn stop(&mut self) -> bool {
+        false
+    }
 }
 
 /// Nothing watched.
@@ -328,7 +336,18 @@ fn drive(
     let mut last = None;
     for k in first..=frames {
         let t = (k as f64 * scene.output_interval).min(scene.t_end);
-        if let Err(mut e) = sim.advance_watched(t, &mut |time, dt| watch.step(time, dt)) {
+        let interrupted = |time| Error::Interrupted {
+            time,
+            dir: dir.to_path_buf(),
+        };
+        let went_on = sim.advance_watched(t, &mut |time, dt| {
+            watch.step(time, dt);
+            !watch.stop()
+        });
+        if let Ok(false) = went_on {
+            return Err(interrupted(sim.time));
+        }
+        if let Err(mut e) = went_on {
             let path = dir.join(LAST_GOOD);
             // Every rank observes (it is collective); the first writes, and
             // the others wait for it before reporting the file.
@@ -361,6 +380,9 @@ fn drive(
             lengths.extend(out.length());
         }
         watch.frame(&row);
+        if k < frames && watch.stop() {
+            return Err(interrupted(sim.time));
+        }
         last = Some((row, obs));
     }
     let (last, obs) = match last {

@@ -51,6 +51,10 @@ pub enum Error {
         measured: f64,
         accuracy: f64,
     },
+    /// A run stopped because its watcher asked it to (Ctrl-C in Python):
+    /// the frames so far and the last frame's checkpoint are on disk.
+    #[error("interrupted at t = {time:e} s; `nadare resume {}` continues from the last checkpoint", dir.display())]
+    Interrupted { time: f64, dir: PathBuf },
     /// A checkpoint that does not fit the run it is to continue.
     #[error("{}: {message}", path.display())]
     Checkpoint { path: PathBuf, message: String },

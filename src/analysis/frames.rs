@@ -1,21 +1,24 @@
-//! A run's frames read back from its trajectory, for `analyze` and
-//! `render`.
+//! A run's frames read back from its trajectory, for `analyze`, `render`
+//! and Python's `read_frames`.
 
 use crate::error::{Error, Result};
 use crate::io::lammps;
 use std::path::Path;
 
-/// One frame read back from the trajectory.
-pub(crate) struct Frame {
+/// One frame read back from the trajectory (SI).
+pub struct Frame {
     pub time: f64,
+    /// The spheres' ids, from 1 in the scene's order.
+    pub id: Vec<u64>,
     pub radius: Vec<f64>,
     pub position: Vec<[f64; 3]>,
     pub velocity: Vec<[f64; 3]>,
+    pub force: Vec<[f64; 3]>,
 }
 
 /// The trajectory's complete frames, and a note if a cut-short last one
 /// was left out.
-pub(crate) fn read_frames(path: &Path) -> Result<(Vec<Frame>, Option<String>)> {
+pub fn read_frames(path: &Path) -> Result<(Vec<Frame>, Option<String>)> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     let (dump, skipped) = lammps::read_dump_complete(&text, path)?;
     let column = |f: &lammps::DumpFrame, name: &str| {
@@ -26,7 +29,7 @@ pub(crate) fn read_frames(path: &Path) -> Result<(Vec<Frame>, Option<String>)> {
     };
     dump.iter()
         .map(|f| {
-            let c: Vec<usize> = ["radius", "x", "y", "z", "vx", "vy", "vz"]
+            let c: Vec<usize> = ["id", "radius", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz"]
                 .iter()
                 .map(|n| column(f, n))
                 .collect::<Result<_>>()?;
@@ -35,9 +38,12 @@ pub(crate) fn read_frames(path: &Path) -> Result<(Vec<Frame>, Option<String>)> {
                     path: path.into(),
                     message: format!("frame at step {} has no ITEM: TIME", f.step),
                 })?,
-                radius: f.rows.iter().map(|r| r[c[0]]).collect(),
-                position: f.rows.iter().map(|r| [r[c[1]], r[c[2]], r[c[3]]]).collect(),
-                velocity: f.rows.iter().map(|r| [r[c[4]], r[c[5]], r[c[6]]]).collect(),
+                // Ids are written as integers, exactly representable.
+                id: f.rows.iter().map(|r| r[c[0]] as u64).collect(),
+                radius: f.rows.iter().map(|r| r[c[1]]).collect(),
+                position: f.rows.iter().map(|r| [r[c[2]], r[c[3]], r[c[4]]]).collect(),
+                velocity: f.rows.iter().map(|r| [r[c[5]], r[c[6]], r[c[7]]]).collect(),
+                force: f.rows.iter().map(|r| [r[c[8]], r[c[9]], r[c[10]]]).collect(),
             })
         })
         .collect::<Result<Vec<_>>>()

@@ -3,7 +3,7 @@
 //! (`render.rs`): snapshots and the animation of a run. Both read the
 //! run's frames through `frames.rs`.
 
-mod frames;
+pub mod frames;
 mod pictures;
 pub mod render;
 pub mod run;

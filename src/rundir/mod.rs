@@ -115,3 +115,31 @@ pub fn read_record(dir: &Path) -> Result<RunRecord> {
         message: e.to_string().trim_end().to_string(),
     })
 }
+
+/// The columns of `summary.csv` in `dir`, by name in the file's order.
+/// Errors name the file and the row (the header is row 1).
+pub fn read_summary(dir: &Path) -> Result<Vec<(String, Vec<f64>)>> {
+    let path = dir.join(SUMMARY);
+    let row_err = |row: usize, message: String| Error::Row {
+        path: path.clone(),
+        row,
+        message,
+    };
+    let mut reader = csv::Reader::from_path(&path).map_err(|e| match e.into_kind() {
+        csv::ErrorKind::Io(err) => Error::io(&path, err),
+        other => row_err(1, format!("{other:?}")),
+    })?;
+    let header = reader.headers().map_err(|e| row_err(1, e.to_string()))?.clone();
+    let mut columns: Vec<(String, Vec<f64>)> = header.iter().map(|h| (h.to_string(), vec![])).collect();
+    for (n, record) in reader.records().enumerate() {
+        let row = n + 2;
+        let record = record.map_err(|e| row_err(row, e.to_string()))?;
+        for ((name, column), text) in columns.iter_mut().zip(record.iter()) {
+            let x = text
+                .parse()
+                .map_err(|_| row_err(row, format!("`{name}` = `{text}` is not a number")))?;
+            column.push(x);
+        }
+    }
+    Ok(columns)
+}

@@ -92,8 +92,25 @@ impl Scene {
         Scene::from_config(config, source, base)
     }
 
+    /// Parses `text` as a scene whose spheres are `positions` and `radius`
+    /// (SI, in the scene's frame) in place of its `[initial]` starter;
+    /// `initial.radius` stays the reference radius (of `contact.alpha`
+    /// and reduced units). Errors name a sphere by its index from 0.
+    pub fn with_particles(text: &str, source: &Path, positions: Vec<[f64; 3]>, radius: Vec<f64>) -> Result<Scene> {
+        let config: SceneConfig = toml::from_str(text).map_err(|e| Error::Parse {
+            path: source.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        Scene::build(config, source, Path::new("."), Some((positions, radius)))
+    }
+
     /// Validates a parsed configuration and builds the initial state.
-    pub fn from_config(mut config: SceneConfig, source: &Path, base: &Path) -> Result<Scene> {
+    pub fn from_config(config: SceneConfig, source: &Path, base: &Path) -> Result<Scene> {
+        Scene::build(config, source, base, None)
+    }
+
+    /// [`Scene::from_config`], with the spheres `given` or from `[initial]`.
+    fn build(mut config: SceneConfig, source: &Path, base: &Path, given: Option<Given>) -> Result<Scene> {
         let v = Validator { path: source };
         check_physics(&v, &config)?;
         let physics = config.physics();
@@ -124,7 +141,10 @@ impl Scene {
                 c.fluid.density
             ));
         }
-        let initial = initial_state(&v, &c.initial, plane, wall, base, c.units.reduced)?;
+        let initial = match given {
+            Some(g) => given_state(&v, g, plane, wall)?,
+            None => initial_state(&v, &c.initial, plane, wall, base, c.units.reduced)?,
+        };
         let a_min = initial.radius.iter().cloned().fold(f64::INFINITY, f64::min);
         let settings = Settings {
             dt: c.integrator.dt.unwrap_or(0.1 * physics.contact_time(a_min)),
@@ -219,6 +239,36 @@ fn crowding(v: &Validator, r: &Random, a: f64, sizes: f64, wall: bool) -> Result
         ));
     }
     Ok(())
+}
+
+/// Positions and radii handed over in memory (SI).
+type Given = (Vec<[f64; 3]>, Vec<f64>);
+
+/// The state of spheres given in memory, checked as a particle file's rows
+/// are; `positions` and `radii` name them, a sphere by its index.
+fn given_state(v: &Validator, (positions, radius): Given, plane: Plane, wall: bool) -> Result<State> {
+    if positions.len() != radius.len() {
+        return Err(v.invalid(
+            "radii",
+            format!("{} radii for {} positions", radius.len(), positions.len()),
+        ));
+    }
+    if radius.is_empty() {
+        return Err(v.invalid("positions", "no spheres given".into()));
+    }
+    for (i, (p, a)) in positions.iter().zip(&radius).enumerate() {
+        if !p.iter().all(|x| x.is_finite()) {
+            return Err(v.invalid("positions", format!("sphere {i}: {p:?} is not finite")));
+        }
+        if !(a.is_finite() && *a > 0.0) {
+            return Err(v.invalid("radii", format!("sphere {i}: must be positive and finite, got {a}")));
+        }
+    }
+    check_positions(v.path, plane, wall, &positions).map_err(|e| match e {
+        Error::Row { row, message, .. } => v.invalid("positions", format!("sphere {}: {message}", row - 2)),
+        other => other,
+    })?;
+    Ok(State::from_positions(plane, &positions, radius))
 }
 
 /// The initial state `c` describes (sizes in SI; a particle file's
