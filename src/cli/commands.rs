@@ -257,7 +257,7 @@ pub(super) struct Planned<'a> {
     pub time_factor: f64,
     pub sizes: &'a str,
     pub cross_check: &'a str,
-    pub beyond: bool,
+    pub beyond: nadare::reproduce::Beyond,
 }
 
 pub(super) fn reproduce(p: Planned, work: &Path, out: &Path) -> Result<()> {
@@ -313,8 +313,10 @@ pub(super) fn reproduce(p: Planned, work: &Path, out: &Path) -> Result<()> {
         beyond,
     };
     nadare::reproduce::reproduce(&plan, work, out, &mut |line| eprintln!("{line}"))?;
-    println!("report in {}", out.join("REPORT.md").display());
-    if beyond {
+    if beyond != nadare::reproduce::Beyond::Only {
+        println!("report in {}", out.join("REPORT.md").display());
+    }
+    if beyond != nadare::reproduce::Beyond::No {
         println!("beyond the paper in {}", out.join("BEYOND.md").display());
     }
     Ok(())

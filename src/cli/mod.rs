@@ -258,6 +258,10 @@ enum Command {
         /// report (about an hour more of CPU time on 2 cores).
         #[arg(long)]
         beyond: bool,
+        /// Only the open questions: BEYOND.md and its rows of results.csv
+        /// (the report's rows there are kept), without rerunning the report.
+        #[arg(long, conflicts_with = "beyond")]
+        beyond_only: bool,
         /// Where the runs go.
         #[arg(long, default_value = "reproduce-runs", value_name = "DIR")]
         work: PathBuf,
@@ -360,6 +364,7 @@ pub fn main() -> Result<()> {
             sizes,
             cross_check,
             beyond,
+            beyond_only,
             work,
             out,
             ..
@@ -370,7 +375,11 @@ pub fn main() -> Result<()> {
                 time_factor,
                 sizes: &sizes,
                 cross_check: &cross_check,
-                beyond,
+                beyond: match (beyond, beyond_only) {
+                    (_, true) => nadare::reproduce::Beyond::Only,
+                    (true, false) => nadare::reproduce::Beyond::Also,
+                    (false, false) => nadare::reproduce::Beyond::No,
+                },
             },
             &work,
             &out,

@@ -51,8 +51,19 @@ pub struct Plan {
     /// Side presets run again with `adaptive` at 1e-2 to check `implicit`
     /// against (slow: hours for the small spheres).
     pub cross_check: Vec<String>,
-    /// Also answer the paper's open questions (`BEYOND.md`).
-    pub beyond: bool,
+    /// Whether to answer the paper's open questions (`BEYOND.md`) too.
+    pub beyond: Beyond,
+}
+
+/// What `reproduce` writes besides the paper's report.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Beyond {
+    /// The report alone.
+    No,
+    /// The report and `BEYOND.md`.
+    Also,
+    /// `BEYOND.md` alone; `results.csv` keeps the report's rows it holds.
+    Only,
 }
 
 impl Plan {
@@ -75,6 +86,13 @@ pub fn reproduce(plan: &Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let started = Instant::now();
     let mut ctx = Context::new(plan, work, out, progress);
+    let results = out.join("results.csv");
+    if plan.beyond == Beyond::Only {
+        let md = beyond::beyond(&mut ctx)?;
+        let path = out.join("BEYOND.md");
+        std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
+        return results::write_keeping(&results, |figure| !figure.starts_with(beyond::FIGURES), &ctx.rows);
+    }
     let mut md = intro::intro(plan);
     md.push_str(&intro::readings());
     md.push_str(&top::circle(&mut ctx)?);
@@ -88,10 +106,10 @@ pub fn reproduce(plan: &Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(
     md.push_str(&costs::costs(&ctx, started.elapsed().as_secs_f64()));
     let path = out.join("REPORT.md");
     std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
-    if plan.beyond {
+    if plan.beyond == Beyond::Also {
         let md = beyond::beyond(&mut ctx)?;
         let path = out.join("BEYOND.md");
         std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
     }
-    results::write(&out.join("results.csv"), &ctx.rows)
+    results::write(&results, &ctx.rows)
 }

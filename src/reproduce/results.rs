@@ -96,12 +96,34 @@ pub fn table(rows: &[Row]) -> String {
 
 /// Writes `rows` as CSV (fields with commas quoted).
 pub fn write(path: &Path, rows: &[Row]) -> Result<()> {
+    write_keeping(path, |_| false, rows)
+}
+
+/// Writes `rows` after those rows already in `path` whose figure `keep`
+/// keeps (none without a file).
+pub fn write_keeping(path: &Path, keep: impl Fn(&str) -> bool, rows: &[Row]) -> Result<()> {
+    let mut kept = vec![];
+    if path.is_file() {
+        let mut r = csv::Reader::from_path(path).map_err(|e| Error::io(path, e.into()))?;
+        for (k, record) in r.records().enumerate() {
+            let record = record.map_err(|e| Error::Row {
+                path: path.into(),
+                row: k + 2,
+                message: e.to_string(),
+            })?;
+            if record.get(0).is_some_and(&keep) {
+                kept.push(record);
+            }
+        }
+    }
     let io = |e: csv::Error| Error::io(path, e.into());
     let mut w = csv::Writer::from_path(path).map_err(io)?;
     w.write_record(HEADER.split(',')).map_err(io)?;
+    for record in &kept {
+        w.write_record(record).map_err(io)?;
+    }
     for r in rows {
-        let c = r.cells();
-        w.write_record(std::iter::once(r.figure.to_string()).chain(c))
+        w.write_record(std::iter::once(r.figure.to_string()).chain(r.cells()))
             .map_err(io)?;
     }
     w.flush().map_err(|e| Error::io(path, e))
@@ -119,5 +141,30 @@ mod tests {
         assert_eq!(number(-2.5), "-2.500");
         assert_eq!(number(f64::NAN), "");
         assert_eq!(number(2.0e-5), "2.000e-5");
+    }
+
+    /// The report's rows survive a document written alone; its own old
+    /// rows do not.
+    #[test]
+    fn writing_beside_kept_rows_replaces_only_the_others() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("results.csv");
+        let row = |figure, quantity: &str, ours| Row::measured(figure, quantity, ("small", "diameter"), (ours, 0.5), 3);
+        write(
+            &path,
+            &[row("fig3", "heads, with a comma", 2.0), row("beyond-x", "old", 1.0)],
+        )
+        .unwrap();
+        write_keeping(&path, |f| !f.starts_with("beyond-"), &[row("beyond-x", "new", 4.0)]).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(
+            lines,
+            [
+                HEADER,
+                "fig3,\"heads, with a comma\",small,diameter,,2.000,0.5000,3",
+                "beyond-x,new,small,diameter,,4.000,0.5000,3"
+            ]
+        );
     }
 }

@@ -1,0 +1,296 @@
+//! Size mixtures: do the large spheres gather at the front, as in dry
+//! granular fronts, or the small ones? A scan over size ratio and large
+//! fraction in each view (`points.rs`), the segregation index of every run
+//! against time (`series.rs`), pictures coloured by size (`pictures.rs`),
+//! and the answer per view and ratio.
+
+mod pictures;
+mod points;
+mod series;
+
+use crate::error::Result;
+use crate::mobility::MobilityKind;
+use crate::plots::Series;
+use crate::reproduce::context::Context;
+use crate::reproduce::results::{number, Row};
+use crate::scenes::Reading;
+use points::{Point, View, CHECK, FRACTIONS, RATIOS, SIDE_COUNT};
+use series::{mean_series, Late, LEADING};
+use std::fmt::Write as _;
+
+/// Samples per point.
+pub const SAMPLES: usize = 10;
+
+/// What was found at one point.
+struct Found {
+    point: Point,
+    late: Late,
+}
+
+/// The front part each view compares with the rest.
+fn front_part(view: View) -> String {
+    match view {
+        View::Side => "head (the tail the rest, stragglers left out)".into(),
+        _ => format!("leading {:.0} % of the spheres", 100.0 * LEADING),
+    }
+}
+
+/// The rows of one point: the index, the radii, the drift.
+fn rows(f: &Found) -> Vec<Row> {
+    let p = &f.point;
+    let at = format!("last quarter, ratio {}, large fraction {}", p.ratio, p.fraction);
+    let row =
+        |quantity: String, v| Row::measured("beyond-mixture", quantity, ("small", &p.reading()), v, f.late.samples);
+    let view = p.view.title();
+    vec![
+        row(
+            format!("{view}: segregation index (large share of the front part less the rest's), {at}"),
+            f.late.index,
+        ),
+        row(
+            format!("{view}: mean radius of the front part over the rest's, {at}"),
+            f.late.radii,
+        ),
+        row(
+            format!(
+                "{view}: change of the index from the third to the last quarter, ratio {}, large fraction {}",
+                p.ratio, p.fraction
+            ),
+            f.late.drift,
+        ),
+    ]
+}
+
+/// Runs one view's points, draws its figures, and returns what it found.
+fn view(ctx: &mut Context, view: View, md: &mut String) -> Result<Vec<Found>> {
+    let mut found = vec![];
+    let mut series = vec![];
+    let mut end: f64 = 0.0;
+    for point in Point::all(view) {
+        let scene = point.scene()?;
+        end = end.max(scene.t_end / scene.flow_time());
+        let e = ctx.ensemble(&point.name(), &scene, SAMPLES, &point.what(&scene))?;
+        let runs = series::runs(&point, &e)?;
+        let at_check = (point.ratio, point.fraction) == CHECK;
+        if point.fraction == FRACTIONS[0] && (point.is_scan() || point.mobility == MobilityKind::StokesDrag) {
+            let (points, errors) = mean_series(&runs);
+            let label = match point.mobility {
+                MobilityKind::Rpy => format!("ratio {}", point.ratio),
+                m => format!("ratio {}, {}", point.ratio, m.name()),
+            };
+            series.push(Series::line(label, points).with_errors(errors));
+        }
+        if at_check && point.is_scan() {
+            pictures::draw(ctx, &point, &e, &format!("beyond-mixture-{}-pictures.png", view.name()))?;
+        }
+        found.push(Found {
+            point,
+            late: Late::of(&runs),
+        });
+    }
+    series.push(Series::line("no sorting", vec![(0.0, 0.0), (end, 0.0)]));
+    let name = format!("beyond-mixture-{}.png", view.name());
+    ctx.chart(
+        &name,
+        &format!(
+            "{}: segregation index, {:.0} % large, mean and spread of {SAMPLES} samples",
+            view.title(),
+            100.0 * FRACTIONS[0]
+        ),
+        "t / (a/U0), a the small radius",
+        "large share of the front part less the rest's",
+        &series,
+    )?;
+    writeln!(
+        md,
+        "**{}** ({}). Front part: the {}.\n\n![{}]({name})\n\n![{} pictures](beyond-mixture-{}-pictures.png)\n",
+        capitalised(view.title()),
+        match view {
+            View::Side => format!("side-small's pile cut to {SIDE_COUNT} spheres, `implicit` at 0.1, 36 flow times"),
+            _ => format!("{}-small, 2000 spheres, `mts`, 32 flow times", view.name()),
+        },
+        front_part(view),
+        view.title(),
+        view.title(),
+        view.name()
+    )
+    .unwrap();
+    Ok(found)
+}
+
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    c.next().map_or(String::new(), |f| f.to_uppercase().chain(c).collect())
+}
+
+/// `m +- se` of a late number.
+fn pm(late: &Late, v: (f64, f64)) -> String {
+    format!("{} +- {}", number(v.0), number(late.se(v.1)))
+}
+
+/// The section.
+pub fn section(ctx: &mut Context) -> Result<String> {
+    let mut md = format!(
+        "## 2. Size mixtures: which spheres lead?\n\n\
+         **Question.** Dry granular fronts collect the large particles. Do these overdamped fronts, where a larger \
+         sphere also falls faster on its own (its Stokes speed grows as a^2), sort by size, and which way? And if they \
+         do, is it the fluid (the large spheres' own speed through it) or the contacts?\n\n\
+         **Runs.** Each view's small spheres of the diameter reading, a share f = {FRACTIONS:?} of them R = {RATIOS:?} \
+         times larger (the first placed), the starter grown in every length by the square root of the mixture's mean \
+         section so that its area fraction stays the preset's; {SAMPLES} samples (seeds 1-{SAMPLES}) at every point. \
+         Two checks at R = {}, f = {}: the radius reading (`*-small-radius`), and no hydrodynamic interaction \
+         (`stokes-drag`, each sphere at its own Stokes speed). A sphere is large above the geometric mean of the two \
+         sizes.\n\n\
+         **Measure.** The segregation index of a frame: the large spheres' share of the front part less their share \
+         of the rest; 0 mixed, positive when the large lead, 1 when the front holds only large spheres and the rest \
+         none. The top view's front part is its leading {:.0} % of the spheres by count (a part measured from the \
+         most downslope sphere would be its stragglers alone: `src/measures/segregation.rs` holds it on a sorted, a \
+         mixed, a rear-sorted pile and a front with stragglers); the side view's is its head, against its tail. \
+         Each run's index is averaged over its last quarter; the tables give the mean over the samples +- its \
+         standard error, and the change from the third quarter to the last (the drift) the same way. Time is in \
+         flow times of the small spheres.\n\n",
+        CHECK.0,
+        CHECK.1,
+        100.0 * LEADING
+    );
+    let mut all = vec![];
+    for v in View::ALL {
+        all.extend(view(ctx, v, &mut md)?);
+    }
+    index_chart(ctx, &all)?;
+    md.push_str("![the index at the end against the size ratio](beyond-mixture-index.png)\n\n");
+    md.push_str(
+        "| view | R | f | reading | index | front / rest mean radius | drift | sorted beyond 2 SE |\n\
+         |---|---|---|---|---|---|---|---|\n",
+    );
+    for f in &all {
+        let p = &f.point;
+        writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {}{} | {} |",
+            p.view.title(),
+            p.ratio,
+            p.fraction,
+            p.reading(),
+            pm(&f.late, f.late.index),
+            pm(&f.late, f.late.radii),
+            pm(&f.late, f.late.drift),
+            if f.late.drifting() { " (still changing)" } else { "" },
+            ["large trail", "no", "large lead"][(f.late.verdict() + 1) as usize]
+        )
+        .unwrap();
+        ctx.rows.extend(rows(f));
+    }
+    md.push_str(&answer(&all));
+    Ok(md)
+}
+
+/// The late index against the size ratio, a line per view and fraction,
+/// error bars two standard errors; the checks as markers.
+fn index_chart(ctx: &Context, all: &[Found]) -> Result<()> {
+    let mut series = vec![];
+    for view in View::ALL {
+        for fraction in FRACTIONS {
+            let at: Vec<&Found> = all
+                .iter()
+                .filter(|f| f.point.view == view && f.point.fraction == fraction && f.point.is_scan())
+                .collect();
+            series.push(
+                Series::line(
+                    format!("{}, f = {fraction}", view.title()),
+                    at.iter().map(|f| (f.point.ratio, f.late.index.0)).collect(),
+                )
+                .with_errors(at.iter().map(|f| 2.0 * f.late.se(f.late.index.1)).collect()),
+            );
+        }
+        for f in all.iter().filter(|f| f.point.view == view && !f.point.is_scan()) {
+            series.push(
+                Series::markers(
+                    format!("{}, {}", view.title(), f.point.reading()),
+                    vec![(f.point.ratio, f.late.index.0)],
+                )
+                .with_errors(vec![2.0 * f.late.se(f.late.index.1)]),
+            );
+        }
+    }
+    series.push(Series::line("no sorting", vec![(1.0, 0.0), (RATIOS[3], 0.0)]));
+    ctx.chart(
+        "beyond-mixture-index.png",
+        &format!("Segregation index over the last quarter, mean +- 2 standard errors of {SAMPLES} samples"),
+        "size ratio R (large radius / small radius)",
+        "large share of the front part less the rest's",
+        &series,
+    )
+}
+
+/// The answer per view and ratio, and the mechanism from the checks.
+fn answer(all: &[Found]) -> String {
+    let mut md = String::from("\n**Answer.**\n\n");
+    for view in View::ALL {
+        let at = |pred: &dyn Fn(&Point) -> bool| -> Vec<&Found> {
+            all.iter().filter(|f| f.point.view == view && pred(&f.point)).collect()
+        };
+        let verdicts: Vec<String> = at(&|p| p.is_scan())
+            .iter()
+            .map(|f| {
+                let word = ["large trail", "not sorted", "large lead"][(f.late.verdict() + 1) as usize];
+                format!(
+                    "R = {}, f = {}: {word} ({})",
+                    f.point.ratio,
+                    f.point.fraction,
+                    pm(&f.late, f.late.index)
+                )
+            })
+            .collect();
+        let drifting = at(&|p| p.is_scan()).iter().filter(|f| f.late.drifting()).count();
+        write!(md, "- {}: {}", capitalised(view.title()), verdicts.join("; ")).unwrap();
+        if drifting > 0 {
+            write!(
+                md,
+                ". At {drifting} of these points the index still changed over the last half beyond two standard errors"
+            )
+            .unwrap();
+        }
+        let found = |reading, mobility| {
+            at(&move |p: &Point| (p.ratio, p.fraction) == CHECK && p.reading == reading && p.mobility == mobility)
+                .first()
+                .copied()
+        };
+        let (Some(rpy), Some(radius), Some(drag)) = (
+            found(Reading::Diameter, MobilityKind::Rpy),
+            found(Reading::Radius, MobilityKind::Rpy),
+            found(Reading::Diameter, MobilityKind::StokesDrag),
+        ) else {
+            md.push('\n');
+            continue;
+        };
+        // The two means' difference against its standard error.
+        let d = drag.late.index.0 - rpy.late.index.0;
+        let se = (rpy.late.se(rpy.late.index.1).powi(2) + drag.late.se(drag.late.index.1).powi(2)).sqrt();
+        writeln!(
+            md,
+            ". At R = {}, f = {}: {} with `rpy`, {} in the radius reading, {} with `stokes-drag`: {}.",
+            CHECK.0,
+            CHECK.1,
+            pm(&rpy.late, rpy.late.index),
+            pm(&radius.late, radius.late.index),
+            pm(&drag.late, drag.late.index),
+            if d > 2.0 * se {
+                "without the hydrodynamic interaction the large spheres lead more, so their own Stokes speed sorts \
+                 them and the fluid's collective flow, which carries small and large together, holds the sorting back"
+            } else if d < -2.0 * se {
+                "the hydrodynamic interaction makes the large spheres lead more than their own Stokes speeds do"
+            } else {
+                "the same within two standard errors with and without the hydrodynamic interaction, so the \
+                 fluid's interaction does not set the sorting"
+            }
+        )
+        .unwrap();
+    }
+    md.push_str(
+        "\n\"Sorted\" means the index's mean lies more than two standard errors (of the mean over samples) from \
+         zero; the comparison of `rpy` and `stokes-drag` is by the two means' difference against its standard \
+         error.\n",
+    );
+    md
+}

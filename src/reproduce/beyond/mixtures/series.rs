@@ -1,0 +1,178 @@
+//! The segregation index of each run against time, from its frames, and
+//! its ensemble's late-time value and drift.
+
+use super::points::{Point, View};
+use crate::analysis::frames::{read_frames, Frame};
+use crate::error::{Error, Result};
+use crate::measures::segregation::{leading, Split};
+use crate::measures::side::Part;
+use crate::reproduce::context::Ensemble;
+use crate::reproduce::stats::mean_sd;
+use crate::rundir::TRAJECTORY;
+
+/// The top view's front part: the leading tenth of the spheres.
+pub const LEADING: f64 = 0.1;
+
+/// One run's index and its parts' mean radii (front over rest) at each
+/// frame, against time in flow times of the small spheres.
+pub struct RunSeries {
+    pub time: Vec<f64>,
+    pub index: Vec<f64>,
+    pub radii: Vec<f64>,
+}
+
+impl RunSeries {
+    /// The mean of `v` over the frames in [from, to) of the run's length
+    /// (to its end with `to` = 1).
+    fn mean_over(&self, v: &[f64], from: f64, to: f64) -> f64 {
+        let end = self.time.last().copied().unwrap_or(0.0);
+        let eps = 1e-12 * end;
+        let inside = |t: f64| t >= from * end - eps && (to >= 1.0 || t < to * end - eps);
+        let picked: Vec<f64> = self
+            .time
+            .iter()
+            .zip(v)
+            .filter(|(t, x)| inside(**t) && x.is_finite())
+            .map(|(_, x)| *x)
+            .collect();
+        mean_sd(&picked).0
+    }
+}
+
+/// Each run's series of the ensemble `e` made at `p`: in the top view its
+/// leading tenth against the rest, in the side view the head against the
+/// tail (stragglers left out).
+pub fn runs(p: &Point, e: &Ensemble) -> Result<Vec<RunSeries>> {
+    let threshold = p.threshold(&e.scene);
+    let flow = e.flow_time();
+    e.dirs
+        .iter()
+        .zip(&e.runs)
+        .map(|(dir, found)| {
+            let (frames, _) = read_frames(&dir.join(TRAJECTORY))?;
+            let mut s = RunSeries {
+                time: vec![],
+                index: vec![],
+                radii: vec![],
+            };
+            let mut push = |f: &Frame, split: Split| {
+                s.time.push(f.time / flow);
+                s.index.push(split.index());
+                s.radii.push(split.front_radius / split.rest_radius);
+            };
+            if p.view == View::Side {
+                for pile in &found.side {
+                    let f = frames.iter().find(|f| f.time == pile.time).ok_or_else(|| Error::Data {
+                        path: dir.join(TRAJECTORY),
+                        message: format!("no frame at t = {:e} s, where the analysis found a pile", pile.time),
+                    })?;
+                    let parts = &pile.pile.parts;
+                    push(
+                        f,
+                        Split::of(&f.radius, threshold, |i| match parts[i] {
+                            Part::Head => Some(true),
+                            Part::Tail => Some(false),
+                            Part::Straggler => None,
+                        }),
+                    );
+                }
+            } else {
+                for f in &frames {
+                    let front = leading(&f.position, LEADING);
+                    push(f, Split::of(&f.radius, threshold, |i| Some(front[i])));
+                }
+            }
+            Ok(s)
+        })
+        .collect()
+}
+
+/// An ensemble's late-time numbers, each as (mean, spread over samples).
+pub struct Late {
+    /// The index over the last quarter of each run.
+    pub index: (f64, f64),
+    /// The front's mean radius over the rest's, the same way.
+    pub radii: (f64, f64),
+    /// The last quarter's index less the third quarter's.
+    pub drift: (f64, f64),
+    pub samples: usize,
+}
+
+impl Late {
+    pub fn of(runs: &[RunSeries]) -> Late {
+        let over = |f: &dyn Fn(&RunSeries) -> f64| mean_sd(&runs.iter().map(f).collect::<Vec<_>>());
+        Late {
+            index: over(&|r| r.mean_over(&r.index, 0.75, 1.0)),
+            radii: over(&|r| r.mean_over(&r.radii, 0.75, 1.0)),
+            drift: over(&|r| r.mean_over(&r.index, 0.75, 1.0) - r.mean_over(&r.index, 0.5, 0.75)),
+            samples: runs.len(),
+        }
+    }
+
+    /// The standard error of a mean with spread `sd`.
+    pub fn se(&self, sd: f64) -> f64 {
+        sd / (self.samples as f64).sqrt()
+    }
+
+    /// Sorted beyond two standard errors: +1 the large lead, -1 they
+    /// trail, 0 neither.
+    pub fn verdict(&self) -> i32 {
+        let (m, sd) = self.index;
+        let bar = 2.0 * self.se(sd);
+        if m > bar {
+            1
+        } else if m < -bar {
+            -1
+        } else {
+            0
+        }
+    }
+
+    /// Whether the index still changed over the last half, beyond two
+    /// standard errors.
+    pub fn drifting(&self) -> bool {
+        self.drift.0.abs() > 2.0 * self.se(self.drift.1)
+    }
+}
+
+/// The ensemble's mean index against time over the frames every run has,
+/// with the spread over samples.
+pub fn mean_series(runs: &[RunSeries]) -> (Vec<(f64, f64)>, Vec<f64>) {
+    let frames = runs.iter().map(|r| r.time.len()).min().unwrap_or(0);
+    (0..frames)
+        .map(|k| {
+            let (m, sd) = mean_sd(&runs.iter().map(|r| r.index[k]).collect::<Vec<_>>());
+            ((runs[0].time[k], m), sd)
+        })
+        .unzip()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(index: Vec<f64>) -> RunSeries {
+        RunSeries {
+            time: (0..index.len()).map(|k| k as f64).collect(),
+            radii: vec![1.0; index.len()],
+            index,
+        }
+    }
+
+    /// Quarters by time; sorted and drifting only beyond two standard errors.
+    #[test]
+    fn late_values_take_the_last_quarter_and_judge_by_two_standard_errors() {
+        // Nine frames, t = 0..8: the last quarter is t = 6, 7, 8, the third t = 4, 5.
+        let a = run(vec![0.0, 0.0, 0.0, 0.0, 0.1, 0.1, 0.2, 0.2, 0.2]);
+        let b = run(vec![0.0, 0.0, 0.0, 0.0, 0.1, 0.1, 0.3, 0.3, 0.3]);
+        let late = Late::of(&[a, b]);
+        assert!((late.index.0 - 0.25).abs() < 1e-12 && (late.drift.0 - 0.15).abs() < 1e-12);
+        // Spread 0.0707 over 2 samples: standard error 0.05, so 0.25 is beyond two.
+        assert_eq!(late.verdict(), 1);
+        assert!(late.drifting());
+        let c = run(vec![0.0; 9]);
+        let d = run(vec![0.1, 0.1, 0.1, 0.1, 0.1, 0.1, -0.1, -0.1, -0.1]);
+        let late = Late::of(&[c, d]);
+        assert_eq!(late.verdict(), 0, "-0.05 +- 0.05 is not sorted");
+    }
+}
