@@ -95,6 +95,17 @@ def test_velocities_equal_the_command_lines_bit_for_bit(tmp_path, scene, flat, s
     assert np.abs(velocities).max() > 0.0
 
 
+def test_any_array_of_numbers_is_taken_as_float64():
+    pos, radii = spheres(5, 2, True)
+    exact = nadare.velocities("", pos, radii)
+    as_lists = nadare.velocities("", pos.tolist(), list(radii))
+    assert all(np.array_equal(a, b) for a, b in zip(exact, as_lists))
+    ints = nadare.velocities("", [[0, 0, 0], [0, 1, 0]], [0.1, 0.1])
+    assert ints[1].dtype == np.float64 and ints[1].shape == (2, 3)
+    with pytest.raises(nadare.Error, match=r"positions: shape \[3\]"):
+        nadare.velocities("", [0.0, 0.0, 0.0], [1e-3])
+
+
 def test_bad_input_raises_nadare_error_naming_the_key(tmp_path):
     pos, radii = spheres(4, 1, True)
     with pytest.raises(nadare.Error, match="contact.stiffness"):
