@@ -268,7 +268,7 @@ pub fn run_with(
             path: scene.source.clone(),
             key: "initial".into(),
             message: format!(
-                "the initial spheres overlap each other or the slope by up to {overlap:.3} radii (more than {INITIAL_OVERLAP_LIMIT}); pass --allow-overlap to run them anyway"
+                "the initial spheres overlap each other or the slope by up to {overlap:.3} radii (more than {INITIAL_OVERLAP_LIMIT}); pass --allow-overlap (Python: allow_overlap = True) to run them anyway, and raise run.max_overlap above them"
             ),
         });
     }

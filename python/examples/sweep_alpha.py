@@ -4,7 +4,7 @@ view, in reduced units): the front against time and the number of heads
 it breaks into.
 
     pip install ./python matplotlib
-    python python/examples/sweep_alpha.py            # about a minute on 2 cores
+    python python/examples/sweep_alpha.py            # about 10 s on 2 cores
 
 Writes its runs under `sweep-alpha/` and the figure `sweep-alpha/sweep-alpha.png`
 (`--out DIR` to put them elsewhere).

@@ -12,6 +12,8 @@ out, the same Rust library as the `nadare` command line underneath.
 Errors are `nadare.Error` (a `ValueError`), with the command line's message.
 """
 
+import os
+
 import numpy as np
 
 from . import _nadare
@@ -23,9 +25,31 @@ from ._nadare import (
     presets,
     read_frames,
     resume,
-    run,
     summary,
 )
+
+
+def _scene_text(scene):
+    """The scene's TOML text; a path given instead is refused with a hint."""
+    looks_like_path = isinstance(scene, str) and "\n" not in scene and scene.strip().endswith(".toml")
+    if isinstance(scene, os.PathLike) or looks_like_path:
+        raise Error(f"scene: takes a scene's TOML text, not a path; for a file pass open({str(scene)!r}).read()")
+    return scene
+
+
+def run(scene=None, *, preset=None, out, threads=None, progress=True, allow_overlap=False, checkpoint_every=1):
+    return _nadare.run(
+        None if scene is None else _scene_text(scene),
+        preset=preset,
+        out=out,
+        threads=threads,
+        progress=progress,
+        allow_overlap=allow_overlap,
+        checkpoint_every=checkpoint_every,
+    )
+
+
+run.__doc__ = _nadare.run.__doc__
 
 
 def velocities(scene, positions, radii):
@@ -33,6 +57,7 @@ def velocities(scene, positions, radii):
     (N, 3) with `radii` (N,), SI, for the scene in `scene` (TOML text); what
     `nadare velocities` computes, bit for bit. Any array-like of numbers is
     taken (lists, ints, float32 are converted to float64)."""
+    scene = _scene_text(scene)
     positions = np.asarray(positions, dtype=np.float64)
     radii = np.asarray(radii, dtype=np.float64)
     if positions.ndim != 2 or radii.ndim != 1:

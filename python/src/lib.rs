@@ -42,10 +42,11 @@ pub(crate) fn released<T: Send>(py: Python<'_>, work: impl FnOnce() -> T + Send)
         })
 }
 
-/// A Python `UserWarning` with `message`.
-pub(crate) fn warn(py: Python<'_>, message: &str) -> PyResult<()> {
+/// A Python `UserWarning` with `message`, pointing `stack` frames up (1:
+/// the caller; 2: its caller, past the package's Python wrapper).
+pub(crate) fn warn(py: Python<'_>, message: &str, stack: i32) -> PyResult<()> {
     let text = CString::new(message.replace('\0', " ")).expect("no NUL left");
-    PyErr::warn(py, &py.get_type::<PyUserWarning>(), &text, 1)
+    PyErr::warn(py, &py.get_type::<PyUserWarning>(), &text, stack)
 }
 
 /// An (N, 3) array from rows of three.
@@ -78,10 +79,16 @@ fn velocities<'py>(
     let (warnings, result) = released(py, move || {
         let scene = Scene::with_particles(&scene, Path::new("<scene>"), positions, radii)?;
         let mut warnings = scene.warnings.clone();
+        if scene.config.units.reduced {
+            warnings.push(
+                "units.reduced = true: positions and radii are taken in SI (m), not in radii, and the results are SI"
+                    .into(),
+            );
+        }
         let overlap = scene.initial_overlap();
         if overlap > INITIAL_OVERLAP_LIMIT {
             warnings.push(format!(
-                "the spheres overlap by up to {overlap:.3} radii; evaluating them anyway"
+                "the spheres overlap each other or the slope by up to {overlap:.3} radii; evaluating them anyway"
             ));
         }
         let obs = Simulation::new(&scene).observe();
@@ -89,7 +96,7 @@ fn velocities<'py>(
     })?
     .map_err(error)?;
     for w in &warnings {
-        warn(py, w)?;
+        warn(py, w, 2)?;
     }
     Ok((rows(py, &result.0), rows(py, &result.1)))
 }

@@ -3,15 +3,15 @@
 
 use crate::{error, released, rows, warn};
 use nadare::analysis::frames::read_frames as frames;
-use nadare::rundir::{self, SUMMARY, TRAJECTORY};
+use nadare::rundir::{self, TRAJECTORY};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::path::{Path, PathBuf};
 
-/// A run folder, or the folder of a file of one.
-fn folder(path: &Path, file: &str) -> PathBuf {
-    if path.file_name().is_some_and(|n| n == file) && path.is_file() {
+/// A run folder, or the folder of a file in one.
+fn folder(path: &Path) -> PathBuf {
+    if path.is_file() {
         path.parent().unwrap_or(Path::new(".")).to_path_buf()
     } else {
         path.to_path_buf()
@@ -24,10 +24,10 @@ fn folder(path: &Path, file: &str) -> PathBuf {
 /// (a run still writing, or killed) is left out with a warning.
 #[pyfunction]
 pub(crate) fn read_frames(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyList>> {
-    let file = folder(&path, TRAJECTORY).join(TRAJECTORY);
+    let file = folder(&path).join(TRAJECTORY);
     let (all, skipped) = released(py, move || frames(&file))?.map_err(error)?;
     if let Some(note) = skipped {
-        warn(py, &note)?;
+        warn(py, &note, 1)?;
     }
     let list = PyList::empty(py);
     for f in all {
@@ -47,7 +47,7 @@ pub(crate) fn read_frames(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, P
 /// file), by name: one float array each, a row per frame.
 #[pyfunction]
 pub(crate) fn summary(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyDict>> {
-    let columns = rundir::read_summary(&folder(&path, SUMMARY)).map_err(error)?;
+    let columns = rundir::read_summary(&folder(&path)).map_err(error)?;
     let d = PyDict::new(py);
     for (name, values) in columns {
         d.set_item(name, PyArray1::from_vec(py, values))?;
@@ -60,18 +60,20 @@ fn column<'py, T>(py: Python<'py>, items: &[T], f: impl Fn(&T) -> f64) -> Bound<
     PyArray1::from_vec(py, items.iter().map(f).collect())
 }
 
-/// What `nadare analyze` measures in the run folder `path` (and writes to
-/// `path/analysis`, tables and figures): `time`, `front_y` (m) and
-/// `front_speed` (m/s) per frame; in the top view `head_count` per frame
-/// and `heads`, a dict of arrays per frame (`x`, `width`, `tip_y`,
-/// `thickness`, `count`); in the side view `side`, a dict of arrays per
-/// frame (pile, head, tail, frontal angle and speeds); for 3D on the slope
-/// `height` (crest height, where it stands, mean height). Lengths in m.
+/// What `nadare analyze` measures in the run folder `path` (or the folder
+/// of a file in it), writing its tables and figures to `analysis/` there:
+/// `time`, `front_y` (m) and `front_speed` (m/s) per frame; in the top
+/// view (and 3D) `head_count` per frame and `heads`, a dict of arrays per
+/// frame (`x`, `width`, `tip_y`, `thickness`, `count`); in the side view
+/// (and 3D) `side`, a dict of arrays per frame (pile, head, tail, frontal
+/// angle and speeds); in 3D on the slope `height` (crest height, where it
+/// stands, mean height). Lengths in m.
 #[pyfunction]
 pub(crate) fn analyze(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyDict>> {
-    let f = released(py, move || nadare::analysis::run::analyze(&path))?.map_err(error)?;
+    let dir = folder(&path);
+    let f = released(py, move || nadare::analysis::run::analyze(&dir))?.map_err(error)?;
     if let Some(note) = &f.skipped {
-        warn(py, note)?;
+        warn(py, note, 1)?;
     }
     let d = PyDict::new(py);
     d.set_item("frames", f.frames)?;

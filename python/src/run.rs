@@ -70,16 +70,17 @@ type Work = Box<dyn FnOnce(Relay) -> nadare::Result<RunReport> + Send>;
 /// `KeyboardInterrupt`.
 fn drive(
     py: Python<'_>,
-    threads: Option<usize>,
+    out: &Path,
+    threads: Option<i64>,
     progress: bool,
     t_end: Option<f64>,
     work: Work,
 ) -> PyResult<RunReport> {
     let pool = match threads {
-        Some(0) => return Err(crate::Error::new_err("threads: must be at least 1")),
+        Some(n) if n < 1 => return Err(crate::Error::new_err(format!("threads: must be at least 1, got {n}"))),
         Some(n) => Some(
             rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
+                .num_threads(n as usize)
                 .build()
                 .map_err(|e| PyRuntimeError::new_err(format!("threads: {e}")))?,
         ),
@@ -123,8 +124,12 @@ fn drive(
         .expect("the run's thread catches its panics")
         .map_err(|_| PyRuntimeError::new_err("nadare: internal error in the run (a bug; please report it)"))?;
     if let Some(e) = interrupt {
-        if let Err(stopped) = &outcome {
-            stderr(py, &format!("nadare: {stopped}\n"))?;
+        if let Err(nadare::Error::Interrupted { time, .. }) = &outcome {
+            let line = format!(
+                "nadare: interrupted at t = {time:e} s; nadare.resume({:?}) continues from the last checkpoint\n",
+                out.display().to_string()
+            );
+            stderr(py, &line)?;
         }
         return Err(e);
     }
@@ -155,20 +160,28 @@ fn stderr(py: Python<'_>, line: &str) -> PyResult<()> {
 /// to the working directory), or `preset` names a built-in scene
 /// (`presets()`); with neither, the embedded demo. `threads` sizes the
 /// pool (results are the same on any number); `progress` prints a line to
-/// `sys.stderr` every 10 s and one at the end. The GIL is released during
+/// `sys.stderr` every 10 s and one at the end; `allow_overlap` runs
+/// initial spheres that overlap by more than 1 % of a radius;
+/// `checkpoint_every` frames a checkpoint (0: none). A folder that holds
+/// a run is written over. The GIL is released during
 /// the run. Ctrl-C stops it after its current step and raises
 /// `KeyboardInterrupt`; `resume(out)` continues it, to the same bits.
 #[pyfunction]
-#[pyo3(signature = (scene=None, *, preset=None, out, threads=None, progress=true, allow_overlap=false))]
+#[pyo3(signature = (scene=None, *, preset=None, out, threads=None, progress=true, allow_overlap=false, checkpoint_every=1))]
+#[allow(clippy::too_many_arguments)] // Python's keywords, one each.
 pub(crate) fn run(
     py: Python<'_>,
     scene: Option<String>,
     preset: Option<String>,
     out: PathBuf,
-    threads: Option<usize>,
+    threads: Option<i64>,
     progress: bool,
     allow_overlap: bool,
+    checkpoint_every: u64,
 ) -> PyResult<String> {
+    if out.as_os_str().is_empty() {
+        return Err(crate::Error::new_err("out: must name a folder"));
+    }
     let scene = released(py, move || match (scene, preset) {
         (Some(_), Some(name)) => Err(nadare::Error::Argument {
             option: "preset",
@@ -180,16 +193,17 @@ pub(crate) fn run(
     })?
     .map_err(error)?;
     for w in &scene.warnings {
-        warn(py, w)?;
+        warn(py, w, 2)?;
     }
     let t_end = scene.t_end;
     let opts = RunOptions {
         allow_overlap,
-        ..RunOptions::default()
+        checkpoint_every,
     };
     let dir = out.clone();
     drive(
         py,
+        &out,
         threads,
         progress,
         Some(t_end),
@@ -203,10 +217,11 @@ pub(crate) fn run(
 /// a run never stopped. Returns the folder.
 #[pyfunction]
 #[pyo3(signature = (out, *, threads=None, progress=true))]
-pub(crate) fn resume(py: Python<'_>, out: PathBuf, threads: Option<usize>, progress: bool) -> PyResult<String> {
+pub(crate) fn resume(py: Python<'_>, out: PathBuf, threads: Option<i64>, progress: bool) -> PyResult<String> {
     let dir = out.clone();
     drive(
         py,
+        &out,
         threads,
         progress,
         None,

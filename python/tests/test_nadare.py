@@ -86,7 +86,7 @@ def test_velocities_equal_the_command_lines_bit_for_bit(tmp_path, scene, flat, s
     text = subprocess.run([cli(), "velocities", str(tmp_path / "s.toml")], capture_output=True, text=True, check=True)
     table = np.loadtxt(text.stdout.splitlines(), delimiter=",", skiprows=1)
     assert np.array_equal(table[:, 1:4], pos)
-    with pytest.warns(UserWarning, match="overlap by up to"):
+    with pytest.warns(UserWarning, match="overlap each other or the slope by up to"):
         forces, velocities = nadare.velocities(scene, pos, radii)
     assert forces.shape == velocities.shape == (200, 3)
     assert forces.dtype == velocities.dtype == np.float64
@@ -104,10 +104,14 @@ def test_any_array_of_numbers_is_taken_as_float64():
     assert ints[1].dtype == np.float64 and ints[1].shape == (2, 3)
     with pytest.raises(nadare.Error, match=r"positions: shape \[3\]"):
         nadare.velocities("", [0.0, 0.0, 0.0], [1e-3])
+    with pytest.warns(UserWarning, match="taken in SI"):
+        nadare.velocities("[units]\nreduced = true\n", pos, radii)
 
 
-def test_bad_input_raises_nadare_error_naming_the_key(tmp_path):
+def test_bad_input_raises_nadare_error_naming_the_key(tmp_path, monkeypatch):
     pos, radii = spheres(4, 1, True)
+    monkeypatch.chdir(tmp_path)  # particle files are found from here
+    (tmp_path / "pair.csv").write_text("x,y,z,radius\n0,0,0,1e-3\n0,1.8e-3,0,1e-3\n")
     with pytest.raises(nadare.Error, match="contact.stiffness"):
         nadare.velocities("[contact]\nstiffness = -1.0\n", pos, radii)
     with pytest.raises(nadare.Error, match="unknown field `planee`"):
@@ -122,6 +126,14 @@ def test_bad_input_raises_nadare_error_naming_the_key(tmp_path):
         nadare.run(preset="nope", out=str(tmp_path / "x"))
     with pytest.raises(nadare.Error, match="run.t_end"):
         nadare.run("[run]\nt_end = -1.0\n", out=str(tmp_path / "y"))
+    with pytest.raises(nadare.Error, match=r"not a path; for a file pass open\('scene.toml'\).read\(\)"):
+        nadare.run("scene.toml", out=str(tmp_path / "z"))
+    with pytest.raises(nadare.Error, match="not a path"):
+        nadare.velocities(tmp_path / "scene.toml", pos, radii)
+    with pytest.raises(nadare.Error, match="threads: must be at least 1, got -1"):
+        nadare.run(TOP, out=str(tmp_path / "w"), threads=-1)
+    with pytest.raises(nadare.Error, match="allow_overlap = True"):
+        nadare.run('[initial]\nkind = "file"\npath = "pair.csv"\n', out=str(tmp_path / "v"))
     with pytest.raises(nadare.Error, match="nowhere/run.toml: No such file"):
         nadare.resume(str(tmp_path / "nowhere"))
     with pytest.raises(nadare.Error, match="summary.csv"):
