@@ -268,7 +268,13 @@ pub fn run_with(
             path: scene.source.clone(),
             key: "initial".into(),
             message: format!(
-                "the initial spheres overlap each other or the slope by up to {overlap:.3} radii (more than {INITIAL_OVERLAP_LIMIT}); pass --allow-overlap (Python: allow_overlap = True) to run them anyway, and raise run.max_overlap above them"
+                "the initial spheres overlap each other or the slope by up to {overlap:.3} radii (more than {INITIAL_OVERLAP_LIMIT}); pass --allow-overlap (Python: allow_overlap = True) to run them anyway{}",
+                // A run stops at overlaps beyond max_overlap: say so up front.
+                if overlap > scene.max_overlap {
+                    format!(", with run.max_overlap raised above them (now {})", scene.max_overlap)
+                } else {
+                    String::new()
+                }
             ),
         });
     }

@@ -183,3 +183,19 @@ fn a_runs_frames_and_summary_read_back_exactly() {
     let e = rundir::read_summary(&out).unwrap_err().to_string();
     assert!(e.contains("summary.csv: row 2") && e.contains("zero"), "{e}");
 }
+
+/// The refusal of overlapping spheres says what running them takes: the
+/// keyword, and the overlap limit where they are past it.
+#[test]
+fn deep_initial_overlaps_name_the_limit_a_run_would_stop_at() {
+    let dir = tempfile::tempdir().unwrap();
+    for (gap, limit) in [(1.9e-3, false), (1.5e-3, true)] {
+        let scene =
+            Scene::with_particles("", Path::new("<scene>"), vec![[0.0; 3], [0.0, gap, 0.0]], vec![1e-3; 2]).unwrap();
+        let e = driver::run(&scene, &dir.path().join("x"), RunOptions::default(), ())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("allow_overlap = True"), "{e}");
+        assert_eq!(e.contains("run.max_overlap raised above them (now 0.25)"), limit, "{e}");
+    }
+}

@@ -54,7 +54,9 @@ pub(super) fn velocities(scene: &Path, out: Option<&Path>) -> Result<()> {
     let scene = load(Some(scene), None)?;
     let overlap = scene.initial_overlap();
     if overlap > INITIAL_OVERLAP_LIMIT && nadare::ranks::world().is_root() {
-        eprintln!("warning: the spheres overlap each other or the slope by up to {overlap:.3} radii; evaluating them anyway");
+        eprintln!(
+            "warning: the spheres overlap each other or the slope by up to {overlap:.3} radii; evaluating them anyway"
+        );
     }
     let mut sim = Simulation::new(&scene);
     let obs = sim.observe();

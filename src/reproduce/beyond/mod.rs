@@ -57,7 +57,10 @@ springs make an oscillator of period 2 pi sqrt(m / k). For each paper preset, fr
 | preset | a (mm) | tau_p (s) | a / U0 (s) | St | 2 pi sqrt(m/k) (s) | contact time 6 pi mu a / k (s) |\n\
 |---|---|---|---|---|---|---|\n",
     );
-    for p in crate::scenes::PRESETS.iter().filter(|p| p.reading.is_some() && !p.name.starts_with("line")) {
+    for p in crate::scenes::PRESETS
+        .iter()
+        .filter(|p| p.reading.is_some() && !p.name.starts_with("line"))
+    {
         let scene = crate::scenes::Scene::preset(p.name)?;
         let (phys, a) = (&scene.physics, scene.config.initial.radius);
         let mass = phys.particle_density * 4.0 / 3.0 * std::f64::consts::PI * a.powi(3);
