@@ -108,12 +108,28 @@ impl Simulation {
     /// Forces and velocities at the current state (not counted as an
     /// integrator evaluation).
     pub fn observe(&mut self) -> Observation {
-        self.observe_checked().0
+        self.observe_measured().0
     }
 
-    /// [`Simulation::observe`], and with `fmm` the pair sum's error there
-    /// measured on rows summed directly, with the accuracy asked for.
-    fn observe_checked(&mut self) -> (Observation, Option<(f64, f64)>) {
+    /// [`Simulation::observe`], with `fmm` its pair sum's error measured
+    /// on [`crate::mobility::CHECK_ROWS`] rows summed directly: no silent
+    /// wrong answers, an error above the accuracy asked for (or NaN) is
+    /// [`Error::FarField`]. The measured error, if any, beside.
+    pub fn observe_checked(&mut self) -> Result<(Observation, Option<f64>)> {
+        let (obs, error) = self.observe_measured();
+        match error {
+            Some((measured, accuracy)) if measured.is_nan() || measured > accuracy => Err(Error::FarField {
+                time: self.time,
+                rows: crate::mobility::CHECK_ROWS,
+                measured,
+                accuracy,
+            }),
+            e => Ok((obs, e.map(|(measured, _)| measured))),
+        }
+    }
+
+    /// The observation, and with `fmm` the measured error and the accuracy.
+    fn observe_measured(&mut self) -> (Observation, Option<(f64, f64)>) {
         let n = self.system.len();
         let dims = self.system.plane.dims();
         let mut f = vec![0.0; dims * n];
@@ -367,17 +383,9 @@ fn drive(
             }
             return Err(e);
         }
-        let (obs, error) = sim.observe_checked();
-        // No silent wrong answers: a fast far field that misses its
-        // accuracy stops the run (the frames so far are written).
-        if let Some((measured, accuracy)) = error.filter(|(e, a)| e.is_nan() || e > a) {
-            return Err(Error::FarField {
-                time: sim.time,
-                rows: crate::mobility::CHECK_ROWS,
-                measured,
-                accuracy,
-            });
-        }
+        // A fast far field that misses its accuracy stops the run (the
+        // frames so far are written).
+        let (obs, _) = sim.observe_checked()?;
         let row = sim.summary(&obs);
         let frame = sim.frame(k, k == frames, &row, &obs);
         let mut lengths = Lengths::new();

@@ -294,6 +294,35 @@ fn a_run_with_the_fast_far_field_passes_its_checks() {
     assert_eq!(report.frames, 3);
 }
 
+/// `nadare velocities` says what the fast far field's error was, as a
+/// run's frame check measures it, and stays within the accuracy.
+#[test]
+fn velocities_report_the_far_fields_measured_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("fmm.toml");
+    std::fs::write(
+        &scene,
+        "[hydrodynamics]\nfar_field = \"fmm\"\naccuracy = 1e-4\n[initial]\ncount = 3000\ndisk_radius = 0.1\n",
+    )
+    .unwrap();
+    let o = std::process::Command::new(assert_cmd::cargo::cargo_bin("nadare"))
+        .arg("velocities")
+        .arg(&scene)
+        .arg("--out")
+        .arg(dir.path().join("v.csv"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let line = err
+        .lines()
+        .find(|l| l.starts_with("fmm: relative 2-norm error"))
+        .expect("the error reported");
+    assert!(line.ends_with("(hydrodynamics.accuracy = 1e-4)"), "{line}");
+    let measured: f64 = line.split_whitespace().nth(8).unwrap().parse().unwrap();
+    assert!(measured > 0.0 && measured <= 1e-4, "{line}");
+}
+
 /// What `fmm` cannot do, it refuses, naming the key.
 #[test]
 fn fmm_refuses_what_it_cannot_evaluate() {

@@ -91,7 +91,7 @@ fn velocities<'py>(
                 "the spheres overlap each other or the slope by up to {overlap:.3} radii; evaluating them anyway"
             ));
         }
-        let obs = Simulation::new(&scene).observe();
+        let (obs, _) = Simulation::new(&scene).observe_checked()?;
         Ok::<_, nadare::Error>((warnings, (obs.force, obs.velocity)))
     })?
     .map_err(error)?;

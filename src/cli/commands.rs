@@ -59,9 +59,19 @@ pub(super) fn velocities(scene: &Path, out: Option<&Path>) -> Result<()> {
         );
     }
     let mut sim = Simulation::new(&scene);
-    let obs = sim.observe();
+    let (obs, error) = sim.observe_checked()?;
     if !nadare::ranks::world().is_root() {
         return Ok(());
+    }
+    if let Some(e) = error {
+        eprintln!(
+            "fmm: relative 2-norm error of the pair sum {e:.2e} on {} rows summed directly (hydrodynamics.accuracy = {:e})",
+            nadare::mobility::CHECK_ROWS,
+            match scene.far_field {
+                nadare::mobility::FarField::Fmm { accuracy } => accuracy,
+                nadare::mobility::FarField::Direct => f64::NAN,
+            }
+        );
     }
     let mut text = Vec::new();
     tables::write_velocities(&mut text, &sim.system.radius, &obs.position, &obs.force, &obs.velocity)?;
