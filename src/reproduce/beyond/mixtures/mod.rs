@@ -25,6 +25,8 @@ pub const SAMPLES: usize = 10;
 struct Found {
     point: Point,
     late: Late,
+    /// The runs' length in flow times of the small spheres.
+    flow_times: f64,
 }
 
 /// The front part each view compares with the rest.
@@ -38,7 +40,10 @@ fn front_part(view: View) -> String {
 /// The rows of one point: the index, the radii, the drift.
 fn rows(f: &Found) -> Vec<Row> {
     let p = &f.point;
-    let at = format!("last quarter, ratio {}, large fraction {}", p.ratio, p.fraction);
+    let at = format!(
+        "last quarter of {:.0} flow times, ratio {}, large fraction {}",
+        f.flow_times, p.ratio, p.fraction
+    );
     let row =
         |quantity: String, v| Row::measured("beyond-mixture", quantity, ("small", &p.reading()), v, f.late.samples);
     let view = p.view.title();
@@ -52,10 +57,7 @@ fn rows(f: &Found) -> Vec<Row> {
             f.late.radii,
         ),
         row(
-            format!(
-                "{view}: change of the index from the third to the last quarter, ratio {}, large fraction {}",
-                p.ratio, p.fraction
-            ),
+            format!("{view}: change of the index from the third quarter to the {at}"),
             f.late.drift,
         ),
     ]
@@ -72,11 +74,11 @@ fn view(ctx: &mut Context, view: View, md: &mut String) -> Result<Vec<Found>> {
         let e = ctx.ensemble(&point.name(), &scene, SAMPLES, &point.what(&scene))?;
         let runs = series::runs(&point, &e)?;
         let at_check = (point.ratio, point.fraction) == CHECK;
-        if point.fraction == FRACTIONS[0] && (point.is_scan() || point.mobility == MobilityKind::StokesDrag) {
+        if point.fraction == FRACTIONS[0] && point.reading == Reading::Diameter {
             let (points, errors) = mean_series(&runs);
-            let label = match point.mobility {
-                MobilityKind::Rpy => format!("ratio {}", point.ratio),
-                m => format!("ratio {}, {}", point.ratio, m.name()),
+            let label = match point.label().split_once(", ") {
+                None => format!("ratio {}", point.ratio),
+                Some((_, what)) => format!("ratio {}, {what}", point.ratio),
             };
             series.push(Series::line(label, points).with_errors(errors));
         }
@@ -86,6 +88,7 @@ fn view(ctx: &mut Context, view: View, md: &mut String) -> Result<Vec<Found>> {
         found.push(Found {
             point,
             late: Late::of(&runs),
+            flow_times: scene.t_end / scene.flow_time(),
         });
     }
     series.push(Series::line("no sorting", vec![(0.0, 0.0), (end, 0.0)]));
@@ -160,18 +163,19 @@ pub fn section(ctx: &mut Context) -> Result<String> {
     index_chart(ctx, &all)?;
     md.push_str("![the index at the end against the size ratio](beyond-mixture-index.png)\n\n");
     md.push_str(
-        "| view | R | f | reading | index | front / rest mean radius | drift | sorted beyond 2 SE |\n\
-         |---|---|---|---|---|---|---|---|\n",
+        "| view | R | f | reading | t (a/U0) | index | front / rest mean radius | drift | sorted beyond 2 SE |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
     );
     for f in &all {
         let p = &f.point;
         writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {}{} | {} |",
+            "| {} | {} | {} | {} | {:.0} | {} | {} | {}{} | {} |",
             p.view.title(),
             p.ratio,
             p.fraction,
-            p.reading(),
+            p.label(),
+            f.flow_times,
             pm(&f.late, f.late.index),
             pm(&f.late, f.late.radii),
             pm(&f.late, f.late.drift),
@@ -206,14 +210,13 @@ fn index_chart(ctx: &Context, all: &[Found]) -> Result<()> {
         for f in all.iter().filter(|f| f.point.view == view && !f.point.is_scan()) {
             series.push(
                 Series::markers(
-                    format!("{}, {}", view.title(), f.point.reading()),
+                    format!("{}, {}", view.title(), f.point.label()),
                     vec![(f.point.ratio, f.late.index.0)],
                 )
                 .with_errors(vec![2.0 * f.late.se(f.late.index.1)]),
             );
         }
     }
-    series.push(Series::line("no sorting", vec![(1.0, 0.0), (RATIOS[3], 0.0)]));
     ctx.chart(
         "beyond-mixture-index.png",
         &format!("Segregation index over the last quarter, mean +- 2 standard errors of {SAMPLES} samples"),
@@ -256,8 +259,11 @@ fn answer(all: &[Found]) -> String {
                 .first()
                 .copied()
         };
+        let long = at(&|p: &Point| p.length != 1.0).first().copied();
         let (Some(rpy), Some(radius), Some(drag)) = (
-            found(Reading::Diameter, MobilityKind::Rpy),
+            at(&|p: &Point| p.is_scan() && (p.ratio, p.fraction) == CHECK)
+                .first()
+                .copied(),
             found(Reading::Radius, MobilityKind::Rpy),
             found(Reading::Diameter, MobilityKind::StokesDrag),
         ) else {
@@ -286,6 +292,26 @@ fn answer(all: &[Found]) -> String {
             }
         )
         .unwrap();
+        if let Some(l) = long {
+            writeln!(
+                md,
+                "  Run {} times as long ({:.0} flow times) at R = {}, f = {}: the index over its last quarter is {}, its change \
+                 from the third quarter {}: {}.",
+                l.point.length,
+                l.flow_times,
+                CHECK.0,
+                CHECK.1,
+                pm(&l.late, l.late.index),
+                pm(&l.late, l.late.drift),
+                if l.late.drifting() {
+                    "still changing beyond two standard errors, so the values at the presets' length are not yet where \
+                     the sorting goes"
+                } else {
+                    "no longer changing beyond two standard errors"
+                }
+            )
+            .unwrap();
+        }
     }
     md.push_str(
         "\n\"Sorted\" means the index's mean lies more than two standard errors (of the mean over samples) from \

@@ -10,9 +10,12 @@ use crate::scenes::{Reading, Scene};
 /// Size ratios and large fractions of the scan.
 pub const RATIOS: [f64; 4] = [1.25, 1.5, 2.0, 3.0];
 pub const FRACTIONS: [f64; 2] = [0.2, 0.5];
-/// Where the checks are made: the radius reading and no hydrodynamic
-/// interaction, each at this ratio and fraction.
+/// Where the checks are made: the radius reading, no hydrodynamic
+/// interaction, and a run [`LONGER`] times as long, each at this ratio and
+/// fraction.
 pub const CHECK: (f64, f64) = (2.0, 0.2);
+/// How much longer the long check runs than the preset.
+pub const LONGER: f64 = 3.0;
 /// The side view's pile: a quarter of the paper's, for ten samples a point.
 pub const SIDE_COUNT: usize = 500;
 
@@ -53,33 +56,38 @@ pub struct Point {
     pub fraction: f64,
     pub reading: Reading,
     pub mobility: MobilityKind,
+    /// The run's length over the preset's.
+    pub length: f64,
 }
 
 impl Point {
     /// The scan's points of a view: every ratio and fraction in the
-    /// diameter reading with `rpy`, then the two checks.
+    /// diameter reading with `rpy`, then the three checks.
     pub fn all(view: View) -> Vec<Point> {
-        let at = |ratio, fraction, reading, mobility| Point {
+        let at = |ratio, fraction, reading, mobility, length| Point {
             view,
             ratio,
             fraction,
             reading,
             mobility,
+            length,
         };
+        let (rpy, diameter) = (MobilityKind::Rpy, Reading::Diameter);
         let mut v = vec![];
         for fraction in FRACTIONS {
             for ratio in RATIOS {
-                v.push(at(ratio, fraction, Reading::Diameter, MobilityKind::Rpy));
+                v.push(at(ratio, fraction, diameter, rpy, 1.0));
             }
         }
-        v.push(at(CHECK.0, CHECK.1, Reading::Radius, MobilityKind::Rpy));
-        v.push(at(CHECK.0, CHECK.1, Reading::Diameter, MobilityKind::StokesDrag));
+        v.push(at(CHECK.0, CHECK.1, Reading::Radius, rpy, 1.0));
+        v.push(at(CHECK.0, CHECK.1, diameter, MobilityKind::StokesDrag, 1.0));
+        v.push(at(CHECK.0, CHECK.1, diameter, rpy, LONGER));
         v
     }
 
-    /// The scan's main points (diameter reading, `rpy`).
+    /// The scan's main points (diameter reading, `rpy`, the preset's length).
     pub fn is_scan(&self) -> bool {
-        self.reading == Reading::Diameter && self.mobility == MobilityKind::Rpy
+        self.reading == Reading::Diameter && self.mobility == MobilityKind::Rpy && self.length == 1.0
     }
 
     /// The ensemble's name in the work folder.
@@ -92,6 +100,9 @@ impl Point {
             name.push('-');
             name.push_str(self.mobility.name());
         }
+        if self.length != 1.0 {
+            name.push_str(&format!("-x{}", self.length));
+        }
         name
     }
 
@@ -101,6 +112,15 @@ impl Point {
         match self.mobility {
             MobilityKind::Rpy => self.reading.name().to_string(),
             m => format!("{}, {}", self.reading.name(), m.name()),
+        }
+    }
+
+    /// How the tables name it: the reading column, and a longer run's length.
+    pub fn label(&self) -> String {
+        if self.length == 1.0 {
+            self.reading()
+        } else {
+            format!("{}, {} x longer", self.reading(), self.length)
         }
     }
 
@@ -126,6 +146,7 @@ impl Point {
             large_fraction: self.fraction,
         });
         config.hydrodynamics.mobility = self.mobility;
+        config.run.t_end *= self.length;
         Scene::from_config(config, &base.source, &base.base)
     }
 
@@ -133,13 +154,14 @@ impl Point {
     pub fn what(&self, scene: &Scene) -> String {
         let (starter, phi) = scene.starter().unwrap_or_default();
         format!(
-            "{}-small{}: {} spheres in a {starter} (area fraction {phi:.2}), {:.0} % of them {} times larger, {}",
+            "{}-small{}: {} spheres in a {starter} (area fraction {phi:.2}), {:.0} % of them {} times larger, {}, {:.0} flow times",
             self.view.name(),
             if self.reading == Reading::Radius { "-radius" } else { "" },
             scene.initial.len(),
             100.0 * self.fraction,
             self.ratio,
-            self.mobility.name()
+            self.mobility.name(),
+            scene.t_end / scene.flow_time()
         )
     }
 
@@ -160,7 +182,7 @@ mod tests {
     fn every_point_builds_its_mixture_at_the_presets_area_fraction() {
         for view in View::ALL {
             let points = Point::all(view);
-            assert_eq!(points.len(), 10);
+            assert_eq!(points.len(), 11);
             for p in points {
                 let base = Scene::preset(&preset_name(view.name(), "small", p.reading)).unwrap();
                 let (_, phi0) = base.starter().unwrap();
