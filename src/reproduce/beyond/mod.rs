@@ -91,8 +91,8 @@ What it would change here:\n\
 - The integrator interface: `Problem::velocity` gives dy/dt; with inertia the right-hand side needs M^-1 (a \
 mobility solve, not a product) for the drag of every sphere, or the mobility form m dv/dt = M^-1 (M F - v), one \
 iterative solve per evaluation (conjugate gradients on M, tens of products) where today there is one product. \
-That is the cost: 10-50 times an overdamped evaluation, unless the drag is taken as the self term only (Stokes \
-drag, St defined per sphere) with the pair interaction explicit.\n\
+That is the cost, unless the drag is taken as the self term only (Stokes drag, St defined per sphere) with the \
+pair interaction explicit.\n\
 - Stiffness: the spring period above is shorter than tau_p by orders of magnitude, so the drag no longer damps a \
 contact within one oscillation; contacts need a dashpot, and stiff-aware integrators a second-order form (velocity \
 Verlet with the drag implicit, or the contact-implicit QP of `implicit` written for impulses).\n\

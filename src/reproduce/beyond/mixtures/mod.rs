@@ -76,9 +76,13 @@ fn view(ctx: &mut Context, view: View, md: &mut String) -> Result<Vec<Found>> {
         let at_check = (point.ratio, point.fraction) == CHECK;
         if point.fraction == FRACTIONS[0] && point.reading == Reading::Diameter {
             let (points, errors) = mean_series(&runs);
-            let label = match point.label().split_once(", ") {
-                None => format!("ratio {}", point.ratio),
-                Some((_, what)) => format!("ratio {}, {what}", point.ratio),
+            // No comma: a curve's legend names one it hides by the words before one.
+            let label = if point.mobility != MobilityKind::Rpy {
+                format!("ratio {} with {}", point.ratio, point.mobility.name())
+            } else if point.length != 1.0 {
+                format!("ratio {} run {} x longer", point.ratio, point.length)
+            } else {
+                format!("ratio {}", point.ratio)
             };
             series.push(Series::line(label, points).with_errors(errors));
         }
@@ -96,8 +100,8 @@ fn view(ctx: &mut Context, view: View, md: &mut String) -> Result<Vec<Found>> {
     ctx.chart(
         &name,
         &format!(
-            "{}: segregation index, {:.0} % large, mean and spread of {SAMPLES} samples",
-            view.title(),
+            "{}, {:.0} % large: index, mean and spread of {SAMPLES}",
+            capitalised(view.title()),
             100.0 * FRACTIONS[0]
         ),
         "t / (a/U0), a the small radius",
@@ -219,7 +223,7 @@ fn index_chart(ctx: &Context, all: &[Found]) -> Result<()> {
     }
     ctx.chart(
         "beyond-mixture-index.png",
-        &format!("Segregation index over the last quarter, mean +- 2 standard errors of {SAMPLES} samples"),
+        &format!("Index over the last quarter, mean +- 2 SE of {SAMPLES} samples"),
         "size ratio R (large radius / small radius)",
         "large share of the front part less the rest's",
         &series,
@@ -316,7 +320,7 @@ fn answer(all: &[Found]) -> String {
     md.push_str(
         "\n\"Sorted\" means the index's mean lies more than two standard errors (of the mean over samples) from \
          zero; the comparison of `rpy` and `stokes-drag` is by the two means' difference against its standard \
-         error.\n",
+         error.\n\n",
     );
     md
 }

@@ -3,7 +3,7 @@
 
 use super::points::{Point, View};
 use crate::analysis::frames::{read_frames, Frame};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::measures::segregation::{leading, Split};
 use crate::measures::side::Part;
 use crate::reproduce::context::Ensemble;
@@ -61,20 +61,23 @@ pub fn runs(p: &Point, e: &Ensemble) -> Result<Vec<RunSeries>> {
                 s.radii.push(split.front_radius / split.rest_radius);
             };
             if p.view == View::Side {
-                for pile in &found.side {
-                    let f = frames.iter().find(|f| f.time == pile.time).ok_or_else(|| Error::Data {
-                        path: dir.join(TRAJECTORY),
-                        message: format!("no frame at t = {:e} s, where the analysis found a pile", pile.time),
-                    })?;
-                    let parts = &pile.pile.parts;
-                    push(
-                        f,
-                        Split::of(&f.radius, threshold, |i| match parts[i] {
+                // Every frame, NaN where the analysis found no pile, so
+                // that frame k is the same time in every run.
+                for f in &frames {
+                    let split = match found.side.iter().find(|s| s.time == f.time) {
+                        Some(pile) => Split::of(&f.radius, threshold, |i| match pile.pile.parts[i] {
                             Part::Head => Some(true),
                             Part::Tail => Some(false),
                             Part::Straggler => None,
                         }),
-                    );
+                        None => Split {
+                            front_large: f64::NAN,
+                            rest_large: f64::NAN,
+                            front_radius: f64::NAN,
+                            rest_radius: f64::NAN,
+                        },
+                    };
+                    push(f, split);
                 }
             } else {
                 for f in &frames {
@@ -135,14 +138,18 @@ impl Late {
     }
 }
 
-/// The ensemble's mean index against time over the frames every run has,
-/// with the spread over samples.
+/// The ensemble's mean index against time over the frames every run has
+/// (the same times in every run), with the spread over samples; a frame
+/// is left out where under half the runs measured it.
 pub fn mean_series(runs: &[RunSeries]) -> (Vec<(f64, f64)>, Vec<f64>) {
     let frames = runs.iter().map(|r| r.time.len()).min().unwrap_or(0);
     (0..frames)
-        .map(|k| {
-            let (m, sd) = mean_sd(&runs.iter().map(|r| r.index[k]).collect::<Vec<_>>());
-            ((runs[0].time[k], m), sd)
+        .filter_map(|k| {
+            let v: Vec<f64> = runs.iter().map(|r| r.index[k]).filter(|x| x.is_finite()).collect();
+            (2 * v.len() >= runs.len()).then(|| {
+                let (m, sd) = mean_sd(&v);
+                ((runs[0].time[k], m), sd)
+            })
         })
         .unzip()
 }
@@ -174,5 +181,19 @@ mod tests {
         let d = run(vec![0.1, 0.1, 0.1, 0.1, 0.1, 0.1, -0.1, -0.1, -0.1]);
         let late = Late::of(&[c, d]);
         assert_eq!(late.verdict(), 0, "-0.05 +- 0.05 is not sorted");
+    }
+
+    /// Frames a run did not measure (NaN) are left out of the mean, and a
+    /// frame measured by under half the runs is no point.
+    #[test]
+    fn the_mean_series_skips_what_runs_did_not_measure() {
+        let runs = [
+            run(vec![f64::NAN, 0.2, f64::NAN]),
+            run(vec![0.4, 0.4, f64::NAN]),
+            run(vec![f64::NAN, 0.6, 1.0]),
+        ];
+        let (points, spread) = mean_series(&runs);
+        assert_eq!(points.len(), 1, "{points:?}");
+        assert!((points[0].0 - 1.0).abs() < 1e-15 && (points[0].1 - 0.4).abs() < 1e-12 && spread[0] > 0.0);
     }
 }
