@@ -550,8 +550,13 @@ fn analyze_writes_tables_and_figures() {
     }
     let gif = std::fs::read(r.join("moving-animation.gif")).unwrap();
     assert_eq!(&gif[..6], b"GIF89a");
-    // One graphic control block per frame: all 6 frames are in it.
-    assert_eq!(gif.windows(3).filter(|w| w == b"\x21\xf9\x04").count(), 6);
+    // Decoded, not searched for a byte pattern (the image data can hold it): all 6 frames are in it.
+    let mut decoder = gif::DecodeOptions::new().read_info(&gif[..]).unwrap();
+    let mut frames = 0;
+    while decoder.read_next_frame().unwrap().is_some() {
+        frames += 1;
+    }
+    assert_eq!(frames, 6);
     let beyond = nadare().args(["render", "--frames", "9"]).arg(&out).output().unwrap();
     assert!(!beyond.status.success());
     let err = String::from_utf8_lossy(&beyond.stderr);
