@@ -14,7 +14,7 @@ use crate::plots::Series;
 use crate::reproduce::context::Context;
 use crate::reproduce::results::{number, Row};
 use crate::scenes::Reading;
-use points::{Point, View, CHECK, FRACTIONS, RATIOS, SIDE_COUNT};
+use points::{Point, View, CHECK, FRACTIONS, LONGER, RATIOS, SIDE_COUNT};
 use series::{mean_series, Late, LEADING};
 use std::fmt::Write as _;
 
@@ -110,13 +110,20 @@ fn view(ctx: &mut Context, view: View, md: &mut String) -> Result<Vec<Found>> {
     )?;
     writeln!(
         md,
-        "**{}** ({}). Front part: the {}.\n\n![{}]({name})\n\n![{} pictures](beyond-mixture-{}-pictures.png)\n",
+        "**{}** ({}). Front part: the {}.{}\n\n![{}]({name})\n\n![{} pictures](beyond-mixture-{}-pictures.png)\n",
         capitalised(view.title()),
         match view {
             View::Side => format!("side-small's pile cut to {SIDE_COUNT} spheres, `implicit` at 0.1, 36 flow times"),
             _ => format!("{}-small, 2000 spheres, `mts`, 32 flow times", view.name()),
         },
         front_part(view),
+        match view {
+            View::Side => {
+                " In the pictures the thin layer behind the head is the tail (and a few stragglers), where the large \
+                 spheres strung out along the slope count against the head."
+            }
+            _ => "",
+        },
         view.title(),
         view.title(),
         view.name()
@@ -125,9 +132,29 @@ fn view(ctx: &mut Context, view: View, md: &mut String) -> Result<Vec<Found>> {
     Ok(found)
 }
 
+/// `a`'s late index against `b`'s: "below", "above" or "not apart from",
+/// by the difference against its standard error.
+fn compared(a: &Late, b: &Late) -> &'static str {
+    let d = a.index.0 - b.index.0;
+    let se = (a.se(a.index.1).powi(2) + b.se(b.index.1).powi(2)).sqrt();
+    if d < -2.0 * se {
+        "below"
+    } else if d > 2.0 * se {
+        "above"
+    } else {
+        "not apart from"
+    }
+}
+
 fn capitalised(s: &str) -> String {
     let mut c = s.chars();
     c.next().map_or(String::new(), |f| f.to_uppercase().chain(c).collect())
+}
+
+/// The top view's largest index at large fraction `f`: its front part
+/// all large, the rest holding the large spheres left over.
+fn ceiling(f: f64) -> f64 {
+    1.0 - (f - LEADING) / (1.0 - LEADING)
 }
 
 /// `m +- se` of a late number.
@@ -145,12 +172,13 @@ pub fn section(ctx: &mut Context) -> Result<String> {
          **Runs.** Each view's small spheres of the diameter reading, a share f = {FRACTIONS:?} of them R = {RATIOS:?} \
          times larger (the first placed), the starter grown in every length by the square root of the mixture's mean \
          section so that its area fraction stays the preset's; {SAMPLES} samples (seeds 1-{SAMPLES}) at every point. \
-         Two checks at R = {}, f = {}: the radius reading (`*-small-radius`), and no hydrodynamic interaction \
-         (`stokes-drag`, each sphere at its own Stokes speed). A sphere is large above the geometric mean of the two \
-         sizes.\n\n\
+         Three checks at R = {}, f = {}: the radius reading (`*-small-radius`), no hydrodynamic interaction \
+         (`stokes-drag`, each sphere at its own Stokes speed), and a run {LONGER} times as long. A sphere is large \
+         above the geometric mean of the two sizes.\n\n\
          **Measure.** The segregation index of a frame: the large spheres' share of the front part less their share \
-         of the rest; 0 mixed, positive when the large lead, 1 when the front holds only large spheres and the rest \
-         none. The top view's front part is its leading {:.0} % of the spheres by count (a part measured from the \
+         of the rest; 0 mixed, positive when the large lead. In the top view it is at most {} (f = {}) and {} \
+         (f = {}), where the front part holds large spheres only: the two fractions' values are on different scales. \
+         The top view's front part is its leading {:.0} % of the spheres by count (a part measured from the \
          most downslope sphere would be its stragglers alone: `src/measures/segregation.rs` holds it on a sorted, a \
          mixed, a rear-sorted pile and a front with stragglers); the side view's is its head, against its tail. \
          Each run's index is averaged over its last quarter; the tables give the mean over the samples +- its \
@@ -158,6 +186,10 @@ pub fn section(ctx: &mut Context) -> Result<String> {
          flow times of the small spheres.\n\n",
         CHECK.0,
         CHECK.1,
+        number(ceiling(FRACTIONS[0])),
+        FRACTIONS[0],
+        number(ceiling(FRACTIONS[1])),
+        FRACTIONS[1],
         100.0 * LEADING
     );
     let mut all = vec![];
@@ -279,20 +311,22 @@ fn answer(all: &[Found]) -> String {
         let se = (rpy.late.se(rpy.late.index.1).powi(2) + drag.late.se(drag.late.index.1).powi(2)).sqrt();
         writeln!(
             md,
-            ". At R = {}, f = {}: {} with `rpy`, {} in the radius reading, {} with `stokes-drag`: {}.",
+            ". At R = {}, f = {}: {} with `rpy`, {} in the radius reading ({} the diameter reading's, by two standard \
+             errors), {} with `stokes-drag`: {}.",
             CHECK.0,
             CHECK.1,
             pm(&rpy.late, rpy.late.index),
             pm(&radius.late, radius.late.index),
+            compared(&radius.late, &rpy.late),
             pm(&drag.late, drag.late.index),
             if d > 2.0 * se {
-                "without the hydrodynamic interaction the large spheres lead more, so their own Stokes speed sorts \
-                 them and the fluid's collective flow, which carries small and large together, holds the sorting back"
+                "without the hydrodynamic interaction the large spheres lead more beyond two standard errors: the \
+                 fluid's collective flow, which carries small and large together, damps the sorting their own Stokes \
+                 speeds give (what sorts them under `rpy`, those speeds or the contacts, these runs do not separate)"
             } else if d < -2.0 * se {
                 "the hydrodynamic interaction makes the large spheres lead more than their own Stokes speeds do"
             } else {
-                "the same within two standard errors with and without the hydrodynamic interaction, so the \
-                 fluid's interaction does not set the sorting"
+                "the same within two standard errors with and without the hydrodynamic interaction"
             }
         )
         .unwrap();
@@ -311,7 +345,7 @@ fn answer(all: &[Found]) -> String {
                     "still changing beyond two standard errors, so the values at the presets' length are not yet where \
                      the sorting goes"
                 } else {
-                    "no longer changing beyond two standard errors"
+                    "a change not beyond two standard errors"
                 }
             )
             .unwrap();

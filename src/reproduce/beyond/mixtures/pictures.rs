@@ -67,11 +67,10 @@ pub fn draw(ctx: &Context, p: &Point, e: &Ensemble, name: &str) -> Result<()> {
     };
     let labels = match p.view {
         View::Side => ("y (m), down the slope to the left", "z (m), above the slope"),
-        _ => ("x (m), across the slope", "y (m), down the slope downwards"),
+        _ => ("x (m), across the slope", "y (m), downslope at the bottom"),
     };
     let title = format!(
-        "{}, {:.0} % of the spheres {} times larger, sample 1, true aspect",
-        p.view.title(),
+        "{:.0} % {} times larger, sample 1, true aspect",
         100.0 * p.fraction,
         p.ratio
     );
