@@ -2,6 +2,7 @@
 //! The arguments are here; what each subcommand does, in `commands.rs`.
 
 mod commands;
+mod progress;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};

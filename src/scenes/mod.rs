@@ -85,11 +85,7 @@ impl Scene {
     /// Parses `text` as a scene; `source` names it in errors, `base` is the
     /// folder relative paths start from.
     pub fn from_toml(text: &str, source: &Path, base: &Path) -> Result<Scene> {
-        let config: SceneConfig = toml::from_str(text).map_err(|e| Error::Parse {
-            path: source.to_path_buf(),
-            message: e.to_string().trim_end().to_string(),
-        })?;
-        Scene::from_config(config, source, base)
+        Scene::from_config(parse(text, source)?, source, base)
     }
 
     /// Parses `text` as a scene whose spheres are `positions` and `radius`
@@ -97,11 +93,7 @@ impl Scene {
     /// `initial.radius` stays the reference radius (of `contact.alpha`
     /// and reduced units). Errors name a sphere by its index from 0.
     pub fn with_particles(text: &str, source: &Path, positions: Vec<[f64; 3]>, radius: Vec<f64>) -> Result<Scene> {
-        let config: SceneConfig = toml::from_str(text).map_err(|e| Error::Parse {
-            path: source.to_path_buf(),
-            message: e.to_string().trim_end().to_string(),
-        })?;
-        Scene::build(config, source, Path::new("."), Some((positions, radius)))
+        Scene::build(parse(text, source)?, source, Path::new("."), Some((positions, radius)))
     }
 
     /// Validates a parsed configuration and builds the initial state.
@@ -239,6 +231,14 @@ fn crowding(v: &Validator, r: &Random, a: f64, sizes: f64, wall: bool) -> Result
         ));
     }
     Ok(())
+}
+
+/// `text` as a scene's configuration; `source` names it in errors.
+fn parse(text: &str, source: &Path) -> Result<SceneConfig> {
+    toml::from_str(text).map_err(|e| Error::Parse {
+        path: source.to_path_buf(),
+        message: e.to_string().trim_end().to_string(),
+    })
 }
 
 /// Positions and radii handed over in memory (SI).
