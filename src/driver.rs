@@ -71,6 +71,7 @@ impl Simulation {
         self.time = c.time;
         self.last_dt = c.last_dt;
         self.system.set_evaluations(c.integrator.stats.evaluations);
+        self.system.set_far_field_rungs(c.far_field_rungs as usize);
         self.integrator.restore(&c.integrator).map_err(misfit)
     }
 
@@ -112,19 +113,27 @@ impl Simulation {
     }
 
     /// [`Simulation::observe`], with `fmm` its pair sum's error measured
-    /// on [`crate::mobility::CHECK_ROWS`] rows summed directly: no silent
-    /// wrong answers, an error above the accuracy asked for (or NaN) is
-    /// [`Error::FarField`]. The measured error, if any, beside.
+    /// on [`crate::mobility::CHECK_ROWS`] rows summed directly: an error
+    /// above the accuracy asked for tightens the far field a rung (kept
+    /// for the rest of the run, and in its checkpoints) and measures again;
+    /// past the last rung, or NaN, it is [`Error::FarField`]. No silent
+    /// wrong answers. The measured error, if any, beside.
     pub fn observe_checked(&mut self) -> Result<(Observation, Option<f64>)> {
-        let (obs, error) = self.observe_measured();
-        match error {
-            Some((measured, accuracy)) if measured.is_nan() || measured > accuracy => Err(Error::FarField {
-                time: self.time,
-                rows: crate::mobility::CHECK_ROWS,
-                measured,
-                accuracy,
-            }),
-            e => Ok((obs, e.map(|(measured, _)| measured))),
+        loop {
+            let (obs, error) = self.observe_measured();
+            let Some((measured, accuracy)) = error.filter(|&(m, a)| m.is_nan() || m > a) else {
+                return Ok((obs, error.map(|(measured, _)| measured)));
+            };
+            // Above the accuracy: a rung tighter, for this product and every
+            // one after, until it holds.
+            if measured.is_nan() || !self.system.tighten_far_field() {
+                return Err(Error::FarField {
+                    time: self.time,
+                    rows: crate::mobility::CHECK_ROWS,
+                    measured,
+                    accuracy,
+                });
+            }
         }
     }
 
@@ -157,6 +166,7 @@ impl Simulation {
             time: self.time,
             last_dt: self.last_dt,
             integrator: self.integrator.as_ref(),
+            far_field_rungs: self.system.far_field_rungs() as u64,
         }
     }
 

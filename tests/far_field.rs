@@ -326,8 +326,6 @@ fn velocities_report_the_far_fields_measured_error() {
 /// What `fmm` cannot do, it refuses, naming the key.
 #[test]
 fn fmm_refuses_what_it_cannot_evaluate() {
-    let wall = Mobility::new(MobilityKind::RpyWall, MU).with_far_field(fmm(1e-6));
-    assert!(wall.unwrap_err().to_string().contains("rpy-wall"));
     for bad in [0.5, 1e-14, f64::NAN] {
         let e = Mobility::new(MobilityKind::Rpy, MU)
             .with_far_field(fmm(bad))
@@ -338,13 +336,8 @@ fn fmm_refuses_what_it_cannot_evaluate() {
         let text = format!("[scene]\nplane = \"side\"\n[integrator]\nkind = \"implicit\"\n[hydrodynamics]\n{extra}\n[initial]\nkind = \"triangle\"\ncount = 20\n");
         nadare::scenes::Scene::from_toml(&text, std::path::Path::new("s.toml"), std::path::Path::new("."))
     };
-    let e = scene("mobility = \"rpy-wall\"\nfar_field = \"fmm\"")
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("s.toml") && e.contains("hydrodynamics.far_field") && e.contains("rpy-wall"),
-        "{e}"
-    );
+    let wall = scene("mobility = \"rpy-wall\"\nfar_field = \"fmm\"").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(wall.far_field, fmm(FarField::DEFAULT_ACCURACY));
     let e = scene("accuracy = 1e-6").unwrap_err().to_string();
     assert!(e.contains("hydrodynamics.accuracy"), "{e}");
     let e = scene("far_field = \"fmm\"\naccuracy = 0.5").unwrap_err().to_string();

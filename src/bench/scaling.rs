@@ -36,39 +36,56 @@ pub struct Point {
 }
 
 /// `n` spheres of 1 mm at volume fraction 0.1 (3d) or area fraction 0.3
-/// (top), random forces: as `nadare bench mobility`.
-fn spheres(plane: Plane, n: usize) -> Result<(State, Vec<f64>)> {
+/// (top, side), random forces: as `nadare bench mobility`. With a wall the
+/// lowest rests one radius above it.
+fn spheres(plane: Plane, n: usize, wall: bool) -> Result<(State, Vec<f64>)> {
     let a = 1e-3;
     let (pos, radius) = match plane {
         Plane::ThreeD => starters::ball(n, a, 0.05, a * (n as f64 / 0.1).cbrt(), [0.0; 3], 1),
         _ => starters::disk(n, a, 0.05, None, a * (n as f64 / 0.3).sqrt(), 1),
     }
     .map_err(Error::Runtime)?;
-    let state = State::from_positions(plane, &pos, radius);
+    // The disk lies in the plane of the first two axes, whatever the view.
+    let mut state = State::from_positions(if plane == Plane::ThreeD { plane } else { Plane::Top }, &pos, radius);
+    state.plane = plane;
+    if wall {
+        let n = state.len();
+        let z = &mut state.coords[(plane.dims() - 1) * n..];
+        let lowest = z.iter().copied().fold(f64::INFINITY, f64::min);
+        let top = state.radius.iter().copied().fold(0.0, f64::max);
+        z.iter_mut().for_each(|h| *h += top - lowest);
+    }
     let f = (0..state.coords.len())
         .map(|k| ((k * 7919) % 1000) as f64 * 1e-9 - 5e-7)
         .collect();
     Ok((state, f))
 }
 
-/// Measures every size up to `max_n` in both planes, writes
-/// `scaling.csv` and `scaling.png` in `out`.
-pub fn write(out: &Path, max_n: usize, accuracies: &[f64], progress: &mut dyn FnMut(&str)) -> Result<Vec<Point>> {
+/// Measures every size up to `max_n` in both planes (3d and top; 3d and
+/// side for `rpy-wall`), writes `scaling.csv` and `scaling.png` in `out`.
+pub fn write(
+    out: &Path,
+    kind: MobilityKind,
+    max_n: usize,
+    accuracies: &[f64],
+    progress: &mut dyn FnMut(&str),
+) -> Result<Vec<Point>> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let sizes: Vec<usize> = [1_000, 3_000, 10_000, 30_000, 100_000, 300_000, 1_000_000]
         .into_iter()
         .filter(|&n| n <= max_n)
         .collect();
     let mut points = Vec::new();
-    for plane in [Plane::ThreeD, Plane::Top] {
+    let wall = kind.needs_wall();
+    for plane in planes(kind) {
         for &n in &sizes {
-            let (state, f) = spheres(plane, n)?;
+            let (state, f) = spheres(plane, n, wall)?;
             let dims = plane.dims();
             let mut near = vec![];
             CellList::default().contacts(dims, &state.coords, &state.radius, 0.0, &mut near);
             let mut v = vec![0.0; f.len()];
             let (seconds, sampled) = if n <= DIRECT_FULL_MAX {
-                let mut m = Mobility::new(MobilityKind::Rpy, 1.82e-5);
+                let mut m = Mobility::new(kind, 1.82e-5);
                 let t = time_per_call(Duration::from_millis(300), || {
                     m.apply_with_pairs(dims, &state.radius, &state.coords, &f, &near, &mut v)
                 });
@@ -77,6 +94,9 @@ pub fn write(out: &Path, max_n: usize, accuracies: &[f64], progress: &mut dyn Fn
                 let mut rows = vec![[0.0; 3]; DIRECT_SAMPLE_ROWS];
                 let start = Instant::now();
                 fast::sample_rows(dims, &state.radius, &state.coords, &f, 0, &mut rows);
+                if wall {
+                    crate::mobility::wall::sample_rows(dims, &state.radius, &state.coords, &f, 0, &mut rows);
+                }
                 (
                     start.elapsed().as_secs_f64() * n as f64 / DIRECT_SAMPLE_ROWS as f64,
                     true,
@@ -99,7 +119,7 @@ pub fn write(out: &Path, max_n: usize, accuracies: &[f64], progress: &mut dyn Fn
             ));
             for &accuracy in accuracies {
                 let far_field = FarField::Fmm { accuracy };
-                let mut m = Mobility::new(MobilityKind::Rpy, 1.82e-5).with_far_field(far_field)?;
+                let mut m = Mobility::new(kind, 1.82e-5).with_far_field(far_field)?;
                 let least = Duration::from_millis(if n >= 300_000 { 0 } else { 300 });
                 let seconds = time_per_call(least, || {
                     m.apply_with_pairs(dims, &state.radius, &state.coords, &f, &near, &mut v)
@@ -127,8 +147,16 @@ pub fn write(out: &Path, max_n: usize, accuracies: &[f64], progress: &mut dyn Fn
         }
     }
     write_csv(out, &points)?;
-    plot(out, &points, accuracies)?;
+    plot(out, kind, &points, accuracies)?;
     Ok(points)
+}
+
+fn planes(kind: MobilityKind) -> [Plane; 2] {
+    if kind.needs_wall() {
+        [Plane::ThreeD, Plane::Side]
+    } else {
+        [Plane::ThreeD, Plane::Top]
+    }
 }
 
 fn label(f: FarField) -> String {
@@ -163,9 +191,9 @@ fn write_csv(out: &Path, points: &[Point]) -> Result<()> {
     std::fs::write(&path, csv).map_err(|e| Error::io(&path, e))
 }
 
-fn plot(out: &Path, points: &[Point], accuracies: &[f64]) -> Result<()> {
+fn plot(out: &Path, kind: MobilityKind, points: &[Point], accuracies: &[f64]) -> Result<()> {
     let mut series = Vec::new();
-    for plane in [Plane::ThreeD, Plane::Top] {
+    for plane in planes(kind) {
         let kinds =
             std::iter::once(FarField::Direct).chain(accuracies.iter().map(|&accuracy| FarField::Fmm { accuracy }));
         for far_field in kinds {
@@ -182,7 +210,10 @@ fn plot(out: &Path, points: &[Point], accuracies: &[f64]) -> Result<()> {
     let y = format!("seconds per product ({} threads)", rayon::current_num_threads());
     chart(
         &out.join("scaling.png"),
-        &format!("One product v = M F, rpy: direct (rows sampled above N = {DIRECT_FULL_MAX}) and fmm"),
+        &format!(
+            "One product v = M F, {}: direct (rows sampled above N = {DIRECT_FULL_MAX}) and fmm",
+            kind.name()
+        ),
         Axis {
             label: "spheres N",
             log: true,

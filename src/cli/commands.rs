@@ -64,8 +64,15 @@ pub(super) fn velocities(scene: &Path, out: Option<&Path>) -> Result<()> {
         return Ok(());
     }
     if let Some(e) = error {
+        let rungs = match sim.system.far_field_rungs() {
+            0 => String::new(),
+            r => format!(
+                ", after tightening {r} rung{} past the table's row",
+                if r == 1 { "" } else { "s" }
+            ),
+        };
         eprintln!(
-            "fmm: relative 2-norm error of the pair sum {e:.2e} on {} rows summed directly (hydrodynamics.accuracy = {:e})",
+            "fmm: relative 2-norm error of the pair sum {e:.2e} on {} rows summed directly{rungs} (hydrodynamics.accuracy = {:e})",
             nadare::mobility::CHECK_ROWS,
             match scene.far_field {
                 nadare::mobility::FarField::Fmm { accuracy } => accuracy,
@@ -164,6 +171,7 @@ pub(super) fn bench(what: Bench) -> Result<()> {
     match what {
         Bench::Mobility {
             scaling: true,
+            mobility,
             max_n,
             accuracies,
             out,
@@ -177,7 +185,7 @@ pub(super) fn bench(what: Bench) -> Result<()> {
                         .map_err(|_| anyhow::anyhow!("--accuracies: `{e}` is not a number"))
                 })
                 .collect::<Result<Vec<f64>>>()?;
-            let points = bench::scaling::write(&out, max_n, &accuracies, &mut |line| eprintln!("{line}"))?;
+            let points = bench::scaling::write(&out, mobility, max_n, &accuracies, &mut |line| eprintln!("{line}"))?;
             println!("{} rows; table in {}", points.len(), out.join("scaling.csv").display());
             Ok(())
         }

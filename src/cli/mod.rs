@@ -67,9 +67,10 @@ enum Bench {
         /// radius above the wall).
         #[arg(long, value_name = "KIND", default_value = "rpy")]
         mobility: nadare::mobility::MobilityKind,
-        /// Instead: the cost of one rpy product as N grows, direct and fmm,
-        /// in 3d and top, with fmm's sampled error and memory per sphere;
-        /// writes OUT/scaling.csv and OUT/scaling.png.
+        /// Instead: the cost of one product (of --mobility) as N grows,
+        /// direct and fmm, in 3d and top (3d and side for rpy-wall), with
+        /// fmm's sampled error and memory per sphere; writes
+        /// OUT/scaling.csv and OUT/scaling.png.
         #[arg(long)]
         scaling: bool,
         /// --scaling: the largest N (sizes 1e3, 3e3, ... up to it).

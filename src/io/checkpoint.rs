@@ -10,7 +10,9 @@ use std::io::Write;
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"NADARECK";
-const VERSION: u32 = 3;
+const VERSION: u32 = 4;
+/// Version 3 lacks `far_field_rungs` (read as 0).
+const VERSION_3: u32 = 3;
 
 /// A run's state after a completed output frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,6 +27,8 @@ pub struct Checkpoint {
     /// resume cuts the files back to them.
     pub trajectory_len: u64,
     pub summary_len: u64,
+    /// `fmm`: rungs the far field was tightened past its table's row.
+    pub far_field_rungs: u64,
 }
 
 fn put_u64(b: &mut Vec<u8>, x: u64) {
@@ -48,6 +52,7 @@ impl Checkpoint {
         put_u64(&mut b, self.last_dt.to_bits());
         put_u64(&mut b, self.trajectory_len);
         put_u64(&mut b, self.summary_len);
+        put_u64(&mut b, self.far_field_rungs);
         let s = self.integrator.stats;
         for x in [s.steps, s.rejected, s.evaluations, s.substeps] {
             put_u64(&mut b, x);
@@ -69,7 +74,7 @@ impl Checkpoint {
             return Err(bad("wrong magic"));
         }
         let version = u32::from_le_bytes(r.take(4).ok_or_else(|| bad("too short"))?.try_into().unwrap());
-        if version != VERSION {
+        if version != VERSION && version != VERSION_3 {
             return Err(bad(&format!("format version {version}, this nadare reads {VERSION}")));
         }
         let mut read = || -> Option<Checkpoint> {
@@ -78,6 +83,7 @@ impl Checkpoint {
             let last_dt = f64::from_bits(r.u64()?);
             let trajectory_len = r.u64()?;
             let summary_len = r.u64()?;
+            let far_field_rungs = if version == VERSION_3 { 0 } else { r.u64()? };
             let stats = Stats {
                 steps: r.u64()?,
                 rejected: r.u64()?,
@@ -95,6 +101,7 @@ impl Checkpoint {
                 integrator: Snapshot { stats, state },
                 trajectory_len,
                 summary_len,
+                far_field_rungs,
             })
         };
         read().ok_or_else(|| bad("truncated or malformed"))
@@ -163,10 +170,23 @@ mod tests {
             },
             trajectory_len: 1234,
             summary_len: 99,
+            far_field_rungs: 2,
         };
         let bytes = c.to_bytes();
         let back = Checkpoint::from_bytes(&bytes, Path::new("c")).unwrap();
         assert_eq!(back, c);
+        // Version 3, without the rungs, reads as none tightened.
+        let mut old = bytes.clone();
+        old[8..12].copy_from_slice(&3u32.to_le_bytes());
+        old.drain(52..60);
+        let back = Checkpoint::from_bytes(&old, Path::new("c")).unwrap();
+        assert_eq!(
+            back,
+            Checkpoint {
+                far_field_rungs: 0,
+                ..c.clone()
+            }
+        );
         assert!(back.coords[1].is_sign_negative());
         for cut in [0, 7, 12, bytes.len() - 1] {
             assert!(

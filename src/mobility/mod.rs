@@ -177,10 +177,14 @@ pub struct Mobility {
     pub viscosity: f64,
     far_field: FarField,
     fmm: fmm::Fmm,
+    wall_fmm: fmm::WallFmm,
     rows: Vec<[f64; 3]>,
     pad: fast::Padded,
     cells: CellList,
     near: Vec<Pair>,
+    /// `fmm`: rungs tightened past the tables' row (see
+    /// [`Mobility::tighten`]).
+    tightened: usize,
     /// rpy-wall: damping B_i, raised coordinates and damped forces.
     damping: Vec<f64>,
     raised: Vec<f64>,
@@ -193,16 +197,16 @@ impl Mobility {
             kind,
             viscosity,
             far_field: match kind {
-                MobilityKind::Rpy | MobilityKind::RpPaper => {
-                    *DEFAULT_FAR_FIELD.lock().unwrap_or_else(|e| e.into_inner())
-                }
-                _ => FarField::Direct,
+                MobilityKind::StokesDrag => FarField::Direct,
+                _ => *DEFAULT_FAR_FIELD.lock().unwrap_or_else(|e| e.into_inner()),
             },
             fmm: fmm::Fmm::default(),
+            wall_fmm: fmm::WallFmm::default(),
             rows: Vec::new(),
             pad: fast::Padded::default(),
             cells: CellList::default(),
             near: Vec::new(),
+            tightened: 0,
             damping: Vec::new(),
             raised: Vec::new(),
             damped: Vec::new(),
@@ -210,18 +214,11 @@ impl Mobility {
     }
 
     /// The same mobility with its pair sum evaluated by `far_field`; the
-    /// fast multipole method takes `rpy` and `rp-paper` (the wall's image
-    /// sum has no fast evaluation here) and an accuracy within
-    /// [`fmm::ACCURACY_RANGE`].
+    /// fast multipole method takes an accuracy within
+    /// [`fmm::ACCURACY_RANGE`] (`stokes-drag` has no pair sum and ignores it).
     pub fn with_far_field(mut self, far_field: FarField) -> Result<Self> {
         if let FarField::Fmm { accuracy } = far_field {
             let (lo, hi) = fmm::ACCURACY_RANGE;
-            if self.kind == MobilityKind::RpyWall {
-                return Err(Error::Argument {
-                    option: "hydrodynamics.far_field",
-                    message: "`fmm` evaluates the free-space sum of `rpy` and `rp-paper`, not the slope's images of `rpy-wall`; use `direct`".into(),
-                });
-            }
             if !(lo..=hi).contains(&accuracy) {
                 return Err(Error::Argument {
                     option: "hydrodynamics.accuracy",
@@ -236,7 +233,6 @@ impl Mobility {
     /// `fmm` only: the relative error of the pair sum in velocities `v`
     /// (for forces `forces`) measured on `sample` rows summed
     /// directly, and the accuracy asked for.
-    #[allow(clippy::too_many_arguments)]
     pub fn far_field_error(
         &self,
         dims: usize,
@@ -249,6 +245,9 @@ impl Mobility {
         let FarField::Fmm { accuracy } = self.far_field else {
             return None;
         };
+        if self.kind == MobilityKind::RpyWall {
+            return Some((self.wall_error(dims, radius, coords, forces, v, sample), accuracy));
+        }
         let n = radius.len();
         let rows: Vec<[f64; 3]> = (0..n)
             .map(|i| {
@@ -266,9 +265,38 @@ impl Mobility {
         Some((measured, accuracy))
     }
 
+    /// The fast far field's parameters, tightened as [`Mobility::tighten`]
+    /// left them.
+    fn params(&self, accuracy: f64, dims: usize) -> fmm::Params {
+        fmm::Params::tightened(self.kind, accuracy, dims, self.tightened).expect("tighten stops at the last rung")
+    }
+
+    /// `fmm`: one rung tighter (a higher order or a smaller opening angle)
+    /// for the products from now on, after a sampled error above the
+    /// accuracy; false when there is none left (or no `fmm`).
+    pub fn tighten(&mut self, dims: usize) -> bool {
+        let FarField::Fmm { accuracy } = self.far_field else {
+            return false;
+        };
+        let next = fmm::Params::tightened(self.kind, accuracy, dims, self.tightened + 1).is_some();
+        self.tightened += next as usize;
+        next
+    }
+
+    /// Rungs tightened so far, which a checkpoint keeps.
+    pub fn tightened(&self) -> usize {
+        self.tightened
+    }
+
+    pub fn set_tightened(&mut self, rungs: usize) {
+        self.tightened = rungs;
+    }
+
     /// The fast far field's work in the last product (`fmm` only).
     pub fn fmm_stats(&self) -> Option<fmm::Stats> {
-        matches!(self.far_field, FarField::Fmm { .. }).then(|| self.fmm.stats())
+        let wall = self.kind == MobilityKind::RpyWall;
+        matches!(self.far_field, FarField::Fmm { .. })
+            .then(|| if wall { self.wall_fmm.stats() } else { self.fmm.stats() })
     }
 
     /// v = M F for `dims` packed coordinates per sphere; finds the
@@ -304,7 +332,7 @@ impl Mobility {
             FarField::Fmm { accuracy } => {
                 let input = fmm::Input {
                     kind: self.kind,
-                    params: fmm::Params::for_accuracy(accuracy, dims),
+                    params: self.params(accuracy, dims),
                     dims,
                     radius,
                     coords,
@@ -337,32 +365,27 @@ impl Mobility {
         near: Option<&[Pair]>,
         v: &mut [f64],
     ) {
+        self.raise(dims, radius, coords, forces);
         let n = radius.len();
-        let z = (dims - 1) * n;
-        self.damping.clear();
-        self.damping
-            .extend(radius.iter().zip(&coords[z..]).map(|(a, h)| (h / a).clamp(0.0, 1.0)));
-        self.raised.clear();
-        self.raised.extend_from_slice(coords);
-        for (h, a) in self.raised[z..].iter_mut().zip(radius) {
-            *h = h.max(*a);
-        }
-        self.damped.clear();
-        self.damped
-            .extend(forces.iter().enumerate().map(|(k, f)| f * self.damping[k % n]));
         self.rows.clear();
         self.rows.resize(n, [0.0; 3]);
         let mut raised_near = std::mem::take(&mut self.near);
-        match near {
-            Some(near) => {
-                // Raising spheres moves them apart from some: find the
-                // touching pairs again only then.
-                let pairs = if self.damping.iter().any(|&b| b < 1.0) {
-                    self.cells.contacts(dims, &self.raised, radius, 0.0, &mut raised_near);
-                    &raised_near[..]
-                } else {
-                    near
+        match (near, self.far_field) {
+            (_, FarField::Fmm { accuracy }) => {
+                let pairs = self.raised_pairs(dims, radius, near, &mut raised_near);
+                let input = fmm::Input {
+                    kind: MobilityKind::RpyWall,
+                    params: self.params(accuracy, dims),
+                    dims,
+                    radius,
+                    coords: &self.raised,
+                    forces: &self.damped,
+                    near: pairs,
                 };
+                self.wall_fmm.pair_sum(&input, &mut self.rows);
+            }
+            (Some(near), FarField::Direct) => {
+                let pairs = self.raised_pairs(dims, radius, Some(near), &mut raised_near);
                 let input = fast::Input {
                     dims,
                     radius,
@@ -371,18 +394,19 @@ impl Mobility {
                     near: pairs,
                 };
                 fast::pair_sum(MobilityKind::Rpy, &input, &mut self.pad, &mut self.rows);
+                // The pad holds the raised coordinates and damped forces.
+                wall::add(dims, &self.pad, &mut self.rows);
             }
-            None => {
+            (None, FarField::Direct) => {
                 match dims {
                     2 => pair_sum::<2>(MobilityKind::Rpy, radius, &self.raised, &self.damped, &mut self.rows),
                     _ => pair_sum::<3>(MobilityKind::Rpy, radius, &self.raised, &self.damped, &mut self.rows),
                 }
                 self.pad.load(dims, radius, &self.raised, &self.damped);
+                wall::add(dims, &self.pad, &mut self.rows);
             }
         }
         self.near = raised_near;
-        // The pad holds the raised coordinates and damped forces.
-        wall::add(dims, &self.pad, &mut self.rows);
         let damped = std::mem::take(&mut self.damped);
         self.finish(dims, radius, &damped, v);
         self.damped = damped;
@@ -391,11 +415,65 @@ impl Mobility {
         }
     }
 
+    /// rpy-wall: the damping B, the raised coordinates and damped forces
+    /// of `coords` and `forces`.
+    fn raise(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64]) {
+        damp(
+            dims,
+            radius,
+            coords,
+            forces,
+            &mut self.damping,
+            &mut self.raised,
+            &mut self.damped,
+        );
+    }
+
+    /// The touching pairs at the raised coordinates: `near` where no sphere
+    /// was raised (raising moves some apart), else found again into
+    /// `scratch`; all found when `near` is `None`.
+    fn raised_pairs<'a>(
+        &mut self,
+        dims: usize,
+        radius: &[f64],
+        near: Option<&'a [Pair]>,
+        scratch: &'a mut Vec<Pair>,
+    ) -> &'a [Pair] {
+        match near {
+            Some(near) if self.damping.iter().all(|&b| b >= 1.0) => near,
+            _ => {
+                self.cells.contacts(dims, &self.raised, radius, 0.0, scratch);
+                scratch
+            }
+        }
+    }
+
+    /// rpy-wall under `fmm`: the pair sum's sampled error in the velocities
+    /// `v`, its rows recovered from them as v = B (rows + B F / (6 pi a))
+    /// / mu (a sphere held by the wall, B = 0, moves whatever its row, and
+    /// is not sampled).
+    fn wall_error(&self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64], v: &[f64], sample: usize) -> f64 {
+        let (mut b, mut raised, mut damped) = (Vec::new(), Vec::new(), Vec::new());
+        damp(dims, radius, coords, forces, &mut b, &mut raised, &mut damped);
+        let n = radius.len();
+        let rows: Vec<[f64; 3]> = (0..n)
+            .map(|i| {
+                std::array::from_fn(|d| match d < dims && b[i] > 0.0 {
+                    true => self.viscosity * v[d * n + i] / b[i] - damped[d * n + i] / (6.0 * PI * radius[i]),
+                    false => 0.0,
+                })
+            })
+            .collect();
+        fmm::wall::sampled_error(dims, radius, &raised, &damped, &rows, sample, |i| b[i] > 0.0)
+    }
+
     /// The plain all-pairs sum, one branch per pair and no lanes: the
     /// reference the fast kernel is tested and benchmarked against.
     pub fn apply_plain(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64], v: &mut [f64]) {
         if self.kind == MobilityKind::RpyWall {
+            let far_field = std::mem::replace(&mut self.far_field, FarField::Direct);
             self.apply_wall(dims, radius, coords, forces, None, v);
+            self.far_field = far_field;
             return;
         }
         self.rows.clear();
@@ -419,6 +497,30 @@ impl Mobility {
             }
         }
     }
+}
+
+/// rpy-wall's damping B_i = clamp(z_i / a_i, 0, 1), the coordinates with
+/// heights raised to at least a_i, and the forces times B.
+fn damp(
+    dims: usize,
+    radius: &[f64],
+    coords: &[f64],
+    forces: &[f64],
+    damping: &mut Vec<f64>,
+    raised: &mut Vec<f64>,
+    damped: &mut Vec<f64>,
+) {
+    let n = radius.len();
+    let z = (dims - 1) * n;
+    damping.clear();
+    damping.extend(radius.iter().zip(&coords[z..]).map(|(a, h)| (h / a).clamp(0.0, 1.0)));
+    raised.clear();
+    raised.extend_from_slice(coords);
+    for (h, a) in raised[z..].iter_mut().zip(radius) {
+        *h = h.max(*a);
+    }
+    damped.clear();
+    damped.extend(forces.iter().enumerate().map(|(k, f)| f * damping[k % n]));
 }
 
 /// rows[i] = sum_{j != i} mu M_ij F_j.

@@ -18,33 +18,50 @@ pub fn add(dims: usize, pad: &Padded, rows: &mut [[f64; 3]]) {
     let own = &mut rows[block.clone()];
     own.par_chunks_mut(ROWS_PER_TASK).enumerate().for_each(|(chunk, out)| {
         let start = block.start + chunk * ROWS_PER_TASK;
-        if dims == 2 {
-            rows_2d(pad, start, out)
-        } else {
-            rows_3d(pad, start, out)
-        }
+        rows_against(dims, pad, pad, start, out)
     });
     ranks.all_gather(rows.as_flattened_mut(), 3);
 }
 
-#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
-fn rows_2d(p: &Padded, start: usize, out: &mut [[f64; 3]]) {
-    image_rows::<2>(p, start, out)
+/// The image terms of rows start..start + out.len() alone, added to
+/// `out`: a benchmark's sample of the O(N^2) sum.
+pub fn sample_rows(dims: usize, radius: &[f64], coords: &[f64], forces: &[f64], start: usize, out: &mut [[f64; 3]]) {
+    let mut pad = Padded::default();
+    pad.load(dims, radius, coords, forces);
+    out.par_chunks_mut(ROWS_PER_TASK)
+        .enumerate()
+        .for_each(|(chunk, rows)| rows_against(dims, &pad, &pad, start + chunk * ROWS_PER_TASK, rows));
+}
+
+/// `out[k] += sum_j mu W_ij F_j` over the spheres j of `sources` (their
+/// real positions: the mirror is taken here), for the target i = start + k
+/// of `targets`.
+pub fn rows_against(dims: usize, targets: &Padded, sources: &Padded, start: usize, out: &mut [[f64; 3]]) {
+    if dims == 2 {
+        rows_2d(targets, sources, start, out)
+    } else {
+        rows_3d(targets, sources, start, out)
+    }
 }
 
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
-fn rows_3d(p: &Padded, start: usize, out: &mut [[f64; 3]]) {
-    image_rows::<3>(p, start, out)
+fn rows_2d(t: &Padded, p: &Padded, start: usize, out: &mut [[f64; 3]]) {
+    image_rows::<2>(t, p, start, out)
+}
+
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
+fn rows_3d(t: &Padded, p: &Padded, start: usize, out: &mut [[f64; 3]]) {
+    image_rows::<3>(t, p, start, out)
 }
 
 #[inline(always)]
-fn image_rows<const D: usize>(p: &Padded, start: usize, out: &mut [[f64; 3]]) {
+fn image_rows<const D: usize>(t: &Padded, p: &Padded, start: usize, out: &mut [[f64; 3]]) {
     let z = D - 1;
     let len = p.a.len();
     for (k, row) in out.iter_mut().enumerate() {
         let i = start + k;
-        let xi: [f64; D] = std::array::from_fn(|d| p.x[d][i]);
-        let ai = p.a[i];
+        let xi: [f64; D] = std::array::from_fn(|d| t.x[d][i]);
+        let ai = t.a[i];
         let mut acc = [[0.0f64; LANES]; D];
         let mut j = 0;
         while j < len {

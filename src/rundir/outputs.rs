@@ -26,6 +26,8 @@ pub struct Frame<'a> {
     pub time: f64,
     pub last_dt: f64,
     pub integrator: &'a dyn Integrator,
+    /// `fmm`: rungs tightened past the tables' row.
+    pub far_field_rungs: u64,
 }
 
 /// Lengths (bytes) of the growing files written so far, by file name.
@@ -205,6 +207,7 @@ impl Output for Checkpoints {
             },
             trajectory_len: len(TRAJECTORY),
             summary_len: len(SUMMARY),
+            far_field_rungs: f.far_field_rungs,
         }
         .write_atomic(&self.path)
     }

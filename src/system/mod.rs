@@ -146,6 +146,19 @@ impl System {
         )
     }
 
+    /// See [`crate::mobility::Mobility::tighten`].
+    pub fn tighten_far_field(&mut self) -> bool {
+        self.mobility.tighten(self.plane.dims())
+    }
+
+    pub fn far_field_rungs(&self) -> usize {
+        self.mobility.tightened()
+    }
+
+    pub fn set_far_field_rungs(&mut self, rungs: usize) {
+        self.mobility.set_tightened(rungs)
+    }
+
     /// Forces and velocities at `coords` (for output): does not count as
     /// an integrator's evaluation. Hard spheres report the contact forces
     /// of the last step (none before the first).

@@ -1,6 +1,8 @@
 //! Helpers shared by the acceptance tests.
 #![allow(dead_code)]
 
+pub mod piles;
+
 use nadare::integrators::{self, Integrator, Settings, Spec};
 use nadare::mobility::MobilityKind;
 use nadare::physics::Physics;

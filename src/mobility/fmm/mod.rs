@@ -28,15 +28,19 @@
 
 mod expansion;
 mod near;
+mod passes;
 mod tree;
+pub mod wall;
+mod wall_terms;
 
 use super::{fast, MobilityKind};
 use crate::neighbours::Pair;
-use expansion::{Indices, M2lScratch, BATCH};
+use expansion::Indices;
 pub use fast::Newton;
 use rayon::prelude::*;
 use std::f64::consts::PI;
 use tree::Tree;
+pub use wall::WallFmm;
 
 /// Expansion order, opening angle, leaf size, and the Newton steps of the
 /// near sums' 1/r.
@@ -85,24 +89,77 @@ const TABLE_3D: [(f64, usize, f64); 9] = [
     (1e-10, 13, 0.25),
 ];
 
+/// `rpy-wall`'s rows: each the cheapest whose worst error over a pile
+/// pressed onto the wall under its weight and clouds touching it, with and
+/// without a net force, of 20000 spheres (the ignored test `calibrate` in
+/// `tests/far_field_wall.rs`, seed 7), was at most half the accuracy. The
+/// wall's fields cancel far from it (no slip), so the same truncation is a
+/// larger relative error than in free space; a pile of contact forces alone
+/// misses these rows by up to 5 times at 1e-3 and is met by the frame
+/// check's tightening (see `Mobility::tighten`).
+const TABLE_WALL_2D: [(f64, usize, f64); 9] = [
+    (1e-2, 6, 0.6),
+    (1e-3, 6, 0.4),
+    (1e-4, 8, 0.4),
+    (1e-5, 11, 0.4),
+    (1e-6, 10, 0.3),
+    (1e-7, 12, 0.3),
+    (1e-8, 14, 0.3),
+    (1e-9, 14, 0.25),
+    (1e-10, 16, 0.25),
+];
+const TABLE_WALL_3D: [(f64, usize, f64); 9] = [
+    (1e-2, 7, 0.6),
+    (1e-3, 9, 0.6),
+    (1e-4, 11, 0.5),
+    (1e-5, 9, 0.3),
+    (1e-6, 13, 0.4),
+    (1e-7, 12, 0.3),
+    (1e-8, 13, 0.25),
+    (1e-9, 14, 0.25),
+    (1e-10, 15, 0.25),
+];
+
+/// Orders past the tables' that tightening may reach.
+const MAX_ORDER: usize = 20;
+
 impl Params {
     /// The parameters for `accuracy` in a scene of `dims` packed
     /// coordinates: the tables' row for the largest accuracy at most the
     /// one asked for.
     pub fn for_accuracy(accuracy: f64, dims: usize) -> Params {
-        let table = if dims == 2 { &TABLE_2D } else { &TABLE_3D };
-        let &(_, order, theta) = table
+        Params::tightened(MobilityKind::Rpy, accuracy, dims, 0).expect("the first rung is a table's row")
+    }
+
+    /// The parameters `steps` rungs tighter than the table's row for
+    /// `accuracy` (`rpy-wall` has its own tables): the tables' next rows,
+    /// then two orders more per rung; `None` past order 20.
+    pub fn tightened(kind: MobilityKind, accuracy: f64, dims: usize, steps: usize) -> Option<Params> {
+        let table = match (kind, dims) {
+            (MobilityKind::RpyWall, 2) => &TABLE_WALL_2D,
+            (MobilityKind::RpyWall, _) => &TABLE_WALL_3D,
+            (_, 2) => &TABLE_2D,
+            _ => &TABLE_3D,
+        };
+        let first = table
             .iter()
-            .find(|row| row.0 <= accuracy * (1.0 + 1e-9))
-            .unwrap_or(&table[table.len() - 1]);
+            .position(|row| row.0 <= accuracy * (1.0 + 1e-9))
+            .unwrap_or(table.len() - 1);
+        let at = first + steps;
+        let (_, order, theta) = table[at.min(table.len() - 1)];
+        let order = order + 2 * at.saturating_sub(table.len() - 1);
         // One step errs by under 3e-8 per pair, a three-hundredth of 1e-5.
-        let newton = if accuracy >= 1e-5 { Newton::One } else { Newton::Two };
-        Params {
+        let newton = if accuracy >= 1e-5 && steps == 0 {
+            Newton::One
+        } else {
+            Newton::Two
+        };
+        (order <= MAX_ORDER).then_some(Params {
             order,
             theta,
             leaf: 64,
             newton,
-        }
+        })
     }
 }
 
@@ -150,9 +207,9 @@ pub struct Stats {
     pub bytes: usize,
 }
 
-impl Fmm {
-    pub fn stats(&self) -> Stats {
-        let t = &self.tree;
+impl Stats {
+    /// The tree's share, and `f64s` and `triples` more of scratch.
+    fn of(t: &Tree, f64s: usize, triples: usize) -> Stats {
         let count = |b: u32| t.nodes[b as usize].hi - t.nodes[b as usize].lo;
         let direct_pairs = t
             .near
@@ -166,19 +223,24 @@ impl Fmm {
             .iter()
             .map(|b| std::mem::size_of_val(b) + b.children.capacity() * 4)
             .sum::<usize>();
-        let by_axis: usize = self.near_x.iter().chain(&self.near_f).map(Vec::capacity).sum();
-        let f64s = self.multipoles.capacity()
-            + self.locals.capacity()
-            + self.a.capacity()
-            + self.scaled_a.capacity()
-            + by_axis;
-        let triples = self.scaled.capacity() + self.sorted_rows.capacity();
         Stats {
             boxes: t.nodes.len(),
             translations: t.far.iter().map(|l| l.len()).sum(),
             direct_pairs,
             bytes: lists + nodes + t.order.capacity() * 8 + f64s * 8 + triples * 24,
         }
+    }
+}
+
+impl Fmm {
+    pub fn stats(&self) -> Stats {
+        let by_axis = axis_bytes(&self.near_x, &self.near_f);
+        let f64s = self.multipoles.capacity()
+            + self.locals.capacity()
+            + self.a.capacity()
+            + self.scaled_a.capacity()
+            + by_axis;
+        Stats::of(&self.tree, f64s, self.scaled.capacity() + self.sorted_rows.capacity())
     }
 
     /// `rows[i] = sum_{j != i} mu M_ij F_j` by the fast multipole method.
@@ -197,13 +259,7 @@ impl Fmm {
             return;
         }
         let planar = dims == 2;
-        if self
-            .indices
-            .as_ref()
-            .is_none_or(|ix| ix.order != params.order || ix.planar != planar)
-        {
-            self.indices = Some(Indices::new(params.order, planar));
-        }
+        let ix = take_indices(&mut self.indices, params.order, planar);
         // Expansions work in the unit box about the centre of the bounding
         // box, so that high orders neither overflow nor underflow, and the
         // potential's x_l d_k phi_l cancels as little as possible.
@@ -227,7 +283,6 @@ impl Fmm {
         // 3e4, and the tables were fitted with it. With the harmonic
         // reduction an M2L has fewer products (1365 for 3003 at order 8),
         // and 4 and 8 again cost the same at N = 1e5.
-        let ix = self.indices.as_ref().expect("set above");
         let direct_below = (ix.m2l_len() * (dims + 1)) as f64 / 4.0;
         self.tree = Tree::build(&pos, &scaled_radius, planar, params.leaf, params.theta, direct_below);
         let order = &self.tree.order;
@@ -244,7 +299,6 @@ impl Fmm {
         }
         self.a = order.iter().map(|&i| radius[i]).collect();
         self.scaled_a = order.iter().map(|&i| scaled_radius[i]).collect();
-        let ix = self.indices.take().expect("set above");
         if planar {
             self.passes::<3>(&ix, dims, inv, params.newton);
         } else {
@@ -264,56 +318,17 @@ impl Fmm {
         // expansions would all be zero: only the near sums are done.
         let expand = self.tree.far.iter().any(|l| !l.is_empty());
         if expand {
-            self.upward::<F>(ix, stride);
-            self.multipoles
+            let mut multipoles = std::mem::take(&mut self.multipoles);
+            passes::upward::<F>(&self.tree, ix, &mut multipoles, |id, w, e| {
+                leaf_multipoles::<F>(self, ix, id, w, e)
+            });
+            multipoles
                 .par_chunks_exact_mut(stride)
                 .for_each(|m| ix.to_m2l_source::<F>(m));
-            self.downward::<F>(ix, stride);
+            passes::downward::<F>(&self.tree, ix, &multipoles, &mut self.locals, |_| true);
+            self.multipoles = multipoles;
         }
         self.leaves::<F>(ix, stride, dims, inv, expand, newton);
-    }
-
-    /// Multipoles of every box, leaves first.
-    fn upward<const F: usize>(&mut self, ix: &Indices, stride: usize) {
-        let tree = &self.tree;
-        self.multipoles.clear();
-        self.multipoles.resize(tree.nodes.len() * stride, 0.0);
-        let len = ix.len();
-        for level in tree.levels.iter().rev() {
-            // Each worker reuses its scratch; each box's multipoles are
-            // written once, after the level.
-            let made: Vec<Vec<f64>> = level
-                .par_iter()
-                .map_init(
-                    || (vec![0.0; len], vec![0.0; 3 * len]),
-                    |(w, e), &id| upward_box::<F>(self, ix, id as usize, stride, w, e),
-                )
-                .collect();
-            for (&id, m) in level.iter().zip(made) {
-                self.multipoles[id as usize * stride..(id as usize + 1) * stride].copy_from_slice(&m);
-            }
-        }
-    }
-
-    /// Local expansions of every box, root first: the parent's shifted,
-    /// plus the far boxes'.
-    fn downward<const F: usize>(&mut self, ix: &Indices, stride: usize) {
-        let tree = &self.tree;
-        self.locals.clear();
-        self.locals.resize(tree.nodes.len() * stride, 0.0);
-        let len = ix.len();
-        for level in &tree.levels {
-            let made: Vec<Vec<f64>> = level
-                .par_iter()
-                .map_init(
-                    || (vec![0.0; len], M2lScratch::default()),
-                    |(w, scratch), &id| downward_box::<F>(self, ix, id as usize, stride, w, scratch),
-                )
-                .collect();
-            for (&id, l) in level.iter().zip(made) {
-                self.locals[id as usize * stride..(id as usize + 1) * stride].copy_from_slice(&l);
-            }
-        }
     }
 
     /// Every sphere's row: its leaf's local expansion (scaled units, so
@@ -374,86 +389,43 @@ impl Fmm {
     }
 }
 
-/// One box's multipoles: its spheres' (a leaf) or its children's, shifted.
-/// Compiled for AVX-512 and AVX2 too, with the expansions' loops inlined.
-#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
-fn upward_box<const F: usize>(
-    fmm: &Fmm,
-    ix: &Indices,
-    id: usize,
-    stride: usize,
-    w: &mut [f64],
-    e: &mut [f64],
-) -> Vec<f64> {
-    let tree = &fmm.tree;
-    let node = &tree.nodes[id];
-    let mut m = vec![0.0; stride];
-    if node.is_leaf() {
-        for k in node.lo..node.hi {
-            let y = fmm.scaled[k];
-            let rel = std::array::from_fn(|d| y[d] - node.centre[d]);
-            let f: [f64; 3] = std::array::from_fn(|d| fmm.near_f[d][k]);
-            let a2 = fmm.scaled_a[k] * fmm.scaled_a[k] / 3.0;
-            // phi_l's charges f_l, chi's y . f and dipole a^2 f / 3.
-            let q: [f64; F] = std::array::from_fn(|l| {
-                if l + 1 < F {
-                    f[l]
-                } else {
-                    y[0] * f[0] + y[1] * f[1] + y[2] * f[2]
-                }
-            });
-            ix.add_source::<F>(rel, q, f.map(|c| a2 * c), w, &mut m, e);
-        }
-        ix.add_dipoles::<F>(e, &mut m);
-    } else {
-        for &c in &node.children {
-            let child = &tree.nodes[c as usize];
-            let delta = std::array::from_fn(|d| child.centre[d] - node.centre[d]);
-            let cm = &fmm.multipoles[c as usize * stride..(c as usize + 1) * stride];
-            ix.m2m::<F>(cm, delta, w, &mut m);
-        }
+/// The cached tables if they are of `order` and `planar`, else new ones
+/// (taken out of the cache while the passes borrow the rest).
+fn take_indices(cache: &mut Option<Indices>, order: usize, planar: bool) -> Indices {
+    match cache.take() {
+        Some(ix) if ix.order == order && ix.planar == planar => ix,
+        _ => Indices::new(order, planar),
     }
-    m
 }
 
-/// One box's local expansion: its parent's shifted, plus its far boxes'
-/// (compiled as [`upward_box`]).
+/// Bytes of the by-axis copies.
+fn axis_bytes(x: &[Vec<f64>; 3], f: &[Vec<f64>; 3]) -> usize {
+    x.iter().chain(f).map(Vec::capacity).sum()
+}
+
+/// A leaf's multipoles from its spheres. Compiled for AVX-512 and AVX2
+/// too, with the expansions' loops inlined.
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+fma"))]
-fn downward_box<const F: usize>(
-    fmm: &Fmm,
-    ix: &Indices,
-    id: usize,
-    stride: usize,
-    w: &mut [f64],
-    scratch: &mut M2lScratch<F>,
-) -> Vec<f64> {
-    let tree = &fmm.tree;
-    let node = &tree.nodes[id];
-    let mut l = vec![0.0; stride];
-    if node.parent != u32::MAX {
-        let p = node.parent as usize;
-        let parent = &tree.nodes[p];
-        let delta = std::array::from_fn(|d| node.centre[d] - parent.centre[d]);
-        ix.l2l::<F>(&fmm.locals[p * stride..(p + 1) * stride], delta, w, &mut l);
-    }
-    for batch in tree.far[id].chunks(BATCH) {
-        let r = std::array::from_fn(|d| {
-            let mut lanes = [0.0; BATCH];
-            for (lane, &b) in lanes.iter_mut().zip(batch) {
-                *lane = node.centre[d] - tree.nodes[b as usize].centre[d];
+fn leaf_multipoles<const F: usize>(fmm: &Fmm, ix: &Indices, id: usize, w: &mut [f64], e: &mut [f64]) -> Vec<f64> {
+    let node = &fmm.tree.nodes[id];
+    let mut m = vec![0.0; F * ix.len()];
+    for k in node.lo..node.hi {
+        let y = fmm.scaled[k];
+        let rel = std::array::from_fn(|d| y[d] - node.centre[d]);
+        let f: [f64; 3] = std::array::from_fn(|d| fmm.near_f[d][k]);
+        let a2 = fmm.scaled_a[k] * fmm.scaled_a[k] / 3.0;
+        // phi_l's charges f_l, chi's y . f and dipole a^2 f / 3.
+        let q: [f64; F] = std::array::from_fn(|l| {
+            if l + 1 < F {
+                f[l]
+            } else {
+                y[0] * f[0] + y[1] * f[1] + y[2] * f[2]
             }
-            lanes
         });
-        let source = |k: usize| {
-            let b = batch[k] as usize;
-            &fmm.multipoles[b * stride..(b + 1) * stride]
-        };
-        ix.m2l_batch::<F>(source, r, batch.len(), scratch);
+        ix.add_source::<F>(rel, q, f.map(|c| a2 * c), w, &mut m, e);
     }
-    if !tree.far[id].is_empty() {
-        ix.m2l_finish::<F>(scratch, &mut l);
-    }
-    l
+    ix.add_dipoles::<F>(e, &mut m);
+    m
 }
 
 /// The polynomials a leaf's velocities are evaluated from, per

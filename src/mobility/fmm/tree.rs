@@ -48,7 +48,6 @@ impl Tree {
     /// boxes whose spheres make at most `direct_below` pairs are summed
     /// directly, where that is cheaper than an expansion.
     pub fn build(x: &[[f64; 3]], radius: &[f64], planar: bool, leaf: usize, theta: f64, direct_below: f64) -> Tree {
-        let n = x.len();
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
         for p in x {
@@ -64,6 +63,23 @@ impl Tree {
         }
         // Room so that no centre sits on the outer face.
         half = half * (1.0 + 1e-12) + f64::MIN_POSITIVE;
+        Tree::build_in(centre, half, x, radius, planar, leaf, theta, direct_below)
+    }
+
+    /// As [`Tree::build`], in the root box of `centre` and half-width
+    /// `half`, which must hold every point.
+    #[allow(clippy::too_many_arguments)]
+    pub fn build_in(
+        centre: [f64; 3],
+        half: f64,
+        x: &[[f64; 3]],
+        radius: &[f64],
+        planar: bool,
+        leaf: usize,
+        theta: f64,
+        direct_below: f64,
+    ) -> Tree {
+        let n = x.len();
         let mut tree = Tree {
             order: (0..n).collect(),
             ..Tree::default()
