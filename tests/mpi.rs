@@ -1,6 +1,7 @@
 //! The `mpi` feature (docs/mpi.md): `nadare run` under `mpiexec -n 1` and
 //! `-n 2` writes the same bytes as a run without mpiexec, with the pair sum,
-//! the wall's image sum and the contact springs spread over the ranks.
+//! the wall's image sum, the fast far field and the contact springs spread
+//! over the ranks.
 //! Needs `mpiexec` on the PATH (Debian: mpich), or its path in $MPIEXEC.
 #![cfg(feature = "mpi")]
 
@@ -136,6 +137,51 @@ fn top_view_rpy_is_identical_on_any_rank_count() {
 #[test]
 fn side_view_rpy_wall_is_identical_on_any_rank_count() {
     let summary = identical_on_any_rank_count(SIDE);
+    assert!(touches(&summary), "no contacts: the springs went untested\n{summary}");
+}
+
+/// The fast far field spread over the ranks (each its boxes' local
+/// expansions and rows): the top view's `rpy` and a 3D pile's `rpy-wall`,
+/// 1200 spheres so that boxes are far and every rank owns some.
+#[test]
+fn fmm_is_identical_on_any_rank_count() {
+    let top = TOP
+        .replace("count = 301", "count = 1201")
+        .replace("disk_radius = 0.03", "disk_radius = 0.06")
+        .replace(
+            "[run]",
+            "[hydrodynamics]\nfar_field = \"fmm\"\naccuracy = 1e-4\n\n[run]",
+        );
+    identical_on_any_rank_count(&top);
+    let pile = r#"
+[units]
+reduced = true
+
+[scene]
+plane = "3d"
+
+[hydrodynamics]
+mobility = "rpy-wall"
+far_field = "fmm"
+
+[initial]
+kind = "wedge"
+count = 1201
+radius = 5.0e-4
+seed = 2
+wedge_base = 60.0
+wedge_height = 16.0
+wedge_width = 40.0
+
+[integrator]
+kind = "implicit"
+tolerance = 0.1
+
+[run]
+t_end = 0.5
+output_interval = 0.25
+"#;
+    let summary = identical_on_any_rank_count(pile);
     assert!(touches(&summary), "no contacts: the springs went untested\n{summary}");
 }
 

@@ -220,8 +220,8 @@ enum Command {
         /// Folder with the reference data (default: the source tree's reference/).
         #[arg(long, value_name = "DIR")]
         reference: Option<PathBuf>,
-        /// Evaluate every rpy and rp-paper pair sum by `fmm` (the fast
-        /// multipole method) instead of `direct`; rpy-wall stays direct.
+        /// Evaluate every pair sum (rpy, rpy-wall, rp-paper) by `fmm` (the
+        /// fast multipole method) instead of `direct`.
         #[arg(long, default_value = "direct", value_name = "HOW")]
         far_field: FarFieldArg,
         /// The fast multipole method's accuracy (relative 2-norm error of the pair sum).

@@ -5,8 +5,9 @@
 //! `rpy-wall` adds the slope's image terms ([`wall`]) to `rpy`.
 //! The pair sum runs over rows in parallel; each row is summed by one thread
 //! in a fixed order, so the result is bitwise the same for any thread count.
-//! With `far_field = fmm` (see [`FarField`]) the `rpy` and `rp-paper` sum
-//! is evaluated in O(N) by [`fmm`] instead, to a requested accuracy.
+//! With `far_field = fmm` (see [`FarField`]) the pair sum (with the
+//! wall's images for `rpy-wall`) is evaluated in O(N) by [`fmm`] instead,
+//! to a requested accuracy.
 
 pub mod dense;
 pub mod fast;
@@ -86,7 +87,7 @@ pub enum FarField {
     /// Every pair, O(N^2): bitwise reproducible against the plain sum.
     Direct,
     /// The fast multipole method ([`fmm`]), O(N), with the pair sum's
-    /// relative 2-norm error below `accuracy`; `rpy` and `rp-paper` only.
+    /// relative 2-norm error below `accuracy`.
     Fmm { accuracy: f64 },
 }
 
@@ -102,8 +103,8 @@ impl FarField {
     }
 }
 
-/// The far field every new [`Mobility`] of `rpy` or `rp-paper` takes
-/// (`rpy-wall` and `stokes-drag` stay direct); `direct` unless a
+/// The far field every new [`Mobility`] with a pair sum takes (all but
+/// `stokes-drag`); `direct` unless a
 /// [`DefaultFarField`] is alive. `nadare validate --far-field fmm` runs its
 /// whole suite so.
 static DEFAULT_FAR_FIELD: std::sync::Mutex<FarField> = std::sync::Mutex::new(FarField::Direct);

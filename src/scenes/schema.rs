@@ -85,7 +85,7 @@ pub struct PlaneConfig {
 pub struct HydrodynamicsConfig {
     pub mobility: MobilityKind,
     /// How the pair sum is evaluated: every pair, or the fast multipole
-    /// method (`rpy` and `rp-paper`).
+    /// method (`rpy`, `rpy-wall` and `rp-paper`).
     pub far_field: FarFieldKind,
     /// `fmm` only: the bound on the pair sum's relative 2-norm error
     /// (default 1e-3).

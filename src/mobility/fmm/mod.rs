@@ -14,6 +14,11 @@
 //! 2D scene f_z = 0 and every point lies in z = 0: three potentials, and
 //! expansions in x and y only.
 //!
+//! Under MPI each rank computes the local expansions and rows of the
+//! boxes that meet its block of tree order (the tree and multipoles on
+//! every rank), then the rows are all-gathered: the same bits for any rank
+//! count.
+//!
 //! Boxes are far when (reach_A + reach_B) <= theta d and no sphere of one
 //! can touch a sphere of the other; every other pair of leaves, and far
 //! boxes with fewer pairs than an expansion costs, is summed with the
@@ -325,7 +330,8 @@ impl Fmm {
             multipoles
                 .par_chunks_exact_mut(stride)
                 .for_each(|m| ix.to_m2l_source::<F>(m));
-            passes::downward::<F>(&self.tree, ix, &multipoles, &mut self.locals, |_| true);
+            let tree = &self.tree;
+            passes::downward::<F>(tree, ix, &multipoles, &mut self.locals, |id| owns(tree, id));
             self.multipoles = multipoles;
         }
         self.leaves::<F>(ix, stride, dims, inv, expand, newton);
@@ -344,7 +350,7 @@ impl Fmm {
     ) {
         let tree = &self.tree;
         let leaves: Vec<u32> = (0..tree.nodes.len() as u32)
-            .filter(|&id| tree.nodes[id as usize].is_leaf())
+            .filter(|&id| tree.nodes[id as usize].is_leaf() && owns(tree, id as usize))
             .collect();
         let far_scale = inv / (8.0 * PI);
         let (scaled, scaled_a, locals) = (&self.scaled, &self.scaled_a, &self.locals);
@@ -386,6 +392,29 @@ impl Fmm {
             let lo = tree.nodes[id as usize].lo;
             self.sorted_rows[lo..lo + rows.len()].copy_from_slice(&rows);
         }
+        gather_block(&mut self.sorted_rows);
+    }
+}
+
+/// Whether this MPI rank computes box `id`'s local expansion and rows: its
+/// spheres meet the rank's block of tree order (a leaf on a block's edge
+/// is done by both ranks, the same bits by each).
+fn owns(tree: &Tree, id: usize) -> bool {
+    let block = crate::ranks::world().block(tree.order.len());
+    let node = &tree.nodes[id];
+    node.lo < block.end && node.hi > block.start
+}
+
+/// Every rank's block of tree-ordered rows, to every rank.
+fn gather_block(sorted: &mut [[f64; 3]]) {
+    let ranks = crate::ranks::world();
+    if ranks.size() > 1 {
+        let block = ranks.block(sorted.len());
+        // Rows outside the block may be a neighbour's leaf's: cleared, so
+        // the gather takes the owner's.
+        sorted[..block.start].fill([0.0; 3]);
+        sorted[block.end..].fill([0.0; 3]);
+        ranks.all_gather(sorted.as_flattened_mut(), 3);
     }
 }
 

@@ -15,7 +15,7 @@
 use super::expansion::Indices;
 use super::tree::Tree;
 use super::wall_terms::{self, Moments, Point, TERMS};
-use super::{axis_bytes, near, passes, take_indices, Input, Newton};
+use super::{axis_bytes, gather_block, near, owns, passes, take_indices, Input, Newton};
 use crate::mobility::{fast, kernels, wall, MobilityKind};
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -156,13 +156,18 @@ impl WallFmm {
             multipoles
                 .par_chunks_exact_mut(stride)
                 .for_each(|m| ix.to_m2l_source::<F>(m));
-            let spheres = &self.spheres;
-            passes::downward::<F>(&self.tree, ix, &multipoles, &mut self.locals, |id| spheres[id] > 0);
+            let (tree, spheres) = (&self.tree, &self.spheres);
+            passes::downward::<F>(tree, ix, &multipoles, &mut self.locals, |id| {
+                spheres[id] > 0 && owns(tree, id)
+            });
             self.multipoles = multipoles;
         }
         let tree = &self.tree;
         let leaves: Vec<u32> = (0..tree.nodes.len() as u32)
-            .filter(|&id| tree.nodes[id as usize].is_leaf() && self.spheres[id as usize] > 0)
+            .filter(|&id| {
+                let id = id as usize;
+                tree.nodes[id].is_leaf() && self.spheres[id] > 0 && owns(tree, id)
+            })
             .collect();
         let far_scale = inv / (8.0 * PI);
         let made: Vec<Vec<[f64; 3]>> = leaves
@@ -212,9 +217,14 @@ impl WallFmm {
                 },
             )
             .collect();
+        let mut sorted = vec![[0.0; 3]; tree.order.len()];
         for (&id, out) in leaves.iter().zip(made) {
-            let node = &tree.nodes[id as usize];
-            for (row, &k) in out.iter().zip(&tree.order[node.lo..]) {
+            let lo = tree.nodes[id as usize].lo;
+            sorted[lo..lo + out.len()].copy_from_slice(&out);
+        }
+        gather_block(&mut sorted);
+        for (row, &k) in sorted.iter().zip(&tree.order) {
+            if k < rows.len() {
                 rows[k] = *row;
             }
         }

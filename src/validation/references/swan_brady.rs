@@ -3,7 +3,7 @@
 
 use super::{plane_of, velocities};
 use crate::error::Result;
-use crate::mobility::MobilityKind;
+use crate::mobility::{DefaultFarField, MobilityKind};
 use crate::validation::{Bound, Case};
 use std::path::Path;
 
@@ -17,16 +17,21 @@ pub fn swan_brady_case(dir: &Path, name: &str) -> Result<Case> {
     let plane = plane_of(name);
     let v = velocities(&path, plane, MobilityKind::RpyWall)?;
     let worst = v.worst_relative();
+    // Under `validate --far-field fmm` the velocities are as exact as the
+    // accuracy asked for.
+    let fmm = DefaultFarField::accuracy();
     Ok(Case {
         id: format!("swan-brady/{name}"),
         checks: format!(
-            "rpy-wall velocities of {} equal spheres ({}) from 1.02 radii above the wall and 2.02 apart",
+            "rpy-wall velocities of {} equal spheres ({}) from 1.02 radii above the wall and 2.02 apart{}",
             v.rows.len(),
-            plane.name()
+            plane.name(),
+            fmm.map(|e| format!(", pair sum by fmm at accuracy {e:e}"))
+                .unwrap_or_default()
         ),
         truth: "Swan & Brady, Phys. Fluids 19, 113306 (2007), closed form in reference/swan-brady".into(),
         measured: worst,
         unit: "relative",
-        bound: Bound::AtMost(1e-12),
+        bound: Bound::AtMost(fmm.unwrap_or(0.0).max(1e-12)),
     })
 }

@@ -17,8 +17,8 @@ use std::time::Instant;
 #[derive(Debug, Clone, Copy)]
 pub struct Options {
     pub quick: bool,
-    /// How every `rpy` and `rp-paper` pair sum is evaluated (`rpy-wall`
-    /// stays direct): the suite passes with the fast far field too.
+    /// How every pair sum is evaluated (`rpy`, `rpy-wall`, `rp-paper`):
+    /// the suite passes with the fast far field too.
     pub far_field: FarField,
 }
 
