@@ -9,152 +9,21 @@
 //! wall's images for `rpy-wall`) is evaluated in O(N) by [`fmm`] instead,
 //! to a requested accuracy.
 
+mod damped;
 pub mod dense;
 pub mod fast;
 pub mod fmm;
 pub mod kernels;
+mod kind;
 pub mod wall;
+
+use kind::DEFAULT_FAR_FIELD;
+pub use kind::{DefaultFarField, FarField, MobilityKind};
 
 use crate::error::{Error, Result};
 use crate::neighbours::{CellList, Pair};
 use rayon::prelude::*;
 use std::f64::consts::PI;
-
-/// Which hydrodynamic interaction to use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MobilityKind {
-    /// Self term only: no hydrodynamic interaction.
-    StokesDrag,
-    /// The paper's far-field Rotne-Prager tensor at every distance.
-    RpPaper,
-    /// Rotne-Prager-Yamakawa with the overlap branches (default).
-    Rpy,
-    /// `rpy` above the no-slip slope z = 0: the image terms of Swan & Brady
-    /// for unequal spheres, with the wall-overlap damping of Usabiaga et al.
-    /// (see [`Mobility`]). Needs a scene with a slope (side or 3d).
-    RpyWall,
-}
-
-impl MobilityKind {
-    pub const ALL: [MobilityKind; 4] = [
-        MobilityKind::Rpy,
-        MobilityKind::RpyWall,
-        MobilityKind::RpPaper,
-        MobilityKind::StokesDrag,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            MobilityKind::StokesDrag => "stokes-drag",
-            MobilityKind::RpPaper => "rp-paper",
-            MobilityKind::Rpy => "rpy",
-            MobilityKind::RpyWall => "rpy-wall",
-        }
-    }
-
-    /// Whether the last packed coordinate must be the height above a wall.
-    pub fn needs_wall(self) -> bool {
-        self == MobilityKind::RpyWall
-    }
-
-    pub fn from_name(name: &str) -> Result<Self> {
-        Self::ALL
-            .into_iter()
-            .find(|k| k.name() == name)
-            .ok_or_else(|| Error::Unknown {
-                what: "mobility",
-                name: name.to_string(),
-                valid: Self::ALL.map(|k| k.name()).join(", "),
-            })
-    }
-
-    /// Pair coefficients (A, B) of M_ij = A I + B r r, in units of 1/mu;
-    /// `None` for a mobility without pair terms. For `rpy-wall` the
-    /// free-space part (its image terms are [`wall`]'s).
-    #[inline(always)]
-    pub fn pair(self, ai: f64, aj: f64, r2: f64) -> Option<(f64, f64)> {
-        match self {
-            MobilityKind::StokesDrag => None,
-            MobilityKind::RpPaper => Some(kernels::rp_paper(ai, aj, r2)),
-            MobilityKind::Rpy | MobilityKind::RpyWall => Some(kernels::rpy(ai, aj, r2)),
-        }
-    }
-}
-
-/// How the pair sum is evaluated.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum FarField {
-    /// Every pair, O(N^2): bitwise reproducible against the plain sum.
-    Direct,
-    /// The fast multipole method ([`fmm`]), O(N), with the pair sum's
-    /// relative 2-norm error below `accuracy`.
-    Fmm { accuracy: f64 },
-}
-
-impl FarField {
-    /// The accuracy `fmm` takes when a scene names none.
-    pub const DEFAULT_ACCURACY: f64 = 1e-3;
-
-    pub fn name(self) -> &'static str {
-        match self {
-            FarField::Direct => "direct",
-            FarField::Fmm { .. } => "fmm",
-        }
-    }
-}
-
-/// The far field every new [`Mobility`] with a pair sum takes (all but
-/// `stokes-drag`); `direct` unless a
-/// [`DefaultFarField`] is alive. `nadare validate --far-field fmm` runs its
-/// whole suite so.
-static DEFAULT_FAR_FIELD: std::sync::Mutex<FarField> = std::sync::Mutex::new(FarField::Direct);
-
-/// Sets the default far field while it lives; dropping it restores the
-/// one before.
-pub struct DefaultFarField(FarField);
-
-impl DefaultFarField {
-    pub fn set(far_field: FarField) -> DefaultFarField {
-        let mut current = DEFAULT_FAR_FIELD.lock().unwrap_or_else(|e| e.into_inner());
-        DefaultFarField(std::mem::replace(&mut *current, far_field))
-    }
-
-    /// The accuracy new `rpy` mobilities are held to: `None` while the
-    /// default is `direct` (exact to rounding).
-    pub fn accuracy() -> Option<f64> {
-        match *DEFAULT_FAR_FIELD.lock().unwrap_or_else(|e| e.into_inner()) {
-            FarField::Fmm { accuracy } => Some(accuracy),
-            FarField::Direct => None,
-        }
-    }
-}
-
-impl Drop for DefaultFarField {
-    fn drop(&mut self) {
-        *DEFAULT_FAR_FIELD.lock().unwrap_or_else(|e| e.into_inner()) = self.0;
-    }
-}
-
-/// By name, as scene files and the command line write it.
-impl serde::Serialize for MobilityKind {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
-        s.serialize_str(self.name())
-    }
-}
-
-impl<'de> serde::Deserialize<'de> for MobilityKind {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        let name = String::deserialize(d)?;
-        MobilityKind::from_name(&name).map_err(serde::de::Error::custom)
-    }
-}
-
-impl std::str::FromStr for MobilityKind {
-    type Err = Error;
-    fn from_str(name: &str) -> Result<Self> {
-        MobilityKind::from_name(name)
-    }
-}
 
 /// Rows per parallel task of the plain sum.
 const ROWS_PER_TASK: usize = 32;
@@ -356,118 +225,6 @@ impl Mobility {
         self.finish(dims, radius, forces, v);
     }
 
-    /// rpy-wall: v = B M(z_eff) B F (see [`Mobility`]).
-    fn apply_wall(
-        &mut self,
-        dims: usize,
-        radius: &[f64],
-        coords: &[f64],
-        forces: &[f64],
-        near: Option<&[Pair]>,
-        v: &mut [f64],
-    ) {
-        self.raise(dims, radius, coords, forces);
-        let n = radius.len();
-        self.rows.clear();
-        self.rows.resize(n, [0.0; 3]);
-        let mut raised_near = std::mem::take(&mut self.near);
-        match (near, self.far_field) {
-            (_, FarField::Fmm { accuracy }) => {
-                let pairs = self.raised_pairs(dims, radius, near, &mut raised_near);
-                let input = fmm::Input {
-                    kind: MobilityKind::RpyWall,
-                    params: self.params(accuracy, dims),
-                    dims,
-                    radius,
-                    coords: &self.raised,
-                    forces: &self.damped,
-                    near: pairs,
-                };
-                self.wall_fmm.pair_sum(&input, &mut self.rows);
-            }
-            (Some(near), FarField::Direct) => {
-                let pairs = self.raised_pairs(dims, radius, Some(near), &mut raised_near);
-                let input = fast::Input {
-                    dims,
-                    radius,
-                    coords: &self.raised,
-                    forces: &self.damped,
-                    near: pairs,
-                };
-                fast::pair_sum(MobilityKind::Rpy, &input, &mut self.pad, &mut self.rows);
-                // The pad holds the raised coordinates and damped forces.
-                wall::add(dims, &self.pad, &mut self.rows);
-            }
-            (None, FarField::Direct) => {
-                match dims {
-                    2 => pair_sum::<2>(MobilityKind::Rpy, radius, &self.raised, &self.damped, &mut self.rows),
-                    _ => pair_sum::<3>(MobilityKind::Rpy, radius, &self.raised, &self.damped, &mut self.rows),
-                }
-                self.pad.load(dims, radius, &self.raised, &self.damped);
-                wall::add(dims, &self.pad, &mut self.rows);
-            }
-        }
-        self.near = raised_near;
-        let damped = std::mem::take(&mut self.damped);
-        self.finish(dims, radius, &damped, v);
-        self.damped = damped;
-        for (k, vk) in v.iter_mut().enumerate() {
-            *vk *= self.damping[k % n];
-        }
-    }
-
-    /// rpy-wall: the damping B, the raised coordinates and damped forces
-    /// of `coords` and `forces`.
-    fn raise(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64]) {
-        damp(
-            dims,
-            radius,
-            coords,
-            forces,
-            &mut self.damping,
-            &mut self.raised,
-            &mut self.damped,
-        );
-    }
-
-    /// The touching pairs at the raised coordinates: `near` where no sphere
-    /// was raised (raising moves some apart), else found again into
-    /// `scratch`; all found when `near` is `None`.
-    fn raised_pairs<'a>(
-        &mut self,
-        dims: usize,
-        radius: &[f64],
-        near: Option<&'a [Pair]>,
-        scratch: &'a mut Vec<Pair>,
-    ) -> &'a [Pair] {
-        match near {
-            Some(near) if self.damping.iter().all(|&b| b >= 1.0) => near,
-            _ => {
-                self.cells.contacts(dims, &self.raised, radius, 0.0, scratch);
-                scratch
-            }
-        }
-    }
-
-    /// rpy-wall under `fmm`: the pair sum's sampled error in the velocities
-    /// `v`, its rows recovered from them as v = B (rows + B F / (6 pi a))
-    /// / mu (a sphere held by the wall, B = 0, moves whatever its row, and
-    /// is not sampled).
-    fn wall_error(&self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64], v: &[f64], sample: usize) -> f64 {
-        let (mut b, mut raised, mut damped) = (Vec::new(), Vec::new(), Vec::new());
-        damp(dims, radius, coords, forces, &mut b, &mut raised, &mut damped);
-        let n = radius.len();
-        let rows: Vec<[f64; 3]> = (0..n)
-            .map(|i| {
-                std::array::from_fn(|d| match d < dims && b[i] > 0.0 {
-                    true => self.viscosity * v[d * n + i] / b[i] - damped[d * n + i] / (6.0 * PI * radius[i]),
-                    false => 0.0,
-                })
-            })
-            .collect();
-        fmm::wall::sampled_error(dims, radius, &raised, &damped, &rows, sample, |i| b[i] > 0.0)
-    }
-
     /// The plain all-pairs sum, one branch per pair and no lanes: the
     /// reference the fast kernel is tested and benchmarked against.
     pub fn apply_plain(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64], v: &mut [f64]) {
@@ -498,30 +255,6 @@ impl Mobility {
             }
         }
     }
-}
-
-/// rpy-wall's damping B_i = clamp(z_i / a_i, 0, 1), the coordinates with
-/// heights raised to at least a_i, and the forces times B.
-fn damp(
-    dims: usize,
-    radius: &[f64],
-    coords: &[f64],
-    forces: &[f64],
-    damping: &mut Vec<f64>,
-    raised: &mut Vec<f64>,
-    damped: &mut Vec<f64>,
-) {
-    let n = radius.len();
-    let z = (dims - 1) * n;
-    damping.clear();
-    damping.extend(radius.iter().zip(&coords[z..]).map(|(a, h)| (h / a).clamp(0.0, 1.0)));
-    raised.clear();
-    raised.extend_from_slice(coords);
-    for (h, a) in raised[z..].iter_mut().zip(radius) {
-        *h = h.max(*a);
-    }
-    damped.clear();
-    damped.extend(forces.iter().enumerate().map(|(k, f)| f * damping[k % n]));
 }
 
 /// rows[i] = sum_{j != i} mu M_ij F_j.

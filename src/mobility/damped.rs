@@ -1,0 +1,154 @@
+//! `rpy-wall`'s evaluation with the wall-overlap damping of Usabiaga et
+//! al. (see [`Mobility`]): the heights raised to the radius, the forces
+//! and velocities scaled by B on both sides, the pair sum direct or by the
+//! fast far field in between.
+
+use super::{fast, fmm, pair_sum, wall, FarField, Mobility, MobilityKind};
+use crate::neighbours::Pair;
+use std::f64::consts::PI;
+
+impl Mobility {
+    /// rpy-wall: v = B M(z_eff) B F (see [`Mobility`]).
+    pub(super) fn apply_wall(
+        &mut self,
+        dims: usize,
+        radius: &[f64],
+        coords: &[f64],
+        forces: &[f64],
+        near: Option<&[Pair]>,
+        v: &mut [f64],
+    ) {
+        self.raise(dims, radius, coords, forces);
+        let n = radius.len();
+        self.rows.clear();
+        self.rows.resize(n, [0.0; 3]);
+        let mut raised_near = std::mem::take(&mut self.near);
+        match (near, self.far_field) {
+            (_, FarField::Fmm { accuracy }) => {
+                let pairs = self.raised_pairs(dims, radius, near, &mut raised_near);
+                let input = fmm::Input {
+                    kind: MobilityKind::RpyWall,
+                    params: self.params(accuracy, dims),
+                    dims,
+                    radius,
+                    coords: &self.raised,
+                    forces: &self.damped,
+                    near: pairs,
+                };
+                self.wall_fmm.pair_sum(&input, &mut self.rows);
+            }
+            (Some(near), FarField::Direct) => {
+                let pairs = self.raised_pairs(dims, radius, Some(near), &mut raised_near);
+                let input = fast::Input {
+                    dims,
+                    radius,
+                    coords: &self.raised,
+                    forces: &self.damped,
+                    near: pairs,
+                };
+                fast::pair_sum(MobilityKind::Rpy, &input, &mut self.pad, &mut self.rows);
+                // The pad holds the raised coordinates and damped forces.
+                wall::add(dims, &self.pad, &mut self.rows);
+            }
+            (None, FarField::Direct) => {
+                match dims {
+                    2 => pair_sum::<2>(MobilityKind::Rpy, radius, &self.raised, &self.damped, &mut self.rows),
+                    _ => pair_sum::<3>(MobilityKind::Rpy, radius, &self.raised, &self.damped, &mut self.rows),
+                }
+                self.pad.load(dims, radius, &self.raised, &self.damped);
+                wall::add(dims, &self.pad, &mut self.rows);
+            }
+        }
+        self.near = raised_near;
+        let damped = std::mem::take(&mut self.damped);
+        self.finish(dims, radius, &damped, v);
+        self.damped = damped;
+        for (k, vk) in v.iter_mut().enumerate() {
+            *vk *= self.damping[k % n];
+        }
+    }
+
+    /// rpy-wall: the damping B, the raised coordinates and damped forces
+    /// of `coords` and `forces`.
+    fn raise(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64]) {
+        damp(
+            dims,
+            radius,
+            coords,
+            forces,
+            &mut self.damping,
+            &mut self.raised,
+            &mut self.damped,
+        );
+    }
+
+    /// The touching pairs at the raised coordinates: `near` where no sphere
+    /// was raised (raising moves some apart), else found again into
+    /// `scratch`; all found when `near` is `None`.
+    fn raised_pairs<'a>(
+        &mut self,
+        dims: usize,
+        radius: &[f64],
+        near: Option<&'a [Pair]>,
+        scratch: &'a mut Vec<Pair>,
+    ) -> &'a [Pair] {
+        match near {
+            Some(near) if self.damping.iter().all(|&b| b >= 1.0) => near,
+            _ => {
+                self.cells.contacts(dims, &self.raised, radius, 0.0, scratch);
+                scratch
+            }
+        }
+    }
+
+    /// rpy-wall under `fmm`: the pair sum's sampled error in the velocities
+    /// `v`, its rows recovered from them as v = B (rows + B F / (6 pi a))
+    /// / mu (a sphere held by the wall, B = 0, moves whatever its row, and
+    /// is not sampled).
+    pub(super) fn wall_error(
+        &self,
+        dims: usize,
+        radius: &[f64],
+        coords: &[f64],
+        forces: &[f64],
+        v: &[f64],
+        sample: usize,
+    ) -> f64 {
+        let (mut b, mut raised, mut damped) = (Vec::new(), Vec::new(), Vec::new());
+        damp(dims, radius, coords, forces, &mut b, &mut raised, &mut damped);
+        let n = radius.len();
+        let rows: Vec<[f64; 3]> = (0..n)
+            .map(|i| {
+                std::array::from_fn(|d| match d < dims && b[i] > 0.0 {
+                    true => self.viscosity * v[d * n + i] / b[i] - damped[d * n + i] / (6.0 * PI * radius[i]),
+                    false => 0.0,
+                })
+            })
+            .collect();
+        fmm::sampled_wall_error(dims, radius, &raised, &damped, &rows, sample, |i| b[i] > 0.0)
+    }
+}
+
+/// rpy-wall's damping B_i = clamp(z_i / a_i, 0, 1), the coordinates with
+/// heights raised to at least a_i, and the forces times B.
+fn damp(
+    dims: usize,
+    radius: &[f64],
+    coords: &[f64],
+    forces: &[f64],
+    damping: &mut Vec<f64>,
+    raised: &mut Vec<f64>,
+    damped: &mut Vec<f64>,
+) {
+    let n = radius.len();
+    let z = (dims - 1) * n;
+    damping.clear();
+    damping.extend(radius.iter().zip(&coords[z..]).map(|(a, h)| (h / a).clamp(0.0, 1.0)));
+    raised.clear();
+    raised.extend_from_slice(coords);
+    for (h, a) in raised[z..].iter_mut().zip(radius) {
+        *h = h.max(*a);
+    }
+    damped.clear();
+    damped.extend(forces.iter().enumerate().map(|(k, f)| f * damping[k % n]));
+}
