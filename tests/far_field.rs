@@ -183,7 +183,16 @@ fn the_sampled_error_is_the_whole_error() {
                     })
                 })
                 .collect();
-            let sampled = fmm::sampled_error(MobilityKind::Rpy, dims, &c.radius, &c.coords, &c.forces, &rows, 400);
+            let sampled = fmm::sampled_error(
+                MobilityKind::Rpy,
+                dims,
+                &c.radius,
+                &c.coords,
+                &c.forces,
+                &rows,
+                400,
+                |_| true,
+            );
             assert!(
                 sampled < 3.0 * whole && whole < 3.0 * sampled,
                 "{} at {accuracy:e}: sampled {sampled:.3e}, whole {whole:.3e}",

@@ -5,7 +5,6 @@
 
 use super::{fast, fmm, pair_sum, wall, FarField, Mobility, MobilityKind};
 use crate::neighbours::Pair;
-use std::f64::consts::PI;
 
 impl Mobility {
     /// rpy-wall: v = B M(z_eff) B F (see [`Mobility`]).
@@ -100,38 +99,11 @@ impl Mobility {
             }
         }
     }
-
-    /// rpy-wall under `fmm`: the pair sum's sampled error in the velocities
-    /// `v`, its rows recovered from them as v = B (rows + B F / (6 pi a))
-    /// / mu (a sphere held by the wall, B = 0, moves whatever its row, and
-    /// is not sampled).
-    pub(super) fn wall_error(
-        &self,
-        dims: usize,
-        radius: &[f64],
-        coords: &[f64],
-        forces: &[f64],
-        v: &[f64],
-        sample: usize,
-    ) -> f64 {
-        let (mut b, mut raised, mut damped) = (Vec::new(), Vec::new(), Vec::new());
-        damp(dims, radius, coords, forces, &mut b, &mut raised, &mut damped);
-        let n = radius.len();
-        let rows: Vec<[f64; 3]> = (0..n)
-            .map(|i| {
-                std::array::from_fn(|d| match d < dims && b[i] > 0.0 {
-                    true => self.viscosity * v[d * n + i] / b[i] - damped[d * n + i] / (6.0 * PI * radius[i]),
-                    false => 0.0,
-                })
-            })
-            .collect();
-        fmm::sampled_wall_error(dims, radius, &raised, &damped, &rows, sample, |i| b[i] > 0.0)
-    }
 }
 
 /// rpy-wall's damping B_i = clamp(z_i / a_i, 0, 1), the coordinates with
 /// heights raised to at least a_i, and the forces times B.
-fn damp(
+pub(super) fn damp(
     dims: usize,
     radius: &[f64],
     coords: &[f64],

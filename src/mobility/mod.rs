@@ -115,23 +115,24 @@ impl Mobility {
         let FarField::Fmm { accuracy } = self.far_field else {
             return None;
         };
-        if self.kind == MobilityKind::RpyWall {
-            return Some((self.wall_error(dims, radius, coords, forces, v, sample), accuracy));
-        }
         let n = radius.len();
+        // rpy-wall's rows are those of its raised heights and damped forces,
+        // and its velocities are damped too: v = B (rows + B F / (6 pi a)) /
+        // mu. A sphere held by the wall (B = 0) moves whatever its row and
+        // is not sampled.
+        let (mut b, mut at, mut f) = (vec![1.0; n], coords.to_vec(), forces.to_vec());
+        if self.kind == MobilityKind::RpyWall {
+            damped::damp(dims, radius, coords, forces, &mut b, &mut at, &mut f);
+        }
         let rows: Vec<[f64; 3]> = (0..n)
             .map(|i| {
-                std::array::from_fn(|d| {
-                    if d < dims {
-                        let k = d * n + i;
-                        self.viscosity * v[k] - forces[k] / (6.0 * PI * radius[i])
-                    } else {
-                        0.0
-                    }
+                std::array::from_fn(|d| match d < dims && b[i] > 0.0 {
+                    true => self.viscosity * v[d * n + i] / b[i] - f[d * n + i] / (6.0 * PI * radius[i]),
+                    false => 0.0,
                 })
             })
             .collect();
-        let measured = fmm::sampled_error(self.kind, dims, radius, coords, forces, &rows, sample);
+        let measured = fmm::sampled_error(self.kind, dims, radius, &at, &f, &rows, sample, |i| b[i] > 0.0);
         Some((measured, accuracy))
     }
 

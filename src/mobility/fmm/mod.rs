@@ -42,7 +42,7 @@ mod wall_terms;
 
 use super::{fast, MobilityKind};
 use crate::neighbours::Pair;
-pub use check::{sampled_error, sampled_wall_error};
+pub use check::sampled_error;
 use expansion::Indices;
 pub use fast::Newton;
 pub use params::{Params, ACCURACY_RANGE};
