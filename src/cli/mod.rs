@@ -242,8 +242,9 @@ enum Command {
         /// Samples per size and reading of the circular and linear starters.
         #[arg(long, default_value_t = 10)]
         samples: usize,
-        /// Samples per size and reading of the side view (slower: a few CPU minutes per run, `implicit`).
-        #[arg(long, default_value_t = 1)]
+        /// Samples per size and reading of the side view (slower: a few CPU
+        /// minutes per run, `implicit`; 10, as the committed report).
+        #[arg(long, default_value_t = 10)]
         side_samples: usize,
         /// Fraction of each preset's t_end to run.
         #[arg(long, default_value_t = 1.0, value_name = "F")]

@@ -134,6 +134,10 @@ pub(crate) struct Context<'a> {
     /// Every ensemble run, for the table of costs.
     pub ran: Vec<Cost>,
     pub rows: Vec<Row>,
+    /// Every finished run's scene and folder: a preset that is another's
+    /// scene under another name (`side-large` and `side-medium-radius`)
+    /// reads the other's runs instead of running them again.
+    finished: Vec<(SceneConfig, PathBuf)>,
 }
 
 impl<'a> Context<'a> {
@@ -145,6 +149,7 @@ impl<'a> Context<'a> {
             progress,
             ran: vec![],
             rows: vec![],
+            finished: vec![],
         }
     }
 
@@ -168,19 +173,26 @@ impl<'a> Context<'a> {
             config.initial.random_mut().expect(PAPER_PRESETS_ARE_RANDOM).seed = 1 + k as u64;
             config.run.t_end *= self.plan.time_factor;
             config.run.output_interval = config.run.output_interval.map(|d| d * self.plan.time_factor);
-            let dir = self.work.join(format!("{name}-{}", k + 1));
+            let mut dir = self.work.join(format!("{name}-{}", k + 1));
             let started = Instant::now();
-            let (wall, status) = match previous(&dir, &config) {
-                Previous::Done(wall) => {
+            let twin = self.finished.iter().find(|(c, _)| *c == config).map(|(_, d)| d.clone());
+            let (wall, status) = match (previous(&dir, &config), twin) {
+                (Previous::Done(wall), _) => {
                     e.reused += 1;
                     (wall, "reused".to_string())
                 }
-                Previous::Stopped => {
+                (_, Some(twin)) => {
+                    e.reused += 1;
+                    let status = format!("the same scene as {}, reused", twin.display());
+                    dir = twin;
+                    (None, status)
+                }
+                (Previous::Stopped, None) => {
                     driver::resume(&dir, ())?;
                     (None, format!("resumed, {:.1} s", started.elapsed().as_secs_f64()))
                 }
-                Previous::Nothing => {
-                    let scene = Scene::from_config(config, &base.source, &base.base)?;
+                (Previous::Nothing, None) => {
+                    let scene = Scene::from_config(config.clone(), &base.source, &base.base)?;
                     driver::run(&scene, &dir, RunOptions::default(), ())?;
                     let wall = started.elapsed().as_secs_f64();
                     std::fs::write(dir.join(WALL), format!("{wall}\n"))
@@ -188,6 +200,9 @@ impl<'a> Context<'a> {
                     (Some(wall), format!("{wall:.1} s"))
                 }
             };
+            if !self.finished.iter().any(|(c, _)| *c == config) {
+                self.finished.push((config, dir.clone()));
+            }
             if let Ok(r) = read_record(&dir) {
                 e.threads = r.nadare.threads;
             }
@@ -268,5 +283,34 @@ fn linear(label: &str, integer: bool) -> Axis<'_> {
         label,
         log: false,
         integer,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two presets that are one scene (as `side-large` and
+    /// `side-medium-radius`): the second reads the first's runs, and none
+    /// of its own is made.
+    #[test]
+    fn a_scene_under_two_names_runs_once() {
+        let plan = Plan {
+            samples: 1,
+            side_samples: 1,
+            time_factor: 1e-3,
+            sizes: vec![],
+            cross_check: vec![],
+            beyond: super::super::Beyond::No,
+        };
+        let work = tempfile::tempdir().unwrap();
+        let mut quiet = |_: &str| {};
+        let mut ctx = Context::new(&plan, work.path(), work.path(), &mut quiet);
+        let demo = Scene::preset("demo").unwrap();
+        let first = ctx.ensemble("one", &demo, 2, "").unwrap();
+        let second = ctx.ensemble("two", &demo, 2, "").unwrap();
+        assert_eq!(first.dirs, second.dirs);
+        assert_eq!((first.reused, second.reused), (0, 2));
+        assert!(!work.path().join("two-1").exists());
     }
 }
