@@ -125,6 +125,69 @@ fn previous(dir: &Path, config: &SceneConfig) -> Previous {
     }
 }
 
+/// A sample of an ensemble: its folder's finished run (and the wall time
+/// recorded), a twin's folder, or a folder it runs in now.
+enum Sample {
+    Reused(PathBuf, Option<f64>),
+    Twin(PathBuf),
+    Made(PathBuf),
+}
+
+/// Runs `todo` (folder, scene, whether to resume), as many at once as
+/// there are threads, each on one thread (`docs/performance.md`: two
+/// samples at once on one thread each beat one at a time on two), and
+/// returns each new run's wall time (none for a resumed one), in order,
+/// saying after each batch how many are made.
+/// A run's bits do not depend on its threads, so neither does the report.
+fn run_all(
+    name: &str,
+    todo: &[(PathBuf, SceneConfig, bool)],
+    base: &Scene,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Vec<Option<f64>>> {
+    let jobs = rayon::current_num_threads().max(1);
+    let mut walls = Vec::with_capacity(todo.len());
+    for batch in todo.chunks(jobs) {
+        let results: Vec<Result<Option<f64>>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = batch
+                .iter()
+                .map(|(dir, config, resume)| {
+                    scope.spawn(move || {
+                        let pool = rayon::ThreadPoolBuilder::new()
+                            .num_threads(1)
+                            .build()
+                            .map_err(|e| Error::Runtime(e.to_string()))?;
+                        pool.install(|| run_one(dir, config, *resume, base))
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+                .collect()
+        });
+        for r in results {
+            walls.push(r?);
+        }
+        progress(&format!("{name}: {} of {} runs made", walls.len(), todo.len()));
+    }
+    Ok(walls)
+}
+
+/// One run in `dir` (resumed, or made and its wall time recorded).
+fn run_one(dir: &Path, config: &SceneConfig, resume: bool, base: &Scene) -> Result<Option<f64>> {
+    if resume {
+        driver::resume(dir, ())?;
+        return Ok(None);
+    }
+    let started = Instant::now();
+    let scene = Scene::from_config(config.clone(), &base.source, &base.base)?;
+    driver::run(&scene, dir, RunOptions::default(), ())?;
+    let wall = started.elapsed().as_secs_f64();
+    std::fs::write(dir.join(WALL), format!("{wall}\n")).map_err(|err| Error::io(dir.join(WALL), err))?;
+    Ok(Some(wall))
+}
+
 /// Runs (or reuses) the ensembles and collects the report's parts.
 pub(crate) struct Context<'a> {
     pub plan: &'a Plan,
@@ -168,36 +231,43 @@ impl<'a> Context<'a> {
             cpu: vec![],
             what: what.into(),
         };
+        // What each sample needs: its own finished run, a twin's (the same
+        // scene under another name), or a run (resumed where stopped).
+        let mut todo = Vec::new();
+        let mut samples_at = Vec::new();
         for k in 0..samples {
             let mut config = base.config.clone();
             config.initial.random_mut().expect(PAPER_PRESETS_ARE_RANDOM).seed = 1 + k as u64;
             config.run.t_end *= self.plan.time_factor;
             config.run.output_interval = config.run.output_interval.map(|d| d * self.plan.time_factor);
-            let mut dir = self.work.join(format!("{name}-{}", k + 1));
-            let started = Instant::now();
+            let dir = self.work.join(format!("{name}-{}", k + 1));
             let twin = self.finished.iter().find(|(c, _)| *c == config).map(|(_, d)| d.clone());
-            let (wall, status) = match (previous(&dir, &config), twin) {
-                (Previous::Done(wall), _) => {
+            let sample = match (previous(&dir, &config), twin) {
+                (Previous::Done(wall), _) => Sample::Reused(dir, wall),
+                (_, Some(twin)) => Sample::Twin(twin),
+                (previous, None) => {
+                    todo.push((dir.clone(), config.clone(), matches!(previous, Previous::Stopped)));
+                    Sample::Made(dir)
+                }
+            };
+            samples_at.push((config, sample));
+        }
+        let mut made = run_all(name, &todo, base, &mut *self.progress)?.into_iter();
+        for (k, (config, sample)) in samples_at.into_iter().enumerate() {
+            let (dir, wall, status) = match sample {
+                Sample::Reused(dir, wall) => {
                     e.reused += 1;
-                    (wall, "reused".to_string())
+                    (dir, wall, "reused".to_string())
                 }
-                (_, Some(twin)) => {
+                Sample::Twin(dir) => {
                     e.reused += 1;
-                    let status = format!("the same scene as {}, reused", twin.display());
-                    dir = twin;
-                    (None, status)
+                    let status = format!("the same scene as {}, reused", dir.display());
+                    (dir, None, status)
                 }
-                (Previous::Stopped, None) => {
-                    driver::resume(&dir, ())?;
-                    (None, format!("resumed, {:.1} s", started.elapsed().as_secs_f64()))
-                }
-                (Previous::Nothing, None) => {
-                    let scene = Scene::from_config(config.clone(), &base.source, &base.base)?;
-                    driver::run(&scene, &dir, RunOptions::default(), ())?;
-                    let wall = started.elapsed().as_secs_f64();
-                    std::fs::write(dir.join(WALL), format!("{wall}\n"))
-                        .map_err(|err| Error::io(dir.join(WALL), err))?;
-                    (Some(wall), format!("{wall:.1} s"))
+                Sample::Made(dir) => {
+                    let wall = made.next().expect("one result per run");
+                    let status = wall.map_or("resumed".to_string(), |w| format!("{w:.1} s"));
+                    (dir, wall, status)
                 }
             };
             if !self.finished.iter().any(|(c, _)| *c == config) {
