@@ -9,6 +9,10 @@ and no damping or friction; fix brownian with rng none (x += dt F / gamma,
 gamma = 6 pi mu a, one fix per radius); fix addforce for buoyant gravity;
 fix wall/harmonic at z = 0 with epsilon = k/2 and cutoff = the radius.
 Polydispersity uses three radii, one atom type each.
+
+The inertia cases (inertia-*, INERTIA.md) add mass: fix nve/sphere, a
+normal dashpot in gran/hooke, Stokes drag as fix viscous; their scene.toml
+marks the [dynamics] table nadare does not read yet.
 """
 import math
 import os
@@ -17,6 +21,20 @@ import random
 MU, RHO_P, RHO_F, K, G, THETA = 1.82e-5, 20.0, 1.2, 10.0, 9.81, math.radians(45.0)
 HERE = os.path.dirname(os.path.abspath(__file__))
 
+
+
+def group_fixes(t, a, plane, rho_p, gravity, wall):
+    """The radius group of type t (radius a): its buoyant weight along the
+    plane's gravity and the slope's spring."""
+    gdir = {"top": (0.0, -math.sin(THETA), 0.0), "side": (0.0, -math.sin(THETA), -math.cos(THETA)),
+            "3d": (0.0, -math.sin(THETA), -math.cos(THETA))}[plane]
+    w = 4.0 / 3.0 * math.pi * a ** 3 * G * (rho_p - RHO_F) if gravity else 0.0
+    lines = [f"group r{t} type {t}"]
+    if gravity:
+        lines.append(f"fix g{t} r{t} addforce {w * gdir[0]!r} {w * gdir[1]!r} {w * gdir[2]!r}")
+    if wall:
+        lines.append(f"fix w{t} r{t} wall/harmonic zlo 0.0 {K / 2!r} 1.0 {a!r}")
+    return lines
 
 def place(rng, radii, sample, tries=20000):
     """Random sequential addition without contact (brute force: small N)."""
@@ -70,15 +88,8 @@ def write_case(name, spheres, plane, wall, gravity, dt, steps, every, note):
         "neigh_modify every 1 delay 0 check yes",
         f"timestep {dt!r}",
     ]
-    gdir = {"top": (0.0, -math.sin(THETA), 0.0), "side": (0.0, -math.sin(THETA), -math.cos(THETA)),
-            "3d": (0.0, -math.sin(THETA), -math.cos(THETA))}[plane]
     for t, a in enumerate(types, 1):
-        w = 4.0 / 3.0 * math.pi * a ** 3 * G * (RHO_P - RHO_F) if gravity else 0.0
-        lines.append(f"group r{t} type {t}")
-        if gravity:
-            lines.append(f"fix g{t} r{t} addforce {w * gdir[0]!r} {w * gdir[1]!r} {w * gdir[2]!r}")
-        if wall:
-            lines.append(f"fix w{t} r{t} wall/harmonic zlo 0.0 {K / 2!r} 1.0 {a!r}")
+        lines += group_fixes(t, a, plane, RHO_P, gravity, wall)
         lines.append(f"fix b{t} r{t} brownian 1.0 12345 rng none gamma_t {6 * math.pi * MU * a!r}")
     lines += [
         f"dump d all custom {every} dump.lammpstrj id type radius x y z",
@@ -95,6 +106,105 @@ def write_case(name, spheres, plane, wall, gravity, dt, steps, every, note):
                 f"[initial]\nkind = \"file\"\npath = \"particles.csv\"\n"
                 f"[integrator]\nkind = \"euler\"\ndt = {dt!r}\n"
                 f"[run]\nt_end = {dt * steps!r}\noutput_interval = {dt * every!r}\n")
+
+
+# Inertia (issue 29; ../INERTIA.md): the same contact model with mass.
+# fix nve/sphere (velocity Verlet), pair gran/hooke with a normal dashpot
+# (force -m_eff gamma_n v_n along the line of centres, no friction), Stokes
+# drag -6 pi mu a v as fix viscous (one per radius), the same addforce
+# gravity and wall/harmonic slope (an undamped spring) as above.
+
+
+def sphere_mass(a, rho):
+    """LAMMPS's rmass from a data file's diameter and density, in its order."""
+    return 4.0 * math.pi / 3.0 * a * a * a * rho
+
+
+def gamma_n_for(e, m_eff):
+    """gran/hooke's gamma_n (1/s) that gives restitution e to a pair of
+    effective mass m_eff: m_eff d'' + m_eff gamma_n d' + K d = 0 for the
+    overlap d, contact from d = 0 to d = 0 again (half a damped period),
+    e = exp(-gamma_n pi / (2 w)), w = sqrt(K / m_eff - gamma_n^2 / 4)."""
+    ln_e = -math.log(e)
+    return 2.0 * ln_e * math.sqrt(K / m_eff) / math.sqrt(math.pi ** 2 + ln_e ** 2)
+
+
+def restitution(gamma_n, m_eff):
+    """The inverse of gamma_n_for: e of a pair of effective mass m_eff."""
+    w = math.sqrt(K / m_eff - gamma_n ** 2 / 4.0)
+    return math.exp(-gamma_n * math.pi / (2.0 * w))
+
+
+def write_inertia_case(name, spheres, velocities, plane, wall, gravity, drag, rho_p, gamma_n, dt, steps,
+                       every, box, note, dynamics, twin=False):
+    """As write_case, with mass, velocities, drag and dashpot. twin: also
+    deck-twin.in, the same run with LAMMPS's atom sorting on, which changes
+    nothing but the order contact forces are summed in (a round-off floor
+    for comparing chaotic runs: dump-twin.lammpstrj)."""
+    d = os.path.join(HERE, name)
+    os.makedirs(d, exist_ok=True)
+    types = sorted({a for _, a in spheres})
+    with open(os.path.join(d, "particles.csv"), "w") as f:
+        f.write("x,y,z,radius,vx,vy,vz\n")
+        for (p, a), v in zip(spheres, velocities):
+            f.write(f"{p[0]!r},{p[1]!r},{p[2]!r},{a!r},{v[0]!r},{v[1]!r},{v[2]!r}\n")
+    with open(os.path.join(d, "data.lmp"), "w") as f:
+        f.write(f"nadare reference case {name}\n\n{len(spheres)} atoms\n{len(types)} atom types\n\n")
+        for lo, hi, ax in zip(box[0], box[1], "xyz"):
+            f.write(f"{lo!r} {hi!r} {ax}lo {ax}hi\n")
+        f.write("\nAtoms # sphere\n\n")
+        for i, (p, a) in enumerate(spheres):
+            f.write(f"{i + 1} {types.index(a) + 1} {2 * a!r} {rho_p!r} {p[0]!r} {p[1]!r} {p[2]!r}\n")
+        f.write("\nVelocities\n\n")
+        for i, v in enumerate(velocities):
+            f.write(f"{i + 1} {v[0]!r} {v[1]!r} {v[2]!r} 0.0 0.0 0.0\n")
+    lines = [
+        f"# {note}",
+        "# Generated by make_cases.py; run by regenerate.sh. Inertia: see ../INERTIA.md.",
+        "units si",
+        "atom_style sphere",
+        "boundary f f f",
+        "comm_modify vel yes",
+        "atom_modify sort 0 0.0",
+        "read_data data.lmp",
+        f"pair_style gran/hooke {K!r} NULL {gamma_n!r} NULL 0.0 0",
+        "pair_coeff * *",
+        "neighbor 0.0005 nsq",
+        "neigh_modify every 1 delay 0 check yes",
+        f"timestep {dt!r}",
+    ]
+    for t, a in enumerate(types, 1):
+        lines += group_fixes(t, a, plane, rho_p, gravity, wall)
+        if drag:
+            lines.append(f"fix v{t} r{t} viscous {6 * math.pi * MU * a!r}")
+    lines += [
+        "fix i all nve/sphere",
+        f"dump d all custom {every} dump.lammpstrj id type radius mass x y z vx vy vz fx fy fz",
+        "dump_modify d format float %.17g sort id time yes",
+        f"run {steps}",
+    ]
+    with open(os.path.join(d, "deck.in"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    if twin:
+        other = [line.replace("atom_modify sort 0 0.0", "atom_modify sort 1000 0.0")
+                 .replace("dump.lammpstrj", "dump-twin.lammpstrj") for line in lines]
+        other.insert(2, "# Twin of deck.in: atom sorting on, so contact forces sum in another order.")
+        with open(os.path.join(d, "deck-twin.in"), "w") as f:
+            f.write("\n".join(other) + "\n")
+    g = "" if gravity else "[gravity]\ng = 0.0\n"
+    future = "".join(f"# {line}\n" for line in dynamics)
+    with open(os.path.join(d, "scene.toml"), "w") as f:
+        f.write(f"# {note}\n# nadare's side of reference/lammps/{name}: the same spheres, dt and model, WITH INERTIA.\n"
+                "# NOT READ YET: nadare has no inertial dynamics (issue 29). The [dynamics] table at the end\n"
+                "# is commented out so that today's scene reader (which refuses unknown keys) still parses\n"
+                "# this file; run today, it gives the overdamped model, not this reference. ../INERTIA.md.\n"
+                f"[scene]\nplane = \"{plane}\"\nwall = {str(wall).lower()}\n{g}"
+                f"[particles]\ndensity = {rho_p!r}\n[contact]\nstiffness = {K!r}\n"
+                f"[hydrodynamics]\nmobility = \"stokes-drag\"\n"
+                f"[initial]\nkind = \"file\"\npath = \"particles.csv\"\n"
+                f"[integrator]\nkind = \"euler\"\ndt = {dt!r}\n"
+                f"[run]\nt_end = {dt * steps!r}\noutput_interval = {dt * every!r}\n"
+                f"{future}")
 
 
 def main():
@@ -135,6 +245,62 @@ def main():
             spheres.append(((0.0, (2 * j + k) * a, a + k * math.sqrt(3.0) * a), a))
     write_case("side-pile", spheres, "side", True, True, 5e-9, 20000, 2000,
                "150 touching spheres on a triangular lattice pressed onto the slope by their weight, sliding.")
+    inertia_cases(a, radii3)
+
+
+def dynamics_block(drag, gamma_n, e_note):
+    """The [dynamics] table nadare's inertial code is to read (commented out
+    in scene.toml: today's reader refuses unknown keys)."""
+    return [
+        "[dynamics]  # not read yet (issue 29)",
+        "inertia = true",
+        "integrator = \"velocity-verlet\"  # LAMMPS fix nve/sphere: kick, drift, forces, kick",
+        f"drag = {str(drag).lower()}  # Stokes drag -6 pi mu a v on every sphere (fix viscous)",
+        f"gamma_n = {gamma_n!r}  # 1/s: normal dashpot -m_eff gamma_n v_n, m_eff = m_i m_j / (m_i + m_j)",
+        f"# {e_note}",
+        "# the slope stays an undamped spring; masses 4/3 pi a^3 rho_p (no added mass);",
+        "# initial velocities: particles.csv columns vx, vy, vz (m/s)",
+    ]
+
+
+def inertia_cases(a, radii3):
+    # 5. One sphere falling from rest under gravity against Stokes drag:
+    # v = U0 (1 - exp(-t / tau_p)), tau_p = m / (6 pi mu a).
+    m = sphere_mass(a, RHO_P)
+    gn = gamma_n_for(0.5, m * m / (m + m))
+    write_inertia_case("inertia-settle", [((0.0, 0.0, 0.0), a)], [(0.0, 0.0, 0.0)], "3d", False, True, True,
+                       RHO_P, gn, 5e-6, 250000, 1000, ((-0.01, -2.5, -2.5), (0.01, 0.5, 0.5)),
+                       "One sphere (1 mm, the paper's rho_p, mu) falls from rest against Stokes drag: "
+                       "v = U0 (1 - exp(-t / tau_p)).",
+                       dynamics_block(True, gn, "no contact in this case (gamma_n as for e = 0.5 between two such spheres)"))
+    # 6. Two equal spheres colliding head-on, no gravity, no drag: the
+    # dashpot alone sets the restitution e = 0.5.
+    gap, v0 = 1e-5, 0.05
+    gn = gamma_n_for(0.5, m * m / (m + m))
+    write_inertia_case("inertia-collision", [((-a - gap / 2, 0.0, 0.0), a), ((a + gap / 2, 0.0, 0.0), a)],
+                       [(v0, 0.0, 0.0), (-v0, 0.0, 0.0)], "top", False, False, False, RHO_P, gn, 2e-7, 2500, 5,
+                       ((-0.01, -0.01, -0.01), (0.01, 0.01, 0.01)),
+                       "Two spheres (1 mm, rho_p = 20) meet head-on at 0.1 m/s, no gravity, no drag: "
+                       "the normal dashpot gives restitution e = 0.5.",
+                       dynamics_block(False, gn, "e = 0.5 for this pair (gamma_n from e, K and m_eff: ../INERTIA.md)"))
+    # 7. A polydisperse pile falling onto the slope and settling into
+    # contact, at Stokes number St = tau_p U0 / a = 4.75 (rho_p = 2.5, a = 1 mm).
+    rho = 2.5
+    mp = sphere_mass(a, rho)
+    gn = gamma_n_for(0.5, mp * mp / (mp + mp))
+    rng = random.Random(29)
+    spacing = 2 * max(radii3) * 1.02
+    spheres = []
+    for k in range(12):
+        for j in range(18 - k):
+            spheres.append(((0.0, (j + k / 2) * spacing, max(radii3) + a + k * math.sqrt(3.0) / 2 * spacing),
+                            rng.choice(radii3)))
+    write_inertia_case("inertia-pile", spheres, [(0.0, 0.0, 0.0)] * len(spheres), "side", True, True, True, rho, gn,
+                       1e-6, 150000, 7500, ((-0.01, -0.2, -0.01), (0.01, 0.1, 0.05)),
+                       "150 spheres of three radii on a loose triangular lattice 1 mm above the slope fall, "
+                       "bounce and settle into contact, sliding; St = 4.75, e = 0.5 for two 1 mm spheres.",
+                       dynamics_block(True, gn, "e = 0.5 between two 1 mm spheres; 0.47-0.53 for the other radius pairs (../INERTIA.md)"),
+                       twin=True)
 
 
 if __name__ == "__main__":

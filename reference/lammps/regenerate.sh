@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Regenerates every LAMMPS reference dump. Needs network access to PyPI and
 # Debian's packages (the tests only read the committed dumps).
+# With arguments, only the cases named (for instance `regenerate.sh
+# inertia-settle inertia-collision inertia-pile`) and not read-data: every
+# rerun rewrites its case's log.lammps (the timings in it), so name only the
+# cases you mean to regenerate.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 top="$(cd "$here/../.." && pwd)"
@@ -13,10 +17,23 @@ mkdir -p "$top/.mpishim"
 ln -sf "$(dpkg -L libmpich12 | grep 'libmpich.so.12$')" "$top/.mpishim/libmpi.so.12"
 lmp="$(ls "$top"/.venv-lammps/lib/python3.*/site-packages/lammps/lmp)"
 python3 "$here/make_cases.py"
-for case in pair side-cluster top-disk side-pile; do
+named=$#
+if [ "$named" -eq 0 ]; then
+  set -- pair side-cluster top-disk side-pile inertia-settle inertia-collision inertia-pile
+fi
+for case in "$@"; do
   (cd "$here/$case" && LD_LIBRARY_PATH="$top/.mpishim" "$lmp" -in deck.in -log log.lammps -screen none)
   echo "$case: $(grep -c 'ITEM: TIMESTEP' "$here/$case/dump.lammpstrj") frames"
+  # inertia-pile's twin: the same run with its contact forces summed in
+  # another order (INERTIA.md: how far a chaotic pile's round-off carries).
+  if [ -f "$here/$case/deck-twin.in" ]; then
+    (cd "$here/$case" && LD_LIBRARY_PATH="$top/.mpishim" "$lmp" -in deck-twin.in -log log-twin.lammps -screen none)
+    echo "$case twin: $(grep -c 'ITEM: TIMESTEP' "$here/$case/dump-twin.lammpstrj") frames"
+  fi
 done
+# The inertia cases against theory (INERTIA.md).
+case " $* " in *" inertia-"*) python3 -B "$here/check_inertia.py" ;; esac
+if [ "$named" -ne 0 ]; then exit 0; fi
 # nadare writes a data file (one step of read-data/scene.toml) and LAMMPS
 # reads it back.
 (cd "$here/read-data" && cargo run --release --quiet --manifest-path "$top/Cargo.toml" -- run scene.toml --allow-overlap --out "$here/read-data/run" >/dev/null \
