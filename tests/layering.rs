@@ -116,3 +116,119 @@ fn the_checker_finds_every_module_named() {
     let got: Vec<String> = used(text).into_iter().collect();
     assert_eq!(got, ["a", "b", "c", "d", "e"]);
 }
+
+/// What a file of room `room` (a folder of `src/`) imports of the room's
+/// other parts: `crate::room::x`, and `super::x` where super is the room
+/// (a file directly in it, or a part's `mod.rs`).
+fn room_uses(room: &str, rel: &Path, code: &str) -> BTreeSet<String> {
+    let depth = rel.components().count();
+    let part_root = depth == 2 || rel.ends_with("mod.rs") && depth == 3;
+    let name = |rest: &str| -> String {
+        rest.chars()
+            .take_while(|c| c.is_ascii_lowercase() || *c == '_')
+            .collect()
+    };
+    let mut out = BTreeSet::new();
+    for (k, _) in code.match_indices(&format!("crate::{room}::")) {
+        out.insert(name(&code[k + room.len() + 9..]));
+    }
+    if part_root {
+        for (k, _) in code.match_indices("super::") {
+            // `super::{a, b}` names several parts.
+            let rest = &code[k + 7..];
+            match rest.strip_prefix('{') {
+                Some(group) => {
+                    for item in group[..group.find('}').unwrap_or(0)].split(',') {
+                        out.insert(name(item.trim()));
+                    }
+                }
+                None => {
+                    out.insert(name(rest));
+                }
+            }
+        }
+    }
+    out.remove("");
+    out
+}
+
+/// Within a room, the parts (its files and folders) import one another
+/// without a circle: a newcomer can read them bottom up.
+#[test]
+fn no_room_has_an_import_circle() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut circles = vec![];
+    for room in std::fs::read_dir(&src)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_dir())
+    {
+        let name = room.file_name().unwrap().to_str().unwrap().to_string();
+        let mut all = vec![];
+        files(&room, &mut all);
+        let part = |p: &Path| -> String {
+            let rel = p.strip_prefix(&room).unwrap();
+            rel.iter()
+                .next()
+                .unwrap()
+                .to_str()
+                .unwrap()
+                .trim_end_matches(".rs")
+                .to_string()
+        };
+        let parts: BTreeSet<String> = all.iter().map(|p| part(p)).filter(|p| p != "mod").collect();
+        let mut edges: BTreeSet<(String, String)> = BTreeSet::new();
+        for path in &all {
+            let from = part(path);
+            if from == "mod" || path.ends_with("tests.rs") {
+                continue;
+            }
+            let text = std::fs::read_to_string(path).unwrap();
+            let code = text.split("#[cfg(test)]").next().unwrap();
+            let rel = path.strip_prefix(&src).unwrap();
+            for to in room_uses(&name, rel, code) {
+                if to != from && parts.contains(&to) {
+                    edges.insert((from.clone(), to));
+                }
+            }
+        }
+        // A circle: some part reaches itself.
+        for start in &parts {
+            let mut seen = BTreeSet::new();
+            let mut stack: Vec<String> = edges
+                .iter()
+                .filter(|(a, _)| a == start)
+                .map(|(_, b)| b.clone())
+                .collect();
+            while let Some(p) = stack.pop() {
+                if &p == start {
+                    circles.push(format!("src/{name}: {start} reaches itself"));
+                    break;
+                }
+                if seen.insert(p.clone()) {
+                    stack.extend(edges.iter().filter(|(a, _)| *a == p).map(|(_, b)| b.clone()));
+                }
+            }
+        }
+    }
+    assert!(
+        circles.is_empty(),
+        "import circles inside a room:\n{}",
+        circles.join("\n")
+    );
+}
+
+/// The circle checker sees the imports it must: by `crate::room::`, by a
+/// part's `super::` (one or a group), and not a part's own `super::`.
+#[test]
+fn the_circle_checker_finds_the_parts_named() {
+    let code = "use super::{frames::Frame, pictures};\nuse crate::analysis::run::Findings;";
+    let top: Vec<String> = room_uses("analysis", Path::new("analysis/render.rs"), code)
+        .into_iter()
+        .collect();
+    assert_eq!(top, ["frames", "pictures", "run"]);
+    let inner: Vec<String> = room_uses("analysis", Path::new("analysis/run/side_view.rs"), code)
+        .into_iter()
+        .collect();
+    assert_eq!(inner, ["run"]);
+}

@@ -1,8 +1,10 @@
 //! A run's frames read back from its trajectory, for `analyze`, `render`
-//! and Python's `read_frames`.
+//! and Python's `read_frames`; and what the side view measures in one
+//! (its pile and speeds), which the analysis and its pictures share.
 
 use crate::error::{Error, Result};
 use crate::io::lammps;
+use crate::measures::side::SideProfile;
 use std::path::Path;
 
 /// One frame read back from the trajectory (SI).
@@ -48,4 +50,21 @@ pub fn read_frames(path: &Path) -> Result<(Vec<Frame>, Option<String>)> {
         })
         .collect::<Result<Vec<_>>>()
         .map(|frames| (frames, skipped))
+}
+
+/// The side view's pile in one frame, with its speeds (m/s, downslope
+/// positive).
+#[derive(Debug, Clone)]
+pub struct SideFrame {
+    pub time: f64,
+    pub pile: SideProfile,
+    /// Of the pile's front (central differences over frames; NaN with one
+    /// frame).
+    pub front_speed: f64,
+    /// Mean along-slope speed of the head's and of the tail's spheres (NaN
+    /// where the part is empty).
+    pub head_speed: f64,
+    pub tail_speed: f64,
+    /// Share of the 5 % fastest spheres that are in the head.
+    pub fastest_in_head: f64,
 }

@@ -1,8 +1,7 @@
 //! Pictures of a run's frames with what the analysis found drawn on them,
 //! so every number can be checked against what it measures.
 
-use super::frames::Frame;
-use super::run::SideFrame;
+use super::frames::{Frame, SideFrame};
 use crate::error::Result;
 use crate::measures::heads::{self, Head};
 use crate::measures::side::{Part, SideProfile};

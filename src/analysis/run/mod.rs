@@ -18,11 +18,11 @@
 mod side_view;
 mod top_view;
 
+pub use super::frames::SideFrame;
 use super::frames::{read_frames, Frame};
 use crate::error::{Error, Result};
 use crate::measures::heads::Head;
 use crate::measures::height::{crest, height_field};
-use crate::measures::side::SideProfile;
 use crate::measures::{centroid_and_front, front_mean};
 use crate::plots::{self, Axis, Series};
 use crate::rundir::{read_record, TRAJECTORY};
@@ -32,23 +32,6 @@ use std::path::{Path, PathBuf};
 
 /// Fraction of spheres that makes the front.
 const FRONT_FRACTION: f64 = 0.01;
-
-/// The side view's pile in one frame, with its speeds (m/s, downslope
-/// positive).
-#[derive(Debug, Clone)]
-pub struct SideFrame {
-    pub time: f64,
-    pub pile: SideProfile,
-    /// Of the pile's front (central differences over frames; NaN with one
-    /// frame).
-    pub front_speed: f64,
-    /// Mean along-slope speed of the head's and of the tail's spheres (NaN
-    /// where the part is empty).
-    pub head_speed: f64,
-    pub tail_speed: f64,
-    /// Share of the 5 % fastest spheres that are in the head.
-    pub fastest_in_head: f64,
-}
 
 /// What `analyze` found, frame by frame.
 pub struct Findings {
