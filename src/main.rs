@@ -18,8 +18,13 @@ fn main() -> std::process::ExitCode {
             } else {
                 format!("rank {}: ", ranks.rank())
             };
-            eprintln!("{who}error: {e:#}");
-            session.abort_if_shared();
+            // One write: a rank's abort kills the others, and must not cut
+            // their line short (stderr writes each formatted piece apart).
+            let line = format!("{who}error: {e:#}\n");
+            let _ = std::io::Write::write_all(&mut std::io::stderr(), line.as_bytes());
+            if e.downcast_ref::<cli::OnEveryRank>().is_none() {
+                session.abort_if_shared();
+            }
             std::process::ExitCode::FAILURE
         }
     }

@@ -334,13 +334,28 @@ fn set_threads(before: Option<usize>, own: std::result::Result<Threads, &str>) -
     Ok(())
 }
 
+/// An error every rank meets alike, before any work: the ranks end
+/// together rather than by an abort (which can lose their messages).
+#[derive(Debug)]
+pub struct OnEveryRank(&'static str);
+
+impl std::fmt::Display for OnEveryRank {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(self.0)
+    }
+}
+
+impl std::error::Error for OnEveryRank {}
+
 pub fn main() -> Result<()> {
     let cli = Cli::parse();
     set_threads(cli.threads, cli.command.threads())?;
-    anyhow::ensure!(
-        nadare::ranks::world().size() == 1 || cli.command.spreads(),
-        "only `nadare run`, `resume` and `velocities` spread over MPI ranks; run this one without mpiexec"
-    );
+    if nadare::ranks::world().size() > 1 && !cli.command.spreads() {
+        return Err(OnEveryRank(
+            "only `nadare run`, `resume` and `velocities` spread over MPI ranks; run this one without mpiexec",
+        )
+        .into());
+    }
     match cli.command {
         Command::Run {
             scene,
