@@ -16,7 +16,8 @@ use std::path::Path;
 /// A scene in motion.
 pub struct Simulation {
     pub system: System,
-    /// Packed free coordinates (see [`crate::state::State`]).
+    /// Packed free coordinates (see [`crate::state::State`]); with
+    /// inertia followed by as many velocities (see [`Simulation::positions`]).
     pub coords: Vec<f64>,
     pub time: f64,
     /// Last accepted step (s).
@@ -36,13 +37,19 @@ impl Simulation {
             )
             .with_overlap_limit(scene.max_overlap)
             .with_rigid(scene.rigid)
+            .with_inertia(scene.inertia)
             .with_far_field(scene.far_field)
             .expect("the scene's checks refuse a far field its mobility cannot take"),
-            coords: scene.initial.coords.clone(),
+            coords: [&scene.initial.coords[..], &scene.initial_velocity].concat(),
             time: 0.0,
             last_dt: 0.0,
             integrator: (scene.integrator.build)(&scene.settings),
         }
+    }
+
+    /// The packed positions of the state.
+    pub fn positions(&self) -> &[f64] {
+        &self.coords[..self.system.plane.dims() * self.system.len()]
     }
 
     /// The integrator's counts, with the problem's evaluations.
@@ -144,10 +151,14 @@ impl Simulation {
         let mut f = vec![0.0; dims * n];
         let mut v = vec![0.0; dims * n];
         let contacts = self.system.evaluate(&self.coords, &mut f, &mut v);
-        let error = self.system.far_field_error(&self.coords, &f, &v);
+        let error = self.system.far_field_error(self.positions(), &f, &v);
         let plane = self.system.plane;
+        if self.system.is_inertial() {
+            // The spheres' own velocities, not the overdamped M F.
+            v.copy_from_slice(&self.coords[dims * n..]);
+        }
         let obs = Observation {
-            position: (0..n).map(|i| expand(plane, &self.coords, n, i)).collect(),
+            position: (0..n).map(|i| expand(plane, self.positions(), n, i)).collect(),
             force: (0..n).map(|i| expand(plane, &f, n, i)).collect(),
             velocity: (0..n).map(|i| expand(plane, &v, n, i)).collect(),
             contacts,

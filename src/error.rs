@@ -98,6 +98,10 @@ pub enum StepError {
         /// What to try (may be empty).
         hint: &'static str,
     },
+    /// An inertial integrator given an overdamped problem (scenes refuse
+    /// the pairing; a library caller can still make it).
+    #[error("this integrator steps spheres with inertia only; the problem is overdamped")]
+    NotInertial,
     /// Multiple time stepping: the inner steps shrank to nothing.
     #[error("inner steps stalled at dt = {h:e} s (an outer step of {span:e} s); use a smaller dt or tolerance")]
     Stalled { h: f64, span: f64 },

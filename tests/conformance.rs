@@ -9,26 +9,17 @@
 mod common;
 use common::*;
 use nadare::driver::Simulation;
-use nadare::integrators::{Spec, Trial, TrialStep, REGISTRY};
+use nadare::integrators::{Spec, Trial, TrialStep};
 use nadare::mobility::MobilityKind;
 use nadare::scenes::Scene;
 use nadare::state::Plane;
 use nadare::validation::convergence;
 use std::path::Path;
 
-/// Runs `check` for every registered integrator, naming the one that fails.
+/// Runs `check` for every registered integrator of the overdamped model,
+/// naming the one that fails (the inertial ones have tests/inertia.rs).
 fn for_every(check: impl Fn(&'static Spec)) {
-    for spec in REGISTRY {
-        let done = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| check(spec)));
-        if let Err(e) = done {
-            let what = e
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_default();
-            panic!("{}: {what}", spec.name);
-        }
-    }
+    for_every_that(Spec::overdamped, check)
 }
 
 /// Observed order by step halving on both closed-form problems, with
@@ -40,16 +31,7 @@ fn observed_order_is_the_declared_order() {
 }
 
 fn check_order(spec: &'static Spec) {
-    let name = spec.name;
-    for problem in convergence::PROBLEMS {
-        let study = convergence::order_study(spec, problem, &[64.0, 128.0, 256.0]);
-        assert!(
-            study.error.iter().all(|e| *e > 0.0 && e.is_finite()),
-            "{name}: {:?}",
-            study.error
-        );
-        convergence::order_case(&study, spec.order).assert();
-    }
+    common::check_order(spec, &convergence::PROBLEMS)
 }
 
 /// An adaptive integrator's error follows its tolerance with the declared
@@ -58,28 +40,6 @@ fn check_order(spec: &'static Spec) {
 #[test]
 fn error_follows_the_tolerance_only_if_adaptive() {
     for_every(check_tolerance);
-}
-
-fn check_tolerance(spec: &'static Spec) {
-    let name = spec.name;
-    let tolerances = [1e-4, 1e-5, 1e-6, 1e-7];
-    let errors = convergence::tolerance_study(spec, &tolerances);
-    let Some(p) = spec.tolerance_exponent else {
-        assert!(errors[0] > 0.0 && errors[0].is_finite(), "{name}: {errors:?}");
-        assert!(
-            errors.iter().all(|e| e.to_bits() == errors[0].to_bits()),
-            "{name} depends on the tolerance: {errors:?}"
-        );
-        return;
-    };
-    for (e, tol) in errors.iter().zip(tolerances) {
-        assert!(*e <= 10.0 * tol.powf(p), "{name}: error {e:e} at tolerance {tol:e}");
-    }
-    let slope = convergence::tolerance_slope(&tolerances, &errors);
-    assert!(
-        (slope - p).abs() <= 0.4 * p,
-        "{name}: error ~ tol^{slope:.2}, declared tol^{p} (errors {errors:?})"
-    );
 }
 
 #[test]
@@ -536,6 +496,7 @@ mod midpoint {
         tolerance_exponent: None,
         pressed_piles: true,
         hard_spheres: false,
+        dynamics: nadare::integrators::Dynamics::Both,
         trials: Trials {
             pressed_piles: Trial::fixed(TrialStep::ContactTimes(2.0)),
             bench_circle: &[Trial::fixed(TrialStep::Seconds(2e-7))],

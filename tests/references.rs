@@ -139,3 +139,19 @@ fn lammps_reads_the_data_file_nadare_writes() {
         assert!((row[col("mass")] / mass - 1.0).abs() < 1e-14, "sphere {} mass", i + 1);
     }
 }
+
+/// nadare's `velocity-verlet` with inertia against LAMMPS's `fix nve/sphere`
+/// on the three inertia cases (INERTIA.md): the settling sphere and the
+/// head-on collision frame by frame, the pile sphere by sphere until
+/// round-off makes any two codes part, then by its aggregates.
+#[test]
+fn inertia_reproduces_lammps() {
+    let dir = references::default_dir();
+    for case in references::INERTIA_CASES {
+        let c = references::compare_inertia(&dir, case).unwrap();
+        for check in references::inertia_cases(&c) {
+            eprintln!("{}: {:e} (bound {:?})", check.id, check.measured, check.bound);
+            check.assert();
+        }
+    }
+}

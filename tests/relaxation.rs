@@ -13,7 +13,7 @@ use nadare::validation::analytic::{relaxation, relaxation_cases};
 fn elastic_energy_never_increases_and_falls_twelve_orders() {
     for plane in [Plane::Top, Plane::ThreeD] {
         for kind in [MobilityKind::Rpy, MobilityKind::StokesDrag] {
-            for spec in REGISTRY {
+            for spec in REGISTRY.iter().filter(|s| s.overdamped()) {
                 let r = relaxation(spec, kind, plane);
                 assert!(r.time.len() > 10);
                 for case in relaxation_cases(spec, kind, plane, &r) {

@@ -12,7 +12,7 @@ Polydispersity uses three radii, one atom type each.
 
 The inertia cases (inertia-*, INERTIA.md) add mass: fix nve/sphere, a
 normal dashpot in gran/hooke, Stokes drag as fix viscous; their scene.toml
-marks the [dynamics] table nadare does not read yet.
+runs the same model in nadare ([dynamics] inertia, velocity-verlet).
 """
 import math
 import os
@@ -192,19 +192,17 @@ def write_inertia_case(name, spheres, velocities, plane, wall, gravity, drag, rh
         with open(os.path.join(d, "deck-twin.in"), "w") as f:
             f.write("\n".join(other) + "\n")
     g = "" if gravity else "[gravity]\ng = 0.0\n"
-    future = "".join(f"# {line}\n" for line in dynamics)
+    table = "".join(f"{line}\n" for line in dynamics)
     with open(os.path.join(d, "scene.toml"), "w") as f:
-        f.write(f"# {note}\n# nadare's side of reference/lammps/{name}: the same spheres, dt and model, WITH INERTIA.\n"
-                "# NOT READ YET: nadare has no inertial dynamics (issue 29). The [dynamics] table at the end\n"
-                "# is commented out so that today's scene reader (which refuses unknown keys) still parses\n"
-                "# this file; run today, it gives the overdamped model, not this reference. ../INERTIA.md.\n"
+        f.write(f"# {note}\n# nadare's side of reference/lammps/{name}: the same spheres, dt and model, with inertia\n"
+                "# (../INERTIA.md): velocity Verlet steps as LAMMPS's fix nve/sphere does.\n"
                 f"[scene]\nplane = \"{plane}\"\nwall = {str(wall).lower()}\n{g}"
                 f"[particles]\ndensity = {rho_p!r}\n[contact]\nstiffness = {K!r}\n"
                 f"[hydrodynamics]\nmobility = \"stokes-drag\"\n"
                 f"[initial]\nkind = \"file\"\npath = \"particles.csv\"\n"
-                f"[integrator]\nkind = \"euler\"\ndt = {dt!r}\n"
+                f"[integrator]\nkind = \"velocity-verlet\"  # LAMMPS fix nve/sphere: kick, drift, forces, kick\ndt = {dt!r}\n"
                 f"[run]\nt_end = {dt * steps!r}\noutput_interval = {dt * every!r}\n"
-                f"{future}")
+                f"{table}")
 
 
 def main():
@@ -249,17 +247,15 @@ def main():
 
 
 def dynamics_block(drag, gamma_n, e_note):
-    """The [dynamics] table nadare's inertial code is to read (commented out
-    in scene.toml: today's reader refuses unknown keys)."""
+    """The scene's [dynamics] table: the deck's model in nadare's keys."""
     return [
-        "[dynamics]  # not read yet (issue 29)",
+        "[dynamics]",
         "inertia = true",
-        "integrator = \"velocity-verlet\"  # LAMMPS fix nve/sphere: kick, drift, forces, kick",
         f"drag = {str(drag).lower()}  # Stokes drag -6 pi mu a v on every sphere (fix viscous)",
         f"gamma_n = {gamma_n!r}  # 1/s: normal dashpot -m_eff gamma_n v_n, m_eff = m_i m_j / (m_i + m_j)",
         f"# {e_note}",
-        "# the slope stays an undamped spring; masses 4/3 pi a^3 rho_p (no added mass);",
-        "# initial velocities: particles.csv columns vx, vy, vz (m/s)",
+        "slope_dashpot = false  # the slope stays an undamped spring (fix wall/harmonic)",
+        "# masses 4/3 pi a^3 rho_p (no added mass); initial velocities: particles.csv columns vx, vy, vz (m/s)",
     ]
 
 

@@ -100,7 +100,7 @@ pub fn table(progress: &mut dyn FnMut(&str)) -> Result<Vec<Row>> {
         let tau = physics.contact_time(start.1.iter().cloned().fold(f64::INFINITY, f64::min));
         let reference = crate::integrators::find("adaptive")?;
         let mut references: std::collections::HashMap<u64, Vec<f64>> = Default::default();
-        for spec in REGISTRY {
+        for spec in REGISTRY.iter().filter(|s| s.overdamped()) {
             let (mut no_fault, mut close) = (String::new(), String::new());
             for k in LADDER {
                 let dt = tau * (k as f64).exp2();

@@ -22,7 +22,9 @@ struct Marks {
 
 fn marks(sim: &Simulation) -> Marks {
     let n = sim.system.len();
-    let pos: Vec<[f64; 3]> = (0..n).map(|i| expand(sim.system.plane, &sim.coords, n, i)).collect();
+    let pos: Vec<[f64; 3]> = (0..n)
+        .map(|i| expand(sim.system.plane, sim.positions(), n, i))
+        .collect();
     let (centroid, _) = crate::measures::centroid_and_front(&pos);
     Marks {
         time: sim.time,
@@ -118,11 +120,12 @@ pub fn sweep_side() -> Vec<Setting> {
     )
 }
 
-/// The trials `which` picks from every registered integrator, in registry
-/// order, with their steps through `dt`.
+/// The trials `which` picks from every registered integrator of the
+/// overdamped model, in registry order, with their steps through `dt`.
 fn sweep(which: fn(&Spec) -> &'static [Trial], dt: impl Fn(TrialStep) -> f64) -> Vec<Setting> {
     REGISTRY
         .iter()
+        .filter(|s| s.overdamped())
         .flat_map(|s| which(s).iter().map(move |t| (s.name, t)))
         .map(|(name, t)| (name, Some(dt(t.step)), t.tolerance))
         .collect()
@@ -318,7 +321,7 @@ mod tests {
     fn the_sweeps_measure_every_registered_integrator() {
         for b in super::BENCHMARKS {
             let sweep = (b.sweep)();
-            for spec in crate::integrators::REGISTRY {
+            for spec in crate::integrators::REGISTRY.iter().filter(|s| s.overdamped()) {
                 assert!(
                     sweep.iter().any(|s| s.0 == spec.name),
                     "{} is not in the work-precision sweep of {}",

@@ -91,7 +91,12 @@ pub(super) fn velocities(scene: &Path, out: Option<&Path>) -> Result<()> {
 
 pub(super) fn integrators() -> Result<()> {
     for s in REGISTRY {
-        println!("{:10} order {}  {}", s.name, s.order, s.summary);
+        let dynamics = match s.dynamics {
+            nadare::integrators::Dynamics::Overdamped => "overdamped",
+            nadare::integrators::Dynamics::Inertial => "inertia",
+            nadare::integrators::Dynamics::Both => "both",
+        };
+        println!("{:15} order {}  {:10}  {}", s.name, s.order, dynamics, s.summary);
     }
     Ok(())
 }

@@ -2,6 +2,7 @@
 //! the slope's contact spring. Reads positions, writes forces; knows nothing
 //! of the fluid.
 
+pub mod dashpot;
 pub mod stiffness;
 
 use crate::neighbours::Pair;

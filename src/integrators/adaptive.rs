@@ -5,7 +5,9 @@
 //! and its last stage is reused as the next step's first (FSAL).
 
 use super::control::{Controller, Verdict};
-use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepResult, Trial, TrialStep, Trials};
+use super::{
+    combine, Dynamics, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepResult, Trial, TrialStep, Trials,
+};
 
 pub const SPEC: Spec = Spec {
     name: "adaptive",
@@ -14,6 +16,7 @@ pub const SPEC: Spec = Spec {
     tolerance_exponent: Some(1.0),
     pressed_piles: true,
     hard_spheres: false,
+    dynamics: Dynamics::Both,
     trials: Trials {
         pressed_piles: Trial::at(TrialStep::ContactTimes(1.0), 1e-2),
         bench_circle: &[

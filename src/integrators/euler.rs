@@ -1,6 +1,6 @@
 //! Forward Euler: y += h f(y). First order, one evaluation per step.
 
-use super::{check_fixed_step, Integrator, Problem, Spec, Stats, StepResult, Trial, TrialStep, Trials};
+use super::{check_fixed_step, Dynamics, Integrator, Problem, Spec, Stats, StepResult, Trial, TrialStep, Trials};
 
 pub const SPEC: Spec = Spec {
     name: "euler",
@@ -9,6 +9,9 @@ pub const SPEC: Spec = Spec {
     tolerance_exponent: None,
     pressed_piles: true,
     hard_spheres: false,
+    // With inertia forward Euler grows an oscillation's energy every step
+    // (tests/inertia.rs measures what that costs on a pressed pile).
+    dynamics: Dynamics::Overdamped,
     trials: Trials {
         pressed_piles: Trial::fixed(TrialStep::ContactTimes(2.0)),
         bench_circle: &[

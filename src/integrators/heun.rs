@@ -1,7 +1,8 @@
 //! Heun's method (explicit trapezoid): second order, two evaluations per step.
 
 use super::{
-    check_fixed_step, combine, Integrator, Problem, Settings, Spec, Stats, StepResult, Trial, TrialStep, Trials,
+    check_fixed_step, combine, Dynamics, Integrator, Problem, Settings, Spec, Stats, StepResult, Trial, TrialStep,
+    Trials,
 };
 
 pub const SPEC: Spec = Spec {
@@ -11,6 +12,7 @@ pub const SPEC: Spec = Spec {
     tolerance_exponent: None,
     pressed_piles: true,
     hard_spheres: false,
+    dynamics: Dynamics::Both,
     trials: Trials {
         pressed_piles: Trial::fixed(TrialStep::ContactTimes(2.0)),
         bench_circle: &[

@@ -22,7 +22,8 @@
 //! contact time, or another integrator.
 
 use super::{
-    check_fixed_step, Integrator, Problem, Settings, Spec, Stats, StepError, StepResult, Trial, TrialStep, Trials,
+    check_fixed_step, Dynamics, Integrator, Problem, Settings, Spec, Stats, StepError, StepResult, Trial, TrialStep,
+    Trials,
 };
 
 pub const SPEC: Spec = Spec {
@@ -32,6 +33,7 @@ pub const SPEC: Spec = Spec {
     tolerance_exponent: None,
     pressed_piles: false,
     hard_spheres: false,
+    dynamics: Dynamics::Overdamped,
     trials: Trials {
         pressed_piles: Trial::fixed(TrialStep::ContactTimes(10.0)),
         bench_circle: &[

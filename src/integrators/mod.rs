@@ -1,4 +1,6 @@
-//! Time integrators for the overdamped equations dy/dt = f(y).
+//! Time integrators for the overdamped equations dy/dt = f(y), and for
+//! spheres with inertia (the state positions then velocities, see
+//! [`Inertial`]).
 //!
 //! Adding one: write a file beside this one with a type implementing
 //! [`Integrator`] and a `pub const SPEC: Spec` (its `trials` say where the
@@ -10,12 +12,14 @@ pub mod adaptive;
 pub mod chebyshev;
 pub mod control;
 pub mod euler;
+pub mod exponential;
 pub mod heun;
 pub mod imex;
 pub mod implicit;
 pub mod mts;
 pub mod qp;
 pub mod rosenbrock;
+pub mod verlet;
 
 use crate::error::{Error, Result};
 
@@ -76,6 +80,32 @@ pub trait Problem {
     fn contacts(&mut self) -> Option<&mut dyn Contacts> {
         None
     }
+    /// The problem as spheres with inertia, for the inertial integrators;
+    /// `None` if it is overdamped.
+    fn inertial(&mut self) -> Option<&mut dyn Inertial> {
+        None
+    }
+}
+
+/// Spheres with inertia: the state y is the packed positions x followed by
+/// the packed velocities v (each `y.len() / 2` long), and
+///
+/// ```text
+/// dx/dt = v,   dv/dt = b(x, v) - lambda v
+/// ```
+///
+/// with lambda_i = 6 pi mu a_i / m_i, the self drag's rate (zero without a
+/// fluid), and b the rest of the acceleration: (F - R v) / m + lambda v
+/// in the resistance form, lambda M F in the relaxation form, F / m
+/// without a fluid (the physics names the two forms `DragForm`). [`Problem::velocity`]
+/// is this right-hand side, so any integrator of dy/dt = f(y) applies; an
+/// inertial one can also treat the linear drag exactly.
+pub trait Inertial {
+    /// b(x, v) at `y` into `b` (half of `y`'s length); returns the fault
+    /// measure of `y`, as [`Problem::velocity`] does.
+    fn forcing(&mut self, y: &[f64], b: &mut [f64]) -> f64;
+    /// The drag rates lambda, one per packed velocity coordinate.
+    fn rates(&self) -> &[f64];
 }
 
 /// One contact a contact-implicit step constrains: spheres `i` and `j`, or
@@ -235,6 +265,9 @@ pub struct Spec {
     /// from complementarity, no spring), which needs contacts solved
     /// implicitly; scenes with them refuse the others.
     pub hard_spheres: bool,
+    /// Which equations it integrates; the conformance suite tries it on
+    /// each, and scenes refuse it for the others.
+    pub dynamics: Dynamics,
     /// Where the conformance suite and the benchmarks try it.
     pub trials: Trials,
     pub build: fn(&Settings) -> Box<dyn Integrator>,
@@ -283,7 +316,37 @@ pub struct Trials {
     pub bench_side: &'static [Trial],
 }
 
+/// Which equations an integrator takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dynamics {
+    /// The overdamped model only.
+    Overdamped,
+    /// Spheres with inertia only (it needs [`Problem::inertial`]).
+    Inertial,
+    /// Any dy/dt = f(y): both.
+    Both,
+}
+
+impl Trials {
+    /// Not tried on the overdamped cases (an inertial-only integrator).
+    pub const NONE: Trials = Trials {
+        pressed_piles: Trial::fixed(TrialStep::Seconds(0.0)),
+        bench_circle: &[],
+        bench_side: &[],
+    };
+}
+
 impl Spec {
+    /// Whether it integrates the overdamped model.
+    pub fn overdamped(&self) -> bool {
+        self.dynamics != Dynamics::Inertial
+    }
+
+    /// Whether it integrates spheres with inertia.
+    pub fn inertial(&self) -> bool {
+        self.dynamics != Dynamics::Overdamped
+    }
+
     /// Whether it chooses its own steps (then `tolerance` applies).
     pub fn adaptive(&self) -> bool {
         self.tolerance_exponent.is_some()
@@ -306,6 +369,8 @@ pub static REGISTRY: &[Spec] = &[
     mts::SPEC,
     implicit::SPEC,
     implicit::X2_SPEC,
+    verlet::SPEC,
+    exponential::SPEC,
 ];
 
 /// Looks an integrator up by name; the error lists the valid names.

@@ -16,7 +16,9 @@
 
 use super::chebyshev::Table;
 use super::control::{Controller, Verdict};
-use super::{Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult, Trial, TrialStep, Trials};
+use super::{
+    Dynamics, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult, Trial, TrialStep, Trials,
+};
 
 pub const SPEC: Spec = Spec {
     name: "mts",
@@ -25,6 +27,7 @@ pub const SPEC: Spec = Spec {
     tolerance_exponent: Some(0.5),
     pressed_piles: false,
     hard_spheres: false,
+    dynamics: Dynamics::Overdamped,
     trials: Trials {
         pressed_piles: Trial::at(TrialStep::FlowTimes(0.01), 1e-2),
         bench_circle: &[

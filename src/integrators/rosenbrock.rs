@@ -21,7 +21,9 @@
 //! suite's 200-sphere pile: 0.14).
 
 use super::control::{Controller, Verdict};
-use super::{combine, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepResult, Trial, TrialStep, Trials};
+use super::{
+    combine, Dynamics, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepResult, Trial, TrialStep, Trials,
+};
 
 pub const SPEC: Spec = Spec {
     name: "rosenbrock",
@@ -30,6 +32,7 @@ pub const SPEC: Spec = Spec {
     tolerance_exponent: Some(1.0),
     pressed_piles: false,
     hard_spheres: false,
+    dynamics: Dynamics::Overdamped,
     trials: Trials {
         pressed_piles: Trial::at(TrialStep::ContactTimes(1.0), 1e-2),
         bench_circle: &[

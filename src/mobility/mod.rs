@@ -15,6 +15,7 @@ pub mod fast;
 pub mod fmm;
 pub mod kernels;
 mod kind;
+mod resistance;
 pub mod wall;
 
 use kind::DEFAULT_FAR_FIELD;

@@ -51,7 +51,7 @@ pub fn collapse(flow_times: f64) -> Result<Collapse> {
         for frame in 0..=10 {
             sim.advance_to(frame as f64 * scene.output_interval)?;
             let pos: Vec<[f64; 3]> = (0..n)
-                .map(|i| crate::state::expand(scene.plane, &sim.coords, n, i))
+                .map(|i| crate::state::expand(scene.plane, sim.positions(), n, i))
                 .collect();
             c.fronts[k].push((sim.time / flow, crate::measures::front_mean(&pos, 0.01) / radius));
         }

@@ -85,6 +85,7 @@ pub(super) fn in_si(v: &Validator, config: &SceneConfig, physics: &Physics) -> R
     r.run.t_end *= flow;
     r.run.output_interval = r.run.output_interval.map(|t| t * flow);
     r.integrator.dt = r.integrator.dt.map(|t| t * flow);
+    r.dynamics.gamma_n = r.dynamics.gamma_n.map(|g| g / flow);
     Ok(r)
 }
 
@@ -122,7 +123,8 @@ pub(super) fn methods(v: &Validator, c: &SceneConfig, wall: bool) -> Result<(Mob
         ));
     }
     let integrator = integrators::find(&c.integrator.kind).map_err(|e| v.invalid("integrator.kind", e.to_string()))?;
-    if wall && mobility != MobilityKind::StokesDrag && !integrator.pressed_piles {
+    // The pressed piles are the overdamped model's trap; inertia has its own checks.
+    if wall && mobility != MobilityKind::StokesDrag && !integrator.pressed_piles && !c.dynamics.inertia {
         let fit: Vec<&str> = integrators::REGISTRY
             .iter()
             .filter(|s| s.pressed_piles)

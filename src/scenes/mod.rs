@@ -7,6 +7,7 @@
 //! built-in scenes `presets.rs`, the random placements `starters.rs`.
 
 mod checks;
+mod dynamics;
 pub mod initial;
 mod presets;
 mod schema;
@@ -49,6 +50,11 @@ pub struct Scene {
     pub settings: Settings,
     /// Hard spheres (`contact.rigid`).
     pub rigid: bool,
+    /// Particle inertia (`[dynamics] inertia = true`); `None`: overdamped.
+    pub inertia: Option<crate::physics::Inertia>,
+    /// With inertia, the spheres' initial velocities, packed like
+    /// `initial.coords`; empty when overdamped.
+    pub initial_velocity: Vec<f64>,
     pub t_end: f64,
     pub output_interval: f64,
     pub max_overlap: f64,
@@ -138,8 +144,20 @@ impl Scene {
             None => initial_state(&v, &c.initial, plane, wall, base, c.units.reduced)?,
         };
         let a_min = initial.radius.iter().cloned().fold(f64::INFINITY, f64::min);
+        let inertia = dynamics::inertia(&v, c, &physics, integrator)?;
+        let initial_velocity = match inertia {
+            None => vec![],
+            Some(_) => {
+                let a = c.initial.radius;
+                dynamics::velocities(c, base, &initial, physics.stokes_speed(plane, a))?
+            }
+        };
+        let default_step = match &inertia {
+            None => 0.1 * physics.contact_time(a_min),
+            Some(i) => i.safe_step(&physics, a_min),
+        };
         let settings = Settings {
-            dt: c.integrator.dt.unwrap_or(0.1 * physics.contact_time(a_min)),
+            dt: c.integrator.dt.unwrap_or(default_step),
             tolerance: c.integrator.tolerance,
         };
         let output_interval = c.run.output_interval.unwrap_or(c.run.t_end / 100.0);
@@ -158,6 +176,8 @@ impl Scene {
             integrator,
             settings,
             rigid: c.contact.rigid,
+            inertia,
+            initial_velocity,
             t_end: c.run.t_end,
             output_interval,
             max_overlap: c.run.max_overlap,

@@ -22,6 +22,58 @@ pub struct SceneConfig {
     pub initial: InitialConfig,
     pub integrator: IntegratorConfig,
     pub run: RunConfig,
+    /// Absent from a record when overdamped, as before it existed.
+    #[serde(skip_serializing_if = "DynamicsConfig::is_overdamped")]
+    pub dynamics: DynamicsConfig,
+}
+
+/// `[dynamics]`: particle inertia (off: the paper's overdamped model).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DynamicsConfig {
+    pub inertia: bool,
+    /// Adds half the displaced fluid's mass to each sphere's.
+    pub added_mass: bool,
+    /// The fluid's drag; false leaves m dv/dt = F (needs the
+    /// `stokes-drag` mobility, which then does nothing).
+    pub drag: bool,
+    /// Sets the moving mass so that a sphere of `initial.radius` has this
+    /// Stokes number tau_p U0 / a, keeping alpha and the flow time.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stokes: Option<f64>,
+    /// The contacts' normal dashpot per unit effective mass, LAMMPS's
+    /// gamma_n (1/s; per flow time in reduced units).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gamma_n: Option<f64>,
+    /// Or the dashpot as the restitution of two spheres of `initial.radius`
+    /// meeting head-on without drag (default 0.5).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub restitution: Option<f64>,
+    /// Whether the slope's contact has the dashpot too.
+    pub slope_dashpot: bool,
+    /// The fluid's force: "resistance" (-M^-1 v) or "relaxation".
+    pub form: crate::physics::DragForm,
+}
+
+impl DynamicsConfig {
+    pub fn is_overdamped(&self) -> bool {
+        *self == DynamicsConfig::default()
+    }
+}
+
+impl Default for DynamicsConfig {
+    fn default() -> Self {
+        DynamicsConfig {
+            inertia: false,
+            added_mass: false,
+            drag: true,
+            stokes: None,
+            gamma_n: None,
+            restitution: None,
+            slope_dashpot: true,
+            form: crate::physics::DragForm::Resistance,
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

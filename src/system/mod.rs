@@ -1,6 +1,7 @@
 //! The right-hand side dr/dt = M(r) F(r): forces, then mobility.
 
 mod contacts;
+mod inertia;
 
 use crate::forces::stiffness::Stiffness;
 use crate::forces::{ContactStats, ForceField};
@@ -42,6 +43,8 @@ pub struct System {
     /// contact-implicit step found, which the output then reports.
     rigid: bool,
     contact_force: Vec<f64>,
+    /// Particle inertia, if the scene has it (see [`System::with_inertia`]).
+    masses: Option<inertia::Masses>,
 }
 
 /// Default for [`System::with_overlap_limit`].
@@ -72,6 +75,7 @@ impl System {
             step_found: Vec::new(),
             rigid: false,
             contact_force: Vec::new(),
+            masses: None,
         }
     }
 
@@ -161,8 +165,12 @@ impl System {
 
     /// Forces and velocities at `coords` (for output): does not count as
     /// an integrator's evaluation. Hard spheres report the contact forces
-    /// of the last step (none before the first).
+    /// of the last step (none before the first). With inertia `coords` is
+    /// a whole state and `v` the overdamped velocity M F of its forces.
     pub fn evaluate(&mut self, coords: &[f64], f: &mut [f64], v: &mut [f64]) -> ContactStats {
+        if self.is_inertial() {
+            return self.inertial_evaluate(coords, f, v);
+        }
         let pairs = self.neighbours.touching(&self.radius, coords);
         let stats = self.forces.evaluate(&self.radius, coords, pairs, f);
         if self.rigid {
@@ -183,6 +191,9 @@ impl Problem for System {
     }
 
     fn velocity(&mut self, coords: &[f64], v: &mut [f64]) -> f64 {
+        if self.is_inertial() {
+            return self.inertial_velocity(coords, v);
+        }
         self.evaluations += 1;
         let pairs = self.neighbours.touching(&self.radius, coords);
         let stats = self.forces.evaluate(&self.radius, coords, pairs, &mut self.force_buf);
@@ -204,6 +215,7 @@ impl Problem for System {
     /// bench-circle-small: inner steps stalled at overlaps of 0.25 radii
     /// within 0.1 ms for every outer step tried, 1e-5 to 5e-5 s).
     fn freeze(&mut self, coords: &[f64], v: &mut [f64]) -> f64 {
+        assert!(!self.is_inertial(), "multiple time stepping is overdamped only");
         let fault = self.velocity(coords, v);
         let n = self.radius.len();
         self.far.resize(v.len(), 0.0);
@@ -236,6 +248,9 @@ impl Problem for System {
     }
 
     fn near_stiffness(&mut self, coords: &[f64]) -> Option<f64> {
+        if self.is_inertial() {
+            return None;
+        }
         let pairs = self.neighbours.touching(&self.radius, coords);
         Some(self.forces.stiffness_bound(&self.radius, &self.drag, pairs))
     }
@@ -244,6 +259,7 @@ impl Problem for System {
         if !coords.iter().all(|c| c.is_finite()) {
             return f64::INFINITY;
         }
+        let coords = &coords[..self.plane.dims() * self.radius.len()];
         let pairs = self.neighbours.touching(&self.radius, coords);
         self.forces.max_overlap(&self.radius, coords, pairs)
     }
@@ -280,18 +296,44 @@ impl Problem for System {
             })
     }
 
-    /// A tenth of the shortest contact time 6 pi mu a / k.
+    /// A tenth of the shortest contact time 6 pi mu a / k; with inertia,
+    /// [`crate::physics::Inertia::safe_step`] of the smallest sphere.
     fn safe_step(&self) -> f64 {
         let a_min = self.radius.iter().cloned().fold(f64::INFINITY, f64::min);
-        0.1 * self.physics.contact_time(a_min)
+        match &self.masses {
+            None => 0.1 * self.physics.contact_time(a_min),
+            Some(m) => m.spec.safe_step(&self.physics, a_min),
+        }
     }
 
     fn contacts(&mut self) -> Option<&mut dyn Contacts> {
+        if self.is_inertial() {
+            return None;
+        }
         Some(self)
     }
 
-    /// Largest displacement error of any sphere, in units of its radius.
+    fn inertial(&mut self) -> Option<&mut dyn crate::integrators::Inertial> {
+        if self.is_inertial() {
+            return Some(self);
+        }
+        None
+    }
+
+    /// Largest displacement error of any sphere, in units of its radius
+    /// (with inertia, its velocity error over the scene's speed scale too).
     fn error_norm(&self, e: &[f64]) -> f64 {
+        if self.is_inertial() {
+            return self.inertial_error_norm(e);
+        }
+        self.position_error_norm(e)
+    }
+}
+
+impl System {
+    /// Largest per-sphere length of the packed displacements `e`, each
+    /// over its sphere's radius; NaN counts as infinite.
+    fn position_error_norm(&self, e: &[f64]) -> f64 {
         let n = self.radius.len();
         let dims = self.plane.dims();
         let mut worst: f64 = 0.0;

@@ -4,7 +4,7 @@
 use super::{Bound, Case};
 use crate::integrators::{Problem, Settings, Spec};
 use crate::mobility::MobilityKind;
-use crate::physics::Physics;
+use crate::physics::{Inertia, Physics};
 use crate::state::Plane;
 use crate::system::System;
 use std::f64::consts::PI;
@@ -74,6 +74,92 @@ pub fn sphere_on_the_slope() -> Exact {
 }
 
 pub const PROBLEMS: [fn() -> Exact; 2] = [separating_pair, sphere_on_the_slope];
+
+/// The paper's 1 mm sphere with its mass (rho_p = 20 kg/m^3, St = 550 in
+/// the side view's units), and the slope's dashpot at `gamma_n` (1/s).
+fn massive(gamma_n: f64) -> Inertia {
+    Inertia {
+        mass_density: Physics::default().particle_density,
+        drag: true,
+        gamma_n,
+        slope_dashpot: true,
+        form: crate::physics::DragForm::Resistance,
+    }
+}
+
+/// One sphere with inertia falls from rest (3D, no slope, Stokes drag):
+/// v = U0 (1 - exp(-t / tau)) along gravity, tau = m / (6 pi mu a).
+pub fn settling_sphere() -> Exact {
+    let p = Physics::default();
+    let a: f64 = 1e-3;
+    // From the raw constants, not nadare's helpers.
+    let m = 4.0 / 3.0 * PI * a.powi(3) * p.particle_density;
+    let w = 4.0 / 3.0 * PI * a.powi(3) * p.g * (p.particle_density - p.fluid_density);
+    let g = 6.0 * PI * p.viscosity * a;
+    let (tau, u0, th) = (m / g, w / g, p.slope_deg.to_radians());
+    let (system, x0) = System::at(p, Plane::ThreeD, false, MobilityKind::StokesDrag, &[[0.0; 3]], &[a]);
+    let dir = [0.0, -th.sin(), -th.cos()];
+    Exact {
+        name: "settling sphere",
+        system: system.with_inertia(Some(massive(0.0))),
+        y0: [x0, vec![0.0; 3]].concat(),
+        t_end: tau,
+        exact: Box::new(move |t| {
+            let s = u0 * (t - tau * (1.0 - (-t / tau).exp()));
+            let v = u0 * (1.0 - (-t / tau).exp());
+            let mut y: Vec<f64> = dir.iter().map(|d| d * s).collect();
+            y.extend(dir.iter().map(|d| d * v));
+            y
+        }),
+    }
+}
+
+/// One sphere with inertia pressed into the slope (3D, wall, RPY, which
+/// for one sphere is its Stokes drag): from rest at z0 its height rings
+/// down about z_eq = a - W cos(theta) / k, w'' + c w' + (k / m) w = 0 with
+/// c = 6 pi mu a / m + gamma_n, while it slides from rest toward its
+/// Stokes speed. One contact period.
+pub fn ringing_sphere() -> Exact {
+    let p = Physics::default();
+    let a: f64 = 1e-3;
+    let gamma_n = 2000.0;
+    let m = 4.0 / 3.0 * PI * a.powi(3) * p.particle_density;
+    let w = 4.0 / 3.0 * PI * a.powi(3) * p.g * (p.particle_density - p.fluid_density);
+    let g = 6.0 * PI * p.viscosity * a;
+    let th = p.slope_deg.to_radians();
+    let (tau, slide) = (m / g, w * th.sin() / g);
+    let z_eq = a - w * th.cos() / p.stiffness;
+    let w0 = 0.3 * (a - z_eq);
+    let c = g / m + gamma_n;
+    let omega = (p.stiffness / m - 0.25 * c * c).sqrt();
+    let (system, x0) = System::at(
+        p,
+        Plane::ThreeD,
+        true,
+        MobilityKind::Rpy,
+        &[[0.0, 0.0, z_eq + w0]],
+        &[a],
+    );
+    Exact {
+        name: "ringing sphere",
+        system: system.with_inertia(Some(massive(gamma_n))),
+        y0: [x0, vec![0.0; 3]].concat(),
+        t_end: 2.0 * PI / omega,
+        exact: Box::new(move |t| {
+            let decay = (-0.5 * c * t).exp();
+            let (s, co) = (omega * t).sin_cos();
+            let z = z_eq + w0 * decay * (co + 0.5 * c / omega * s);
+            let vz = -w0 * decay * (omega + 0.25 * c * c / omega) * s;
+            let e = (-t / tau).exp();
+            vec![0.0, -slide * (t - tau * (1.0 - e)), z, 0.0, -slide * (1.0 - e), vz]
+        }),
+    }
+}
+
+/// The order studies' problems with inertia. (On the settling sphere the
+/// forcing is constant, so `exponential` is exact there: a check of its
+/// own, not an order study.)
+pub const INERTIAL_PROBLEMS: [fn() -> Exact; 1] = [ringing_sphere];
 
 /// Largest error at t_end over spheres, in radii, with every step at most
 /// `dt` (an adaptive integrator given an infinite tolerance takes exactly
@@ -155,12 +241,18 @@ pub fn order_case(study: &Study, declared: u32) -> Case {
 
 /// Error at t_end of an adaptive integrator for each tolerance, free steps:
 /// `dt` is t_end, the first trial step (rejected down at once) or, for
-/// `mts`, a single outer step.
+/// `mts`, a single outer step. On the separating pair, or for an
+/// integrator of inertia only the ringing sphere.
 pub fn tolerance_study(spec: &'static Spec, tolerances: &[f64]) -> Vec<f64> {
+    let problem = if spec.overdamped() {
+        separating_pair
+    } else {
+        ringing_sphere
+    };
     tolerances
         .iter()
         .map(|&tol| {
-            let p = separating_pair();
+            let p = problem();
             let first = p.t_end;
             error_at_end(
                 p,

@@ -88,3 +88,59 @@ pub fn rel_err(got: f64, want: f64) -> f64 {
 pub fn build(spec: &Spec, dt: f64, tolerance: f64) -> Box<dyn Integrator> {
     (spec.build)(&Settings { dt, tolerance })
 }
+
+/// Runs `check` for every registered integrator that `takes`, naming the
+/// one that fails.
+pub fn for_every_that(takes: fn(&Spec) -> bool, check: impl Fn(&'static Spec)) {
+    for spec in integrators::REGISTRY.iter().filter(|s| takes(s)) {
+        let done = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| check(spec)));
+        if let Err(e) = done {
+            let what = e
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_default();
+            panic!("{}: {what}", spec.name);
+        }
+    }
+}
+
+/// Observed order by step halving on each closed-form problem, with every
+/// step capped at dt (an adaptive integrator given an infinite tolerance
+/// takes exactly those), against the declared order.
+pub fn check_order(spec: &'static Spec, problems: &[fn() -> nadare::validation::convergence::Exact]) {
+    for problem in problems {
+        let study = nadare::validation::convergence::order_study(spec, *problem, &[64.0, 128.0, 256.0]);
+        assert!(
+            study.error.iter().all(|e| *e > 0.0 && e.is_finite()),
+            "{}: {:?}",
+            spec.name,
+            study.error
+        );
+        nadare::validation::convergence::order_case(&study, spec.order).assert();
+    }
+}
+
+/// An adaptive integrator's error follows its tolerance with the declared
+/// exponent; a fixed-step one ignores it (same error, to the bit).
+pub fn check_tolerance(spec: &'static Spec) {
+    let name = spec.name;
+    let tolerances = [1e-4, 1e-5, 1e-6, 1e-7];
+    let errors = nadare::validation::convergence::tolerance_study(spec, &tolerances);
+    let Some(p) = spec.tolerance_exponent else {
+        assert!(errors[0] > 0.0 && errors[0].is_finite(), "{name}: {errors:?}");
+        assert!(
+            errors.iter().all(|e| e.to_bits() == errors[0].to_bits()),
+            "{name} depends on the tolerance: {errors:?}"
+        );
+        return;
+    };
+    for (e, tol) in errors.iter().zip(tolerances) {
+        assert!(*e <= 10.0 * tol.powf(p), "{name}: error {e:e} at tolerance {tol:e}");
+    }
+    let slope = nadare::validation::convergence::tolerance_slope(&tolerances, &errors);
+    assert!(
+        (slope - p).abs() <= 0.4 * p,
+        "{name}: error ~ tol^{slope:.2}, declared tol^{p} (errors {errors:?})"
+    );
+}

@@ -25,7 +25,8 @@ mod step;
 
 use super::control::{Controller, Verdict};
 use super::{
-    Contacts, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult, Trial, TrialStep, Trials,
+    Contacts, Dynamics, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult, Trial, TrialStep,
+    Trials,
 };
 use step::{Frozen, Tried};
 
@@ -36,6 +37,7 @@ pub const SPEC: Spec = Spec {
     tolerance_exponent: Some(0.5),
     pressed_piles: true,
     hard_spheres: true,
+    dynamics: Dynamics::Overdamped,
     trials: Trials {
         pressed_piles: Trial::at(TrialStep::ContactTimes(1.0), 1e-1),
         bench_circle: &[
@@ -62,6 +64,7 @@ pub const X2_SPEC: Spec = Spec {
     tolerance_exponent: Some(1.0),
     pressed_piles: true,
     hard_spheres: true,
+    dynamics: Dynamics::Overdamped,
     trials: Trials {
         pressed_piles: Trial::at(TrialStep::ContactTimes(1.0), 1e-1),
         bench_circle: &[

@@ -3,12 +3,12 @@
 
 use crate::error::{Error, Result};
 use crate::integrators::{self, Settings};
-use crate::io::lammps::read_dump;
+use crate::io::lammps::{read_dump, DumpFrame};
 use crate::scenes::Scene;
 use crate::state::State;
 use crate::system::System;
 use crate::validation::{Bound, Case};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 pub const LAMMPS_CASES: [&str; 4] = ["pair", "side-cluster", "top-disk", "side-pile"];
 
@@ -24,21 +24,30 @@ pub struct LammpsComparison {
     pub dt: f64,
 }
 
-pub fn compare_lammps(dir: &Path, case: &str) -> Result<LammpsComparison> {
+/// A LAMMPS case in `dir/lammps/case`: nadare's scene, LAMMPS's frames, the
+/// dump's path (for errors) and a system for the scene that lets the
+/// spheres overlap as deeply as LAMMPS does.
+pub(super) fn read_case(dir: &Path, case: &str) -> Result<(Scene, Vec<DumpFrame>, PathBuf, System)> {
     let case_dir = dir.join("lammps").join(case);
     let scene = Scene::from_file(&case_dir.join("scene.toml"))?;
     let dump_path = case_dir.join("dump.lammpstrj");
     let text = std::fs::read_to_string(&dump_path).map_err(|e| Error::io(&dump_path, e))?;
     let frames = read_dump(&text, &dump_path)?;
-    let n = scene.initial.len();
-    let mut sys = System::new(
+    let sys = System::new(
         scene.physics,
         scene.plane,
         scene.wall,
         scene.mobility,
         scene.initial.radius.clone(),
     )
-    .with_overlap_limit(1.0);
+    .with_overlap_limit(1.0)
+    .with_inertia(scene.inertia);
+    Ok((scene, frames, dump_path, sys))
+}
+
+pub fn compare_lammps(dir: &Path, case: &str) -> Result<LammpsComparison> {
+    let (scene, frames, dump_path, mut sys) = read_case(dir, case)?;
+    let n = scene.initial.len();
     let mut y = scene.initial.coords.clone();
     let euler = integrators::find("euler")?;
     let dt = scene.settings.dt;

@@ -5,11 +5,13 @@
 //! data are and the velocity files pystokes and Swan & Brady share.
 
 mod exact;
+mod inertia;
 mod lammps;
 mod pystokes;
 mod swan_brady;
 
 pub use exact::{exact_cases, exact_table, wall_self_cases, wall_self_mobility, ExactRow};
+pub use inertia::{compare_inertia, inertia_cases, InertiaComparison, INERTIA_CASES, PILE_PER_SPHERE_FRAMES};
 pub use lammps::{compare_lammps, lammps_case, lammps_pair_closed_form, LammpsComparison, LAMMPS_CASES};
 pub use pystokes::{pystokes_case, pystokes_wall_cases, rpb_self, PYSTOKES_FILES, PYSTOKES_WALL_FILES};
 pub use swan_brady::{swan_brady_case, SWAN_BRADY_FILES};

@@ -10,7 +10,7 @@ use crate::validation::{convergence, Bound, Case};
 pub(super) fn section(b: &mut Builder, opts: Options) -> Result<()> {
     b.section(
         "Integrator convergence",
-        "Error at t_end in sphere radii against the step, on two problems with closed-form solutions: two overlapping spheres separating (Stokes drag, overlap ~ exp(-lambda t)) and one sphere sliding on the slope while its height relaxes. Every step is capped at dt; the adaptive integrator then runs its 3rd-order method at that step. The order is fitted between the two finest steps.",
+        "Error at t_end in sphere radii against the step, on two problems with closed-form solutions: two overlapping spheres separating (Stokes drag, overlap ~ exp(-lambda t)) and one sphere sliding on the slope while its height relaxes; and, for the integrators of spheres with inertia, one more: a sphere with mass sliding from rest on the slope while its height rings down on the spring, the dashpot and the drag, for one contact period (the error there counts a velocity error over the flow time). Every step is capped at dt; the adaptive integrator then runs its 3rd-order method at that step. The order is fitted between the two finest steps.",
     );
     // Fitted between the two finest steps: ROS2 reaches its asymptotic
     // order only below lambda dt ~ 0.01.
@@ -41,7 +41,7 @@ pub(super) fn section(b: &mut Builder, opts: Options) -> Result<()> {
     )?;
     b.figure(
         "tolerance.png",
-        "Error at t_end against the requested tolerance (separating pair).",
+        "Error at t_end against the requested tolerance (separating pair; for `exponential`, of inertia only, the ringing sphere).",
     );
     Ok(())
 }
@@ -50,11 +50,15 @@ pub(super) fn section(b: &mut Builder, opts: Options) -> Result<()> {
 /// figure per problem.
 fn orders(b: &mut Builder, steps: &[f64]) -> Result<Vec<Case>> {
     let mut cases = vec![];
-    for problem in convergence::PROBLEMS {
+    let overdamped = convergence::PROBLEMS.iter().map(|p| (p, false));
+    for (problem, inertial) in overdamped.chain(convergence::INERTIAL_PROBLEMS.iter().map(|p| (p, true))) {
         let mut series = vec![];
         let mut name = "";
-        for spec in REGISTRY {
-            let study = convergence::order_study(spec, problem, steps);
+        for spec in REGISTRY
+            .iter()
+            .filter(|s| if inertial { s.inertial() } else { s.overdamped() })
+        {
+            let study = convergence::order_study(spec, *problem, steps);
             name = study.problem;
             cases.push(convergence::order_case(&study, spec.order));
             series.push(Series::line(
@@ -97,8 +101,13 @@ fn tolerance_slopes(tolerances: &[f64]) -> (Vec<Case>, Vec<Series>) {
         cases.push(Case {
             id: format!("tolerance/{}", spec.name),
             checks: format!(
-                "slope of log(error) against log(tolerance) for `{}`, free steps, separating pair",
-                spec.name
+                "slope of log(error) against log(tolerance) for `{}`, free steps, {}",
+                spec.name,
+                if spec.overdamped() {
+                    "separating pair"
+                } else {
+                    "ringing sphere"
+                }
             ),
             truth: "closed-form solution; the declared error ~ tolerance^p".into(),
             measured: slope,

@@ -40,7 +40,7 @@ pub(super) fn relaxation(b: &mut Builder) -> Result<()> {
     let mut curves = vec![];
     for plane in [Plane::Top, Plane::ThreeD] {
         for kind in [MobilityKind::Rpy, MobilityKind::StokesDrag] {
-            for spec in REGISTRY {
+            for spec in REGISTRY.iter().filter(|s| s.overdamped()) {
                 let r = analytic::relaxation(spec, kind, plane);
                 cases.extend(analytic::relaxation_cases(spec, kind, plane, &r));
                 if plane == Plane::ThreeD && kind == MobilityKind::Rpy {

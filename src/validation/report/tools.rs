@@ -11,9 +11,10 @@ use std::path::Path;
 pub(super) fn section(b: &mut Builder, reference: &Path) -> Result<()> {
     b.section(
         "Reference tools",
-        "Data from tools nobody here wrote, committed in `reference/` with the scripts that regenerate them. LAMMPS runs the same model (overdamped Euler, linear springs, slope spring); nadare runs `euler` with `stokes-drag` at the same dt and is compared at every dumped frame.",
+        "Data from tools nobody here wrote, committed in `reference/` with the scripts that regenerate them. LAMMPS runs the same model (overdamped Euler, linear springs, slope spring); nadare runs `euler` with `stokes-drag` at the same dt and is compared at every dumped frame. With inertia (reference/lammps/INERTIA.md), LAMMPS's `fix nve/sphere` with a dashpot and `fix viscous` against nadare's `velocity-verlet`: the settling sphere and the collision in every frame, the pile of 150 sphere by sphere until round-off chaos (LAMMPS's own twin run parts from it there too) and by its aggregates over the whole run.",
     );
     let (mut cases, series) = lammps(reference)?;
+    cases.extend(inertia(b, reference)?);
     for name in references::PYSTOKES_FILES {
         cases.push(references::pystokes_case(reference, name)?);
     }
@@ -75,6 +76,44 @@ fn lammps(reference: &Path) -> Result<(Vec<Case>, Vec<Series>)> {
         series.push(Series::markers(label, points.collect()));
     }
     Ok((cases, series))
+}
+
+/// The inertia cases, and their figure: the largest position difference per
+/// frame against the time over the run's length.
+fn inertia(b: &mut Builder, reference: &Path) -> Result<Vec<Case>> {
+    let mut cases = vec![];
+    let mut series = vec![];
+    const FLOOR: f64 = 1e-18;
+    for case in references::INERTIA_CASES {
+        let c = references::compare_inertia(reference, case)?;
+        cases.extend(references::inertia_cases(&c));
+        let end = c.time.last().cloned().unwrap_or(1.0);
+        let points = c.time.iter().zip(&c.position).map(|(t, e)| (t / end, e.max(FLOOR)));
+        series.push(Series::markers(
+            format!("{case} (0 drawn at {FLOOR:e})"),
+            points.collect(),
+        ));
+    }
+    plots::chart(
+        &b.path("lammps-inertia.png"),
+        "nadare with inertia against LAMMPS, every dumped frame",
+        Axis {
+            label: "t / t_end",
+            log: false,
+            integer: false,
+        },
+        Axis {
+            label: "max |x - x_LAMMPS| / a",
+            log: true,
+            integer: false,
+        },
+        &series,
+    )?;
+    b.figure(
+        "lammps-inertia.png",
+        "Largest position difference from LAMMPS over the radius, per frame, with inertia. The pile's grows from round-off once its spheres collide (0.2 of the run); past 0.25 it is judged by its aggregates.",
+    );
+    Ok(cases)
 }
 
 /// The figure of a sedimenting pair's speed: RPY against the exact table.
