@@ -316,15 +316,15 @@ fn reproduce_beyond_writes_its_document() {
     let mut figs = std::collections::BTreeSet::new();
     for r in rows.records() {
         let r = r.unwrap();
-        if r[0].starts_with("beyond") {
+        if r[0].starts_with("beyond") || &r[0] == "frontal-angle-long" {
             let line = format!("| {} |", r.iter().skip(1).collect::<Vec<_>>().join(" | "));
             assert!(beyond.contains(&line), "results.csv row {line} is not in BEYOND.md");
             figs.insert(r[0].to_string());
         }
     }
-    assert_eq!(figs.len(), 3, "{figs:?}");
+    assert_eq!(figs.len(), 5, "{figs:?}");
     for q in ["## 1.", "## 2.", "## 3.", "## 4."] {
         let part = &beyond[beyond.find(q).unwrap_or_else(|| panic!("no section {q}"))..];
-        assert!(q == "## 4." || part.contains("**Answer.**"), "{q} has no answer");
+        assert!(part.contains("**Answer.**"), "{q} has no answer");
     }
 }

@@ -257,7 +257,7 @@ enum Command {
         #[arg(long, default_value = "", value_name = "LIST")]
         cross_check: String,
         /// Also answer the paper's open questions (what sets the head size,
-        /// size mixtures, a 3D avalanche): writes BEYOND.md beside the
+        /// size mixtures, a 3D avalanche, particle inertia): writes BEYOND.md beside the
         /// report (about an hour more of CPU time on 2 cores).
         #[arg(long)]
         beyond: bool,

@@ -91,7 +91,7 @@ pub fn reproduce(plan: &Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(
         let md = beyond::beyond(&mut ctx)?;
         let path = out.join("BEYOND.md");
         std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
-        return results::write_keeping(&results, |figure| !figure.starts_with(beyond::FIGURES), &ctx.rows);
+        return results::write_keeping(&results, |figure| !beyond::owns(figure), &ctx.rows);
     }
     let mut md = intro::intro(plan);
     md.push_str(&intro::readings());

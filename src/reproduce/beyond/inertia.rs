@@ -1,0 +1,274 @@
+//! Particle inertia: the side view at finite Stokes number against the
+//! overdamped model, and the frontal angle over long runs.
+
+use crate::analysis::run::Findings;
+use crate::error::Result;
+use crate::plots::Series;
+use crate::reproduce::context::{Context, Ensemble};
+use crate::reproduce::results::{number, table, Row};
+use crate::reproduce::stats::mean_sd;
+use crate::scenes::Scene;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The pile: spheres, the triangle's legs in radii (the paper's side view
+/// at a quarter of its spheres).
+const COUNT: usize = 500;
+const LEG: f64 = 90.0;
+/// Flow times of the ensembles, and of the long runs for the angle.
+const FLOW_TIMES: f64 = 36.0;
+const LONG: f64 = 150.0;
+/// Stands for the paper's side-small spheres' own St, 4 rho_p (rho_p -
+/// rho_f) g a^3 / (81 mu^2) at a = 0.5 mm, which `paper_stokes` computes.
+const PAPER: f64 = -1.0;
+/// Each point: its Stokes number (0: overdamped) and samples.
+const POINTS: [(f64, usize); 4] = [(0.0, 5), (1.0, 2), (10.0, 5), (PAPER, 5)];
+const LONG_SAMPLES: usize = 3;
+
+/// The side-small spheres' St under the paper's parameters.
+fn paper_stokes() -> Result<f64> {
+    let s = Scene::preset("side-small")?;
+    let a = s.config.initial.radius;
+    Ok(s.physics.stokes_number(s.plane, a, s.physics.particle_density))
+}
+
+/// The pile's scene at Stokes number `st` (0: overdamped, `implicit`;
+/// else `exponential` in the resistance form).
+fn scene(st: f64, flow_times: f64) -> Result<Scene> {
+    let (integrator, dynamics) = if st == 0.0 {
+        ("kind = \"implicit\"\ntolerance = 0.1", String::new())
+    } else {
+        (
+            "kind = \"exponential\"\ntolerance = 0.01",
+            format!("[dynamics]\ninertia = true\nstokes = {st:?}\n"),
+        )
+    };
+    let text = format!(
+        "[units]\nreduced = true\n[scene]\nplane = \"side\"\n[initial]\nkind = \"triangle\"\ncount = {COUNT}\n\
+         radius = 5e-4\npolydispersity = 0.05\ntriangle_base = {LEG:?}\ntriangle_height = {LEG:?}\n\
+         [integrator]\n{integrator}\n[run]\nt_end = {flow_times:?}\noutput_interval = 1.0\n{dynamics}"
+    );
+    Scene::from_toml(&text, Path::new("beyond-inertia"), Path::new("."))
+}
+
+fn label(st: f64) -> String {
+    if st == 0.0 {
+        "overdamped".into()
+    } else {
+        format!("St = {}", number(st))
+    }
+}
+
+/// Mean over a run's second half of `f` per side frame.
+fn late(r: &Findings, f: impl Fn(&crate::analysis::frames::SideFrame) -> f64) -> f64 {
+    let end = r.side.last().map_or(0.0, |s| s.time);
+    let v: Vec<f64> = r
+        .side
+        .iter()
+        .filter(|s| s.time >= 0.5 * end * (1.0 - 1e-12))
+        .map(f)
+        .filter(|v| v.is_finite())
+        .collect();
+    mean_sd(&v).0
+}
+
+fn rows_of(e: &Ensemble, st: f64) -> Vec<Row> {
+    let a = e.radius();
+    let u0 = e.runs.first().map_or(f64::NAN, |r| r.stokes_speed);
+    let each = |f: &dyn Fn(&Findings) -> f64| mean_sd(&e.runs.iter().map(f).collect::<Vec<_>>());
+    let reading = label(st);
+    let measures: [(&str, (f64, f64)); 6] = [
+        (
+            "frames with a head and tail (second half)",
+            each(&|r| late(r, |s| f64::from(crate::reproduce::side::head_tail(s)))),
+        ),
+        (
+            "tail share of the spheres (second half)",
+            each(&|r| late(r, |s| s.pile.tail_count as f64 / r.spheres as f64)),
+        ),
+        (
+            "head height / a (second half)",
+            each(&|r| late(r, |s| s.pile.head_height / a)),
+        ),
+        (
+            "frontal angle, line fit (deg, second half)",
+            each(&|r| late(r, |s| s.pile.angle_fit_deg)),
+        ),
+        (
+            "front speed / U0 (second half)",
+            each(&|r| late(r, |s| s.front_speed.abs() / u0)),
+        ),
+        (
+            "front travel / a (whole run)",
+            each(&|r| {
+                let (first, last) = (r.side.first(), r.side.last());
+                first
+                    .zip(last)
+                    .map_or(f64::NAN, |(f, l)| (l.pile.front_y - f.pile.front_y).abs() / a)
+            }),
+        ),
+    ];
+    measures
+        .into_iter()
+        .map(|(q, v)| Row::measured("beyond-inertia", q, ("small", &reading), v, e.runs.len()))
+        .collect()
+}
+
+/// The section.
+pub fn section(ctx: &mut Context) -> Result<String> {
+    let paper = paper_stokes()?;
+    let points: Vec<(f64, usize)> = POINTS
+        .iter()
+        .map(|&(st, n)| (if st == PAPER { paper } else { st }, n))
+        .collect();
+    let mut md = format!(
+        "\n## 4. Particle inertia\n\n\
+         **Question.** The model is overdamped. With inertia (`[dynamics] inertia = true`, docs/inertia.md: \
+         m dv/dt = F - M^-1 v, the fluid's force by conjugate gradients on the RPY mobility, contacts with a dashpot \
+         of restitution 0.5) the Stokes number St = tau_p U0 / a, tau_p = m / (6 pi mu a), is the second \
+         dimensionless group beside alpha. The paper's own spheres in air are far from overdamped: \
+         St = 4 rho_p (rho_p - rho_f) g a^3 / (81 mu^2) is {} for its side view's small spheres (a = 0.5 mm) and grows \
+         as a^3 ({} presets' values below). Do the head and tail survive inertia, and does the frontal angle move \
+         toward the follow-up paper's ~60 degrees?\n\n\
+         **Runs.** The side view's triangle at a quarter of the paper's spheres: {COUNT} spheres (a = 0.5 mm, \
+         diameter reading, alpha = 1.93e-5) in a right triangle {LEG:.0} a by {LEG:.0} a, RPY, {FLOW_TIMES:.0} flow \
+         times; overdamped (`implicit` at 0.1) and at St = 1, 10 and the paper's {} (`exponential` at 0.01 radii), \
+         the mass set by `[dynamics] stokes` so alpha and the flow time stay; then {LONG:.0} flow times, overdamped \
+         and at the paper's St, {LONG_SAMPLES} samples each, for the frontal angle. The side view's measures \
+         (`src/measures/side/`), each run's mean over its second half, then mean and spread over the samples.\n\n",
+        number(paper),
+        "the paper's",
+        number(paper),
+    );
+    let mut rows = vec![];
+    let (mut angle, mut travel) = (vec![], vec![]);
+    for &(st, samples) in &points {
+        let name = if st == 0.0 {
+            "beyond-inertia-od".to_string()
+        } else {
+            format!("beyond-inertia-st{}", number(st))
+        };
+        let what = format!(
+            "{COUNT}-sphere side-view triangle, {}, {FLOW_TIMES:.0} flow times",
+            label(st)
+        );
+        let e = ctx.ensemble(&name, &scene(st, FLOW_TIMES)?, samples, &what)?;
+        let (a, flow) = (e.radius(), e.flow_time());
+        rows.extend(rows_of(&e, st));
+        let r0 = &e.runs[0];
+        travel.push(Series::line(
+            label(st),
+            r0.side
+                .iter()
+                .map(|s| (s.time / flow, (s.pile.front_y - r0.side[0].pile.front_y).abs() / a))
+                .collect(),
+        ));
+        if st == 0.0 || st == paper {
+            ctx.copy(&e.dirs[0].join("analysis/side-pile.png"), &format!("{name}-side.png"))?;
+        }
+    }
+    for st in [0.0, paper] {
+        let name = if st == 0.0 {
+            "beyond-inertia-long-od".to_string()
+        } else {
+            format!("beyond-inertia-long-st{}", number(st))
+        };
+        let what = format!("{COUNT}-sphere side-view triangle, {}, {LONG:.0} flow times", label(st));
+        let e = ctx.ensemble(&name, &scene(st, LONG)?, LONG_SAMPLES, &what)?;
+        let flow = e.flow_time();
+        for (k, r) in e.runs.iter().enumerate() {
+            angle.push(Series::line(
+                format!("{}, sample {}", label(st), k + 1),
+                r.side
+                    .iter()
+                    .map(|s| (s.time / flow, s.pile.angle_fit_deg))
+                    .filter(|p| p.1.is_finite())
+                    .collect(),
+            ));
+        }
+        let late_angle = mean_sd(
+            &e.runs
+                .iter()
+                .map(|r| late(r, |s| s.pile.angle_fit_deg))
+                .collect::<Vec<_>>(),
+        );
+        rows.push(Row::measured(
+            "frontal-angle-long",
+            format!("frontal angle, line fit (deg, flow times {:.0}-{LONG:.0})", LONG / 2.0),
+            ("small", &label(st)),
+            late_angle,
+            e.runs.len(),
+        ));
+    }
+    ctx.chart(
+        "beyond-inertia-travel.png",
+        "Side view with inertia: the front's travel, sample 1",
+        "t / (a/U0)",
+        "front travel / a",
+        &travel,
+    )?;
+    ctx.chart(
+        "beyond-inertia-angle.png",
+        &format!("Side view: frontal angle (line fit) over {LONG:.0} flow times"),
+        "t / (a/U0)",
+        "frontal angle (deg)",
+        &angle,
+    )?;
+    md.push_str(&table(&rows));
+    md.push_str(&answer(&rows, paper));
+    md.push_str(
+        "\n![front travel](beyond-inertia-travel.png)\n\n![frontal angle](beyond-inertia-angle.png)\n\n\
+         The last frame of sample 1, overdamped and at the paper's St:\n\n\
+         ![overdamped](beyond-inertia-od-side.png)\n\n",
+    );
+    writeln!(
+        md,
+        "![St = {}](beyond-inertia-st{}-side.png)\n",
+        number(paper),
+        number(paper)
+    )
+    .unwrap();
+    md.push_str(&super::presets_stokes()?);
+    ctx.rows.extend(rows);
+    Ok(md)
+}
+
+/// The answer in words from the rows.
+fn answer(rows: &[Row], paper: f64) -> String {
+    let get = |q: &str, st: f64| {
+        rows.iter()
+            .find(|r| r.reading == label(st) && r.quantity.starts_with(q))
+            .map_or(f64::NAN, |r| r.ours)
+    };
+    let mut md = String::from("\n**Answer.** ");
+    for st in [0.0, 1.0, 10.0, paper] {
+        write!(
+            md,
+            "{}: the front travels {} a in {FLOW_TIMES:.0} flow times, a head and tail in {} of the second half's \
+             frames, the tail {} of the spheres, the angle {} deg. ",
+            label(st),
+            number(get("front travel", st)),
+            number(get("frames with a head and tail", st)),
+            number(get("tail share", st)),
+            number(get("frontal angle, line fit (deg, second half)", st)),
+        )
+        .unwrap();
+    }
+    write!(
+        md,
+        "Over {LONG:.0} flow times the line-fit angle's mean over the second half is {} deg overdamped and {} deg at \
+         the paper's St. ",
+        number(get("frontal angle, line fit (deg, flow times", 0.0)),
+        number(get("frontal angle, line fit (deg, flow times", paper)),
+    )
+    .unwrap();
+    md.push_str(
+        "At the paper's St the relaxation time tau_p is longer than these runs' flow times are many, so the pile \
+         is still accelerating from rest when the overdamped one has long flowed: at St >> 1 the spheres fall \
+         nearly freely for tau_p before drag matters, which the overdamped model cannot show. What these runs do not \
+         settle: St = 0.1 (its contact period, 2 pi sqrt(St alpha) = 9e-3 flow times, a tenth of St = 10's, sets \
+         the step), the paper's 2000 spheres, the top view's circle and line, and the steeper \
+         starters (a front of 70 and 90 degrees) for the angle.\n",
+    );
+    md
+}
