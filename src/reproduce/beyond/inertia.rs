@@ -22,8 +22,8 @@ const LONG: f64 = 150.0;
 /// rho_f) g a^3 / (81 mu^2) at a = 0.5 mm, which `paper_stokes` computes.
 const PAPER: f64 = -1.0;
 /// Each point: its Stokes number (0: overdamped) and samples.
-const POINTS: [(f64, usize); 4] = [(0.0, 5), (1.0, 2), (10.0, 5), (PAPER, 5)];
-const LONG_SAMPLES: usize = 3;
+const POINTS: [(f64, usize); 3] = [(0.0, 5), (10.0, 3), (PAPER, 3)];
+const LONG_SAMPLES: usize = 1;
 
 /// The side-small spheres' St under the paper's parameters.
 fn paper_stokes() -> Result<f64> {
@@ -132,7 +132,7 @@ pub fn section(ctx: &mut Context) -> Result<String> {
          toward the follow-up paper's ~60 degrees?\n\n\
          **Runs.** The side view's triangle at a quarter of the paper's spheres: {COUNT} spheres (a = 0.5 mm, \
          diameter reading, alpha = 1.93e-5) in a right triangle {LEG:.0} a by {LEG:.0} a, RPY, {FLOW_TIMES:.0} flow \
-         times; overdamped (`implicit` at 0.1) and at St = 1, 10 and the paper's {} (`exponential` at 0.01 radii), \
+         times; overdamped (`implicit` at 0.1) and at St = 10 and the paper's {} (`exponential` at 0.01 radii), \
          the mass set by `[dynamics] stokes` so alpha and the flow time stay; then {LONG:.0} flow times, overdamped \
          and at the paper's St, {LONG_SAMPLES} samples each, for the frontal angle. The side view's measures \
          (`src/measures/side/`), each run's mean over its second half, then mean and spread over the samples.\n\n",
@@ -241,7 +241,7 @@ fn answer(rows: &[Row], paper: f64) -> String {
             .map_or(f64::NAN, |r| r.ours)
     };
     let mut md = String::from("\n**Answer.** ");
-    for st in [0.0, 1.0, 10.0, paper] {
+    for st in [0.0, 10.0, paper] {
         write!(
             md,
             "{}: the front travels {} a in {FLOW_TIMES:.0} flow times, a head and tail in {} of the second half's \
@@ -266,8 +266,9 @@ fn answer(rows: &[Row], paper: f64) -> String {
         "At the paper's St the relaxation time tau_p is longer than these runs' flow times are many, so the pile \
          is still accelerating from rest when the overdamped one has long flowed: at St >> 1 the spheres fall \
          nearly freely for tau_p before drag matters, which the overdamped model cannot show. What these runs do not \
-         settle: St = 0.1 (its contact period, 2 pi sqrt(St alpha) = 9e-3 flow times, a tenth of St = 10's, sets \
-         the step), the paper's 2000 spheres, the top view's circle and line, and the steeper \
+         settle: St = 1 and below (a sample at St = 1 reached 7 of its 36 flow times in 14 minutes beside another job, its steps fallen \
+         to 1.4e-7 s, 1.6e-4 flow times, once the pile's contacts formed: too dear for this report), the paper's \
+         2000 spheres, the top view's circle and line, and the steeper \
          starters (a front of 70 and 90 degrees) for the angle.\n",
     );
     md
