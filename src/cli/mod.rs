@@ -258,7 +258,7 @@ enum Command {
         cross_check: String,
         /// Also answer the paper's open questions (what sets the head size,
         /// size mixtures, a 3D avalanche, particle inertia): writes BEYOND.md beside the
-        /// report (about an hour more of CPU time on 2 cores).
+        /// report (hours more of CPU time on 2 cores: its Runs table records each ensemble's).
         #[arg(long)]
         beyond: bool,
         /// Only the open questions: BEYOND.md and its rows of results.csv

@@ -134,7 +134,7 @@ pub fn section(ctx: &mut Context) -> Result<String> {
          diameter reading, alpha = 1.93e-5) in a right triangle {LEG:.0} a by {LEG:.0} a, RPY, {FLOW_TIMES:.0} flow \
          times; overdamped (`implicit` at 0.1) and at St = 10 and the paper's {} (`exponential` at 0.01 radii), \
          the mass set by `[dynamics] stokes` so alpha and the flow time stay; then {LONG:.0} flow times, overdamped \
-         and at the paper's St, {LONG_SAMPLES} samples each, for the frontal angle. The side view's measures \
+         and at the paper's St, {LONG_SAMPLES} sample each, for the frontal angle. The side view's measures \
          (`src/measures/side/`), each run's mean over its second half, then mean and spread over the samples.\n\n",
         number(paper),
         "the paper's",
@@ -262,12 +262,29 @@ fn answer(rows: &[Row], paper: f64) -> String {
         number(get("frontal angle, line fit (deg, flow times", paper)),
     )
     .unwrap();
+    for st in [10.0, paper] {
+        // From rest a sphere falls as if free until drag matters: x / a =
+        // (t / t_f)^2 / (2 St); and the pile's common motion relaxes in
+        // tau_p U / U0 (its mass over the drag of the whole at speed U).
+        write!(
+            md,
+            "At St = {}, free fall from rest would carry the front {} a in {FLOW_TIMES:.0} flow times (x / a = (t / t_f)^2 / (2 St)), \
+             and the pile's common motion, at the overdamped pile's {} U0, would relax in St U / U0 = {} flow times. ",
+            number(st),
+            number(0.5 * FLOW_TIMES * FLOW_TIMES / st),
+            number(get("front speed", 0.0)),
+            number(st * get("front speed", 0.0)),
+        )
+        .unwrap();
+    }
     md.push_str(
-        "At the paper's St the relaxation time tau_p is longer than these runs' flow times are many, so the pile \
-         is still accelerating from rest when the overdamped one has long flowed: at St >> 1 the spheres fall \
-         nearly freely for tau_p before drag matters, which the overdamped model cannot show. What these runs do not \
-         settle: St = 1 and below (a sample at St = 1 reached 7 of its 36 flow times in 14 minutes beside another job, its steps fallen \
-         to 1.4e-7 s, 1.6e-4 flow times, once the pile's contacts formed: too dear for this report), the paper's \
+        "So within these runs the inertial piles are still accelerating from rest, near free fall, and no head and \
+         tail forms at St >= 10: on the paper's time scale its head and tail belong to the overdamped limit, not to \
+         its spheres in air. Whether they form once the common motion has relaxed, hundreds of flow times on, and \
+         whether the angle then tends to ~60 degrees (the overdamped run's 150 flow times end near it; one sample), \
+         these runs do not settle, nor: St = 1 and below (a sample at St = 1 reached 7 of its 36 flow times in 14 minutes \
+         beside another job, its steps fallen to 1.4e-7 s, 1.6e-4 flow times, once the pile's contacts formed: too \
+         dear for this report), runs as long as the common motion's relaxation, the paper's \
          2000 spheres, the top view's circle and line, and the steeper \
          starters (a front of 70 and 90 degrees) for the angle.\n",
     );
