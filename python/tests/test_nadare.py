@@ -171,7 +171,12 @@ def test_one_and_two_threads_give_the_same_bits(tmp_path):
 def test_ctrl_c_leaves_a_run_that_resumes_to_the_same_bytes(tmp_path):
     whole = nadare.run(LONG, out=str(tmp_path / "whole"), progress=False)
     out = tmp_path / "stopped"
-    script = f"import nadare\nnadare.run({LONG!r}, out={str(out)!r}, progress=False)\n"
+    # A shell that starts jobs in the background ignores SIGINT for them,
+    # and Python then installs no KeyboardInterrupt handler: restore it.
+    script = (
+        "import signal\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
+        f"import nadare\nnadare.run({LONG!r}, out={str(out)!r}, progress=False)\n"
+    )
     child = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True)
     start = time.monotonic()
     while not (out / "checkpoint.bin").exists():
