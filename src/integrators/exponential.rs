@@ -28,6 +28,7 @@ pub const SPEC: Spec = Spec {
             b1: Vec::new(),
             stage: Vec::new(),
             err: Vec::new(),
+            phis: Vec::new(),
             stats: Stats::default(),
         })
     },
@@ -40,6 +41,8 @@ pub struct Exponential {
     b1: Vec<f64>,
     stage: Vec<f64>,
     err: Vec<f64>,
+    /// phi_1..3 of each coordinate at the step tried.
+    phis: Vec<[f64; 3]>,
     stats: Stats,
 }
 
@@ -78,12 +81,13 @@ impl Integrator for Exponential {
             self.stage.clear();
             self.stage.extend_from_slice(y);
             let (x, v) = self.stage.split_at_mut(half);
+            self.phis.clear();
+            self.phis.extend(inertial.rates().iter().map(|r| phis(r * h)));
             for k in 0..half {
-                let z = inertial.rates()[k] * h;
-                let [g1, g2, _] = phis(z);
+                let [g1, g2, _] = self.phis[k];
                 let v0 = v[k];
                 x[k] += h * g1 * v0 + h * h * g2 * self.b0[k];
-                v[k] = (-z).exp() * v0 + h * g1 * self.b0[k];
+                v[k] = (-inertial.rates()[k] * h).exp() * v0 + h * g1 * self.b0[k];
             }
             inertial.forcing(&self.stage, &mut self.b1);
             // The corrector, b taken linear between its two values.
@@ -91,7 +95,7 @@ impl Integrator for Exponential {
             self.err.resize(2 * half, 0.0);
             let (ex, ev) = self.err.split_at_mut(half);
             for k in 0..half {
-                let [_, g2, g3] = phis(inertial.rates()[k] * h);
+                let [_, g2, g3] = self.phis[k];
                 let db = self.b1[k] - self.b0[k];
                 ex[k] = h * h * g3 * db;
                 ev[k] = h * g2 * db;

@@ -14,15 +14,17 @@ const MAX_ITERATIONS: usize = 500;
 impl Mobility {
     /// f = M^-1 v at `coords` to a relative residual `rtol` (with `fmm`
     /// at least ten times its accuracy, the products' own), by conjugate
-    /// gradients preconditioned with the self drag 6 pi mu a_i, from the
-    /// guess f = 6 pi mu a v (exact without pair terms), so that the result
-    /// depends on the state alone. `near` is the contact list, as for
-    /// [`Mobility::apply_with_pairs`]. Returns the iterations taken.
+    /// gradients preconditioned with the self drag `drag` (6 pi mu a_i per
+    /// sphere), from the guess f = 6 pi mu a v (exact without pair terms),
+    /// so that the result depends on the state alone. `near` is the
+    /// contact list, as for [`Mobility::apply_with_pairs`]. Returns the
+    /// iterations taken.
     #[allow(clippy::too_many_arguments)]
     pub fn resist(
         &mut self,
         dims: usize,
         radius: &[f64],
+        drag: &[f64],
         coords: &[f64],
         near: &[Pair],
         v: &[f64],
@@ -30,10 +32,6 @@ impl Mobility {
         rtol: f64,
     ) -> Result<usize, StepError> {
         let n = radius.len();
-        let drag: Vec<f64> = radius
-            .iter()
-            .map(|a| 6.0 * std::f64::consts::PI * self.viscosity * a)
-            .collect();
         for (k, (f, v)) in f.iter_mut().zip(v).enumerate() {
             *f = drag[k % n] * v;
         }

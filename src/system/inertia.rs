@@ -162,7 +162,16 @@ impl Inertial for System {
             let v = &y[y.len() / 2..];
             if self
                 .mobility
-                .resist(self.plane.dims(), &self.radius, x, pairs, v, b, RESISTANCE_RTOL)
+                .resist(
+                    self.plane.dims(),
+                    &self.radius,
+                    &self.drag,
+                    x,
+                    pairs,
+                    v,
+                    b,
+                    RESISTANCE_RTOL,
+                )
                 .is_err()
             {
                 self.force_buf = f;
