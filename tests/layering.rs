@@ -2,6 +2,8 @@
 //! `src/` may use only modules of the layers below its own. Test code
 //! (after `#[cfg(test)]`, or a module's `tests.rs`) may reach further.
 
+mod common;
+use common::source::files;
 use std::collections::BTreeSet;
 use std::path::Path;
 
@@ -60,17 +62,6 @@ fn used(text: &str) -> BTreeSet<String> {
     }
     out.remove("");
     out
-}
-
-fn files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
-    for e in std::fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.is_dir() {
-            files(&p, out);
-        } else if p.extension().is_some_and(|x| x == "rs") {
-            out.push(p);
-        }
-    }
 }
 
 #[test]

@@ -20,6 +20,41 @@ pub const DEFAULT_RESTITUTION: f64 = 0.5;
 /// and whether the integrator takes the dynamics chosen.
 pub(super) fn inertia(v: &Validator, c: &SceneConfig, physics: &Physics, integrator: &Spec) -> Result<Option<Inertia>> {
     let d = &c.dynamics;
+    check_integrator(v, c, integrator)?;
+    if !d.inertia {
+        return Ok(None);
+    }
+    if c.contact.rigid {
+        return Err(v.invalid(
+            "contact.rigid",
+            "hard spheres are overdamped only: give the contacts a spring with dynamics.inertia".into(),
+        ));
+    }
+    if !d.drag && c.hydrodynamics.mobility != MobilityKind::StokesDrag {
+        return Err(v.invalid(
+            "dynamics.drag",
+            format!(
+                "without drag the spheres feel no fluid: set hydrodynamics.mobility = \"stokes-drag\" (not \"{}\")",
+                c.hydrodynamics.mobility.name()
+            ),
+        ));
+    }
+    let mass_density = mass_density(v, c, physics)?;
+    let a = c.initial.radius;
+    let m_pair = 0.5 * 4.0 / 3.0 * std::f64::consts::PI * a.powi(3) * mass_density;
+    Ok(Some(Inertia {
+        mass_density,
+        drag: d.drag,
+        gamma_n: gamma_n(v, c, physics, m_pair)?,
+        slope_dashpot: d.slope_dashpot,
+        form: d.form,
+    }))
+}
+
+/// Whether the integrator steps the dynamics chosen, and no `[dynamics]`
+/// key is set without `dynamics.inertia`.
+fn check_integrator(v: &Validator, c: &SceneConfig, integrator: &Spec) -> Result<()> {
+    let d = &c.dynamics;
     let takes = |inertial: bool| -> String {
         let names: Vec<&str> = REGISTRY
             .iter()
@@ -45,9 +80,7 @@ pub(super) fn inertia(v: &Validator, c: &SceneConfig, physics: &Physics, integra
                 ),
             ));
         }
-        return Ok(None);
-    }
-    if !integrator.inertial() {
+    } else if !integrator.inertial() {
         return Err(v.invalid(
             "integrator.kind",
             format!(
@@ -57,75 +90,58 @@ pub(super) fn inertia(v: &Validator, c: &SceneConfig, physics: &Physics, integra
             ),
         ));
     }
-    if c.contact.rigid {
-        return Err(v.invalid(
-            "contact.rigid",
-            "hard spheres are overdamped only: give the contacts a spring with dynamics.inertia".into(),
-        ));
-    }
-    if !d.drag && c.hydrodynamics.mobility != MobilityKind::StokesDrag {
-        return Err(v.invalid(
-            "dynamics.drag",
-            format!(
-                "without drag the spheres feel no fluid: set hydrodynamics.mobility = \"stokes-drag\" (not \"{}\")",
-                c.hydrodynamics.mobility.name()
-            ),
-        ));
-    }
-    let a = c.initial.radius;
-    let mass_density = match d.stokes {
-        Some(_) if d.added_mass => {
-            return Err(v.invalid(
-                "dynamics.stokes",
-                "the Stokes number sets the whole moving mass: give it or dynamics.added_mass, not both".into(),
-            ))
-        }
-        Some(_) if !d.drag => {
-            return Err(v.invalid(
-                "dynamics.stokes",
-                "a Stokes number needs the drag: remove it or dynamics.drag = false".into(),
-            ))
-        }
+    Ok(())
+}
+
+/// The moving mass per volume: set by `dynamics.stokes`, else the
+/// particle's density, with half the fluid's under `dynamics.added_mass`.
+fn mass_density(v: &Validator, c: &SceneConfig, physics: &Physics) -> Result<f64> {
+    let d = &c.dynamics;
+    match d.stokes {
+        Some(_) if d.added_mass => Err(v.invalid(
+            "dynamics.stokes",
+            "the Stokes number sets the whole moving mass: give it or dynamics.added_mass, not both".into(),
+        )),
+        Some(_) if !d.drag => Err(v.invalid(
+            "dynamics.stokes",
+            "a Stokes number needs the drag: remove it or dynamics.drag = false".into(),
+        )),
         Some(st) => {
             v.positive("dynamics.stokes", st)?;
-            let rho = physics.density_for_stokes(c.scene.plane, a, st);
+            let rho = physics.density_for_stokes(c.scene.plane, c.initial.radius, st);
             v.positive("dynamics.stokes", rho).map_err(|_| {
                 v.invalid(
                     "dynamics.stokes",
                     "needs gravity and a density difference: the flow time a/U0 is not finite".into(),
                 )
             })?;
-            rho
+            Ok(rho)
         }
-        None => physics.particle_density + if d.added_mass { 0.5 * physics.fluid_density } else { 0.0 },
-    };
-    let m_pair = 0.5 * 4.0 / 3.0 * std::f64::consts::PI * a.powi(3) * mass_density;
-    let gamma_n = match (d.gamma_n, d.restitution) {
-        (Some(_), Some(_)) => {
-            return Err(v.invalid(
-                "dynamics.restitution",
-                "give dynamics.gamma_n or dynamics.restitution, not both".into(),
-            ))
-        }
+        None => Ok(physics.particle_density + if d.added_mass { 0.5 * physics.fluid_density } else { 0.0 }),
+    }
+}
+
+/// The contact dashpot per unit effective mass (1/s): given, or the one
+/// that gives two spheres of effective mass `m_pair` the restitution asked.
+fn gamma_n(v: &Validator, c: &SceneConfig, physics: &Physics, m_pair: f64) -> Result<f64> {
+    let d = &c.dynamics;
+    match (d.gamma_n, d.restitution) {
+        (Some(_), Some(_)) => Err(v.invalid(
+            "dynamics.restitution",
+            "give dynamics.gamma_n or dynamics.restitution, not both".into(),
+        )),
         (Some(g), None) => {
             v.non_negative("dynamics.gamma_n", g)?;
-            g
+            Ok(g)
         }
         (None, e) => {
             let e = e.unwrap_or(DEFAULT_RESTITUTION);
             if !(e > 0.0 && e <= 1.0) {
                 return Err(v.invalid("dynamics.restitution", format!("must lie in (0, 1], got {e}")));
             }
-            gamma_n_for(e, physics.stiffness, m_pair)
+            Ok(gamma_n_for(e, physics.stiffness, m_pair))
         }
-    };
-    Ok(Some(Inertia {
-        mass_density,
-        drag: d.drag,
-        gamma_n,
-        slope_dashpot: d.slope_dashpot,
-        form: d.form,
-    }))
+    }
 }
 
 /// The initial velocities, packed: a particle file's `vx,vy,vz` columns

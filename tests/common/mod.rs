@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod piles;
+pub mod source;
 
 use nadare::integrators::{self, Integrator, Settings, Spec};
 use nadare::mobility::MobilityKind;

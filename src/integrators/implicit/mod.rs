@@ -190,6 +190,9 @@ impl Implicit {
         let first = start.step(c, 0.5 * h, warm, tol);
         let at = |dy: &[f64]| -> Vec<f64> { y.iter().zip(dy).map(|(a, b)| a + b).collect() };
         let (y_coarse, y_half) = (at(&coarse.dy), at(&first.dy));
+        // Three checks, one per backward Euler solve: each holds its own
+        // linearisation and candidate set, and the extrapolation takes all
+        // three solves, so a contact missed by any one spoils the step.
         let (l_coarse, m_coarse) = start.check(c, &y_coarse, &coarse, a);
         let (l_first, m_first) = start.check(c, &y_half, &first, a);
         let u_half: Vec<f64> = first.dy.iter().map(|d| d / (0.5 * h)).collect();

@@ -121,27 +121,9 @@ pub fn section(ctx: &mut Context) -> Result<String> {
         .iter()
         .map(|&(st, n)| (if st == PAPER { paper } else { st }, n))
         .collect();
-    let mut md = format!(
-        "\n## 4. Particle inertia\n\n\
-         **Question.** The model is overdamped. With inertia (`[dynamics] inertia = true`, docs/inertia.md: \
-         m dv/dt = F - M^-1 v, the fluid's force by conjugate gradients on the RPY mobility, contacts with a dashpot \
-         of restitution 0.5) the Stokes number St = tau_p U0 / a, tau_p = m / (6 pi mu a), is the second \
-         dimensionless group beside alpha. The paper's own spheres in air are far from overdamped: \
-         St = 4 rho_p (rho_p - rho_f) g a^3 / (81 mu^2) is {} for its side view's small spheres (a = 0.5 mm) and grows \
-         as a^3 ({} presets' values below). Do the head and tail survive inertia, and does the frontal angle move \
-         toward the follow-up paper's ~60 degrees?\n\n\
-         **Runs.** The side view's triangle at a quarter of the paper's spheres: {COUNT} spheres (a = 0.5 mm, \
-         diameter reading, alpha = 1.93e-5) in a right triangle {LEG:.0} a by {LEG:.0} a, RPY, {FLOW_TIMES:.0} flow \
-         times; overdamped (`implicit` at 0.1) and at St = 10 and the paper's {} (`exponential` at 0.01 radii), \
-         the mass set by `[dynamics] stokes` so alpha and the flow time stay; then {LONG:.0} flow times, overdamped \
-         and at the paper's St, {LONG_SAMPLES} sample each, for the frontal angle. The side view's measures \
-         (`src/measures/side/`), each run's mean over its second half, then mean and spread over the samples.\n\n",
-        number(paper),
-        "the paper's",
-        number(paper),
-    );
+    let mut md = question(paper);
     let mut rows = vec![];
-    let (mut angle, mut travel) = (vec![], vec![]);
+    let mut travel = vec![];
     for &(st, samples) in &points {
         let name = if st == 0.0 {
             "beyond-inertia-od".to_string()
@@ -167,6 +149,45 @@ pub fn section(ctx: &mut Context) -> Result<String> {
             ctx.copy(&e.dirs[0].join("analysis/side-pile.png"), &format!("{name}-side.png"))?;
         }
     }
+    let (angle, long_rows) = long_runs(ctx, paper)?;
+    rows.extend(long_rows);
+    ctx.chart(
+        "beyond-inertia-travel.png",
+        "Side view with inertia: the front's travel, sample 1",
+        "t / (a/U0)",
+        "front travel / a",
+        &travel,
+    )?;
+    ctx.chart(
+        "beyond-inertia-angle.png",
+        &format!("Side view: frontal angle (line fit) over {LONG:.0} flow times"),
+        "t / (a/U0)",
+        "frontal angle (deg)",
+        &angle,
+    )?;
+    md.push_str(&table(&rows));
+    md.push_str(&answer(&rows, paper));
+    md.push_str(
+        "\n![front travel](beyond-inertia-travel.png)\n\n![frontal angle](beyond-inertia-angle.png)\n\n\
+         The last frame of sample 1, overdamped and at the paper's St:\n\n\
+         ![overdamped](beyond-inertia-od-side.png)\n\n",
+    );
+    writeln!(
+        md,
+        "![St = {}](beyond-inertia-st{}-side.png)\n",
+        number(paper),
+        number(paper)
+    )
+    .unwrap();
+    md.push_str(&super::presets_stokes()?);
+    ctx.rows.extend(rows);
+    Ok(md)
+}
+
+/// The long runs, overdamped and at the paper's St: the frontal angle of
+/// each sample against time, and its late mean as rows.
+fn long_runs(ctx: &mut Context, paper: f64) -> Result<(Vec<Series>, Vec<Row>)> {
+    let (mut angle, mut rows) = (vec![], vec![]);
     for st in [0.0, paper] {
         let name = if st == 0.0 {
             "beyond-inertia-long-od".to_string()
@@ -200,37 +221,30 @@ pub fn section(ctx: &mut Context) -> Result<String> {
             e.runs.len(),
         ));
     }
-    ctx.chart(
-        "beyond-inertia-travel.png",
-        "Side view with inertia: the front's travel, sample 1",
-        "t / (a/U0)",
-        "front travel / a",
-        &travel,
-    )?;
-    ctx.chart(
-        "beyond-inertia-angle.png",
-        &format!("Side view: frontal angle (line fit) over {LONG:.0} flow times"),
-        "t / (a/U0)",
-        "frontal angle (deg)",
-        &angle,
-    )?;
-    md.push_str(&table(&rows));
-    md.push_str(&answer(&rows, paper));
-    md.push_str(
-        "\n![front travel](beyond-inertia-travel.png)\n\n![frontal angle](beyond-inertia-angle.png)\n\n\
-         The last frame of sample 1, overdamped and at the paper's St:\n\n\
-         ![overdamped](beyond-inertia-od-side.png)\n\n",
-    );
-    writeln!(
-        md,
-        "![St = {}](beyond-inertia-st{}-side.png)\n",
+    Ok((angle, rows))
+}
+
+/// The section's question and runs.
+fn question(paper: f64) -> String {
+    format!(
+        "\n## 4. Particle inertia\n\n\
+         **Question.** The model is overdamped. With inertia (`[dynamics] inertia = true`, docs/inertia.md: \
+         m dv/dt = F - M^-1 v, the fluid's force by conjugate gradients on the RPY mobility, contacts with a dashpot \
+         of restitution 0.5) the Stokes number St = tau_p U0 / a, tau_p = m / (6 pi mu a), is the second \
+         dimensionless group beside alpha. The paper's own spheres in air are far from overdamped: \
+         St = 4 rho_p (rho_p - rho_f) g a^3 / (81 mu^2) is {} for its side view's small spheres (a = 0.5 mm) and grows \
+         as a^3 ({} presets' values below). Do the head and tail survive inertia, and does the frontal angle move \
+         toward the follow-up paper's ~60 degrees?\n\n\
+         **Runs.** The side view's triangle at a quarter of the paper's spheres: {COUNT} spheres (a = 0.5 mm, \
+         diameter reading, alpha = 1.93e-5) in a right triangle {LEG:.0} a by {LEG:.0} a, RPY, {FLOW_TIMES:.0} flow \
+         times; overdamped (`implicit` at 0.1) and at St = 10 and the paper's {} (`exponential` at 0.01 radii), \
+         the mass set by `[dynamics] stokes` so alpha and the flow time stay; then {LONG:.0} flow times, overdamped \
+         and at the paper's St, {LONG_SAMPLES} sample each, for the frontal angle. The side view's measures \
+         (`src/measures/side/`), each run's mean over its second half, then mean and spread over the samples.\n\n",
         number(paper),
-        number(paper)
+        "the paper's",
+        number(paper),
     )
-    .unwrap();
-    md.push_str(&super::presets_stokes()?);
-    ctx.rows.extend(rows);
-    Ok(md)
 }
 
 /// The answer in words from the rows.

@@ -215,7 +215,61 @@ pub fn section(ctx: &mut Context) -> Result<String> {
         ),
         fitted("exponent of the head width in alpha", &width_a, samples(&at_band)),
     ];
-    let mut md = format!(
+    let mut md = question((l0, w0, n0), alpha0);
+    md.push_str(&table(&rows));
+    let (point_rows, spacing) = per_point(&points, size, (l0, w0, n0));
+    md.push_str("\nThe head count at each point (mean and spread over its samples):\n\n");
+    md.push_str(&table(&point_rows));
+    md.push_str("\nThe heads' spacing, width and thickness at each point (mean and spread over all heads of the second halves):\n");
+    md.push_str(&spacing);
+    ctx.rows.extend(point_rows);
+    let (spacing, per_thickness) = spacings(&points, (l0, w0), &at_w0, &at_l0);
+    let facts = Facts {
+        count_l,
+        count_thick,
+        count_a,
+        width_w,
+        width_a,
+        w0,
+        spacing,
+        per_thickness,
+        thinnest: THICKNESSES[0] * w0,
+    };
+    md.push_str(&answer(&facts));
+    charts(ctx, &points, w0, at_w0, at_l0)?;
+    md.push_str("\n![head count against band length](beyond-law-length.png)\n\n![head count and width against band thickness](beyond-law-thickness.png)\n\n");
+    for f in THICKNESSES.iter().filter(|&&f| f < 1.0) {
+        let w = w0 * f;
+        writeln!(md, "The band {w:.0} a thick, sample 1, last frame, the heads the criterion found outlined:\n\n![W = {w:.0} a](beyond-law-W{w:.0}-heads.png)\n").unwrap();
+    }
+    ctx.rows.extend(rows);
+    Ok(md)
+}
+
+/// The heads' spacing L / count: at the shortest and longest band (at the
+/// preset's thickness, `at_w0`) and at each thickness (`at_l0`).
+fn spacings(
+    points: &[Point],
+    (l0, w0): (f64, f64),
+    at_w0: &dyn Fn(&Point) -> bool,
+    at_l0: &dyn Fn(&Point) -> bool,
+) -> ([(f64, f64); 2], Vec<(f64, f64)>) {
+    let spacing_at = |pick: &dyn Fn(&Point) -> bool| {
+        let at: Vec<&Point> = points.iter().filter(|p| pick(p)).collect();
+        let c = mean_sd(&at.iter().map(|p| p.count).collect::<Vec<_>>()).0;
+        at.first().map_or(f64::NAN, |p| p.length / c)
+    };
+    let at_length = |f: f64| (l0 * f, spacing_at(&|p| at_w0(p) && (p.length - l0 * f).abs() < 1e-6 * l0));
+    let per_thickness = THICKNESSES
+        .iter()
+        .map(|f| (w0 * f, spacing_at(&|p| at_l0(p) && (p.thickness - w0 * f).abs() < 1e-6 * w0)))
+        .collect();
+    ([at_length(LENGTHS[0]), at_length(LENGTHS[4])], per_thickness)
+}
+
+/// The section's question and runs, before its fits.
+fn question((l0, w0, n0): (f64, f64, usize), alpha0: f64) -> String {
+    format!(
         "## 1. What sets the head count and size\n\n\
          **Question.** The paper leaves open what sets the mean head size. In the overdamped model with linear springs \
          the only dimensionless group besides the geometry is alpha = F_g / (k a): viscosity, the density difference \
@@ -230,57 +284,7 @@ pub fn section(ctx: &mut Context) -> Result<String> {
          {ALPHAS:?} (softer springs) at the preset's band. Counts, widths and thicknesses are the means over each \
          run's second half (16 to 32 flow times), as the paper's report section measures them.\n\n\
          **Fits.** Powers, fitted in logarithms over the runs (errors: standard errors of the fit):\n\n"
-    );
-    md.push_str(&table(&rows));
-    let (point_rows, spacing) = per_point(&points, size, (l0, w0, n0));
-    md.push_str("\nThe head count at each point (mean and spread over its samples):\n\n");
-    md.push_str(&table(&point_rows));
-    md.push_str("\nThe heads' spacing, width and thickness at each point (mean and spread over all heads of the second halves):\n");
-    md.push_str(&spacing);
-    ctx.rows.extend(point_rows);
-    let spacing_at = |pick: &dyn Fn(&Point) -> bool| {
-        let at: Vec<&Point> = points.iter().filter(|p| pick(p)).collect();
-        let c = mean_sd(&at.iter().map(|p| p.count).collect::<Vec<_>>()).0;
-        at.first().map_or(f64::NAN, |p| p.length / c)
-    };
-    let thinnest = THICKNESSES[0] * w0;
-    let facts = Facts {
-        count_l,
-        count_thick,
-        count_a,
-        width_w,
-        width_a,
-        w0,
-        spacing: [
-            (
-                l0 * LENGTHS[0],
-                spacing_at(&|p| at_w0(p) && (p.length - l0 * LENGTHS[0]).abs() < 1e-6 * l0),
-            ),
-            (
-                l0 * LENGTHS[4],
-                spacing_at(&|p| at_w0(p) && (p.length - l0 * LENGTHS[4]).abs() < 1e-6 * l0),
-            ),
-        ],
-        per_thickness: THICKNESSES
-            .iter()
-            .map(|f| {
-                (
-                    w0 * f,
-                    spacing_at(&|p| at_l0(p) && (p.thickness - w0 * f).abs() < 1e-6 * w0),
-                )
-            })
-            .collect(),
-        thinnest,
-    };
-    md.push_str(&answer(&facts));
-    charts(ctx, &points, w0, at_w0, at_l0)?;
-    md.push_str("\n![head count against band length](beyond-law-length.png)\n\n![head count and width against band thickness](beyond-law-thickness.png)\n\n");
-    for f in THICKNESSES.iter().filter(|&&f| f < 1.0) {
-        let w = w0 * f;
-        writeln!(md, "The band {w:.0} a thick, sample 1, last frame, the heads the criterion found outlined:\n\n![W = {w:.0} a](beyond-law-W{w:.0}-heads.png)\n").unwrap();
-    }
-    ctx.rows.extend(rows);
-    Ok(md)
+    )
 }
 
 /// The head count at each point of the plan as rows, and a table of the
