@@ -251,7 +251,7 @@ fn outputs(
         trajectory,
         summary,
         Box::new(Checkpoints::new(dir, checkpoint_every, fresh)),
-        Box::new(FinalState::new(dir, &scene.source, scene.physics.particle_density)),
+        Box::new(FinalState::new(dir, &scene.source, scene.mass_density(), scene.inertia.is_some())),
     ]
 }
 
@@ -329,13 +329,9 @@ pub fn run_with(
     let mut outs = outputs(scene, out_dir, growing, opts.checkpoint_every, true);
     outs.extend(extra);
     let start: Vec<[f64; 3]> = (0..scene.initial.len()).map(|i| scene.initial.position(i)).collect();
-    outputs::write_initial_data(
-        out_dir,
-        &scene.source,
-        &scene.initial.radius,
-        &start,
-        scene.physics.particle_density,
-    )?;
+    let moving = scene.initial_velocities();
+    let spheres = (&scene.initial.radius[..], &start[..], moving.as_deref());
+    outputs::write_initial_data(out_dir, &scene.source, spheres, scene.mass_density())?;
     drive(scene, &mut sim, out_dir, &mut outs, 0, watch)
 }
 
@@ -394,9 +390,10 @@ fn drive(
             let path = dir.join(LAST_GOOD);
             // Every rank observes (it is collective); the first writes, and
             // the others wait for it before reporting the file.
-            let position = sim.observe().position;
+            let obs = sim.observe();
+            let velocity = sim.system.is_inertial().then_some(&obs.velocity[..]);
             if ranks::world().is_root() {
-                outputs::write_positions_file(&path, &sim.system.radius, &position)?;
+                outputs::write_positions_file(&path, &sim.system.radius, &obs.position, velocity)?;
             }
             ranks::world().check_agree("last good states", &sim.coords)?;
             if let Error::Stopped { last_good, .. } = &mut e {

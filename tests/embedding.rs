@@ -45,7 +45,7 @@ fn spheres_given_in_memory_evaluate_to_the_bits_of_the_same_particle_file() {
         let (positions, radius) = spheres(64, seed, flat);
         let path = dir.path().join("p.csv");
         let mut csv = Vec::new();
-        nadare::io::tables::write_positions(&mut csv, &radius, &positions).unwrap();
+        nadare::io::tables::write_positions(&mut csv, &radius, &positions, None).unwrap();
         std::fs::write(&path, csv).unwrap();
         // The file holds exactly the bits handed over (17 digits).
         assert_eq!(particles::read(&path).unwrap(), (positions.clone(), radius.clone()));

@@ -569,3 +569,77 @@ fn a_stopped_inertial_run_resumes_to_the_same_bytes() {
         }
     }
 }
+
+/// With inertia `final.csv` keeps the velocities, so a run started from it
+/// goes on as the run that never stopped; started from its positions alone,
+/// at rest, it does not.
+#[test]
+fn a_run_from_final_csv_goes_on_with_its_velocities() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = |initial: &str, t_end: f64| {
+        let text = format!(
+            "[initial]\n{initial}\n[run]\nt_end = {t_end:e}\noutput_interval = 5e-4\n[dynamics]\ninertia = true\nstokes = 1.0\n[integrator]\nkind = \"velocity-verlet\"\n"
+        );
+        nadare::scenes::Scene::from_toml(&text, std::path::Path::new("top.toml"), dir.path()).unwrap()
+    };
+    let disk = "kind = \"circle\"\ncount = 40\ndisk_radius = 0.012\nseed = 3";
+    let run = |scene: &nadare::scenes::Scene, name: &str| {
+        let out = dir.path().join(name);
+        nadare::driver::run(scene, &out, Default::default(), ()).unwrap();
+        let (pos, _) = nadare::io::particles::read(&out.join("final.csv")).unwrap();
+        pos
+    };
+    let whole = run(&scene(disk, 1e-3), "whole");
+    let first = run(&scene(disk, 5e-4), "first");
+    let file = dir.path().join("first/final.csv");
+    let header = std::fs::read_to_string(&file).unwrap();
+    assert!(header.starts_with("id,x,y,z,radius,vx,vy,vz\n"), "{}", &header[..40]);
+    let moved = |a: &[[f64; 3]], b: &[[f64; 3]]| {
+        a.iter()
+            .zip(b)
+            .map(|(p, q)| (0..3).map(|d| (p[d] - q[d]).powi(2)).sum::<f64>().sqrt())
+            .fold(0.0, f64::max)
+    };
+    let travel = moved(&whole, &first);
+    let on = run(&scene("kind = \"file\"\npath = \"first/final.csv\"", 5e-4), "on");
+    let gap = moved(&on, &whole);
+    // Positions only: the same file without its velocity columns.
+    let still: String = header
+        .lines()
+        .map(|l| l.split(',').take(5).collect::<Vec<_>>().join(","))
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(dir.path().join("still.csv"), still).unwrap();
+    let rest = run(&scene("kind = \"file\"\npath = \"still.csv\"", 5e-4), "rest");
+    let from_rest = moved(&rest, &whole);
+    assert!(travel > 1e-4, "the spheres moved {travel:e} m");
+    // Measured: 2e-8 of the travel from final.csv (the restart's step
+    // times are not the whole run's to the bit), 0.66 of it from rest.
+    assert!(gap < 1e-6 * travel, "from final.csv: {gap:e} m off, of {travel:e} m");
+    assert!(from_rest > 0.1 * travel, "from rest: {from_rest:e} m off, of {travel:e} m");
+}
+
+/// A velocity error counts as a displacement over the shorter of the
+/// sphere's drag time m / (6 pi mu a) and the flow time a / U0, in radii:
+/// a heavy sphere's over the flow time, a light one's over its drag time
+/// (in SI, where U0 is not 1).
+#[test]
+fn a_velocity_error_counts_over_the_drag_or_the_flow_time() {
+    use nadare::integrators::Problem;
+    let p = Physics::default();
+    let a = 1e-3;
+    let u0 = p.stokes_speed(Plane::Top, a);
+    assert!((u0 - 1.0).abs() > 0.1, "U0 = {u0} m/s: the check needs it away from 1");
+    let flow = a / u0;
+    let drag = 6.0 * std::f64::consts::PI * p.viscosity * a;
+    for density in [p.particle_density, 1e-3 * p.particle_density] {
+        let i = inertia(&p, density, 0.5, a);
+        let tau = i.mass(a) / drag;
+        let (sys, y) = massive(p, Plane::Top, false, MobilityKind::StokesDrag, &[[0.0; 3]], &[a], i);
+        let mut e = vec![0.0; y.len()];
+        e[y.len() / 2] = 1e-3;
+        let want = 1e-3 * tau.min(flow) / a;
+        let got = sys.error_norm(&e);
+        assert!((got / want - 1.0).abs() < 1e-12, "density {density}: {got} against {want} (tau {tau} s, flow {flow} s)");
+    }
+}

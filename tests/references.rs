@@ -122,7 +122,7 @@ fn lammps_reads_the_data_file_nadare_writes() {
     let committed = std::fs::read_to_string(dir.join("read-data/nadare.data")).unwrap();
     let title = committed.lines().next().unwrap();
     let mut ours = Vec::new();
-    nadare::io::lammps::write_data(&mut ours, title, &radius, &pos, density).unwrap();
+    nadare::io::lammps::write_data(&mut ours, title, &radius, &pos, density, None).unwrap();
     assert_eq!(String::from_utf8(ours).unwrap(), committed, "the writer changed");
 
     let path = dir.join("read-data/dump.lammpstrj");
@@ -134,6 +134,40 @@ fn lammps_reads_the_data_file_nadare_writes() {
         assert_eq!(row[col("radius")], radius[i], "sphere {}", i + 1);
         for (d, axis) in ["x", "y", "z"].iter().enumerate() {
             assert_eq!(row[col(axis)], pos[i][d], "sphere {} {axis}", i + 1);
+        }
+        let mass = 4.0 / 3.0 * std::f64::consts::PI * radius[i].powi(3) * density;
+        assert!((row[col("mass")] / mass - 1.0).abs() < 1e-14, "sphere {} mass", i + 1);
+    }
+}
+
+/// With inertia the data file carries the velocities: the committed file
+/// nadare wrote for the moving spheres (read-data/moving.toml) is our
+/// writer's, and LAMMPS read back their velocities to the bit and masses
+/// from the moving mass's density.
+#[test]
+fn lammps_reads_the_velocities_nadare_writes() {
+    let dir = references::default_dir().join("lammps/read-data");
+    let file = dir.join("moving.csv");
+    let (pos, radius) = nadare::io::particles::read(&file).unwrap();
+    let vel = nadare::io::particles::velocities(&file, nadare::state::Plane::Side)
+        .unwrap()
+        .expect("moving.csv has velocities");
+    assert!(vel.iter().any(|v| v[1] != 0.0) && vel.iter().any(|v| v[2] != 0.0));
+    let density = nadare::physics::Physics::default().particle_density;
+    let committed = std::fs::read_to_string(dir.join("nadare-moving.data")).unwrap();
+    let title = committed.lines().next().unwrap();
+    let mut ours = Vec::new();
+    nadare::io::lammps::write_data(&mut ours, title, &radius, &pos, density, Some(&vel)).unwrap();
+    assert_eq!(String::from_utf8(ours).unwrap(), committed, "the writer changed");
+
+    let path = dir.join("dump-moving.lammpstrj");
+    let frames = nadare::io::lammps::read_dump(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
+    let f = &frames[0];
+    let col = |name: &str| f.column(name).unwrap();
+    assert_eq!(f.rows.len(), radius.len());
+    for (i, row) in f.rows.iter().enumerate() {
+        for (d, axis) in ["vx", "vy", "vz"].iter().enumerate() {
+            assert_eq!(row[col(axis)], vel[i][d], "sphere {} {axis}", i + 1);
         }
         let mass = 4.0 / 3.0 * std::f64::consts::PI * radius[i].powi(3) * density;
         assert!((row[col("mass")] / mass - 1.0).abs() < 1e-14, "sphere {} mass", i + 1);

@@ -35,8 +35,21 @@ done
 case " $* " in *" inertia-"*) python3 -B "$here/check_inertia.py" ;; esac
 if [ "$named" -ne 0 ]; then exit 0; fi
 # nadare writes a data file (one step of read-data/scene.toml) and LAMMPS
-# reads it back.
+# reads it back; and the same spheres moving (moving.csv: side-cluster's
+# positions with velocities made up of sines, up to 1 mm/s), with inertia
+# (moving.toml), so the data file has its Velocities section.
+python3 -B - "$here/side-cluster/particles.csv" "$here/read-data/moving.csv" <<'PY'
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+with open(sys.argv[2], "w") as out:
+    out.write("x,y,z,radius,vx,vy,vz\n")
+    for i, r in enumerate(rows):
+        vy, vz = 1e-3 * math.sin(1.7 * i), 1e-3 * math.cos(0.9 * i)
+        out.write(f"{r['x']},{r['y']},{r['z']},{r['radius']},0.0,{vy!r},{vz!r}\n")
+PY
 (cd "$here/read-data" && cargo run --release --quiet --manifest-path "$top/Cargo.toml" -- run scene.toml --allow-overlap --out "$here/read-data/run" >/dev/null \
   && cp run/initial.data nadare.data && rm -rf run \
+  && cargo run --release --quiet --manifest-path "$top/Cargo.toml" -- run moving.toml --allow-overlap --out "$here/read-data/run" >/dev/null \
+  && cp run/initial.data nadare-moving.data && rm -rf run \
   && LD_LIBRARY_PATH="$top/.mpishim" "$lmp" -in deck.in -log log.lammps -screen none)
 echo "read-data: $(grep -c '^[0-9]' "$here/read-data/dump.lammpstrj") rows"

@@ -47,13 +47,16 @@ pub fn write_frame(out: &mut impl Write, f: &Frame) -> std::io::Result<()> {
 /// Writes spheres as a LAMMPS data file for `atom_style sphere` (`read_data`
 /// gets the radii, which a dump cannot give it): one atom type, each atom's
 /// diameter and mass density, and a box around the spheres with a margin
-/// of the largest radius.
+/// of the largest radius; with `velocity` (a run with inertia), the
+/// `Velocities` section too (`atom_style sphere` reads `vx vy vz wx wy wz`:
+/// the spheres do not spin).
 pub fn write_data(
     out: &mut impl Write,
     title: &str,
     radius: &[f64],
     position: &[[f64; 3]],
     density: f64,
+    velocity: Option<&[[f64; 3]]>,
 ) -> std::io::Result<()> {
     let n = radius.len();
     let a_max = radius.iter().cloned().fold(0.0, f64::max);
@@ -75,6 +78,12 @@ pub fn write_data(
             fmt17(p[1]),
             fmt17(p[2])
         )?;
+    }
+    if let Some(v) = velocity {
+        writeln!(out, "\nVelocities\n")?;
+        for (i, v) in v.iter().enumerate() {
+            writeln!(out, "{} {} {} {} 0 0 0", i + 1, fmt17(v[0]), fmt17(v[1]), fmt17(v[2]))?;
+        }
     }
     Ok(())
 }

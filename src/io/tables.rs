@@ -5,11 +5,17 @@
 use super::fmt17;
 use std::io::Write;
 
-/// `id,x,y,z,radius`: readable again as a particle file.
-pub fn write_positions(out: &mut impl Write, radius: &[f64], position: &[[f64; 3]]) -> std::io::Result<()> {
-    writeln!(out, "id,x,y,z,radius")?;
+/// `id,x,y,z,radius`, and `vx,vy,vz` with `velocity` (a run with
+/// inertia): readable again as a particle file, velocities too.
+pub fn write_positions(
+    out: &mut impl Write,
+    radius: &[f64],
+    position: &[[f64; 3]],
+    velocity: Option<&[[f64; 3]]>,
+) -> std::io::Result<()> {
+    writeln!(out, "id,x,y,z,radius{}", if velocity.is_some() { ",vx,vy,vz" } else { "" })?;
     for (i, (p, a)) in position.iter().zip(radius).enumerate() {
-        writeln!(
+        write!(
             out,
             "{},{},{},{},{}",
             i + 1,
@@ -18,6 +24,10 @@ pub fn write_positions(out: &mut impl Write, radius: &[f64], position: &[[f64; 3
             fmt17(p[2]),
             fmt17(*a)
         )?;
+        if let Some(v) = velocity {
+            write!(out, ",{},{},{}", fmt17(v[i][0]), fmt17(v[i][1]), fmt17(v[i][2]))?;
+        }
+        writeln!(out)?;
     }
     Ok(())
 }

@@ -219,14 +219,17 @@ pub struct FinalState {
     /// Titles the data file.
     source: PathBuf,
     density: f64,
+    /// Whether the velocities are state (a run with inertia) and are kept.
+    inertial: bool,
 }
 
 impl FinalState {
-    pub fn new(dir: &Path, source: &Path, density: f64) -> Self {
+    pub fn new(dir: &Path, source: &Path, density: f64, inertial: bool) -> Self {
         FinalState {
             dir: dir.into(),
             source: source.into(),
             density,
+            inertial,
         }
     }
 }
@@ -237,42 +240,37 @@ impl Output for FinalState {
     }
     fn finish(&mut self, last: &Frame) -> Result<()> {
         let position = &last.observation.position;
-        write_positions_file(&self.dir.join(FINAL), last.radius, position)?;
+        let velocity = self.inertial.then_some(&last.observation.velocity[..]);
+        write_positions_file(&self.dir.join(FINAL), last.radius, position, velocity)?;
         write_data(
             &self.dir,
             FINAL_DATA,
             "the final state",
             &self.source,
-            last.radius,
-            position,
+            (last.radius, position, velocity),
             self.density,
         )
     }
 }
 
+/// The spheres' radii, positions and, with inertia, velocities.
+pub type Spheres<'a> = (&'a [f64], &'a [[f64; 3]], Option<&'a [[f64; 3]]>);
+
 /// `initial.data`: the starting state as a LAMMPS data file.
-pub fn write_initial_data(
-    dir: &Path,
-    source: &Path,
-    radius: &[f64],
-    position: &[[f64; 3]],
-    density: f64,
-) -> Result<()> {
-    write_data(
-        dir,
-        INITIAL_DATA,
-        "the initial state",
-        source,
-        radius,
-        position,
-        density,
-    )
+pub fn write_initial_data(dir: &Path, source: &Path, spheres: Spheres, density: f64) -> Result<()> {
+    write_data(dir, INITIAL_DATA, "the initial state", source, spheres, density)
 }
 
-/// `id,x,y,z,radius` at `path` (the final or the last good state).
-pub fn write_positions_file(path: &Path, radius: &[f64], position: &[[f64; 3]]) -> Result<()> {
+/// `id,x,y,z,radius` (and `vx,vy,vz` with velocities) at `path` (the final
+/// or the last good state).
+pub fn write_positions_file(
+    path: &Path,
+    radius: &[f64],
+    position: &[[f64; 3]],
+    velocity: Option<&[[f64; 3]]>,
+) -> Result<()> {
     let mut text = Vec::new();
-    tables::write_positions(&mut text, radius, position).expect("writing to memory");
+    tables::write_positions(&mut text, radius, position, velocity).expect("writing to memory");
     std::fs::write(path, text).map_err(|e| Error::io(path, e))
 }
 
@@ -281,13 +279,12 @@ fn write_data(
     name: &str,
     what: &str,
     source: &Path,
-    radius: &[f64],
-    position: &[[f64; 3]],
+    (radius, position, velocity): Spheres,
     density: f64,
 ) -> Result<()> {
     let path = dir.join(name);
     let mut text = Vec::new();
     let title = format!("nadare {}: {what} of {}", env!("CARGO_PKG_VERSION"), source.display());
-    lammps::write_data(&mut text, &title, radius, position, density).expect("writing to memory");
+    lammps::write_data(&mut text, &title, radius, position, density, velocity).expect("writing to memory");
     std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
 }

@@ -193,6 +193,22 @@ impl Scene {
         a / self.physics.stokes_speed(self.plane, a)
     }
 
+    /// The density of the moving mass (kg/m^3): the inertia's, else the
+    /// particle's (what LAMMPS's data files give the spheres).
+    pub fn mass_density(&self) -> f64 {
+        self.inertia.map_or(self.physics.particle_density, |i| i.mass_density)
+    }
+
+    /// Each sphere's initial velocity, with inertia.
+    pub fn initial_velocities(&self) -> Option<Vec<[f64; 3]>> {
+        let n = self.initial.len();
+        self.inertia.is_some().then(|| {
+            (0..n)
+                .map(|i| crate::state::expand(self.initial.plane, &self.initial_velocity, n, i))
+                .collect()
+        })
+    }
+
     /// A random starter's shape and size (SI) and its area fraction (the
     /// spheres' cross-sections over its area; volume fraction for the 3D
     /// wedge); `None` for a particle file.
