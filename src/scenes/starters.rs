@@ -89,24 +89,23 @@ pub fn band(
     })
 }
 
-/// `count` spheres in the side view's plane x = 0, inside the right
-/// triangle with legs on the slope (`base`, downslope from y = 0) and on the
-/// vertical y = 0 (`height`): a pile resting on the slope, its vertical side
-/// upslope. Wholly inside it (so on or above the slope) and touching none
-/// other.
+/// `count` spheres in the side view's plane x = 0, inside the triangle
+/// (`[base, height, apex]`) with its base on the slope from y = -base to
+/// y = 0 and its apex at (apex, height), -base <= apex <= 0 (0: a right
+/// triangle, its vertical side upslope): a pile resting on the slope.
+/// Wholly inside it (so on or above the slope) and touching none other.
 pub fn triangle(
     count: usize,
     a: f64,
     polydispersity: f64,
     mixture: Option<Mixture>,
-    base: f64,
-    height: f64,
+    [base, height, apex]: [f64; 3],
     seed: u64,
 ) -> Result<(Vec<[f64; 3]>, Vec<f64>), String> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let radius = radii(&mut rng, count, a, polydispersity, mixture);
     place(&mut rng, radius, |rng, ai| {
-        let (y, z) = in_triangle(rng, ai, base, height);
+        let (y, z) = in_triangle(rng, ai, [base, height, apex]);
         [0.0, y, z]
     })
     .map_err(|placed| {
@@ -116,15 +115,18 @@ pub fn triangle(
 }
 
 /// A centre (y, z) for a sphere of radius `ai` wholly inside the side
-/// view's triangle (legs `base` on the slope downslope from y = 0 and
-/// `height` on y = 0), drawn until one is.
-fn in_triangle(rng: &mut ChaCha8Rng, ai: f64, base: f64, height: f64) -> (f64, f64) {
-    let hyp = base.hypot(height);
+/// view's triangle of [`triangle`], drawn until one is.
+fn in_triangle(rng: &mut ChaCha8Rng, ai: f64, [base, height, apex]: [f64; 3]) -> (f64, f64) {
+    // The front face runs from (-base, 0) to the apex, `run` along y.
+    let run = apex + base;
+    let front = run.hypot(height);
     loop {
         let (y, z) = (-base * rng.random::<f64>(), height * rng.random::<f64>());
-        // Distance inside the hypotenuse z = height (1 + y / base).
-        let inside = (height * y - base * z + height * base) / hyp;
-        if y <= -ai && z >= ai && inside >= ai {
+        // Distances inside the front face and the rear face (from (0, 0)
+        // to the apex; the vertical y = 0 for the right triangle).
+        let inside = (height * y - run * z + height * base) / front;
+        let rear = if apex == 0.0 { -y } else { (apex * z - height * y) / apex.hypot(height) };
+        if rear >= ai && z >= ai && inside >= ai {
             return (y, z);
         }
     }
@@ -145,7 +147,7 @@ pub fn wedge(
     let radius = radii(&mut rng, count, a, polydispersity, mixture);
     place(&mut rng, radius, |rng, ai| {
         let x = (0.5 * width - ai).max(0.0) * (2.0 * rng.random::<f64>() - 1.0);
-        let (y, z) = in_triangle(rng, ai, base, height);
+        let (y, z) = in_triangle(rng, ai, [base, height, 0.0]);
         [x, y, z]
     })
     .map_err(|placed| {
@@ -276,12 +278,12 @@ mod tests {
     #[test]
     fn triangle_spheres_rest_inside_the_pile() {
         let (base, height) = (0.06, 0.04);
-        let (p, r) = triangle(100, 1e-3, 0.05, None, base, height, 6).unwrap();
+        let (p, r) = triangle(100, 1e-3, 0.05, None, [base, height, 0.0], 6).unwrap();
         let hyp = f64::hypot(base, height);
         apart_and_inside(&p, &r, |q, a| {
             q[0] == 0.0 && q[1] <= -a && q[2] >= a && (height * q[1] - base * q[2] + height * base) / hyp >= a - 1e-15
         });
-        let e = triangle(3000, 1e-3, 0.0, None, base, height, 6).unwrap_err();
+        let e = triangle(3000, 1e-3, 0.0, None, [base, height, 0.0], 6).unwrap_err();
         assert!(e.contains("triangle"), "{e}");
     }
 

@@ -211,7 +211,7 @@ fn a_detached_cluster_is_not_the_front() {
 /// hypotenuse at 45 degrees.
 #[test]
 fn the_loose_starting_triangle_is_one_pile() {
-    let (pos, radius) = crate::scenes::starters::triangle(500, A, 0.05, None, 90.0 * A, 90.0 * A, 3).unwrap();
+    let (pos, radius) = crate::scenes::starters::triangle(500, A, 0.05, None, [90.0 * A, 90.0 * A, 0.0], 3).unwrap();
     let s = profile(&pos, &radius).unwrap();
     // Spheres fit wholly inside only a few radii behind the thin tip.
     assert!((s.front_y / A + 90.0).abs() < 5.0, "front {}", s.front_y / A);

@@ -29,6 +29,7 @@ const WALL_TRIANGLE: f64 = 90.0;
 const WALL_SHAPE: Shape = Shape::Triangle {
     triangle_base: WALL_TRIANGLE,
     triangle_height: WALL_TRIANGLE,
+    front_angle_deg: None,
 };
 
 fn last(r: &Findings) -> Option<&SideFrame> {

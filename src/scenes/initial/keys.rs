@@ -37,6 +37,8 @@ pub(super) struct Keys {
     #[serde(skip_serializing_if = "Option::is_none")]
     triangle_height: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    front_angle_deg: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     wedge_base: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     wedge_height: Option<f64>,
@@ -91,6 +93,9 @@ impl TryFrom<Keys> for InitialConfig {
             if let Some((key, _)) = k.sizes().iter().find(|(_, v)| v.is_some()) {
                 return Err(foreign(key, &format!("the {} starter", owner(key))));
             }
+            if k.front_angle_deg.is_some() {
+                return Err(foreign("front_angle_deg", "the triangle starter"));
+            }
             let Some(path) = k.path else {
                 return Err("initial.path is required when initial.kind = \"file\"".into());
             };
@@ -129,16 +134,23 @@ impl TryFrom<Keys> for InitialConfig {
                 band_length: size("band_length"),
                 band_thickness: size("band_thickness"),
             },
-            Shape::Triangle { .. } => Shape::Triangle {
-                triangle_base: size("triangle_base"),
-                triangle_height: size("triangle_height"),
-            },
+            Shape::Triangle { .. } => {
+                let (base, height) = (size("triangle_base"), size("triangle_height"));
+                Shape::Triangle {
+                    triangle_base: base,
+                    triangle_height: height,
+                    front_angle_deg: k.front_angle_deg.map(|deg| front_angle(deg, base, height)).transpose()?,
+                }
+            }
             Shape::Wedge { .. } => Shape::Wedge {
                 wedge_base: size("wedge_base"),
                 wedge_height: size("wedge_height"),
                 wedge_width: size("wedge_width"),
             },
         };
+        if k.front_angle_deg.is_some() && !matches!(shape, Shape::Triangle { .. }) {
+            return Err(foreign("front_angle_deg", "the triangle starter"));
+        }
         let mixture = match (k.size_ratio, k.large_fraction) {
             (None, None) => None,
             (Some(size_ratio), Some(large_fraction)) => Some(Mixture {
@@ -161,6 +173,20 @@ impl TryFrom<Keys> for InitialConfig {
     }
 }
 
+/// `initial.front_angle_deg`, checked: from the right triangle's front
+/// (the apex above the rear corner) to vertical (above the front corner).
+fn front_angle(deg: f64, base: f64, height: f64) -> Result<f64, String> {
+    let least = height.atan2(base).to_degrees();
+    // The bound to round-off: atan2 of equal legs may come out above 45.
+    if deg >= least - 1e-9 && deg <= 90.0 {
+        Ok(deg)
+    } else {
+        Err(format!(
+            "initial.front_angle_deg = {deg} must lie between {least:.1} (the right triangle's front, its apex above the rear corner) and 90 (a vertical front)"
+        ))
+    }
+}
+
 impl From<InitialConfig> for Keys {
     /// Only the starter's own keys, so a record reads back as it ran.
     fn from(c: InitialConfig) -> Keys {
@@ -177,6 +203,9 @@ impl From<InitialConfig> for Keys {
                 k.seed = Some(r.seed);
                 k.size_ratio = r.mixture.map(|m| m.size_ratio);
                 k.large_fraction = r.mixture.map(|m| m.large_fraction);
+                if let Shape::Triangle { front_angle_deg, .. } = r.shape {
+                    k.front_angle_deg = front_angle_deg;
+                }
                 for (key, v) in r.shape.sizes() {
                     let slot = match key {
                         "disk_radius" => &mut k.disk_radius,

@@ -53,10 +53,17 @@ pub enum Shape {
     /// `line`: a band of `band_length` across the slope and
     /// `band_thickness` along it (top view).
     Line { band_length: f64, band_thickness: f64 },
-    /// `triangle`: a right triangle resting on the slope, legs
-    /// `triangle_base` (on the slope) and `triangle_height` (its vertical
-    /// upslope side) (side view).
-    Triangle { triangle_base: f64, triangle_height: f64 },
+    /// `triangle`: a triangle resting on the slope, `triangle_base` along
+    /// it and `triangle_height` high (side view). By default a right
+    /// triangle, its vertical side upslope; with `front_angle_deg` its
+    /// apex moves downslope along its top so that the front face rises at
+    /// that angle (up to 90: the vertical side downslope), base, height
+    /// and area kept.
+    Triangle {
+        triangle_base: f64,
+        triangle_height: f64,
+        front_angle_deg: Option<f64>,
+    },
     /// `wedge`: the triangle extruded `wedge_width` across the slope, a
     /// heap resting on it (3D).
     Wedge {
@@ -78,6 +85,7 @@ pub const DEFAULTS: [Shape; 4] = [
     Shape::Triangle {
         triangle_base: 0.18,
         triangle_height: 0.18,
+        front_angle_deg: None,
     },
     // 2000 spheres at a volume fraction of 0.31, below random sequential
     // addition's 0.38.
@@ -124,6 +132,7 @@ impl Shape {
             Shape::Triangle {
                 triangle_base,
                 triangle_height,
+                ..
             } => vec![("triangle_base", triangle_base), ("triangle_height", triangle_height)],
             Shape::Wedge {
                 wedge_base,
@@ -153,9 +162,11 @@ impl Shape {
             Shape::Triangle {
                 triangle_base,
                 triangle_height,
+                front_angle_deg,
             } => Shape::Triangle {
                 triangle_base: triangle_base * k,
                 triangle_height: triangle_height * k,
+                front_angle_deg,
             },
             Shape::Wedge {
                 wedge_base,
@@ -198,6 +209,7 @@ impl Shape {
             Shape::Triangle {
                 triangle_base,
                 triangle_height,
+                ..
             } => 0.5 * triangle_base * triangle_height,
             Shape::Wedge {
                 wedge_base,
@@ -218,7 +230,11 @@ impl Shape {
             Shape::Triangle {
                 triangle_base,
                 triangle_height,
-            } => format!("triangle {triangle_base:.3} m x {triangle_height:.3} m"),
+                front_angle_deg,
+            } => {
+                let front = front_angle_deg.map_or(String::new(), |deg| format!(", front at {deg} deg"));
+                format!("triangle {triangle_base:.3} m x {triangle_height:.3} m{front}")
+            }
             Shape::Wedge {
                 wedge_base,
                 wedge_height,
@@ -240,7 +256,14 @@ impl Shape {
             Shape::Triangle {
                 triangle_base,
                 triangle_height,
-            } => starters::triangle(n, a, poly, mix, triangle_base, triangle_height, seed),
+                front_angle_deg,
+            } => {
+                // The apex's y: above the rear corner (y = 0) by default.
+                let apex = front_angle_deg.map_or(0.0, |deg| {
+                    (triangle_height / deg.to_radians().tan() - triangle_base).clamp(-triangle_base, 0.0)
+                });
+                starters::triangle(n, a, poly, mix, [triangle_base, triangle_height, apex], seed)
+            }
             Shape::Wedge {
                 wedge_base,
                 wedge_height,
