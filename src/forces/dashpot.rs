@@ -91,8 +91,9 @@ mod tests {
             gamma_n: 5.0,
             slope: Some(1),
         };
-        // (y, z): sphere 0 in the slope, sphere 1 above it.
-        let x = [0.0, 10.0, 0.9, 1.5];
+        // (y, z): sphere 0 in the slope, sphere 1 above it; their y the
+        // other way round, so reading y for z fails.
+        let x = [10.0, 0.0, 0.9, 1.5];
         let mut out = [0.0; 4];
         d.add(&radius, &x, &[1.0, 1.0, -0.2, -0.2], &[], &mut out);
         assert_eq!(out, [0.0, 0.0, 2.0 * 5.0 * 0.2, 0.0]);

@@ -50,9 +50,12 @@ impl Mobility {
         let mut z: Vec<f64> = r.iter().enumerate().map(|(k, r)| drag[k % n] * r).collect();
         let mut p = z.clone();
         let mut rz = dot(&r, &z);
-        for it in 0..MAX_ITERATIONS {
+        for it in 0..=MAX_ITERATIONS {
             if dot(&r, &r).sqrt() <= goal {
                 return Ok(it);
+            }
+            if it == MAX_ITERATIONS {
+                break;
             }
             self.apply_with_pairs(dims, radius, coords, &p, near, &mut mf);
             let alpha = rz / dot(&p, &mf);
@@ -68,13 +71,45 @@ impl Mobility {
                 *p = z + beta * *p;
             }
         }
-        if dot(&r, &r).sqrt() <= goal {
-            return Ok(MAX_ITERATIONS);
-        }
         Err(StepError::NotConverged {
             what: "the resistance solve M f = v",
             iterations: MAX_ITERATIONS,
             hint: "",
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mobility::MobilityKind;
+
+    /// 27 spheres on a lattice with RPY: the solve meets its tolerance in
+    /// few iterations, M f = v to it; asked for a zero residual it reaches
+    /// one, by underflow (in 250 when measured), so its failure is not
+    /// reached here.
+    #[test]
+    fn the_solve_meets_its_tolerance() {
+        let n = 27;
+        let radius = vec![1.0; n];
+        let mut coords = vec![0.0; 3 * n];
+        for k in 0..n {
+            for (d, c) in [k % 3, (k / 3) % 3, k / 9].into_iter().enumerate() {
+                coords[d * n + k] = 2.5 * c as f64;
+            }
+        }
+        let drag = vec![6.0 * std::f64::consts::PI; n];
+        let v: Vec<f64> = (0..3 * n).map(|k| (0.7 * k as f64).sin()).collect();
+        let mut m = Mobility::new(MobilityKind::Rpy, 1.0);
+        let mut f = vec![0.0; 3 * n];
+        let it = m.resist(3, &radius, &drag, &coords, &[], &v, &mut f, 1e-10).unwrap();
+        assert!(it > 2 && it < 100, "{it} iterations");
+        let mut back = vec![0.0; 3 * n];
+        m.apply_with_pairs(3, &radius, &coords, &f, &[], &mut back);
+        let norm = |x: &mut dyn Iterator<Item = f64>| x.map(|x| x * x).sum::<f64>().sqrt();
+        let miss = norm(&mut back.iter().zip(&v).map(|(b, v)| b - v)) / norm(&mut v.iter().copied());
+        assert!(miss <= 1e-10, "M f = v to {miss:e}");
+        let exact = m.resist(3, &radius, &drag, &coords, &[], &v, &mut f, 0.0).unwrap();
+        assert!((100..MAX_ITERATIONS).contains(&exact), "{exact} iterations to a zero residual");
     }
 }

@@ -67,7 +67,60 @@ impl Field {
             .collect()
     }
 
+    /// A field of no cells with this origin and cell size, for the tests
+    /// of what is built on an outline.
+    #[cfg(test)]
+    pub(super) fn empty(y0: f64, h: f64) -> Field {
+        Field {
+            y0,
+            h,
+            ny: 0,
+            nz: 0,
+            phi: vec![],
+        }
+    }
+
     pub(super) fn centre(&self, iy: usize) -> f64 {
         self.y0 + (iy as f64 + 0.5) * self.h
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn field(ny: usize, columns: &[[f64; 4]]) -> Field {
+        // phi is stored row by row in z.
+        let phi = (0..4).flat_map(|iz| columns.iter().map(move |c| c[iz])).collect();
+        Field {
+            y0: 0.0,
+            h: 2.0,
+            ny,
+            nz: 4,
+            phi,
+        }
+    }
+
+    /// The outline is where phi falls through `dense`, interpolated
+    /// linearly between the top dense cell's centre and the next one's
+    /// (zero above the grid); a dense cell reached only round a hole
+    /// counts, one reached by no dense neighbour does not.
+    #[test]
+    fn the_outline_crosses_dense_between_cell_centres() {
+        let close = |got: Vec<f64>, want: &[f64]| {
+            assert!(
+                got.len() == want.len() && got.iter().zip(want).all(|(g, w)| (g - w).abs() < 1e-12),
+                "{got:?} against {want:?}"
+            );
+        };
+        // Centres at 1.5 h (0.8) and 2.5 h (0.4): 0.5 at 2.25 h.
+        close(field(1, &[[0.8, 0.8, 0.4, 0.0]]).outline(0.5), &[2.25 * 2.0]);
+        close(field(1, &[[0.8, 0.8, 0.8, 0.8]]).outline(0.5), &[(3.5 + 0.3 / 0.8) * 2.0]);
+        let cut = (2.5 + 0.3 / 0.7) * 2.0;
+        close(
+            field(2, &[[0.8, 0.8, 0.8, 0.1], [0.8, 0.2, 0.8, 0.1]]).outline(0.5),
+            &[cut, cut],
+        );
+        close(field(1, &[[0.8, 0.2, 0.9, 0.1]]).outline(0.5), &[(0.5 + 0.3 / 0.6) * 2.0]);
     }
 }

@@ -191,3 +191,34 @@ pub(super) fn peaks(height: &[f64], from: usize, to: usize) -> Vec<(usize, f64)>
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On a given outline: the outline is each column's centre and height
+    /// over the segment, and the head's rear edge is where H, linear
+    /// between column centres, has fallen by half the head's prominence.
+    #[test]
+    fn the_heads_rear_edge_on_a_given_outline() {
+        let field = Field::empty(0.0, 1.0);
+        let pile = Pile {
+            field: &field,
+            height: vec![0.0, 2.0, 4.0, 3.5, 1.5, 1.0, 1.0, 1.0, 1.0, 0.0],
+            from: 1,
+            to: 9,
+        };
+        let outline = pile.outline();
+        assert_eq!(outline.len(), 8);
+        assert_eq!((outline[0], outline[7]), ((1.5, 2.0), (8.5, 1.0)));
+        let c = Criterion {
+            prominence: 0.0,
+            prominence_share: 0.0,
+            ..Criterion::default()
+        };
+        let head = pile.head(&c, 1.0).unwrap();
+        assert_eq!((head.peak, head.height, head.prominence), (2, 4.0, 4.0));
+        // H = 2 between (3.5, 3.5) and (4.5, 1.5): at y = 4.25.
+        assert!((head.rear_y - 4.25).abs() < 1e-12, "{}", head.rear_y);
+    }
+}
