@@ -236,7 +236,7 @@ impl Pile {
         use nadare::scenes::starters;
         let (n, a, s) = (self.spheres, self.radius, self.size);
         match self.plane {
-            Plane::Side => starters::triangle(n, a, 0.05, None, s * a, s * a, 2).unwrap(),
+            Plane::Side => starters::triangle(n, a, 0.05, None, [s * a, s * a, 0.0], 2).unwrap(),
             _ => starters::ball(n, a, 0.05, s * a, [0.0, 0.0, s * a], 2).unwrap(),
         }
     }

@@ -49,7 +49,7 @@ fn run(pile: &Pile, name: &str, tolerance: f64, far_field: FarField) -> (Vec<[f6
     use nadare::scenes::starters;
     let p = nadare::physics::Physics::default();
     let (pos, radius) = match pile.plane {
-        Plane::Side => starters::triangle(pile.spheres, A, 0.05, None, 80.0 * A, 80.0 * A, 2).unwrap(),
+        Plane::Side => starters::triangle(pile.spheres, A, 0.05, None, [80.0 * A, 80.0 * A, 0.0], 2).unwrap(),
         _ => starters::ball(pile.spheres, A, 0.05, 15.0 * A, [0.0, 0.0, 15.0 * A], 2).unwrap(),
     };
     let (sys, mut y) = system(p, pile.plane, true, pile.mobility, &pos, &radius);

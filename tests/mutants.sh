@@ -37,7 +37,7 @@ group_files() {
 group_tests() {
     case "$1" in
     inertia) echo "inertia references conformance" ;;
-    implicit) echo "conformance implicit_fmm relaxation" ;;
+    implicit) echo "conformance implicit_fmm" ;;
     side) echo "side_view" ;;
     fmm) echo "far_field far_field_wall" ;;
     esac
@@ -52,7 +52,8 @@ if [ $# -ge 1 ] && group_files "$1" >/dev/null; then
     mkdir -p "$out"
     tree="$(realpath "$out")/tree"
     if [ ! -d "$tree" ]; then git clone -q . "$tree"; fi
-    git -C "$tree" checkout -q --detach "$(git rev-parse HEAD)"
+    git -C "$tree" fetch -q "$PWD" HEAD
+    git -C "$tree" checkout -q --detach FETCH_HEAD
     cd "$tree"
     CARGO_PROFILE_RELEASE_INCREMENTAL=true CARGO_PROFILE_RELEASE_DEBUG=0 \
         cargo mutants "${args[@]}" -o "../$group"
