@@ -251,7 +251,12 @@ fn outputs(
         trajectory,
         summary,
         Box::new(Checkpoints::new(dir, checkpoint_every, fresh)),
-        Box::new(FinalState::new(dir, &scene.source, scene.mass_density(), scene.inertia.is_some())),
+        Box::new(FinalState::new(
+            dir,
+            &scene.source,
+            scene.mass_density(),
+            scene.inertia.is_some(),
+        )),
     ]
 }
 

@@ -292,6 +292,43 @@ fn the_far_field_check_catches_a_missed_accuracy() {
         .is_none());
 }
 
+/// Tightened after a product, a mobility's next product is the new
+/// rungs' own: the same bits as a fresh mobility set to them (the tables of
+/// the order it had are not reused), and closer to the direct sum.
+#[test]
+fn a_tightened_mobility_computes_at_its_new_order() {
+    let c = config("crowded balanced", 3, 3000, 6);
+    let want = velocities(&c, FarField::Direct);
+    let mut m = Mobility::new(MobilityKind::Rpy, MU).with_far_field(fmm(1e-3)).unwrap();
+    let mut v = vec![0.0; c.coords.len()];
+    m.apply(c.dims, &c.radius, &c.coords, &c.forces, &mut v);
+    let first = relative_error(&c, &v, &want);
+    let s = m.fmm_stats().unwrap();
+    // One rung: order 8 to 9 (and a smaller opening angle), with boxes
+    // still far enough apart for translations.
+    assert!(m.tighten(c.dims));
+    m.apply(c.dims, &c.radius, &c.coords, &c.forces, &mut v);
+    let tight = relative_error(&c, &v, &want);
+    assert!(m.fmm_stats().unwrap().translations > 0);
+    let mut fresh = Mobility::new(MobilityKind::Rpy, MU).with_far_field(fmm(1e-3)).unwrap();
+    fresh.set_tightened(1);
+    let mut w = vec![0.0; c.coords.len()];
+    fresh.apply(c.dims, &c.radius, &c.coords, &c.forces, &mut w);
+    assert!(
+        v.iter().zip(&w).all(|(a, b)| a.to_bits() == b.to_bits()),
+        "not the fresh mobility's bits"
+    );
+    assert!(tight < 0.3 * first, "tightened {tight:e}, first {first:e}");
+    // The first product's counters count: boxes, translations, direct
+    // pairs (fewer than all), and scratch bytes between the by-axis
+    // copies (6 f64 a sphere) and 20 kB a sphere (measured: 170 to 1700,
+    // docs/scaling.csv).
+    let n = c.radius.len();
+    assert!(s.boxes > 1 && s.translations > 0, "{s:?}");
+    assert!(s.direct_pairs > 0 && s.direct_pairs < n * n, "{s:?}");
+    assert!(s.bytes > 48 * n && s.bytes < 20_000 * n, "{s:?}");
+}
+
 /// A run with the fast far field goes through its frame checks.
 #[test]
 fn a_run_with_the_fast_far_field_passes_its_checks() {

@@ -49,7 +49,10 @@ fn code(line: &str) -> String {
 /// The name of the function a line starts, if it starts one.
 fn starts_fn(line: &str) -> Option<&str> {
     let t = line.trim_start();
-    let t = t.strip_prefix("pub(crate) ").or_else(|| t.strip_prefix("pub(super) ")).unwrap_or(t);
+    let t = t
+        .strip_prefix("pub(crate) ")
+        .or_else(|| t.strip_prefix("pub(super) "))
+        .unwrap_or(t);
     let t = t.strip_prefix("pub ").unwrap_or(t);
     let t = t.strip_prefix("const ").unwrap_or(t);
     let t = t.strip_prefix("unsafe ").unwrap_or(t);
@@ -134,7 +137,10 @@ fn no_file_or_function_is_too_long() {
 #[test]
 fn the_length_checker_measures_functions() {
     let body = |n: usize| "    let x = '{'; // }\n    let s = \"}}\";\n".repeat(n / 2);
-    let long = format!("/// A sum.\npub fn long(a: u8) -> u8 {{\n    if a > 0 {{\n{}    }}\n    a\n}}\n", body(100));
+    let long = format!(
+        "/// A sum.\npub fn long(a: u8) -> u8 {{\n    if a > 0 {{\n{}    }}\n    a\n}}\n",
+        body(100)
+    );
     let found = long_functions(&long);
     assert_eq!(found.len(), 1, "{found:?}");
     assert_eq!((found[0].0.as_str(), found[0].1, found[0].2), ("long", 2, 105));

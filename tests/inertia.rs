@@ -616,7 +616,10 @@ fn a_run_from_final_csv_goes_on_with_its_velocities() {
     // Measured: 2e-8 of the travel from final.csv (the restart's step
     // times are not the whole run's to the bit), 0.66 of it from rest.
     assert!(gap < 1e-6 * travel, "from final.csv: {gap:e} m off, of {travel:e} m");
-    assert!(from_rest > 0.1 * travel, "from rest: {from_rest:e} m off, of {travel:e} m");
+    assert!(
+        from_rest > 0.1 * travel,
+        "from rest: {from_rest:e} m off, of {travel:e} m"
+    );
 }
 
 /// A velocity error counts as a displacement over the shorter of the
@@ -640,6 +643,29 @@ fn a_velocity_error_counts_over_the_drag_or_the_flow_time() {
         e[y.len() / 2] = 1e-3;
         let want = 1e-3 * tau.min(flow) / a;
         let got = sys.error_norm(&e);
-        assert!((got / want - 1.0).abs() < 1e-12, "density {density}: {got} against {want} (tau {tau} s, flow {flow} s)");
+        assert!(
+            (got / want - 1.0).abs() < 1e-12,
+            "density {density}: {got} against {want} (tau {tau} s, flow {flow} s)"
+        );
     }
+}
+
+/// The kinetic energy is sum m v^2 / 2 over the velocities alone, the
+/// positions' half of the state apart.
+#[test]
+fn the_kinetic_energy_is_of_the_velocities() {
+    let p = Physics::default();
+    let a = 1e-3;
+    let i = inertia(&p, p.particle_density, 0.5, a);
+    let pos = [[0.01, 0.02, 0.0], [0.03, -0.01, 0.0]];
+    let (sys, mut y) = massive(p, Plane::Top, false, MobilityKind::StokesDrag, &pos, &[a, a], i);
+    assert_eq!(sys.kinetic_energy(&y), 0.0);
+    let half = y.len() / 2;
+    y[half..].copy_from_slice(&[0.3, -0.1, 0.2, 0.4]);
+    let want = 0.5 * i.mass(a) * (0.3f64.powi(2) + 0.1f64.powi(2) + 0.2f64.powi(2) + 0.4f64.powi(2));
+    assert!(
+        (sys.kinetic_energy(&y) / want - 1.0).abs() < 1e-14,
+        "{} against {want}",
+        sys.kinetic_energy(&y)
+    );
 }

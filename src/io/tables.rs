@@ -13,7 +13,11 @@ pub fn write_positions(
     position: &[[f64; 3]],
     velocity: Option<&[[f64; 3]]>,
 ) -> std::io::Result<()> {
-    writeln!(out, "id,x,y,z,radius{}", if velocity.is_some() { ",vx,vy,vz" } else { "" })?;
+    writeln!(
+        out,
+        "id,x,y,z,radius{}",
+        if velocity.is_some() { ",vx,vy,vz" } else { "" }
+    )?;
     for (i, (p, a)) in position.iter().zip(radius).enumerate() {
         write!(
             out,

@@ -110,6 +110,9 @@ mod tests {
         let miss = norm(&mut back.iter().zip(&v).map(|(b, v)| b - v)) / norm(&mut v.iter().copied());
         assert!(miss <= 1e-10, "M f = v to {miss:e}");
         let exact = m.resist(3, &radius, &drag, &coords, &[], &v, &mut f, 0.0).unwrap();
-        assert!((100..MAX_ITERATIONS).contains(&exact), "{exact} iterations to a zero residual");
+        assert!(
+            (100..MAX_ITERATIONS).contains(&exact),
+            "{exact} iterations to a zero residual"
+        );
     }
 }

@@ -125,7 +125,11 @@ fn in_triangle(rng: &mut ChaCha8Rng, ai: f64, [base, height, apex]: [f64; 3]) ->
         // Distances inside the front face and the rear face (from (0, 0)
         // to the apex; the vertical y = 0 for the right triangle).
         let inside = (height * y - run * z + height * base) / front;
-        let rear = if apex == 0.0 { -y } else { (apex * z - height * y) / apex.hypot(height) };
+        let rear = if apex == 0.0 {
+            -y
+        } else {
+            (apex * z - height * y) / apex.hypot(height)
+        };
         if rear >= ai && z >= ai && inside >= ai {
             return (y, z);
         }

@@ -65,11 +65,6 @@ impl System {
         self.masses.is_some()
     }
 
-    /// The spheres' masses, with inertia.
-    pub fn masses(&self) -> Option<&[f64]> {
-        self.masses.as_ref().map(|m| &m.mass[..])
-    }
-
     /// The length of a state: the packed positions, and as many velocities
     /// with inertia.
     pub fn state_len(&self) -> usize {

@@ -102,10 +102,17 @@ fn a_clean_wedge_gives_its_angle() {
         // the head's lower part.
         let (lo, hi) = s.fit_z;
         let h = s.head_height;
-        assert!(0.1 * h <= lo && lo < hi && hi <= 0.7 * h, "{angle}: fit from {lo} to {hi}, head {h}");
+        assert!(
+            0.1 * h <= lo && lo < hi && hi <= 0.7 * h,
+            "{angle}: fit from {lo} to {hi}, head {h}"
+        );
         // The outline the pictures draw tops out at the head.
         let top = s.outline.iter().map(|p| p.1).fold(0.0, f64::max);
-        assert!(s.outline.len() > 100 && (top - h).abs() < 2.0 * A, "{angle}: outline of {} columns, top {top}", s.outline.len());
+        assert!(
+            s.outline.len() > 100 && (top - h).abs() < 2.0 * A,
+            "{angle}: outline of {} columns, top {top}",
+            s.outline.len()
+        );
     }
 }
 

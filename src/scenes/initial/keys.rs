@@ -78,6 +78,9 @@ impl TryFrom<Keys> for InitialConfig {
         let radius = k.radius.unwrap_or(RADIUS);
         let foreign =
             |key: &str, owner: &str| format!("initial.{key} belongs to {owner}, not to initial.kind = \"{kind}\"");
+        if k.front_angle_deg.is_some() && kind != "triangle" {
+            return Err(foreign("front_angle_deg", "the triangle starter"));
+        }
         if kind == "file" {
             for (key, given) in [
                 ("count", k.count.is_some()),
@@ -92,9 +95,6 @@ impl TryFrom<Keys> for InitialConfig {
             }
             if let Some((key, _)) = k.sizes().iter().find(|(_, v)| v.is_some()) {
                 return Err(foreign(key, &format!("the {} starter", owner(key))));
-            }
-            if k.front_angle_deg.is_some() {
-                return Err(foreign("front_angle_deg", "the triangle starter"));
             }
             let Some(path) = k.path else {
                 return Err("initial.path is required when initial.kind = \"file\"".into());
@@ -139,7 +139,10 @@ impl TryFrom<Keys> for InitialConfig {
                 Shape::Triangle {
                     triangle_base: base,
                     triangle_height: height,
-                    front_angle_deg: k.front_angle_deg.map(|deg| front_angle(deg, base, height)).transpose()?,
+                    front_angle_deg: k
+                        .front_angle_deg
+                        .map(|deg| front_angle(deg, base, height))
+                        .transpose()?,
                 }
             }
             Shape::Wedge { .. } => Shape::Wedge {
@@ -148,9 +151,6 @@ impl TryFrom<Keys> for InitialConfig {
                 wedge_width: size("wedge_width"),
             },
         };
-        if k.front_angle_deg.is_some() && !matches!(shape, Shape::Triangle { .. }) {
-            return Err(foreign("front_angle_deg", "the triangle starter"));
-        }
         let mixture = match (k.size_ratio, k.large_fraction) {
             (None, None) => None,
             (Some(size_ratio), Some(large_fraction)) => Some(Mixture {

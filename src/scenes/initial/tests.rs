@@ -73,7 +73,11 @@ fn a_mixture_has_both_keys_and_only_random_starters_take_it() {
 fn the_triangles_front_rises_at_the_angle_given() {
     let a = 5e-4;
     for (front, want) in [(None, 45.0), (Some(70.0), 70.0), (Some(90.0), 90.0)] {
-        let mut text = format!("kind = \"triangle\"\ncount = 500\ntriangle_base = {}\ntriangle_height = {}\n", 90.0 * a, 90.0 * a);
+        let mut text = format!(
+            "kind = \"triangle\"\ncount = 500\ntriangle_base = {}\ntriangle_height = {}\n",
+            90.0 * a,
+            90.0 * a
+        );
         if let Some(deg) = front {
             text.push_str(&format!("front_angle_deg = {deg}\n"));
         }
@@ -83,18 +87,32 @@ fn the_triangles_front_rises_at_the_angle_given() {
         assert_eq!(parse(&written).unwrap(), c);
         let (pos, radius) = c.random().unwrap().shape.place(c.random().unwrap(), a).unwrap();
         let s = crate::measures::side::profile(&pos, &radius).expect("a pile");
-        assert!((s.angle_fit_deg - want).abs() < 6.0, "{front:?}: fit {}", s.angle_fit_deg);
+        assert!(
+            (s.angle_fit_deg - want).abs() < 6.0,
+            "{front:?}: fit {}",
+            s.angle_fit_deg
+        );
         // The highest sphere sits under the apex.
         let top = pos.iter().fold(pos[0], |t, p| if p[2] > t[2] { *p } else { t });
         let apex = 90.0 * a / want.to_radians().tan() - 90.0 * a;
-        assert!((top[1] - apex).abs() < 8.0 * a, "{front:?}: top at y = {}, apex {apex}", top[1]);
+        assert!(
+            (top[1] - apex).abs() < 8.0 * a,
+            "{front:?}: top at y = {}, apex {apex}",
+            top[1]
+        );
     }
     let e = parse("kind = \"triangle\"\nfront_angle_deg = 30\n").unwrap_err();
     assert!(e.contains("initial.front_angle_deg = 30 must lie between 45.0"), "{e}");
     let e = parse("kind = \"triangle\"\nfront_angle_deg = 95\n").unwrap_err();
     assert!(e.contains("must lie between"), "{e}");
     let e = parse("kind = \"wedge\"\nfront_angle_deg = 60\n").unwrap_err();
-    assert!(e.contains("initial.front_angle_deg belongs to the triangle starter"), "{e}");
+    assert!(
+        e.contains("initial.front_angle_deg belongs to the triangle starter"),
+        "{e}"
+    );
     let e = parse("kind = \"file\"\npath = \"p.csv\"\nfront_angle_deg = 60\n").unwrap_err();
-    assert!(e.contains("initial.front_angle_deg belongs to the triangle starter"), "{e}");
+    assert!(
+        e.contains("initial.front_angle_deg belongs to the triangle starter"),
+        "{e}"
+    );
 }

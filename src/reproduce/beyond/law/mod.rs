@@ -259,10 +259,20 @@ fn spacings(
         let c = mean_sd(&at.iter().map(|p| p.count).collect::<Vec<_>>()).0;
         at.first().map_or(f64::NAN, |p| p.length / c)
     };
-    let at_length = |f: f64| (l0 * f, spacing_at(&|p| at_w0(p) && (p.length - l0 * f).abs() < 1e-6 * l0));
+    let at_length = |f: f64| {
+        (
+            l0 * f,
+            spacing_at(&|p| at_w0(p) && (p.length - l0 * f).abs() < 1e-6 * l0),
+        )
+    };
     let per_thickness = THICKNESSES
         .iter()
-        .map(|f| (w0 * f, spacing_at(&|p| at_l0(p) && (p.thickness - w0 * f).abs() < 1e-6 * w0)))
+        .map(|f| {
+            (
+                w0 * f,
+                spacing_at(&|p| at_l0(p) && (p.thickness - w0 * f).abs() < 1e-6 * w0),
+            )
+        })
         .collect();
     ([at_length(LENGTHS[0]), at_length(LENGTHS[4])], per_thickness)
 }
