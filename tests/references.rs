@@ -2,6 +2,7 @@
 //! in reference/; only the regenerate scripts need LAMMPS or Python).
 
 use nadare::validation::references::{self, LAMMPS_CASES, PYSTOKES_FILES, PYSTOKES_WALL_FILES, SWAN_BRADY_FILES};
+use std::path::Path;
 
 #[test]
 fn euler_with_stokes_drag_reproduces_every_lammps_frame() {
@@ -109,24 +110,19 @@ fn rpy_wall_self_terms_are_rotne_prager_blake_and_deviate_from_exact_as_known() 
     }
 }
 
-/// The LAMMPS data file nadare writes for every run (`initial.data`,
-/// `final.data`): our writer reproduces the committed file that LAMMPS
-/// read (reference/lammps/read-data), and what LAMMPS read back is the
-/// spheres exactly: radii and positions to the bit, masses from the
-/// diameter and density.
-#[test]
-fn lammps_reads_the_data_file_nadare_writes() {
-    let dir = references::default_dir().join("lammps");
-    let (pos, radius) = nadare::io::particles::read(&dir.join("side-cluster/particles.csv")).unwrap();
+/// Our writer reproduces the committed data file `data` that LAMMPS read,
+/// and what LAMMPS dumped back (`dump`) is the spheres exactly: radii,
+/// positions and (when given) velocities to the bit, masses from the
+/// diameter and the particles' density.
+fn lammps_reads_back(data: &Path, dump: &Path, (pos, radius, vel): (&[[f64; 3]], &[f64], Option<&[[f64; 3]]>)) {
     let density = nadare::physics::Physics::default().particle_density;
-    let committed = std::fs::read_to_string(dir.join("read-data/nadare.data")).unwrap();
+    let committed = std::fs::read_to_string(data).unwrap();
     let title = committed.lines().next().unwrap();
     let mut ours = Vec::new();
-    nadare::io::lammps::write_data(&mut ours, title, &radius, &pos, density, None).unwrap();
+    nadare::io::lammps::write_data(&mut ours, title, radius, pos, density, vel).unwrap();
     assert_eq!(String::from_utf8(ours).unwrap(), committed, "the writer changed");
 
-    let path = dir.join("read-data/dump.lammpstrj");
-    let frames = nadare::io::lammps::read_dump(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
+    let frames = nadare::io::lammps::read_dump(&std::fs::read_to_string(dump).unwrap(), dump).unwrap();
     let f = &frames[0];
     let col = |name: &str| f.column(name).unwrap();
     assert_eq!(f.rows.len(), radius.len());
@@ -135,15 +131,32 @@ fn lammps_reads_the_data_file_nadare_writes() {
         for (d, axis) in ["x", "y", "z"].iter().enumerate() {
             assert_eq!(row[col(axis)], pos[i][d], "sphere {} {axis}", i + 1);
         }
+        if let Some(vel) = vel {
+            for (d, axis) in ["vx", "vy", "vz"].iter().enumerate() {
+                assert_eq!(row[col(axis)], vel[i][d], "sphere {} {axis}", i + 1);
+            }
+        }
         let mass = 4.0 / 3.0 * std::f64::consts::PI * radius[i].powi(3) * density;
         assert!((row[col("mass")] / mass - 1.0).abs() < 1e-14, "sphere {} mass", i + 1);
     }
 }
 
-/// With inertia the data file carries the velocities: the committed file
-/// nadare wrote for the moving spheres (read-data/moving.toml) is our
-/// writer's, and LAMMPS read back their velocities to the bit and masses
-/// from the moving mass's density.
+/// The LAMMPS data file nadare writes for every run (`initial.data`,
+/// `final.data`), read back by LAMMPS (reference/lammps/read-data).
+#[test]
+fn lammps_reads_the_data_file_nadare_writes() {
+    let dir = references::default_dir().join("lammps");
+    let (pos, radius) = nadare::io::particles::read(&dir.join("side-cluster/particles.csv")).unwrap();
+    lammps_reads_back(
+        &dir.join("read-data/nadare.data"),
+        &dir.join("read-data/dump.lammpstrj"),
+        (&pos, &radius, None),
+    );
+}
+
+/// With inertia the data file carries the velocities: the moving spheres'
+/// file (read-data/moving.toml), with the moving mass's density (here the
+/// particles').
 #[test]
 fn lammps_reads_the_velocities_nadare_writes() {
     let dir = references::default_dir().join("lammps/read-data");
@@ -153,25 +166,11 @@ fn lammps_reads_the_velocities_nadare_writes() {
         .unwrap()
         .expect("moving.csv has velocities");
     assert!(vel.iter().any(|v| v[1] != 0.0) && vel.iter().any(|v| v[2] != 0.0));
-    let density = nadare::physics::Physics::default().particle_density;
-    let committed = std::fs::read_to_string(dir.join("nadare-moving.data")).unwrap();
-    let title = committed.lines().next().unwrap();
-    let mut ours = Vec::new();
-    nadare::io::lammps::write_data(&mut ours, title, &radius, &pos, density, Some(&vel)).unwrap();
-    assert_eq!(String::from_utf8(ours).unwrap(), committed, "the writer changed");
-
-    let path = dir.join("dump-moving.lammpstrj");
-    let frames = nadare::io::lammps::read_dump(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
-    let f = &frames[0];
-    let col = |name: &str| f.column(name).unwrap();
-    assert_eq!(f.rows.len(), radius.len());
-    for (i, row) in f.rows.iter().enumerate() {
-        for (d, axis) in ["vx", "vy", "vz"].iter().enumerate() {
-            assert_eq!(row[col(axis)], vel[i][d], "sphere {} {axis}", i + 1);
-        }
-        let mass = 4.0 / 3.0 * std::f64::consts::PI * radius[i].powi(3) * density;
-        assert!((row[col("mass")] / mass - 1.0).abs() < 1e-14, "sphere {} mass", i + 1);
-    }
+    lammps_reads_back(
+        &dir.join("nadare-moving.data"),
+        &dir.join("dump-moving.lammpstrj"),
+        (&pos, &radius, Some(&vel)),
+    );
 }
 
 /// nadare's `velocity-verlet` with inertia against LAMMPS's `fix nve/sphere`
