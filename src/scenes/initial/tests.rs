@@ -87,8 +87,9 @@ fn the_triangles_front_rises_at_the_angle_given() {
         assert_eq!(parse(&written).unwrap(), c);
         let (pos, radius) = c.random().unwrap().shape.place(c.random().unwrap(), a).unwrap();
         let s = crate::measures::side::profile(&pos, &radius).expect("a pile");
+        // Measured: 44.7, 71.0 and 89.6 deg.
         assert!(
-            (s.angle_fit_deg - want).abs() < 6.0,
+            (s.angle_fit_deg - want).abs() < 3.0,
             "{front:?}: fit {}",
             s.angle_fit_deg
         );
