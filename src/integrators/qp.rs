@@ -280,4 +280,48 @@ mod tests {
         let unscaled = solve(&mut apply, None, &q, &vec![1.0; n], &mut raw, 1e-9, 5000);
         assert!(unscaled.iterations > 3 * out.iterations, "{unscaled:?}");
     }
+
+    /// Random coupled problems (A = B B^T + I / 100, B's rows a shared
+    /// row plus noise, so the contacts push on each other; q of mixed
+    /// sign), whose expansions often fall back to the projected
+    /// free-gradient step (98 times in these 60, counted when the test was
+    /// written): each answer obeys the contact law, checked on a fresh
+    /// product A l + q.
+    #[test]
+    fn coupled_problems_obey_the_contact_law() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for case in 0..60 {
+            let m = 6 + case % 10;
+            let shared: Vec<f64> = (0..m).map(|_| rng.random::<f64>()).collect();
+            let b: Vec<Vec<f64>> = (0..m)
+                .map(|_| shared.iter().map(|s| s + 0.3 * rng.random::<f64>()).collect())
+                .collect();
+            let a: Vec<Vec<f64>> = (0..m)
+                .map(|i| {
+                    (0..m)
+                        .map(|j| (0..m).map(|k| b[i][k] * b[j][k]).sum::<f64>() + if i == j { 0.01 } else { 0.0 })
+                        .collect()
+                })
+                .collect();
+            let product = |x: &[f64], out: &mut [f64]| {
+                for i in 0..m {
+                    out[i] = (0..m).map(|j| a[i][j] * x[j]).sum();
+                }
+            };
+            let mut apply = product;
+            let q: Vec<f64> = (0..m).map(|_| 4.0 * rng.random::<f64>() - 2.0).collect();
+            let d: Vec<f64> = (0..m).map(|i| a[i][i]).collect();
+            let mut l = vec![0.0; m];
+            let out = solve(&mut apply, None, &q, &d, &mut l, 1e-10, 20_000);
+            let mut w = vec![0.0; m];
+            product(&l, &mut w);
+            let law = (0..m).map(|k| (l[k] * d[k]).min(w[k] + q[k]).abs()).fold(0.0, f64::max);
+            assert!(out.converged && out.iterations < 100, "case {case}: {out:?}");
+            assert!(
+                law < 1e-9 && l.iter().all(|&l| l >= 0.0),
+                "case {case}: law {law:e}, {l:?}"
+            );
+        }
+    }
 }

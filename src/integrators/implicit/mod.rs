@@ -22,6 +22,8 @@
 
 mod near;
 mod step;
+#[cfg(test)]
+mod tests;
 
 use super::control::{Controller, Verdict};
 use super::{
