@@ -316,7 +316,16 @@ fn reproduce_beyond_writes_its_document() {
     let mut figs = std::collections::BTreeSet::new();
     for r in rows.records() {
         let r = r.unwrap();
-        if r[0].starts_with("beyond") || &r[0] == "frontal-angle-long" {
+        if &r[0] == "beyond-mixture" {
+            // The mixtures' tables give each mean with its standard error
+            // (the row's spread is the samples' standard deviation).
+            let cell = format!("| {} +- ", &r[5]);
+            assert!(
+                beyond.contains(&cell),
+                "results.csv row {r:?}: no cell {cell} in BEYOND.md"
+            );
+            figs.insert(r[0].to_string());
+        } else if r[0].starts_with("beyond") || &r[0] == "frontal-angle-long" {
             let line = format!("| {} |", r.iter().skip(1).collect::<Vec<_>>().join(" | "));
             assert!(beyond.contains(&line), "results.csv row {line} is not in BEYOND.md");
             figs.insert(r[0].to_string());

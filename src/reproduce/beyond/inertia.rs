@@ -1,5 +1,5 @@
 //! Particle inertia: the side view at finite Stokes number against the
-//! overdamped model, and the frontal angle over long runs.
+//! overdamped model (the frontal angle over long runs: `frontal.rs`).
 
 use crate::analysis::run::Findings;
 use crate::error::Result;
@@ -13,28 +13,27 @@ use std::path::Path;
 
 /// The pile: spheres, the triangle's legs in radii (the paper's side view
 /// at a quarter of its spheres).
-const COUNT: usize = 500;
+pub(super) const COUNT: usize = 500;
 const LEG: f64 = 90.0;
-/// Flow times of the ensembles, and of the long runs for the angle.
+/// Flow times of the ensembles.
 const FLOW_TIMES: f64 = 36.0;
-const LONG: f64 = 150.0;
 /// Stands for the paper's side-small spheres' own St, 4 rho_p (rho_p -
 /// rho_f) g a^3 / (81 mu^2) at a = 0.5 mm, which `paper_stokes` computes.
 const PAPER: f64 = -1.0;
 /// Each point: its Stokes number (0: overdamped) and samples.
-const POINTS: [(f64, usize); 3] = [(0.0, 5), (10.0, 3), (PAPER, 3)];
-const LONG_SAMPLES: usize = 1;
+const POINTS: [(f64, usize); 3] = [(0.0, 5), (10.0, 5), (PAPER, 5)];
 
 /// The side-small spheres' St under the paper's parameters.
-fn paper_stokes() -> Result<f64> {
+pub(super) fn paper_stokes() -> Result<f64> {
     let s = Scene::preset("side-small")?;
     let a = s.config.initial.radius;
     Ok(s.physics.stokes_number(s.plane, a, s.physics.particle_density))
 }
 
 /// The pile's scene at Stokes number `st` (0: overdamped, `implicit`;
-/// else `exponential` in the resistance form).
-fn scene(st: f64, flow_times: f64) -> Result<Scene> {
+/// else `exponential` in the resistance form), its front at `front_deg`
+/// (None: the right triangle's own 45 degrees).
+pub(super) fn scene(st: f64, flow_times: f64, front_deg: Option<f64>) -> Result<Scene> {
     let (integrator, dynamics) = if st == 0.0 {
         ("kind = \"implicit\"\ntolerance = 0.1", String::new())
     } else {
@@ -43,15 +42,16 @@ fn scene(st: f64, flow_times: f64) -> Result<Scene> {
             format!("[dynamics]\ninertia = true\nstokes = {st:?}\n"),
         )
     };
+    let front = front_deg.map_or(String::new(), |d| format!("front_angle_deg = {d:?}\n"));
     let text = format!(
         "[units]\nreduced = true\n[scene]\nplane = \"side\"\n[initial]\nkind = \"triangle\"\ncount = {COUNT}\n\
-         radius = 5e-4\npolydispersity = 0.05\ntriangle_base = {LEG:?}\ntriangle_height = {LEG:?}\n\
+         radius = 5e-4\npolydispersity = 0.05\ntriangle_base = {LEG:?}\ntriangle_height = {LEG:?}\n{front}\
          [integrator]\n{integrator}\n[run]\nt_end = {flow_times:?}\noutput_interval = 1.0\n{dynamics}"
     );
     Scene::from_toml(&text, Path::new("beyond-inertia"), Path::new("."))
 }
 
-fn label(st: f64) -> String {
+pub(super) fn label(st: f64) -> String {
     if st == 0.0 {
         "overdamped".into()
     } else {
@@ -60,7 +60,7 @@ fn label(st: f64) -> String {
 }
 
 /// Mean over a run's second half of `f` per side frame.
-fn late(r: &Findings, f: impl Fn(&crate::analysis::frames::SideFrame) -> f64) -> f64 {
+pub(super) fn late(r: &Findings, f: impl Fn(&crate::analysis::frames::SideFrame) -> f64) -> f64 {
     let end = r.side.last().map_or(0.0, |s| s.time);
     let v: Vec<f64> = r
         .side
@@ -134,7 +134,7 @@ pub fn section(ctx: &mut Context) -> Result<String> {
             "{COUNT}-sphere side-view triangle, {}, {FLOW_TIMES:.0} flow times",
             label(st)
         );
-        let e = ctx.ensemble(&name, &scene(st, FLOW_TIMES)?, samples, &what)?;
+        let e = ctx.ensemble(&name, &scene(st, FLOW_TIMES, None)?, samples, &what)?;
         let (a, flow) = (e.radius(), e.flow_time());
         rows.extend(rows_of(&e, st));
         let r0 = &e.runs[0];
@@ -149,8 +149,6 @@ pub fn section(ctx: &mut Context) -> Result<String> {
             ctx.copy(&e.dirs[0].join("analysis/side-pile.png"), &format!("{name}-side.png"))?;
         }
     }
-    let (angle, long_rows) = long_runs(ctx, paper)?;
-    rows.extend(long_rows);
     ctx.chart(
         "beyond-inertia-travel.png",
         "Side view with inertia: the front's travel, sample 1",
@@ -158,17 +156,10 @@ pub fn section(ctx: &mut Context) -> Result<String> {
         "front travel / a",
         &travel,
     )?;
-    ctx.chart(
-        "beyond-inertia-angle.png",
-        &format!("Side view: frontal angle (line fit) over {LONG:.0} flow times"),
-        "t / (a/U0)",
-        "frontal angle (deg)",
-        &angle,
-    )?;
     md.push_str(&table(&rows));
     md.push_str(&answer(&rows, paper));
     md.push_str(
-        "\n![front travel](beyond-inertia-travel.png)\n\n![frontal angle](beyond-inertia-angle.png)\n\n\
+        "\n![front travel](beyond-inertia-travel.png)\n\n\
          The last frame of sample 1, overdamped and at the paper's St:\n\n\
          ![overdamped](beyond-inertia-od-side.png)\n\n",
     );
@@ -181,47 +172,8 @@ pub fn section(ctx: &mut Context) -> Result<String> {
     .unwrap();
     md.push_str(&super::presets_stokes()?);
     ctx.rows.extend(rows);
+    md.push_str(&super::frontal::section(ctx, paper)?);
     Ok(md)
-}
-
-/// The long runs, overdamped and at the paper's St: the frontal angle of
-/// each sample against time, and its late mean as rows.
-fn long_runs(ctx: &mut Context, paper: f64) -> Result<(Vec<Series>, Vec<Row>)> {
-    let (mut angle, mut rows) = (vec![], vec![]);
-    for st in [0.0, paper] {
-        let name = if st == 0.0 {
-            "beyond-inertia-long-od".to_string()
-        } else {
-            format!("beyond-inertia-long-st{}", number(st))
-        };
-        let what = format!("{COUNT}-sphere side-view triangle, {}, {LONG:.0} flow times", label(st));
-        let e = ctx.ensemble(&name, &scene(st, LONG)?, LONG_SAMPLES, &what)?;
-        let flow = e.flow_time();
-        for (k, r) in e.runs.iter().enumerate() {
-            angle.push(Series::line(
-                format!("{}, sample {}", label(st), k + 1),
-                r.side
-                    .iter()
-                    .map(|s| (s.time / flow, s.pile.angle_fit_deg))
-                    .filter(|p| p.1.is_finite())
-                    .collect(),
-            ));
-        }
-        let late_angle = mean_sd(
-            &e.runs
-                .iter()
-                .map(|r| late(r, |s| s.pile.angle_fit_deg))
-                .collect::<Vec<_>>(),
-        );
-        rows.push(Row::measured(
-            "frontal-angle-long",
-            format!("frontal angle, line fit (deg, flow times {:.0}-{LONG:.0})", LONG / 2.0),
-            ("small", &label(st)),
-            late_angle,
-            e.runs.len(),
-        ));
-    }
-    Ok((angle, rows))
 }
 
 /// The section's question and runs.
@@ -238,8 +190,7 @@ fn question(paper: f64) -> String {
          **Runs.** The side view's triangle at a quarter of the paper's spheres: {COUNT} spheres (a = 0.5 mm, \
          diameter reading, alpha = 1.93e-5) in a right triangle {LEG:.0} a by {LEG:.0} a, RPY, {FLOW_TIMES:.0} flow \
          times; overdamped (`implicit` at 0.1) and at St = 10 and the paper's {} (`exponential` at 0.01 radii), \
-         the mass set by `[dynamics] stokes` so alpha and the flow time stay; then {LONG:.0} flow times, overdamped \
-         and at the paper's St, {LONG_SAMPLES} sample each, for the frontal angle. The side view's measures \
+         the mass set by `[dynamics] stokes` so alpha and the flow time stay. The side view's measures \
          (`src/measures/side/`), each run's mean over its second half, then mean and spread over the samples.\n\n",
         number(paper),
         "the paper's",
@@ -268,14 +219,6 @@ fn answer(rows: &[Row], paper: f64) -> String {
         )
         .unwrap();
     }
-    write!(
-        md,
-        "Over {LONG:.0} flow times the line-fit angle's mean over the second half is {} deg overdamped and {} deg at \
-         the paper's St. ",
-        number(get("frontal angle, line fit (deg, flow times", 0.0)),
-        number(get("frontal angle, line fit (deg, flow times", paper)),
-    )
-    .unwrap();
     for st in [10.0, paper] {
         // From rest a sphere falls as if free until drag matters: x / a =
         // (t / t_f)^2 / (2 St); and the pile's common motion relaxes in
@@ -294,13 +237,11 @@ fn answer(rows: &[Row], paper: f64) -> String {
     md.push_str(
         "So within these runs the inertial piles are still accelerating from rest, near free fall, and no head and \
          tail forms at St >= 10: on the paper's time scale its head and tail belong to the overdamped limit, not to \
-         its spheres in air. Whether they form once the common motion has relaxed, hundreds of flow times on, and \
-         whether the angle then tends to ~60 degrees (the overdamped run's 150 flow times end near it; one sample), \
+         its spheres in air. Whether they form once the common motion has relaxed, hundreds of flow times on, \
          these runs do not settle, nor: St = 1 and below (a sample at St = 1 reached 7 of its 36 flow times in 14 minutes \
          beside another job, its steps fallen to 1.4e-7 s, 1.6e-4 flow times, once the pile's contacts formed: too \
          dear for this report), runs as long as the common motion's relaxation, the paper's \
-         2000 spheres, the top view's circle and line, and the steeper \
-         starters (a front of 70 and 90 degrees) for the angle.\n",
+         2000 spheres, and the top view's circle and line.\n",
     );
     md
 }

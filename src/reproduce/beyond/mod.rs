@@ -3,6 +3,7 @@
 //! `results.csv` beside the paper's): what sets the head count and size,
 //! whether size mixtures sort, a 3D avalanche and particle inertia.
 
+mod frontal;
 mod inertia;
 mod law;
 mod mixtures;
