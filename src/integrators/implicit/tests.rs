@@ -103,7 +103,7 @@ fn a_missed_contact_over_a_tenth_of_the_tolerance_widens_the_set() {
         // 0.02 radii: over 0.1 x 0.1, under the tolerance itself.
         let (skins, rejected) = step(method, 0.02);
         assert_eq!(rejected, 1, "{method:?}");
-        assert!(skins.iter().any(|&s| s == 4.0 * SKIN), "{method:?}: {skins:?}");
+        assert!(skins.contains(&(4.0 * SKIN)), "{method:?}: {skins:?}");
         // 0.005 radii is below it: the first set stands (the skin-0 call
         // is the first velocity's, before any step).
         let (skins, rejected) = step(method, 0.005);
