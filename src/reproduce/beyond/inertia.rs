@@ -24,7 +24,7 @@ const PAPER: f64 = -1.0;
 const POINTS: [(f64, usize); 3] = [(0.0, 5), (10.0, 5), (PAPER, 5)];
 
 /// The side-small spheres' St under the paper's parameters.
-pub(super) fn paper_stokes() -> Result<f64> {
+fn paper_stokes() -> Result<f64> {
     let s = Scene::preset("side-small")?;
     let a = s.config.initial.radius;
     Ok(s.physics.stokes_number(s.plane, a, s.physics.particle_density))
@@ -60,7 +60,7 @@ pub(super) fn label(st: f64) -> String {
 }
 
 /// Mean over a run's second half of `f` per side frame.
-pub(super) fn late(r: &Findings, f: impl Fn(&crate::analysis::frames::SideFrame) -> f64) -> f64 {
+fn late(r: &Findings, f: impl Fn(&crate::analysis::frames::SideFrame) -> f64) -> f64 {
     let end = r.side.last().map_or(0.0, |s| s.time);
     let v: Vec<f64> = r
         .side
