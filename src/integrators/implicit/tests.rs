@@ -1,6 +1,8 @@
 //! The missed-contact rule on a scripted problem: two free spheres
 //! drifting at one velocity (so a step's own error is nil), whose
-//! `missed` reports a set overlap until the candidate set is widened.
+//! `missed` reports a set overlap until the candidate set is widened;
+//! and the first step's reference velocity on a pair that starts
+//! overlapping.
 
 use super::*;
 use crate::integrators::{Contact, Contacts, Integrator, Problem, Settings};
@@ -11,6 +13,11 @@ struct Scripted {
     overlap: f64,
     /// Every skin the step asked candidates for, in radii.
     skins: Vec<f64>,
+    /// The springs' compliance, and the pair's starting gap: a contact
+    /// the candidate search reports (only the reference velocity's test
+    /// sets it: the steps' diagonal holds none).
+    compliance: f64,
+    start_gap: Option<f64>,
 }
 
 impl Contacts for Scripted {
@@ -18,7 +25,7 @@ impl Contacts for Scripted {
         (2, 2)
     }
     fn compliance(&self) -> f64 {
-        0.0
+        self.compliance
     }
     fn record(&mut self, _: &[f64]) {}
     fn prepare(&mut self, _: &[f64]) {}
@@ -28,8 +35,17 @@ impl Contacts for Scripted {
     fn mobility(&mut self, f: &[f64], v: &mut [f64]) {
         v.iter_mut().zip(f).for_each(|(v, f)| *v = f / self.a);
     }
-    fn candidates(&mut self, _: &[f64], _: f64, skin: f64, _: &mut Vec<Contact>) {
+    fn candidates(&mut self, _: &[f64], _: f64, skin: f64, out: &mut Vec<Contact>) {
         self.skins.push(skin / self.a);
+        out.clear();
+        if let Some(gap) = self.start_gap {
+            out.push(Contact {
+                i: 0,
+                j: Some(1),
+                normal: [1.0, 0.0, 0.0],
+                gap,
+            });
+        }
     }
     fn diagonal(&mut self, _: &[Contact], out: &mut Vec<f64>) {
         out.clear();
@@ -84,6 +100,8 @@ fn step(method: Method, overlap: f64) -> (Vec<f64>, u64) {
         a: 2.0,
         overlap,
         skins: vec![],
+        compliance: 0.0,
+        start_gap: None,
     };
     let mut i = Implicit::new(
         &Settings {
@@ -109,5 +127,25 @@ fn a_missed_contact_over_a_tenth_of_the_tolerance_widens_the_set() {
         let (skins, rejected) = step(method, 0.005);
         assert_eq!(rejected, 0, "{method:?}");
         assert!(skins.iter().all(|&s| s == SKIN || s == 0.0), "{method:?}: {skins:?}");
+    }
+}
+
+#[test]
+fn the_first_reference_velocity_has_the_starting_springs() {
+    // A pair overlapping by 0.1 m at k = 100 N/m: 10 N apart, on top of
+    // the unit weights, through the mobility 1 / a.
+    for (compliance, push) in [(0.01, 5.0), (0.0, 0.0)] {
+        let mut p = Scripted {
+            a: 2.0,
+            overlap: 0.0,
+            skins: vec![],
+            compliance,
+            start_gap: Some(-0.1),
+        };
+        let v = step::explicit_velocity(&mut p, &[0.0, 1.9, 0.0, 0.0]);
+        let want = [push, -push, -0.5, -0.5];
+        for (v, w) in v.iter().zip(want) {
+            assert!((v - w).abs() < 1e-12, "compliance {compliance}: {v} against {w}");
+        }
     }
 }
