@@ -16,6 +16,32 @@ pub fn mean_sd(values: &[f64]) -> (f64, f64) {
     (mean, var.sqrt())
 }
 
+/// Mean of the finite values of `f` over the frames of `series` that
+/// `keep` takes (NaN if none).
+pub fn mean_where<T>(series: &[T], keep: impl Fn(&T) -> bool, f: impl Fn(&T) -> f64) -> f64 {
+    let v: Vec<f64> = series
+        .iter()
+        .filter(|x| keep(x))
+        .map(f)
+        .filter(|v| v.is_finite())
+        .collect();
+    mean_sd(&v).0
+}
+
+/// The frames of a run's second half: those at `time` of at least half
+/// the last one's (the paper measures heads once they have formed; for a
+/// 32 flow-time run, 16 to 32).
+pub fn second_half<'a, T>(series: &'a [T], time: impl Fn(&T) -> f64 + 'a) -> impl Iterator<Item = &'a T> {
+    let end = series.last().map_or(0.0, &time);
+    series.iter().filter(move |x| time(x) >= 0.5 * end * (1.0 - 1e-12))
+}
+
+/// Mean of the finite values of `f` over a run's second half.
+pub fn second_half_mean<T>(series: &[T], time: impl Fn(&T) -> f64, f: impl Fn(&T) -> f64) -> f64 {
+    let v: Vec<f64> = second_half(series, time).map(f).filter(|v| v.is_finite()).collect();
+    mean_sd(&v).0
+}
+
 /// A least-squares line y = slope x + intercept, each with its standard
 /// error, and the correlation coefficient of the points.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -132,5 +158,20 @@ mod tests {
         // The sd of a mean of 10 slopes +-0.5: 0.5 / sqrt(10) = 0.16.
         assert!((honest.slope_se - 0.16).abs() < 0.05, "{honest:?}");
         assert!(naive.slope_se < 0.5 * honest.slope_se, "{naive:?}");
+    }
+
+    /// Frames at t = 0..=10: the second half is t >= 5 (t = 5 itself
+    /// kept), a non-finite value is dropped, and a window keeps its own.
+    #[test]
+    fn second_half_and_windows() {
+        let frames: Vec<(f64, f64)> = (0..=10)
+            .map(|t| (t as f64, if t == 8 { f64::NAN } else { t as f64 }))
+            .collect();
+        let times: Vec<f64> = second_half(&frames, |f| f.0).map(|f| f.0).collect();
+        assert_eq!(times, [5.0, 6.0, 7.0, 8.0, 9.0, 10.0]);
+        // (5 + 6 + 7 + 9 + 10) / 5, the NaN at t = 8 left out.
+        assert_eq!(second_half_mean(&frames, |f| f.0, |f| f.1), 7.4);
+        assert_eq!(mean_where(&frames, |f| (2.0..=3.0).contains(&f.0), |f| f.1), 2.5);
+        assert!(mean_where(&frames, |f| f.0 > 10.0, |f| f.1).is_nan());
     }
 }

@@ -8,7 +8,7 @@ use crate::error::Result;
 use crate::plots::Series;
 use crate::reproduce::context::{Context, Ensemble};
 use crate::reproduce::results::{number, table, Row};
-use crate::reproduce::stats::mean_sd;
+use crate::reproduce::stats::{mean_sd, mean_where};
 use std::fmt::Write as _;
 
 /// Flow times of each run, and samples of each starter and dynamics.
@@ -37,14 +37,11 @@ fn quantity((lo, hi): (f64, f64)) -> String {
 
 /// A run's mean line-fit angle over flow times `lo..=hi`.
 fn window(r: &Findings, flow: f64, (lo, hi): (f64, f64)) -> f64 {
-    let v: Vec<f64> = r
-        .side
-        .iter()
-        .filter(|s| (lo..=hi).contains(&(s.time / flow)))
-        .map(|s| s.pile.angle_fit_deg)
-        .filter(|v| v.is_finite())
-        .collect();
-    mean_sd(&v).0
+    mean_where(
+        &r.side,
+        |s| (lo..=hi).contains(&(s.time / flow)),
+        |s| s.pile.angle_fit_deg,
+    )
 }
 
 /// The samples' mean angle against time, frame by frame (the runs share

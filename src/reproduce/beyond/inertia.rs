@@ -6,7 +6,7 @@ use crate::error::Result;
 use crate::plots::Series;
 use crate::reproduce::context::{Context, Ensemble};
 use crate::reproduce::results::{number, table, Row};
-use crate::reproduce::stats::mean_sd;
+use crate::reproduce::stats::{mean_sd, second_half_mean};
 use crate::scenes::Scene;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -61,15 +61,7 @@ pub(super) fn label(st: f64) -> String {
 
 /// Mean over a run's second half of `f` per side frame.
 fn late(r: &Findings, f: impl Fn(&crate::analysis::frames::SideFrame) -> f64) -> f64 {
-    let end = r.side.last().map_or(0.0, |s| s.time);
-    let v: Vec<f64> = r
-        .side
-        .iter()
-        .filter(|s| s.time >= 0.5 * end * (1.0 - 1e-12))
-        .map(f)
-        .filter(|v| v.is_finite())
-        .collect();
-    mean_sd(&v).0
+    second_half_mean(&r.side, |s| s.time, f)
 }
 
 fn rows_of(e: &Ensemble, st: f64) -> Vec<Row> {

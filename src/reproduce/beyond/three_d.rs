@@ -5,7 +5,7 @@ use crate::error::Result;
 use crate::plots::Series;
 use crate::reproduce::context::Context;
 use crate::reproduce::results::{number, table, Row};
-use crate::reproduce::stats::mean_sd;
+use crate::reproduce::stats::{mean_sd, second_half_mean as late};
 use crate::scenes::Scene;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -30,18 +30,6 @@ fn scene(mobility: &str) -> Result<Scene> {
          [integrator]\nkind = \"implicit\"\ntolerance = 0.1\n[run]\nt_end = {FLOW_TIMES:?}\noutput_interval = 1.0\n"
     );
     Scene::from_toml(&text, Path::new("beyond-3d"), Path::new("."))
-}
-
-/// Mean over a run's second half of `f` per frame.
-fn late<T>(series: &[T], time: impl Fn(&T) -> f64, f: impl Fn(&T) -> f64) -> f64 {
-    let end = series.last().map_or(0.0, &time);
-    let v: Vec<f64> = series
-        .iter()
-        .filter(|x| time(x) >= 0.5 * end * (1.0 - 1e-12))
-        .map(f)
-        .filter(|v| v.is_finite())
-        .collect();
-    mean_sd(&v).0
 }
 
 /// The ensemble's measures, each run's mean over its second half, then

@@ -13,16 +13,14 @@ pub use scaling::scaling;
 
 use super::context::Ensemble;
 use super::results::{number, Row};
-use super::stats::{mean_sd, Fit};
+use super::stats::{mean_sd, second_half, Fit};
 use crate::analysis::run::Findings;
 use crate::measures::heads::Head;
 use crate::plots::Series;
 
-/// The frames of the second half of a run (the paper measures heads once
-/// they have formed; for a 32 flow-time run, 16 to 32).
+/// The frames of the second half of a run.
 fn late(r: &Findings) -> impl Iterator<Item = &(f64, Vec<Head>)> {
-    let end = r.heads.last().map_or(0.0, |h| h.0);
-    r.heads.iter().filter(move |(t, _)| *t >= 0.5 * end * (1.0 - 1e-12))
+    second_half(&r.heads, |h| h.0)
 }
 
 fn last_count(r: &Findings) -> f64 {

@@ -7,7 +7,7 @@ use crate::measures::heads::{MIN_SPHERES, PROMINENCE};
 use crate::plots::Series;
 use crate::reproduce::context::{Context, Ensemble};
 use crate::reproduce::results::{number, table, Row};
-use crate::reproduce::stats::{fit, mean_sd, Fit};
+use crate::reproduce::stats::{fit, mean_sd, second_half, Fit};
 use crate::reproduce::{preset_name, PAPER_PRESETS_ARE_RANDOM};
 use crate::scenes::{Reading, Scene, Shape};
 use std::fmt::Write as _;
@@ -54,12 +54,7 @@ fn band(base: &Scene) -> (f64, f64, usize) {
 /// The heads of a run's second half: mean count, width and thickness in
 /// radii (NaN without heads).
 fn late_heads(r: &Findings) -> (f64, f64, f64) {
-    let end = r.heads.last().map_or(0.0, |h| h.0);
-    let late: Vec<_> = r
-        .heads
-        .iter()
-        .filter(|(t, _)| *t >= 0.5 * end * (1.0 - 1e-12))
-        .collect();
+    let late: Vec<_> = second_half(&r.heads, |h| h.0).collect();
     let counts: Vec<f64> = late.iter().map(|(_, h)| h.len() as f64).collect();
     let widths: Vec<f64> = late
         .iter()
