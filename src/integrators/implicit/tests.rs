@@ -149,3 +149,19 @@ fn the_first_reference_velocity_has_the_starting_springs() {
         }
     }
 }
+
+/// The next step's warm start takes each contact's force by its key, and
+/// a new contact starts from none.
+#[test]
+fn the_warm_start_carries_forces_by_contact() {
+    let contact = |i, j| Contact {
+        i,
+        j,
+        normal: [0.0, 1.0, 0.0],
+        gap: 0.0,
+    };
+    let before = [contact(0, Some(1)), contact(0, None), contact(2, Some(3))];
+    let warm = step::keyed(&before, &[1.5, 2.5, 3.5]);
+    let after = [contact(0, None), contact(2, Some(3)), contact(4, Some(5))];
+    assert_eq!(step::warm_start(&after, &warm), [2.5, 3.5, 0.0]);
+}
