@@ -616,3 +616,36 @@ fn a_run_reports_every_step_to_its_watch() {
         assert!(count.steps.iter().any(|s| s.0 == t), "no step lands on frame {t}");
     }
 }
+
+/// `--question` answers questions again in an existing BEYOND.md: without
+/// `--beyond-only` it is refused, an unknown one is named with the valid
+/// ones, and without a document in OUT the error names the file; none of
+/// them runs anything.
+#[test]
+fn reproduce_question_is_checked_before_any_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, work) = (dir.path().join("out"), dir.path().join("work"));
+    let err = |args: &[&str]| {
+        let o = nadare()
+            .arg("reproduce")
+            .args(args)
+            .arg("--out")
+            .arg(&out)
+            .arg("--work")
+            .arg(&work)
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "{args:?}");
+        String::from_utf8(o.stderr).unwrap()
+    };
+    let e = err(&["--question", "law"]);
+    assert!(e.contains("--beyond-only"), "{e}");
+    let e = err(&["--beyond-only", "--question", "inertial"]);
+    assert!(
+        e.contains("`inertial`") && e.contains("law, mixtures, 3d, inertia, frontal"),
+        "{e}"
+    );
+    let e = err(&["--beyond-only", "--question", "3d"]);
+    assert!(e.contains("BEYOND.md"), "{e}");
+    assert!(!work.exists() || std::fs::read_dir(&work).unwrap().next().is_none());
+}

@@ -282,6 +282,7 @@ pub(super) struct Planned<'a> {
     pub time_factor: f64,
     pub sizes: &'a str,
     pub cross_check: &'a str,
+    pub questions: &'a str,
     pub beyond: nadare::reproduce::Beyond,
 }
 
@@ -292,6 +293,7 @@ pub(super) fn reproduce(p: Planned, work: &Path, out: &Path) -> Result<()> {
         time_factor,
         sizes,
         cross_check,
+        questions,
         beyond,
     } = p;
     anyhow::ensure!(
@@ -336,6 +338,11 @@ pub(super) fn reproduce(p: Planned, work: &Path, out: &Path) -> Result<()> {
             v
         },
         beyond,
+        questions: questions
+            .split(',')
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty())
+            .collect(),
     };
     nadare::reproduce::reproduce(&plan, work, out, &mut |line| eprintln!("{line}"))?;
     if beyond != nadare::reproduce::Beyond::Only {

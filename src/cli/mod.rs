@@ -265,6 +265,11 @@ enum Command {
         /// (the report's rows there are kept), without rerunning the report.
         #[arg(long, conflicts_with = "beyond")]
         beyond_only: bool,
+        /// With --beyond-only, answer only these questions again (comma
+        /// separated: law, mixtures, 3d, inertia, frontal); the others'
+        /// text, rows and runs stay as OUT's BEYOND.md and results.csv have them.
+        #[arg(long, default_value = "", value_name = "LIST", requires = "beyond_only")]
+        question: String,
         /// Where the runs go.
         #[arg(long, default_value = "reproduce-runs", value_name = "DIR")]
         work: PathBuf,
@@ -383,6 +388,7 @@ pub fn main() -> Result<()> {
             cross_check,
             beyond,
             beyond_only,
+            question,
             work,
             out,
             ..
@@ -393,6 +399,7 @@ pub fn main() -> Result<()> {
                 time_factor,
                 sizes: &sizes,
                 cross_check: &cross_check,
+                questions: &question,
                 beyond: match (beyond, beyond_only) {
                     (_, true) => nadare::reproduce::Beyond::Only,
                     (true, false) => nadare::reproduce::Beyond::Also,

@@ -372,6 +372,7 @@ mod tests {
             sizes: vec![],
             cross_check: vec![],
             beyond: super::super::Beyond::No,
+            questions: vec![],
         };
         let work = tempfile::tempdir().unwrap();
         let mut quiet = |_: &str| {};

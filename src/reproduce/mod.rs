@@ -53,6 +53,11 @@ pub struct Plan {
     pub cross_check: Vec<String>,
     /// Whether to answer the paper's open questions (`BEYOND.md`) too.
     pub beyond: Beyond,
+    /// With [`Beyond::Only`], the questions to answer again (`law`,
+    /// `mixtures`, `3d`, `inertia`, `frontal`; empty: all); the others'
+    /// text, rows and runs are kept from OUT's `BEYOND.md` and
+    /// `results.csv`.
+    pub questions: Vec<String>,
 }
 
 /// What `reproduce` writes besides the paper's report.
@@ -87,11 +92,25 @@ pub fn reproduce(plan: &Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(
     let started = Instant::now();
     let mut ctx = Context::new(plan, work, out, progress);
     let results = out.join("results.csv");
+    let questions = beyond::select(&plan.questions)?;
     if plan.beyond == Beyond::Only {
-        let md = beyond::beyond(&mut ctx)?;
         let path = out.join("BEYOND.md");
+        let existing = if questions.len() < beyond::Question::ALL.len() {
+            Some(std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?)
+        } else {
+            None
+        };
+        let md = beyond::beyond(&mut ctx, &questions, existing.as_deref().map(|d| (d, path.as_path())))?;
         std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
-        return results::write_keeping(&results, |figure| !beyond::owns(figure), &ctx.rows);
+        let answered = |figure: &str| beyond::owns(figure) && questions.iter().any(|q| q.owns_figure(figure));
+        return results::write_keeping_ranked(&results, |figure| !answered(figure), &ctx.rows, beyond::rank);
+    }
+    if !plan.questions.is_empty() {
+        return Err(Error::Invalid {
+            path: out.join("BEYOND.md"),
+            key: "--question".into(),
+            message: "answers questions again in an existing document: use it with --beyond-only".into(),
+        });
     }
     let mut md = intro::intro(plan);
     md.push_str(&intro::readings());
@@ -107,7 +126,7 @@ pub fn reproduce(plan: &Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(
     let path = out.join("REPORT.md");
     std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
     if plan.beyond == Beyond::Also {
-        let md = beyond::beyond(&mut ctx)?;
+        let md = beyond::beyond(&mut ctx, &questions, None)?;
         let path = out.join("BEYOND.md");
         std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
     }

@@ -102,6 +102,17 @@ pub fn write(path: &Path, rows: &[Row]) -> Result<()> {
 /// Writes `rows` after those rows already in `path` whose figure `keep`
 /// keeps (none without a file).
 pub fn write_keeping(path: &Path, keep: impl Fn(&str) -> bool, rows: &[Row]) -> Result<()> {
+    write_keeping_ranked(path, keep, rows, |_| 0)
+}
+
+/// As [`write_keeping`], the kept rows and `rows` then ordered by the
+/// `rank` of their figure (stably: each keeps its place among its rank's).
+pub fn write_keeping_ranked(
+    path: &Path,
+    keep: impl Fn(&str) -> bool,
+    rows: &[Row],
+    rank: impl Fn(&str) -> usize,
+) -> Result<()> {
     let mut kept = vec![];
     if path.is_file() {
         let mut r = csv::Reader::from_path(path).map_err(|e| Error::io(path, e.into()))?;
@@ -116,15 +127,18 @@ pub fn write_keeping(path: &Path, keep: impl Fn(&str) -> bool, rows: &[Row]) -> 
             }
         }
     }
+    let mut all: Vec<csv::StringRecord> = kept;
+    all.extend(rows.iter().map(|r| {
+        std::iter::once(r.figure.to_string())
+            .chain(r.cells())
+            .collect::<csv::StringRecord>()
+    }));
+    all.sort_by_key(|r| rank(r.get(0).unwrap_or("")));
     let io = |e: csv::Error| Error::io(path, e.into());
     let mut w = csv::Writer::from_path(path).map_err(io)?;
     w.write_record(HEADER.split(',')).map_err(io)?;
-    for record in &kept {
+    for record in &all {
         w.write_record(record).map_err(io)?;
-    }
-    for r in rows {
-        w.write_record(std::iter::once(r.figure.to_string()).chain(r.cells()))
-            .map_err(io)?;
     }
     w.flush().map_err(|e| Error::io(path, e))
 }

@@ -24,7 +24,7 @@ const PAPER: f64 = -1.0;
 const POINTS: [(f64, usize); 3] = [(0.0, 5), (10.0, 5), (PAPER, 5)];
 
 /// The side-small spheres' St under the paper's parameters.
-fn paper_stokes() -> Result<f64> {
+pub(super) fn paper_stokes() -> Result<f64> {
     let s = Scene::preset("side-small")?;
     let a = s.config.initial.radius;
     Ok(s.physics.stokes_number(s.plane, a, s.physics.particle_density))
@@ -164,7 +164,6 @@ pub fn section(ctx: &mut Context) -> Result<String> {
     .unwrap();
     md.push_str(&super::presets_stokes()?);
     ctx.rows.extend(rows);
-    md.push_str(&super::frontal::section(ctx, paper)?);
     Ok(md)
 }
 

@@ -7,11 +7,14 @@ mod frontal;
 mod inertia;
 mod law;
 mod mixtures;
+mod parts;
 mod three_d;
 
 use super::context::{Context, COST_HEADER};
 use crate::error::Result;
+pub use parts::{select, Question};
 use std::fmt::Write as _;
+use std::path::Path;
 
 /// Whether a figure (results.csv's first column) is one of this
 /// document's: `beyond-*`, and the frontal angle of the long runs.
@@ -20,31 +23,62 @@ pub fn owns(figure: &str) -> bool {
 }
 
 /// The document: each question with its runs, figures, fitted numbers and
-/// answer, then what it cost.
-pub fn beyond(ctx: &mut Context) -> Result<String> {
-    let before = ctx.ran.len();
+/// answer, then what it cost. The questions not in `questions` are kept
+/// as they stand in `existing` (a document and its path), text and Runs
+/// lines alike.
+pub fn beyond(ctx: &mut Context, questions: &[Question], existing: Option<(&str, &Path)>) -> Result<String> {
     let mut md = String::from(
         "# Beyond the paper\n\n\
          Made by `nadare reproduce --beyond`, with the paper's report (`REPORT.md`) and in the same work folder, so \
-         runs the two share are run once, or alone by `nadare reproduce --beyond-only`. The paper (Niiya, Awazu & Nishimori) closes with what it did not settle: \
+         runs the two share are run once, or alone by `nadare reproduce --beyond-only` (one question again by `--question NAME`). The paper (Niiya, Awazu & Nishimori) closes with what it did not settle: \
          what determines the mean head size, whether mixed particle sizes sort between the front and the rear, \
          particle inertia, and three-dimensional simulation. Every number below is a row of `results.csv` \
          (figures `beyond-law`, `beyond-mixture`, `beyond-3d`, `beyond-inertia`, `frontal-angle-long`).\n\n",
     );
-    md.push_str(&law::section(ctx)?);
-    md.push_str(&mixtures::section(ctx)?);
-    md.push_str(&three_d::section(ctx)?);
-    md.push_str(&inertia::section(ctx)?);
-    md.push_str("\n## Runs\n\n");
+    let mut runs = vec![];
+    for q in Question::ALL {
+        if questions.contains(&q) {
+            let before = ctx.ran.len();
+            let text = match q {
+                Question::Law => law::section(ctx)?,
+                Question::Mixtures => mixtures::section(ctx)?,
+                Question::ThreeD => three_d::section(ctx)?,
+                Question::Inertia => inertia::section(ctx)?,
+                Question::Frontal => frontal::section(ctx, inertia::paper_stokes()?)?,
+            };
+            debug_assert!(text.starts_with(q.start()), "{q:?} begins otherwise");
+            md.push_str(&text);
+            runs.extend(ctx.ran[before..].iter().map(|c| c.row()));
+        } else {
+            let (doc, path) = existing.ok_or_else(|| crate::error::Error::Invalid {
+                path: "BEYOND.md".into(),
+                key: "--question".into(),
+                message: "the questions not asked for are kept from the document, and there is none".into(),
+            })?;
+            md.push_str(&parts::kept_text(doc, q, path)?);
+            runs.extend(parts::kept_runs(doc, |name| q.owns_ensemble(name)));
+        }
+    }
+    md.push_str(parts::RUNS);
+    md.push('\n');
     md.push_str(COST_HEADER);
-    for c in &ctx.ran[before..] {
-        writeln!(md, "{}", c.row()).unwrap();
+    for line in runs {
+        writeln!(md, "{line}").unwrap();
     }
     md.push_str(
         "\nWall times are those recorded when each run was made (a reused run keeps its own, and a run made beside \
          other jobs records a longer time than it needs); CPU seconds are each run's wall time times its threads.\n",
     );
     Ok(md)
+}
+
+/// Where a row of `results.csv` goes: the report's first, then each
+/// question's in the document's order.
+pub fn rank(figure: &str) -> usize {
+    Question::ALL
+        .iter()
+        .position(|q| q.owns_figure(figure))
+        .map_or(0, |k| k + 1)
 }
 
 /// Each paper preset's inertial scales, from its own parameters.
