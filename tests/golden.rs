@@ -3,6 +3,12 @@
 //! trajectories are CSV files compared with a relative tolerance.
 //! `NADARE_BLESS=1 cargo test --test golden` rewrites the trajectory CSVs;
 //! `cargo insta review` (or INSTA_UPDATE=always) the snapshots.
+//!
+//! A scene with pair hydrodynamics has a golden per pair-sum kernel: the
+//! AVX-512 kernel's reciprocal square root and Newton steps round
+//! differently from the portable lanes' division (both within 1e-15 of
+//! the plain sum per pair), and the differences grow along a run, so its
+//! bits depend on the CPU. The machine's own kernel's golden is checked.
 
 use nadare::driver;
 use nadare::scenes::Scene;
@@ -49,8 +55,20 @@ fn sig6(x: f64) -> String {
     format!("{x:.5e}")
 }
 
-fn golden(name: &str) {
+/// The pair-sum kernel this machine runs: the suffix of its goldens.
+fn kernel() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        return "";
+    }
+    "-portable"
+}
+
+/// Checks the golden `name` (in `tests/golden/name`); with `per_kernel`,
+/// the snapshot and trajectory of this machine's pair-sum kernel.
+fn golden(name: &str, per_kernel: bool) {
     let dir = golden_dir(name);
+    let suffix = if per_kernel { kernel() } else { "" };
     let scene = Scene::from_file(&dir.join("scene.toml")).unwrap();
     let out = tempfile::tempdir().unwrap();
     let report = driver::run(&scene, out.path(), Default::default(), ()).unwrap();
@@ -72,10 +90,10 @@ fn golden(name: &str) {
         sig6(last.elastic_energy),
     );
     insta::with_settings!({ snapshot_path => dir.clone(), prepend_module_to_snapshot => false }, {
-        insta::assert_snapshot!(name, summary);
+        insta::assert_snapshot!(format!("{name}{suffix}"), summary);
     });
 
-    let golden_csv = dir.join("trajectory.csv");
+    let golden_csv = dir.join(format!("trajectory{suffix}.csv"));
     let got = trajectory_csv(&frames);
     if std::env::var_os("NADARE_BLESS").is_some() {
         std::fs::write(&golden_csv, &got).unwrap();
@@ -112,10 +130,13 @@ fn golden(name: &str) {
 
 #[test]
 fn golden_top_view_disk() {
-    golden("top-disk");
+    golden("top-disk", true);
 }
 
+/// One golden: its pair sum's rounding stays far inside the tolerance over
+/// this short run (7.8e-12 off the AVX-512 golden with the portable
+/// lanes, measured).
 #[test]
 fn golden_3d_pile_on_the_slope() {
-    golden("pile-3d");
+    golden("pile-3d", false);
 }
