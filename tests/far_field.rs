@@ -392,14 +392,6 @@ fn fmm_refuses_what_it_cannot_evaluate() {
     assert_eq!(ok.far_field, fmm(FarField::DEFAULT_ACCURACY));
 }
 
-/// Whether the pair sum takes its AVX-512 kernel here.
-fn avx512() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    return std::arch::is_x86_feature_detected!("avx512f");
-    #[allow(unreachable_code)]
-    false
-}
-
 /// The closed-form two-sphere case of `nadare validate` holds under fmm
 /// at the default accuracy (the separated pair through the near sum, one
 /// Newton step on 1/r, each term to 3e-8, on AVX-512) and, exact to
@@ -413,7 +405,7 @@ fn the_two_sphere_case_holds_under_fmm() {
     assert!(fast.pass(), "{}: {:e}", fast.id, fast.measured);
     // The one-step error is AVX-512's (its 14-bit reciprocal square root);
     // the portable lanes elsewhere divide, exactly to rounding.
-    if avx512() {
+    if nadare::mobility::fast::avx512() {
         assert!(
             fast.measured > 1e-12,
             "one Newton step left no error: {:e}",

@@ -57,11 +57,11 @@ fn sig6(x: f64) -> String {
 
 /// The pair-sum kernel this machine runs: the suffix of its goldens.
 fn kernel() -> &'static str {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512f") {
-        return "";
+    if nadare::mobility::fast::avx512() {
+        ""
+    } else {
+        "-portable"
     }
-    "-portable"
 }
 
 /// Checks the golden `name` (in `tests/golden/name`); with `per_kernel`,

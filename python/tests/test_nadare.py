@@ -151,12 +151,12 @@ def test_the_demo_reads_back_as_its_summary_and_final_state(tmp_path):
     assert np.array_equal(last["id"], np.arange(1, 301))
     assert np.array_equal(last["position"], final[:, 1:4]) and np.array_equal(last["radius"], final[:, 4])
     assert last["velocity"].shape == last["force"].shape == (300, 3)
-    # The command line's demo, to the bit (a fixed number would hold on one
-    # CPU only: the pair sum's AVX-512 kernel and portable lanes round
-    # differently, docs/design.md).
+    # The command line's demo, to the bit; and its front, within what the
+    # pair sum's two kernels part by (AVX-512 -0.1204409, the portable
+    # lanes -0.12043988: 8.6e-6, docs/design.md).
     subprocess.run([cli(), "run", "--out", str(tmp_path / "cli")], capture_output=True, check=True)
     assert (Path(out) / "summary.csv").read_bytes() == (tmp_path / "cli" / "summary.csv").read_bytes()
-    assert -0.13 < table["front_y"][-1] < -0.11
+    assert np.isclose(table["front_y"][-1], -1.204409e-1, rtol=1e-4)
     found = nadare.analyze(out)
     assert len(found["head_count"]) == len(found["time"]) == 101
     assert np.array_equal(found["time"], table["time"]) and found["head_count"][-1] >= 1

@@ -112,6 +112,17 @@ impl Newton {
     }
 }
 
+/// Whether the pair sum takes its AVX-512 kernel on this CPU (else the
+/// portable lanes). The two round differently, so runs with pair
+/// hydrodynamics part in their last bits between CPUs (docs/design.md).
+#[inline]
+pub fn avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return std::arch::is_x86_feature_detected!("avx512f");
+    #[allow(unreachable_code)]
+    false
+}
+
 /// out[k] += sum_j mu M_ij F_j over the spheres j of `sources`, for the
 /// target sphere i = start + k of `targets`, far pairs only (pairs closer
 /// than a_i + a_j, the self pair among them, are masked).
@@ -124,7 +135,7 @@ pub(super) fn far_rows_against(
     out: &mut [[f64; 3]],
 ) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512f") {
+    if avx512() {
         // SAFETY: the CPU has AVX-512F, checked just above.
         unsafe {
             match (dims, newton) {
@@ -365,7 +376,7 @@ mod tests {
                     );
                 }
                 #[cfg(target_arch = "x86_64")]
-                if std::arch::is_x86_feature_detected!("avx512f") {
+                if avx512() {
                     let mut fast = vec![[0.0; 3]; n];
                     // SAFETY: the CPU has AVX-512F, checked just above.
                     unsafe {

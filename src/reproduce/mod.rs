@@ -102,7 +102,7 @@ pub fn reproduce(plan: &Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(
         };
         let md = beyond::beyond(&mut ctx, &questions, existing.as_deref().map(|d| (d, path.as_path())))?;
         std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
-        let answered = |figure: &str| beyond::owns(figure) && questions.iter().any(|q| q.owns_figure(figure));
+        let answered = |figure: &str| questions.iter().any(|q| q.owns_figure(figure));
         return results::write_keeping_ranked(&results, |figure| !answered(figure), &ctx.rows, beyond::rank);
     }
     if !plan.questions.is_empty() {

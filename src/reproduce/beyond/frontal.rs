@@ -129,8 +129,9 @@ pub fn section(ctx: &mut Context, paper: f64) -> Result<String> {
 }
 
 fn question(paper: f64) -> String {
+    let start = super::Question::Frontal.start();
     format!(
-        "\n### The frontal angle over {LONG:.0} flow times\n\n\
+        "{start}{LONG:.0} flow times\n\n\
          **Question.** The follow-up paper (Niiya, Awazu & Nishimori 2020) reports that the side view's frontal angle \
          approaches about {FOLLOW_UP:.0} degrees from a larger angle. Does it here, from which starter, and under which \
          dynamics?\n\n\

@@ -169,8 +169,9 @@ pub fn section(ctx: &mut Context) -> Result<String> {
 
 /// The section's question and runs.
 fn question(paper: f64) -> String {
+    let start = super::Question::Inertia.start();
     format!(
-        "\n## 4. Particle inertia\n\n\
+        "{start}\n\
          **Question.** The model is overdamped. With inertia (`[dynamics] inertia = true`, docs/inertia.md: \
          m dv/dt = F - M^-1 v, the fluid's force by conjugate gradients on the RPY mobility, contacts with a dashpot \
          of restitution 0.5) the Stokes number St = tau_p U0 / a, tau_p = m / (6 pi mu a), is the second \

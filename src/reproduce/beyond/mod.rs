@@ -16,12 +16,6 @@ pub use parts::{select, Question};
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Whether a figure (results.csv's first column) is one of this
-/// document's: `beyond-*`, and the frontal angle of the long runs.
-pub fn owns(figure: &str) -> bool {
-    figure.starts_with("beyond-") || figure == "frontal-angle-long"
-}
-
 /// The document: each question with its runs, figures, fitted numbers and
 /// answer, then what it cost. The questions not in `questions` are kept
 /// as they stand in `existing` (a document and its path), text and Runs
@@ -46,7 +40,6 @@ pub fn beyond(ctx: &mut Context, questions: &[Question], existing: Option<(&str,
                 Question::Inertia => inertia::section(ctx)?,
                 Question::Frontal => frontal::section(ctx, inertia::paper_stokes()?)?,
             };
-            debug_assert!(text.starts_with(q.start()), "{q:?} begins otherwise");
             md.push_str(&text);
             runs.extend(ctx.ran[before..].iter().map(|c| c.row()));
         } else {

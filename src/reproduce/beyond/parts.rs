@@ -36,8 +36,8 @@ impl Question {
         }
     }
 
-    /// How its text begins, exactly as its section writes it: where a
-    /// kept part is cut from the document.
+    /// How its text begins (its section writes its heading from this):
+    /// where a kept part is cut from the document.
     pub fn start(self) -> &'static str {
         match self {
             Question::Law => "## 1. What sets the head count and size\n",
@@ -193,7 +193,6 @@ mod tests {
             "frontal-angle-long",
         ] {
             assert_eq!(Question::ALL.iter().filter(|q| q.owns_figure(fig)).count(), 1, "{fig}");
-            assert!(super::super::owns(fig), "{fig}");
         }
     }
 

@@ -85,8 +85,9 @@ fn rows_of(e: &crate::reproduce::context::Ensemble, mobility: &str) -> Vec<Row> 
 
 /// The section.
 pub fn section(ctx: &mut Context) -> Result<String> {
+    let start = super::Question::ThreeD.start();
     let mut md = format!(
-        "## 3. A three-dimensional avalanche\n\n\
+        "{start}\n\
          **Question.** Does a 3D front form heads across the slope and a head and tail along it at once?\n\n\
          **Runs.** A ridge across the slope: {COUNT} spheres of the paper's small size (radius reading, a = 1 mm, \
          k = 10 N/m, alpha = 7.7e-5) in a wedge (`initial.kind = \"wedge\"`) {BASE:.0} a along the slope, \

@@ -274,8 +274,9 @@ fn spacings(
 
 /// The section's question and runs, before its fits.
 fn question((l0, w0, n0): (f64, f64, usize), alpha0: f64) -> String {
+    let start = super::Question::Law.start();
     format!(
-        "## 1. What sets the head count and size\n\n\
+        "{start}\n\
          **Question.** The paper leaves open what sets the mean head size. In the overdamped model with linear springs \
          the only dimensionless group besides the geometry is alpha = F_g / (k a): viscosity, the density difference \
          and g act through alpha and the flow time alone, and so does the slope angle in the top view through the \

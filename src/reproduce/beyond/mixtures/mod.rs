@@ -164,8 +164,9 @@ fn pm(late: &Late, v: (f64, f64)) -> String {
 
 /// The section.
 pub fn section(ctx: &mut Context) -> Result<String> {
+    let start = super::Question::Mixtures.start();
     let mut md = format!(
-        "## 2. Size mixtures: which spheres lead?\n\n\
+        "{start}\n\
          **Question.** Dry granular fronts collect the large particles. Do these overdamped fronts, where a larger \
          sphere also falls faster on its own (its Stokes speed grows as a^2), sort by size, and which way? And if they \
          do, is it the fluid (the large spheres' own speed through it) or the contacts?\n\n\
