@@ -99,26 +99,35 @@ fn packed_product_equals_the_dense_matrix_product() {
     }
 }
 
+/// `count` spheres of 1 mm (+- 5 %) placed without contact in a disk (2D)
+/// or a ball (3D), then squeezed by 5 %: many overlaps. Returns the state
+/// and the radii.
+fn squeezed_pile(dims: usize, count: usize, seed: u64) -> (nadare::state::State, Vec<f64>) {
+    use nadare::scenes::starters;
+    let (pos, radius) = if dims == 2 {
+        starters::disk(count, 1e-3, 0.05, None, 0.05, seed).unwrap()
+    } else {
+        starters::ball(count, 1e-3, 0.05, 0.02, [0.0; 3], seed).unwrap()
+    };
+    let plane = if dims == 2 {
+        nadare::state::Plane::Top
+    } else {
+        nadare::state::Plane::ThreeD
+    };
+    let squeezed: Vec<[f64; 3]> = pos.iter().map(|p| p.map(|c| 0.95 * c)).collect();
+    (
+        nadare::state::State::from_positions(plane, &squeezed, radius.clone()),
+        radius,
+    )
+}
+
 /// The fast kernel (lanes, masks, contact-list correction) against the
 /// plain sum, on crowded avalanches with many contacts, to 1e-12.
 #[test]
 fn fast_kernel_equals_the_plain_sum() {
-    use nadare::scenes::starters;
     for dims in [2usize, 3] {
         for kind in [MobilityKind::Rpy, MobilityKind::RpPaper] {
-            // Place without contact, then squeeze by 5 %: many overlaps.
-            let (pos, radius) = if dims == 2 {
-                starters::disk(1003, 1e-3, 0.05, None, 0.05, 9).unwrap()
-            } else {
-                starters::ball(1003, 1e-3, 0.05, 0.02, [0.0; 3], 9).unwrap()
-            };
-            let plane = if dims == 2 {
-                nadare::state::Plane::Top
-            } else {
-                nadare::state::Plane::ThreeD
-            };
-            let squeezed: Vec<[f64; 3]> = pos.iter().map(|p| p.map(|c| 0.95 * c)).collect();
-            let state = nadare::state::State::from_positions(plane, &squeezed, radius.clone());
+            let (state, radius) = squeezed_pile(dims, 1003, 9);
             let n = radius.len();
             let mut rng = ChaCha8Rng::seed_from_u64(4);
             let f: Vec<f64> = (0..dims * n).map(|_| rng.random_range(-1e-6..1e-6)).collect();
@@ -133,5 +142,50 @@ fn fast_kernel_equals_the_plain_sum() {
             nadare::neighbours::CellList::default().contacts(dims, &state.coords, &radius, 0.0, &mut near);
             assert!(near.len() > 100, "{dims}D: only {} overlapping pairs", near.len());
         }
+    }
+}
+
+/// The product of forces on a few spheres (the contact programme's
+/// expansions) against the full plain sum of the same forces, on a
+/// squeezed pile where the chosen spheres overlap their neighbours: the
+/// same to 1e-13, with `fmm` too (its pair terms are exact); declined
+/// with the wall's images.
+#[test]
+fn the_few_spheres_product_equals_the_full_one() {
+    use nadare::mobility::FarField;
+    for dims in [2usize, 3] {
+        let (state, radius) = squeezed_pile(dims, 600, 3);
+        let n = radius.len();
+        let mut near = vec![];
+        nadare::neighbours::CellList::default().contacts(dims, &state.coords, &radius, 0.0, &mut near);
+        // Both spheres of three overlapping pairs, and one lone sphere.
+        let mut sources: Vec<usize> = near[..3].iter().flat_map(|p| [p.i as usize, p.j as usize]).collect();
+        sources.push(n / 2);
+        sources.sort_unstable();
+        sources.dedup();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut f = vec![0.0; dims * n];
+        for &i in &sources {
+            (0..dims).for_each(|d| f[d * n + i] = rng.random_range(-1e-6..1e-6));
+        }
+        let fmm = FarField::Fmm { accuracy: 1e-6 };
+        for (kind, far) in [
+            (MobilityKind::Rpy, FarField::Direct),
+            (MobilityKind::Rpy, fmm),
+            (MobilityKind::RpPaper, FarField::Direct),
+            (MobilityKind::StokesDrag, FarField::Direct),
+        ] {
+            let mut m = Mobility::new(kind, MU).with_far_field(far).unwrap();
+            let (mut few, mut plain) = (vec![1.0; dims * n], vec![0.0; dims * n]);
+            assert!(m.apply_sparse(dims, &radius, &state.coords, &sources, &f, &mut few));
+            m.apply_plain(dims, &radius, &state.coords, &f, &mut plain);
+            let scale = plain.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            let worst = few.iter().zip(&plain).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / scale;
+            assert!(worst <= 1e-13, "{kind:?} {far:?} {dims}D: {worst:e}");
+        }
+        let mut v = vec![7.0; dims * n];
+        let wall = Mobility::new(MobilityKind::RpyWall, MU);
+        assert!(!wall.apply_sparse(dims, &radius, &state.coords, &sources, &f, &mut v));
+        assert!(v.iter().all(|&x| x == 7.0), "a declined product leaves v as it was");
     }
 }

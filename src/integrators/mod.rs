@@ -144,6 +144,14 @@ pub trait Contacts {
     fn external_force(&self, f: &mut [f64]);
     /// v = M(y) f at the prepared configuration.
     fn mobility(&mut self, f: &[f64], v: &mut [f64]);
+    /// The same for an f that is zero but on the spheres `sources`, in
+    /// O(N |sources|) where the mobility allows it
+    /// ([`crate::mobility::Mobility::apply_sparse`]); false where it does
+    /// not, and the caller takes the full product.
+    fn mobility_sparse(&mut self, sources: &[usize], f: &[f64], v: &mut [f64]) -> bool {
+        let _ = (sources, f, v);
+        false
+    }
     /// The contacts of the prepared configuration whose gap is below
     /// `skin` plus `h` times the relative speed of their spheres under
     /// velocity `u` (so that a step of `h` at `u` cannot close a gap it

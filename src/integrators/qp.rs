@@ -42,9 +42,46 @@ const GAMMA: f64 = 1.0;
 /// the others. It must be symmetric and positive definite on the face.
 pub type Preconditioner<'a> = &'a mut dyn FnMut(&[bool], &[f64], &mut [f64]);
 
+/// A x for an x that is `values` at the entries `at` and zero elsewhere,
+/// written into `out` (every entry); false where it cannot be had cheaply,
+/// and the full product is taken instead.
+pub type SparseProduct<'a> = &'a mut dyn FnMut(&[usize], &[f64], &mut [f64]) -> bool;
+
+/// The gradient at an expansion's trial point t = max(0, x - a p), from
+/// the gradient `g` at x and `ap` = A~ p: g - a ap + A~ (t - (x - a p)),
+/// the last a product of the few entries the projection clipped, through
+/// `sparse` (in the unscaled variables, hence `s`). False, `out` unset,
+/// where the clipped are not few or `sparse` declines.
+#[allow(clippy::too_many_arguments)]
+fn trial_gradient(
+    sparse: &mut Option<SparseProduct>,
+    (x, p, a): (&[f64], &[f64], f64),
+    g: &[f64],
+    ap: &[f64],
+    s: &[f64],
+    out: &mut [f64],
+) -> bool {
+    let Some(product) = sparse.as_mut() else { return false };
+    let at: Vec<usize> = (0..x.len()).filter(|&k| x[k] - a * p[k] < 0.0).collect();
+    // A product of c entries costs about c / N of a full one.
+    if at.len() > x.len() / 64 + 1 {
+        return false;
+    }
+    let values: Vec<f64> = at.iter().map(|&k| -(x[k] - a * p[k]) / s[k]).collect();
+    if !product(&at, &values, out) {
+        return false;
+    }
+    for k in 0..x.len() {
+        out[k] = g[k] - a * ap[k] + out[k] / s[k];
+    }
+    true
+}
+
 /// Solves from the warm start `l` (made feasible), stopping when the
 /// residual is at most `tol` or after `max_iter` products. `apply(x, out)`
-/// writes A x.
+/// writes A x; `sparse`, if given, the same for an x of few nonzero entries
+/// (an expansion's trial then costs no full product: `iterations` counts
+/// the full ones).
 ///
 /// One function, over 100 lines, on purpose: it is Dostal's Algorithm
 /// (MPRGP) in the order the paper gives it, its three branches (conjugate
@@ -53,6 +90,7 @@ pub type Preconditioner<'a> = &'a mut dyn FnMut(&[bool], &[f64], &mut [f64]);
 pub fn solve(
     apply: &mut dyn FnMut(&[f64], &mut [f64]),
     mut precondition: Option<Preconditioner>,
+    mut sparse: Option<SparseProduct>,
     q: &[f64],
     d: &[f64],
     l: &mut [f64],
@@ -106,7 +144,7 @@ pub fn solve(
     let mut alpha = 1.0;
     let (mut phi, mut beta, mut p, mut ap, mut trial) =
         (vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m]);
-    let (mut mask, mut unscaled, mut z) = (vec![false; m], vec![0.0; m], vec![0.0; m]);
+    let (mut mask, mut unscaled, mut z, mut gt) = (vec![false; m], vec![0.0; m], vec![0.0; m], vec![0.0; m]);
     // The preconditioned free gradient: in the scaled variables S P^-1 S of
     // the unscaled preconditioner P; without one, the free gradient.
     let mut direction = |x: &[f64], g: &[f64], z: &mut [f64]| {
@@ -170,19 +208,22 @@ pub fn solve(
                 // Expansion. First the whole conjugate step, projected: it
                 // may drop many contacts at once; kept if it descends below
                 // the boundary point.
+                let cheap = trial_gradient(&mut sparse, (&x, &p, a_cg), &g, &ap, &s, &mut gt);
                 for k in 0..m {
                     trial[k] = (x[k] - a_cg * p[k]).max(0.0);
                     x[k] = (x[k] - a_f * p[k]).max(0.0);
                     g[k] -= a_f * ap[k];
                 }
                 let before = objective(&x, &g);
-                scaled(&trial, &mut ap, &mut products);
-                for k in 0..m {
-                    ap[k] += q[k] / s[k];
+                if !cheap {
+                    scaled(&trial, &mut gt, &mut products);
+                    for k in 0..m {
+                        gt[k] += q[k] / s[k];
+                    }
                 }
-                if objective(&trial, &ap) <= before {
+                if objective(&trial, &gt) <= before {
                     x.copy_from_slice(&trial);
-                    g.copy_from_slice(&ap);
+                    g.copy_from_slice(&gt);
                     direction(&x, &g, &mut p);
                     continue;
                 }
@@ -240,7 +281,7 @@ mod tests {
         let q = [-5.0, -4.0, 3.0];
         let d = [4.0, 3.0, 2.0];
         let mut l = [0.0; 3];
-        let out = solve(&mut apply, None, &q, &d, &mut l, 1e-12, 200);
+        let out = solve(&mut apply, None, None, &q, &d, &mut l, 1e-12, 200);
         assert!(out.converged, "{out:?}");
         // The 2 x 2 system 4 l0 + l1 = 5, l0 + 3 l1 = 4.
         assert!(
@@ -274,10 +315,10 @@ mod tests {
         let q: Vec<f64> = (0..n).map(|k| -s[k]).collect();
         let d: Vec<f64> = (0..n).map(|k| 2.0 * s[k]).collect();
         let mut l = vec![0.0; n];
-        let out = solve(&mut apply, None, &q, &d, &mut l, 1e-9, 5000);
+        let out = solve(&mut apply, None, None, &q, &d, &mut l, 1e-9, 5000);
         assert!(out.converged && out.iterations < 400, "{out:?}");
         let mut raw = vec![0.0; n];
-        let unscaled = solve(&mut apply, None, &q, &vec![1.0; n], &mut raw, 1e-9, 5000);
+        let unscaled = solve(&mut apply, None, None, &q, &vec![1.0; n], &mut raw, 1e-9, 5000);
         assert!(unscaled.iterations > 3 * out.iterations, "{unscaled:?}");
     }
 
@@ -313,7 +354,7 @@ mod tests {
             let q: Vec<f64> = (0..m).map(|_| 4.0 * rng.random::<f64>() - 2.0).collect();
             let d: Vec<f64> = (0..m).map(|i| a[i][i]).collect();
             let mut l = vec![0.0; m];
-            let out = solve(&mut apply, None, &q, &d, &mut l, 1e-10, 20_000);
+            let out = solve(&mut apply, None, None, &q, &d, &mut l, 1e-10, 20_000);
             let mut w = vec![0.0; m];
             product(&l, &mut w);
             let law = (0..m).map(|k| (l[k] * d[k]).min(w[k] + q[k]).abs()).fold(0.0, f64::max);
@@ -323,5 +364,55 @@ mod tests {
                 "case {case}: law {law:e}, {l:?}"
             );
         }
+    }
+
+    /// A banded problem of 400 contacts, each pressing on its neighbours
+    /// (A = pentadiagonal, diagonally dominant; q of mixed sign), solved
+    /// with and without the few-entries product: the same answer, its
+    /// expansions' trials taken by that product and fewer full products.
+    #[test]
+    fn the_few_entries_product_saves_full_ones() {
+        use rand::{Rng, SeedableRng};
+        let m = 400;
+        let band = [(1, -0.6), (2, -0.3)];
+        let product = |x: &[f64], out: &mut [f64]| {
+            for i in 0..m {
+                let mut v = 2.0 * x[i];
+                for (o, a) in band {
+                    if i >= o {
+                        v += a * x[i - o];
+                    }
+                    if i + o < m {
+                        v += a * x[i + o];
+                    }
+                }
+                out[i] = v;
+            }
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let q: Vec<f64> = (0..m).map(|_| 2.0 * rng.random::<f64>() - 1.3).collect();
+        let d = vec![2.0; m];
+        let mut full = product;
+        let mut plain = vec![0.0; m];
+        let without = solve(&mut full, None, None, &q, &d, &mut plain, 1e-10, 20_000);
+        let (mut taken, mut x) = (0, vec![0.0; m]);
+        let mut few = |at: &[usize], values: &[f64], out: &mut [f64]| {
+            x.iter_mut().for_each(|v| *v = 0.0);
+            at.iter().zip(values).for_each(|(&k, &v)| x[k] = v);
+            product(&x, out);
+            taken += 1;
+            true
+        };
+        let mut full = product;
+        let mut l = vec![0.0; m];
+        let with = solve(&mut full, None, Some(&mut few), &q, &d, &mut l, 1e-10, 20_000);
+        assert!(without.converged && with.converged, "{without:?} {with:?}");
+        let apart = l.iter().zip(&plain).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(apart < 1e-8, "{apart:e}");
+        assert!(
+            taken > 0 && with.iterations + taken <= without.iterations + 2,
+            "{taken} trials, {with:?} against {without:?}"
+        );
+        assert!(with.iterations < without.iterations, "{with:?} against {without:?}");
     }
 }

@@ -227,6 +227,51 @@ impl Mobility {
         self.finish(dims, radius, forces, v);
     }
 
+    /// v = M F for forces that are zero but on the spheres `sources`
+    /// (each once), in O(N |sources|): the contact programme's product of
+    /// the few contacts a projection opened. Exact pair terms, also under
+    /// `fmm` (whose products differ from them by its accuracy); free space
+    /// only: false for `rpy-wall`, leaving `v` as it was.
+    pub fn apply_sparse(
+        &self,
+        dims: usize,
+        radius: &[f64],
+        coords: &[f64],
+        sources: &[usize],
+        forces: &[f64],
+        v: &mut [f64],
+    ) -> bool {
+        if self.kind == MobilityKind::RpyWall {
+            return false;
+        }
+        let n = radius.len();
+        let inv_mu = 1.0 / self.viscosity;
+        v.iter_mut().for_each(|x| *x = 0.0);
+        for &j in sources {
+            let self_mob = inv_mu / (6.0 * PI * radius[j]);
+            for d in 0..dims {
+                v[d * n + j] += self_mob * forces[d * n + j];
+            }
+            if self.kind == MobilityKind::StokesDrag {
+                continue;
+            }
+            for i in (0..n).filter(|&i| i != j) {
+                let mut dx = [0.0; 3];
+                let (mut r2, mut rf) = (0.0, 0.0);
+                for d in 0..dims {
+                    dx[d] = coords[d * n + i] - coords[d * n + j];
+                    r2 += dx[d] * dx[d];
+                    rf += dx[d] * forces[d * n + j];
+                }
+                let (a, b) = self.kind.pair(radius[i], radius[j], r2).unwrap_or((0.0, 0.0));
+                for d in 0..dims {
+                    v[d * n + i] += inv_mu * (a * forces[d * n + j] + b * rf * dx[d]);
+                }
+            }
+        }
+        true
+    }
+
     /// The plain all-pairs sum, one branch per pair and no lanes: the
     /// reference the fast kernel is tested and benchmarked against.
     pub fn apply_plain(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64], v: &mut [f64]) {

@@ -45,6 +45,11 @@ impl Contacts for System {
             .apply_with_pairs(self.plane.dims(), &self.radius, &self.step_y, f, &self.step_pairs, v);
     }
 
+    fn mobility_sparse(&mut self, sources: &[usize], f: &[f64], v: &mut [f64]) -> bool {
+        self.mobility
+            .apply_sparse(self.plane.dims(), &self.radius, &self.step_y, sources, f, v)
+    }
+
     fn candidates(&mut self, u: &[f64], h: f64, skin: f64, out: &mut Vec<Contact>) {
         out.clear();
         let (n, dims) = (self.radius.len(), self.plane.dims());

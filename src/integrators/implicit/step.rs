@@ -43,6 +43,24 @@ pub(super) fn spread(contacts: &[Contact], l: &[f64], n: usize, dims: usize, f: 
     }
 }
 
+/// f += J^T l over the contacts given, into an f that is zero but on the
+/// spheres they touch, listed (each once, in first-touched order) in
+/// `touched`.
+fn spread_into(contacts: &[Contact], l: &[f64], n: usize, dims: usize, f: &mut [f64], touched: &mut Vec<usize>) {
+    touched.clear();
+    for (c, &l) in contacts.iter().zip(l) {
+        let sides = [(c.i as usize, 1.0), (c.j.map_or(usize::MAX, |j| j as usize), -1.0)];
+        for (i, sign) in sides.into_iter().filter(|s| s.0 != usize::MAX) {
+            if !touched.contains(&i) {
+                touched.push(i);
+            }
+            for d in 0..dims {
+                f[d * n + i] += sign * l * c.normal[d];
+            }
+        }
+    }
+}
+
 /// out = J v: each contact's closing rate.
 fn gather(contacts: &[Contact], v: &[f64], n: usize, dims: usize, out: &mut [f64]) {
     for (c, o) in contacts.iter().zip(out.iter_mut()) {
@@ -134,15 +152,35 @@ impl Frozen {
         let d: Vec<f64> = self.diag.iter().map(|x| h * x.max(0.0) + compliance).collect();
         let near = Near::new(c, &self.contacts, dims, h, compliance);
         let contacts = &self.contacts;
+        let cell = std::cell::RefCell::new(&mut *c);
         let mut f = vec![0.0; n * dims];
         let mut v = vec![0.0; n * dims];
         let mut apply = |x: &[f64], out: &mut [f64]| {
             spread(contacts, x, n, dims, &mut f);
-            c.mobility(&f, &mut v);
+            cell.borrow_mut().mobility(&f, &mut v);
             gather(contacts, &v, n, dims, out);
             for (o, x) in out.iter_mut().zip(x) {
                 *o = h * *o + compliance * x;
             }
+        };
+        // The same for the few contacts an expansion's projection opens:
+        // their spheres' forces only (zeroed again after).
+        let (mut fs, mut vs, mut sources) = (vec![0.0; n * dims], vec![0.0; n * dims], vec![]);
+        let mut sparse = |at: &[usize], values: &[f64], out: &mut [f64]| -> bool {
+            let picked: Vec<Contact> = at.iter().map(|&k| contacts[k]).collect();
+            spread_into(&picked, values, n, dims, &mut fs, &mut sources);
+            let done = cell.borrow_mut().mobility_sparse(&sources, &fs, &mut vs);
+            for &i in &sources {
+                (0..dims).for_each(|d| fs[d * n + i] = 0.0);
+            }
+            if done {
+                gather(contacts, &vs, n, dims, out);
+                out.iter_mut().for_each(|o| *o *= h);
+                for (&k, &x) in at.iter().zip(values) {
+                    out[k] += compliance * x;
+                }
+            }
+            done
         };
         let outcome = if m == 0 {
             qp::Outcome {
@@ -155,6 +193,7 @@ impl Frozen {
             qp::solve(
                 &mut apply,
                 Some(&mut precondition),
+                Some(&mut sparse),
                 &q,
                 &d,
                 &mut lambda,
@@ -165,7 +204,7 @@ impl Frozen {
         // dy = h M (F_ext + J^T l).
         spread(&self.contacts, &lambda, n, dims, &mut f);
         f.iter_mut().zip(&self.ext).for_each(|(a, b)| *a += b);
-        c.mobility(&f, &mut v);
+        cell.borrow_mut().mobility(&f, &mut v);
         let dy: Vec<f64> = v.iter().map(|x| h * x).collect();
         let mut predicted = vec![0.0; m];
         gather(&self.contacts, &dy, n, dims, &mut predicted);
