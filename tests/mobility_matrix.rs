@@ -148,8 +148,8 @@ fn fast_kernel_equals_the_plain_sum() {
 /// The product of forces on a few spheres (the contact programme's
 /// expansions) against the full plain sum of the same forces, on a
 /// squeezed pile where the chosen spheres overlap their neighbours: the
-/// same to 1e-13, with `fmm` too (its pair terms are exact); declined
-/// with the wall's images.
+/// same to 1e-13, with `fmm` too (its pair terms are exact), and with the
+/// wall's images on the pile lifted until a few spheres dip into the wall.
 #[test]
 fn the_few_spheres_product_equals_the_full_one() {
     use nadare::mobility::FarField;
@@ -177,15 +177,30 @@ fn the_few_spheres_product_equals_the_full_one() {
         ] {
             let mut m = Mobility::new(kind, MU).with_far_field(far).unwrap();
             let (mut few, mut plain) = (vec![1.0; dims * n], vec![0.0; dims * n]);
-            assert!(m.apply_sparse(dims, &radius, &state.coords, &sources, &f, &mut few));
+            m.apply_sparse(dims, &radius, &state.coords, &sources, &f, &mut few);
             m.apply_plain(dims, &radius, &state.coords, &f, &mut plain);
             let scale = plain.iter().map(|v| v.abs()).fold(0.0, f64::max);
             let worst = few.iter().zip(&plain).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / scale;
             assert!(worst <= 1e-13, "{kind:?} {far:?} {dims}D: {worst:e}");
         }
-        let mut v = vec![7.0; dims * n];
-        let wall = Mobility::new(MobilityKind::RpyWall, MU);
-        assert!(!wall.apply_sparse(dims, &radius, &state.coords, &sources, &f, &mut v));
-        assert!(v.iter().all(|&x| x == 7.0), "a declined product leaves v as it was");
+        // On the wall: the pile's lowest sources 0.5 radii into it (damped,
+        // B = 0.5), the others above.
+        let z = (dims - 1) * n;
+        let low = sources
+            .iter()
+            .map(|&i| state.coords[z + i])
+            .fold(f64::INFINITY, f64::min);
+        let lifted: Vec<f64> = (0..dims * n)
+            .map(|k| state.coords[k] + if k >= z { 0.5e-3 - low } else { 0.0 })
+            .collect();
+        let dipped = (0..n).filter(|&i| lifted[z + i] < radius[i]).count();
+        assert!(dipped > 0, "{dims}D: no sphere dips into the wall");
+        let mut m = Mobility::new(MobilityKind::RpyWall, MU);
+        let (mut few, mut plain) = (vec![1.0; dims * n], vec![0.0; dims * n]);
+        m.apply_sparse(dims, &radius, &lifted, &sources, &f, &mut few);
+        m.apply_plain(dims, &radius, &lifted, &f, &mut plain);
+        let scale = plain.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        let worst = few.iter().zip(&plain).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / scale;
+        assert!(worst <= 1e-13, "rpy-wall {dims}D: {worst:e}, {dipped} dipped");
     }
 }

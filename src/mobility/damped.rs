@@ -67,6 +67,70 @@ impl Mobility {
         }
     }
 
+    /// rpy-wall's [`Mobility::apply_sparse`]: v = B M(z_eff) B F for forces
+    /// on the spheres `sources` alone, the free-space pair terms and the
+    /// images (each source's own included) summed directly, as
+    /// [`wall::rows_against`] does for every source.
+    pub(super) fn wall_sparse(
+        &self,
+        dims: usize,
+        radius: &[f64],
+        coords: &[f64],
+        sources: &[usize],
+        forces: &[f64],
+        v: &mut [f64],
+    ) {
+        let n = radius.len();
+        let z = dims - 1;
+        let height = |i: usize| coords[z * n + i];
+        let damping = |i: usize| (height(i) / radius[i]).clamp(0.0, 1.0);
+        let raised = |d: usize, i: usize| {
+            if d == z {
+                height(i).max(radius[i])
+            } else {
+                coords[d * n + i]
+            }
+        };
+        let inv_mu = 1.0 / self.viscosity;
+        v.iter_mut().for_each(|x| *x = 0.0);
+        for &j in sources {
+            let fj: Vec<f64> = (0..dims).map(|d| damping(j) * forces[d * n + j]).collect();
+            let (aj, zj) = (radius[j], raised(z, j));
+            for d in 0..dims {
+                v[d * n + j] += fj[d] / (6.0 * std::f64::consts::PI * aj);
+            }
+            for i in 0..n {
+                let ai = radius[i];
+                let (mut dx, mut r) = ([0.0; 3], [0.0; 3]);
+                for d in 0..dims {
+                    dx[d] = raised(d, i) - raised(d, j);
+                    r[d] = dx[d];
+                }
+                r[z] = raised(z, i) + zj;
+                if i != j {
+                    let r2: f64 = dx.iter().map(|x| x * x).sum();
+                    let rf: f64 = (0..dims).map(|d| dx[d] * fj[d]).sum();
+                    let (a, b) = MobilityKind::Rpy.pair(ai, aj, r2).unwrap_or((0.0, 0.0));
+                    for d in 0..dims {
+                        v[d * n + i] += a * fj[d] + b * rf * dx[d];
+                    }
+                }
+                let rho = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+                let inv = 1.0 / rho;
+                let [f1, f2, f3, f4, f5] = super::kernels::wall(ai, aj, rho, r[z] * inv, zj);
+                let ef = (0..dims).map(|d| r[d] * fj[d]).sum::<f64>() * inv;
+                let along = (f2 * ef + f3 * fj[z]) * inv;
+                for d in 0..dims {
+                    v[d * n + i] += f1 * fj[d] + along * r[d];
+                }
+                v[z * n + i] += f4 * ef + f5 * fj[z];
+            }
+        }
+        for (k, vk) in v.iter_mut().enumerate() {
+            *vk *= inv_mu * damping(k % n);
+        }
+    }
+
     /// rpy-wall: the damping B, the raised coordinates and damped forces
     /// of `coords` and `forces`.
     fn raise(&mut self, dims: usize, radius: &[f64], coords: &[f64], forces: &[f64]) {

@@ -229,9 +229,8 @@ impl Mobility {
 
     /// v = M F for forces that are zero but on the spheres `sources`
     /// (each once), in O(N |sources|): the contact programme's product of
-    /// the few contacts a projection opened. Exact pair terms, also under
-    /// `fmm` (whose products differ from them by its accuracy); free space
-    /// only: false for `rpy-wall`, leaving `v` as it was.
+    /// the few contacts a projection opened. Exact pair (and image) terms,
+    /// also under `fmm`, whose products differ from them by its accuracy.
     pub fn apply_sparse(
         &self,
         dims: usize,
@@ -240,9 +239,9 @@ impl Mobility {
         sources: &[usize],
         forces: &[f64],
         v: &mut [f64],
-    ) -> bool {
+    ) {
         if self.kind == MobilityKind::RpyWall {
-            return false;
+            return self.wall_sparse(dims, radius, coords, sources, forces, v);
         }
         let n = radius.len();
         let inv_mu = 1.0 / self.viscosity;
@@ -269,7 +268,6 @@ impl Mobility {
                 }
             }
         }
-        true
     }
 
     /// The plain all-pairs sum, one branch per pair and no lanes: the

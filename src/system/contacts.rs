@@ -47,7 +47,8 @@ impl Contacts for System {
 
     fn mobility_sparse(&mut self, sources: &[usize], f: &[f64], v: &mut [f64]) -> bool {
         self.mobility
-            .apply_sparse(self.plane.dims(), &self.radius, &self.step_y, sources, f, v)
+            .apply_sparse(self.plane.dims(), &self.radius, &self.step_y, sources, f, v);
+        true
     }
 
     fn candidates(&mut self, u: &[f64], h: f64, skin: f64, out: &mut Vec<Contact>) {
