@@ -9,7 +9,7 @@
 //! velocity error counts over the scene's flow time).
 
 use super::control::{Controller, Verdict};
-use super::{Dynamics, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult, Trials};
+use super::{Dynamics, Inertial, Integrator, Problem, Settings, Snapshot, Spec, Stats, StepError, StepResult, Trials};
 
 pub const SPEC: Spec = Spec {
     name: "exponential",
@@ -20,30 +20,24 @@ pub const SPEC: Spec = Spec {
     hard_spheres: false,
     dynamics: Dynamics::Inertial,
     trials: Trials::NONE,
-    build: |s: &Settings| {
-        Box::new(Exponential {
-            tolerance: s.tolerance,
-            control: Controller::new(s.dt, 2),
-            b0: Vec::new(),
-            b1: Vec::new(),
-            stage: Vec::new(),
-            err: Vec::new(),
-            phis: Vec::new(),
-            stats: Stats::default(),
-        })
-    },
+    build: |s: &Settings| Box::new(Exponential(Etd::new(s))),
 };
 
-pub struct Exponential {
+pub struct Exponential(Etd);
+
+/// ETD2RK steps with their controller, on the full forcing or, under
+/// multiple time stepping (`mts-inertial`), on the frozen far part plus
+/// the near part ([`super::Inertial::near_forcing`]).
+pub(super) struct Etd {
     tolerance: f64,
-    control: Controller,
+    pub(super) control: Controller,
     b0: Vec<f64>,
     b1: Vec<f64>,
     stage: Vec<f64>,
     err: Vec<f64>,
     /// phi_1..3 of each coordinate at the step tried.
     phis: Vec<[f64; 3]>,
-    stats: Stats,
+    pub(super) stats: Stats,
 }
 
 /// phi_1, phi_2, phi_3 at -z (z = lambda h >= 0): (1 - e^-z) / z,
@@ -67,13 +61,35 @@ pub fn phis(z: f64) -> [f64; 3] {
     [g1, g2, (0.5 - g2) / z]
 }
 
-impl Integrator for Exponential {
-    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> StepResult {
+impl Etd {
+    pub(super) fn new(s: &Settings) -> Self {
+        Etd {
+            tolerance: s.tolerance,
+            control: Controller::new(s.dt, 2),
+            b0: Vec::new(),
+            b1: Vec::new(),
+            stage: Vec::new(),
+            err: Vec::new(),
+            phis: Vec::new(),
+            stats: Stats::default(),
+        }
+    }
+
+    /// One accepted step from `y` of at most `h_max`, on the near forcing
+    /// if `near`, else the full one.
+    pub(super) fn step(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64, near: bool) -> StepResult {
+        let forcing = |i: &mut dyn Inertial, y: &[f64], b: &mut [f64]| {
+            if near {
+                i.near_forcing(y, b);
+            } else {
+                i.forcing(y, b);
+            }
+        };
         let half = y.len() / 2;
         for b in [&mut self.b0, &mut self.b1] {
             b.resize(half, 0.0);
         }
-        p.inertial().ok_or(StepError::NotInertial)?.forcing(y, &mut self.b0);
+        forcing(p.inertial().ok_or(StepError::NotInertial)?, y, &mut self.b0);
         loop {
             let (h, truncated) = self.control.trial(h_max);
             let inertial = p.inertial().ok_or(StepError::NotInertial)?;
@@ -89,7 +105,7 @@ impl Integrator for Exponential {
                 x[k] += h * g1 * v0 + h * h * g2 * self.b0[k];
                 v[k] = (-inertial.rates()[k] * h).exp() * v0 + h * g1 * self.b0[k];
             }
-            inertial.forcing(&self.stage, &mut self.b1);
+            forcing(inertial, &self.stage, &mut self.b1);
             // The corrector, b taken linear between its two values.
             self.err.clear();
             self.err.resize(2 * half, 0.0);
@@ -113,22 +129,28 @@ impl Integrator for Exponential {
             self.stats.rejected += 1;
         }
     }
+}
+
+impl Integrator for Exponential {
+    fn advance(&mut self, p: &mut dyn Problem, y: &mut [f64], h_max: f64) -> StepResult {
+        self.0.step(p, y, h_max, false)
+    }
 
     fn stats(&self) -> Stats {
-        self.stats
+        self.0.stats
     }
 
     fn stats_mut(&mut self) -> &mut Stats {
-        &mut self.stats
+        &mut self.0.stats
     }
 
     fn snapshot(&self) -> Snapshot {
-        Snapshot::with(self.stats, &self.control.state())
+        Snapshot::with(self.0.stats, &self.0.control.state())
     }
 
     fn restore(&mut self, s: &Snapshot) -> std::result::Result<(), String> {
-        self.control.restore(s.state("exponential")?);
-        self.stats = s.stats;
+        self.0.control.restore(s.state("exponential")?);
+        self.0.stats = s.stats;
         Ok(())
     }
 }

@@ -17,6 +17,7 @@ pub mod heun;
 pub mod imex;
 pub mod implicit;
 pub mod mts;
+pub mod mts_inertial;
 pub mod qp;
 pub mod rosenbrock;
 pub mod verlet;
@@ -106,6 +107,14 @@ pub trait Inertial {
     fn forcing(&mut self, y: &[f64], b: &mut [f64]) -> f64;
     /// The drag rates lambda, one per packed velocity coordinate.
     fn rates(&self) -> &[f64];
+    /// Splits b at `y` for multiple time stepping into a cheap near part,
+    /// the forces over the mass, and the far rest (the fluid's pair terms),
+    /// which [`Inertial::near_forcing`] then holds frozen; returns the
+    /// fault measure of `y`.
+    fn freeze_far(&mut self, y: &[f64]) -> f64;
+    /// The far part of the last [`Inertial::freeze_far`] plus the near part
+    /// at `y`, into `b`; returns the fault measure of `y`.
+    fn near_forcing(&mut self, y: &[f64], b: &mut [f64]) -> f64;
 }
 
 /// One contact a contact-implicit step constrains: spheres `i` and `j`, or
@@ -378,6 +387,7 @@ pub static REGISTRY: &[Spec] = &[
     implicit::X2_SPEC,
     verlet::SPEC,
     exponential::SPEC,
+    mts_inertial::SPEC,
 ];
 
 /// Looks an integrator up by name; the error lists the valid names.

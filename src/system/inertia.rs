@@ -198,4 +198,37 @@ impl Inertial for System {
     fn rates(&self) -> &[f64] {
         &self.masses.as_ref().expect("an inertial system").rates
     }
+
+    /// Near: the forces through the mass (the self drag is the integrators'
+    /// lambda v), which hold the stiff contacts; far: b less that, the
+    /// fluid's pair terms (M F's in the relaxation form, R v's in the
+    /// resistance form), zero without them.
+    fn freeze_far(&mut self, y: &[f64]) -> f64 {
+        let mut far = std::mem::take(&mut self.far);
+        far.resize(y.len() / 2, 0.0);
+        let fault = self.forcing(y, &mut far);
+        let mass = &self.masses.as_ref().expect("an inertial system").mass;
+        let n = self.radius.len();
+        for (k, b) in far.iter_mut().enumerate() {
+            *b -= self.force_buf[k] / mass[k % n];
+        }
+        self.far = far;
+        fault
+    }
+
+    fn near_forcing(&mut self, y: &[f64], b: &mut [f64]) -> f64 {
+        let mut f = std::mem::take(&mut self.force_buf);
+        let stats = self.inertial_forces(y, &mut f);
+        let mass = &self.masses.as_ref().expect("an inertial system").mass;
+        let n = self.radius.len();
+        for (k, (b, far)) in b.iter_mut().zip(&self.far).enumerate() {
+            *b = far + f[k] / mass[k % n];
+        }
+        self.force_buf = f;
+        if y.iter().all(|c| c.is_finite()) {
+            stats.max_overlap_ratio
+        } else {
+            f64::INFINITY
+        }
+    }
 }

@@ -30,8 +30,9 @@ pub struct System {
     /// the state a linearly implicit step started from.
     drag: Vec<f64>,
     stiffness: Stiffness,
-    /// The pair sum's share of the velocity where the last multiple-time-
-    /// stepping split was made (see [`Problem::freeze`]).
+    /// The pair sum's share of the velocity (with inertia, of the forcing)
+    /// where the last multiple-time-stepping split was made (see
+    /// [`Problem::freeze`], [`crate::integrators::Inertial::freeze_far`]).
     far: Vec<f64>,
     /// Contact-implicit steps: the prepared configuration, its touching
     /// pairs, and a cell list of its own for the wider candidate search.
