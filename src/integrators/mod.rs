@@ -154,7 +154,7 @@ pub trait Contacts {
     /// v = M(y) f at the prepared configuration.
     fn mobility(&mut self, f: &[f64], v: &mut [f64]);
     /// The same for an f that is zero but on the spheres `sources`, in
-    /// O(N |sources|) ([`crate::mobility::Mobility::apply_sparse`]); false
+    /// O(N |sources|) (the mobility's `apply_sparse`); false
     /// where a system cannot, and the caller takes the full product.
     fn mobility_sparse(&mut self, sources: &[usize], f: &[f64], v: &mut [f64]) -> bool {
         let _ = (sources, f, v);
