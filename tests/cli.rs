@@ -642,7 +642,7 @@ fn reproduce_question_is_checked_before_any_run() {
     assert!(e.contains("--beyond-only"), "{e}");
     let e = err(&["--beyond-only", "--question", "inertial"]);
     assert!(
-        e.contains("`inertial`") && e.contains("law, mixtures, 3d, inertia, frontal"),
+        e.contains("`inertial`") && e.contains("law, mixtures, 3d, inertia, inertia-top, frontal"),
         "{e}"
     );
     let e = err(&["--beyond-only", "--question", "3d"]);

@@ -21,7 +21,12 @@ const FLOW_TIMES: f64 = 36.0;
 /// rho_f) g a^3 / (81 mu^2) at a = 0.5 mm, which `paper_stokes` computes.
 const PAPER: f64 = -1.0;
 /// Each point: its Stokes number (0: overdamped) and samples.
-const POINTS: [(f64, usize); 3] = [(0.0, 5), (10.0, 5), (PAPER, 5)];
+const POINTS: [(f64, usize); 5] = [(0.0, 5), (0.1, 5), (1.0, 5), (10.0, 5), (PAPER, 5)];
+/// The largest St `mts-inertial` runs (at the paper's St `exponential`).
+pub(super) const MTS_UP_TO: f64 = 10.0;
+/// `mts-inertial`'s outer step, in flow times: the top-view presets' `mts`
+/// step.
+pub(super) const OUTER: f64 = 0.08;
 
 /// The side-small spheres' St under the paper's parameters.
 pub(super) fn paper_stokes() -> Result<f64> {
@@ -31,14 +36,20 @@ pub(super) fn paper_stokes() -> Result<f64> {
 }
 
 /// The pile's scene at Stokes number `st` (0: overdamped, `implicit`;
-/// else `exponential` in the resistance form), its front at `front_deg`
-/// (None: the right triangle's own 45 degrees).
+/// else in the resistance form, `mts-inertial` up to `MTS_UP_TO`,
+/// `exponential` above), its front at `front_deg` (None: the right
+/// triangle's own 45 degrees).
 pub(super) fn scene(st: f64, flow_times: f64, front_deg: Option<f64>) -> Result<Scene> {
     let (integrator, dynamics) = if st == 0.0 {
-        ("kind = \"implicit\"\ntolerance = 0.1", String::new())
+        ("kind = \"implicit\"\ntolerance = 0.1".to_string(), String::new())
     } else {
+        let kind = if st <= MTS_UP_TO {
+            format!("kind = \"mts-inertial\"\ndt = {OUTER:?}")
+        } else {
+            "kind = \"exponential\"".to_string()
+        };
         (
-            "kind = \"exponential\"\ntolerance = 0.01",
+            format!("{kind}\ntolerance = 0.01"),
             format!("[dynamics]\ninertia = true\nstokes = {st:?}\n"),
         )
     };
@@ -181,8 +192,9 @@ fn question(paper: f64) -> String {
          toward the follow-up paper's ~60 degrees?\n\n\
          **Runs.** The side view's triangle at a quarter of the paper's spheres: {COUNT} spheres (a = 0.5 mm, \
          diameter reading, alpha = 1.93e-5) in a right triangle {LEG:.0} a by {LEG:.0} a, RPY, {FLOW_TIMES:.0} flow \
-         times; overdamped (`implicit` at 0.1) and at St = 10 and the paper's {} (`exponential` at 0.01 radii), \
-         the mass set by `[dynamics] stokes` so alpha and the flow time stay. The side view's measures \
+         times; overdamped (`implicit` at 0.1) and at St = 0.1, 1, 10 (`mts-inertial`, the fluid's pair terms \
+         frozen over {OUTER} flow times, inner steps at 0.01 radii) and the paper's {} (`exponential` at 0.01 \
+         radii), the mass set by `[dynamics] stokes` so alpha and the flow time stay. The side view's measures \
          (`src/measures/side/`), each run's mean over its second half, then mean and spread over the samples.\n\n",
         number(paper),
         "the paper's",
@@ -198,7 +210,8 @@ fn answer(rows: &[Row], paper: f64) -> String {
             .map_or(f64::NAN, |r| r.ours)
     };
     let mut md = String::from("\n**Answer.** ");
-    for st in [0.0, 10.0, paper] {
+    let sts: Vec<f64> = POINTS.iter().map(|p| if p.0 == PAPER { paper } else { p.0 }).collect();
+    for &st in &sts {
         write!(
             md,
             "{}: the front travels {} a in {FLOW_TIMES:.0} flow times, a head and tail in {} of the second half's \
@@ -211,7 +224,10 @@ fn answer(rows: &[Row], paper: f64) -> String {
         )
         .unwrap();
     }
-    for st in [10.0, paper] {
+    for &st in sts
+        .iter()
+        .filter(|&&st| 0.5 * FLOW_TIMES * FLOW_TIMES / st < get("front travel", 0.0))
+    {
         // From rest a sphere falls as if free until drag matters: x / a =
         // (t / t_f)^2 / (2 St); and the pile's common motion relaxes in
         // tau_p U / U0 (its mass over the drag of the whole at speed U).
@@ -226,14 +242,29 @@ fn answer(rows: &[Row], paper: f64) -> String {
         )
         .unwrap();
     }
-    md.push_str(
-        "So within these runs the inertial piles are still accelerating from rest, near free fall, and no head and \
-         tail forms at St >= 10: on the paper's time scale its head and tail belong to the overdamped limit, not to \
-         its spheres in air. Whether they form once the common motion has relaxed, hundreds of flow times on, \
-         these runs do not settle, nor: St = 1 and below (a sample at St = 1 reached 7 of its 36 flow times in 14 minutes \
-         beside another job, its steps fallen to 1.4e-7 s, 1.6e-4 flow times, once the pile's contacts formed: too \
-         dear for this report), runs as long as the common motion's relaxation, the paper's \
-         2000 spheres, and the top view's circle and line.\n",
-    );
+    let with: Vec<f64> = sts
+        .iter()
+        .copied()
+        .filter(|&st| get("frames with a head and tail", st) >= 0.5)
+        .collect();
+    let without: Vec<f64> = sts.iter().copied().filter(|st| !with.contains(st)).collect();
+    let list = |l: &[f64]| {
+        if l.is_empty() {
+            "none".to_string()
+        } else {
+            l.iter().map(|&st| label(st)).collect::<Vec<_>>().join(", ")
+        }
+    };
+    write!(
+        md,
+        "A head and tail in at least half of the second half's frames: {}; in fewer: {}. Where the common motion \
+         relaxes slower than the run, the pile is still accelerating from rest, near free fall, and the paper's head \
+         and tail belong on its time scale to the faster-relaxing piles. Whether they form once the common motion has \
+         relaxed, hundreds of flow times on, these runs do not settle, nor the paper's 2000 spheres (the top view's \
+         circle and line: below).\n",
+        list(&with),
+        list(&without)
+    )
+    .unwrap();
     md
 }

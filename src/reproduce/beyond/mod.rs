@@ -5,6 +5,7 @@
 
 mod frontal;
 mod inertia;
+mod inertia_top;
 mod law;
 mod mixtures;
 mod parts;
@@ -27,7 +28,7 @@ pub fn beyond(ctx: &mut Context, questions: &[Question], existing: Option<(&str,
          runs the two share are run once, or alone by `nadare reproduce --beyond-only` (one question again by `--question NAME`). The paper (Niiya, Awazu & Nishimori) closes with what it did not settle: \
          what determines the mean head size, whether mixed particle sizes sort between the front and the rear, \
          particle inertia, and three-dimensional simulation. Every number below is a row of `results.csv` \
-         (figures `beyond-law`, `beyond-mixture`, `beyond-3d`, `beyond-inertia`, `frontal-angle-long`).\n\n",
+         (figures `beyond-law`, `beyond-mixture`, `beyond-3d`, `beyond-inertia`, `beyond-inertia-top`, `frontal-angle-long`).\n\n",
     );
     let mut runs = vec![];
     for q in Question::ALL {
@@ -38,6 +39,7 @@ pub fn beyond(ctx: &mut Context, questions: &[Question], existing: Option<(&str,
                 Question::Mixtures => mixtures::section(ctx)?,
                 Question::ThreeD => three_d::section(ctx)?,
                 Question::Inertia => inertia::section(ctx)?,
+                Question::InertiaTop => inertia_top::section(ctx)?,
                 Question::Frontal => frontal::section(ctx, inertia::paper_stokes()?)?,
             };
             md.push_str(&text);

@@ -13,15 +13,17 @@ pub enum Question {
     Mixtures,
     ThreeD,
     Inertia,
+    InertiaTop,
     Frontal,
 }
 
 impl Question {
-    pub const ALL: [Question; 5] = [
+    pub const ALL: [Question; 6] = [
         Question::Law,
         Question::Mixtures,
         Question::ThreeD,
         Question::Inertia,
+        Question::InertiaTop,
         Question::Frontal,
     ];
 
@@ -32,6 +34,7 @@ impl Question {
             Question::Mixtures => "mixtures",
             Question::ThreeD => "3d",
             Question::Inertia => "inertia",
+            Question::InertiaTop => "inertia-top",
             Question::Frontal => "frontal",
         }
     }
@@ -44,6 +47,7 @@ impl Question {
             Question::Mixtures => "## 2. Size mixtures: which spheres lead?\n",
             Question::ThreeD => "## 3. A three-dimensional avalanche\n",
             Question::Inertia => "\n## 4. Particle inertia\n",
+            Question::InertiaTop => "\n### The top view with inertia\n",
             Question::Frontal => "\n### The frontal angle over ",
         }
     }
@@ -56,6 +60,7 @@ impl Question {
                 Question::Mixtures => "beyond-mixture",
                 Question::ThreeD => "beyond-3d",
                 Question::Inertia => "beyond-inertia",
+                Question::InertiaTop => super::inertia_top::FIGURE,
                 Question::Frontal => "frontal-angle-long",
             }
     }
@@ -64,11 +69,13 @@ impl Question {
     /// part's.
     pub fn owns_ensemble(self, name: &str) -> bool {
         let long = name.starts_with("beyond-inertia-long");
+        let top = name.starts_with("beyond-inertia-top-");
         match self {
             Question::Law => name.starts_with("line-small"),
             Question::Mixtures => name.starts_with("mix-"),
             Question::ThreeD => name.starts_with("beyond-3d-"),
-            Question::Inertia => name.starts_with("beyond-inertia-") && !long,
+            Question::Inertia => name.starts_with("beyond-inertia-") && !long && !top,
+            Question::InertiaTop => top,
             Question::Frontal => long,
         }
     }
@@ -181,6 +188,7 @@ mod tests {
         assert_eq!(of("mix-side-r2-f0.2"), [Question::Mixtures]);
         assert_eq!(of("beyond-3d-rpy-wall"), [Question::ThreeD]);
         assert_eq!(of("beyond-inertia-st10.00"), [Question::Inertia]);
+        assert_eq!(of("beyond-inertia-top-line-od"), [Question::InertiaTop]);
         assert_eq!(of("beyond-inertia-long-od-f70"), [Question::Frontal]);
         let kept = kept_runs(&d, |n| !Question::Inertia.owns_ensemble(n));
         assert_eq!(kept.len(), 3);
@@ -190,6 +198,7 @@ mod tests {
             "beyond-mixture",
             "beyond-3d",
             "beyond-inertia",
+            "beyond-inertia-top",
             "frontal-angle-long",
         ] {
             assert_eq!(Question::ALL.iter().filter(|q| q.owns_figure(fig)).count(), 1, "{fig}");

@@ -23,12 +23,12 @@ fn late(r: &Findings) -> impl Iterator<Item = &(f64, Vec<Head>)> {
     second_half(&r.heads, |h| h.0)
 }
 
-fn last_count(r: &Findings) -> f64 {
+pub(in crate::reproduce) fn last_count(r: &Findings) -> f64 {
     r.heads.last().map_or(0.0, |(_, h)| h.len() as f64)
 }
 
 /// Mean head count over the second half of a run.
-fn late_count(r: &Findings) -> f64 {
+pub(in crate::reproduce) fn late_count(r: &Findings) -> f64 {
     let counts: Vec<f64> = late(r).map(|(_, h)| h.len() as f64).collect();
     mean_sd(&counts).0
 }
@@ -46,7 +46,7 @@ fn split_time(s: &Series) -> Option<f64> {
 
 /// The mean head count against time in flow times, with its spread over
 /// samples as error bars.
-fn count_series(e: &Ensemble, label: String) -> Series {
+pub(in crate::reproduce) fn count_series(e: &Ensemble, label: String) -> Series {
     e.over_samples(
         Series::line(label, vec![]),
         |r| r.heads.len(),

@@ -38,7 +38,7 @@ struct Point {
 }
 
 /// The preset's band: length and thickness in radii and its sphere count.
-fn band(base: &Scene) -> (f64, f64, usize) {
+pub(super) fn band(base: &Scene) -> (f64, f64, usize) {
     let r = base.config.initial.random().expect(PAPER_PRESETS_ARE_RANDOM);
     let a = base.config.initial.radius;
     let k = if base.config.units.reduced { 1.0 } else { 1.0 / a };
