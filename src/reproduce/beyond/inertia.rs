@@ -22,7 +22,8 @@ const FLOW_TIMES: f64 = 36.0;
 const PAPER: f64 = -1.0;
 /// Each point: its Stokes number (0: overdamped) and samples.
 const POINTS: [(f64, usize); 5] = [(0.0, 5), (0.1, 5), (1.0, 5), (10.0, 5), (PAPER, 5)];
-/// The largest St `mts-inertial` runs (at the paper's St `exponential`).
+/// The largest St `mts-inertial` runs, here and in the top view: at the
+/// paper's St `exponential`'s own steps are longer than its outer step.
 pub(super) const MTS_UP_TO: f64 = 10.0;
 /// `mts-inertial`'s outer step, in flow times: the top-view presets' `mts`
 /// step.

@@ -2,7 +2,7 @@
 //! one head, and the linear starter's head count, at finite Stokes number
 //! against the overdamped model (the side view: `inertia.rs`).
 
-use super::inertia::label;
+use super::inertia::{label, MTS_UP_TO};
 use crate::analysis::run::Findings;
 use crate::error::Result;
 use crate::reproduce::context::{Context, Ensemble};
@@ -21,9 +21,6 @@ const SAMPLES: usize = 5;
 const ST: [f64; 3] = [0.1, 1.0, 10.0];
 /// The finite St whose last frames are shown beside the paper's.
 const PICTURED: f64 = 1.0;
-/// The largest St `mts-inertial` runs: at the paper's St `exponential`'s
-/// own steps are longer than the presets' outer step.
-const MTS_UP_TO: f64 = 10.0;
 /// The two starters, by the paper's preset (their spheres, sizes and 32
 /// flow times).
 const STARTERS: [(&str, &str); 2] = [("circle", "circle-small"), ("line", "line-small")];
