@@ -154,11 +154,11 @@ pub trait Contacts {
     /// v = M(y) f at the prepared configuration.
     fn mobility(&mut self, f: &[f64], v: &mut [f64]);
     /// The same for an f that is zero but on the spheres `sources`, in
-    /// O(N |sources|) (the mobility's `apply_sparse`); false
-    /// where a system cannot, and the caller takes the full product.
-    fn mobility_sparse(&mut self, sources: &[usize], f: &[f64], v: &mut [f64]) -> bool {
-        let _ = (sources, f, v);
-        false
+    /// O(N |sources|) where the system can (the mobility's
+    /// `apply_sparse`); by default the full product.
+    fn mobility_sparse(&mut self, sources: &[usize], f: &[f64], v: &mut [f64]) {
+        let _ = sources;
+        self.mobility(f, v);
     }
     /// The contacts of the prepared configuration whose gap is below
     /// `skin` plus `h` times the relative speed of their spheres under

@@ -43,16 +43,14 @@ const GAMMA: f64 = 1.0;
 pub type Preconditioner<'a> = &'a mut dyn FnMut(&[bool], &[f64], &mut [f64]);
 
 /// A x for an x that is `values` at the entries `at` and zero elsewhere,
-/// written into `out` (every entry); false where it cannot be had cheaply,
-/// and the full product is taken instead.
-pub type SparseProduct<'a> = &'a mut dyn FnMut(&[usize], &[f64], &mut [f64]) -> bool;
+/// written into `out` (every entry).
+pub type SparseProduct<'a> = &'a mut dyn FnMut(&[usize], &[f64], &mut [f64]);
 
 /// The gradient at an expansion's trial point t = max(0, x - a p), from
 /// the gradient `g` at x and `ap` = A~ p: g - a ap + A~ (t - (x - a p)),
 /// the last a product of the few entries the projection clipped, through
 /// `sparse` (in the unscaled variables, hence `s`). False, `out` unset,
-/// where the clipped are not few or `sparse` declines.
-#[allow(clippy::too_many_arguments)]
+/// where there is no `sparse` or the clipped are not few.
 fn trial_gradient(
     sparse: &mut Option<SparseProduct>,
     (x, p, a): (&[f64], &[f64], f64),
@@ -68,9 +66,7 @@ fn trial_gradient(
         return false;
     }
     let values: Vec<f64> = at.iter().map(|&k| -(x[k] - a * p[k]) / s[k]).collect();
-    if !product(&at, &values, out) {
-        return false;
-    }
+    product(&at, &values, out);
     for k in 0..x.len() {
         out[k] = g[k] - a * ap[k] + out[k] / s[k];
     }
@@ -87,6 +83,7 @@ fn trial_gradient(
 /// (MPRGP) in the order the paper gives it, its three branches (conjugate
 /// step, expansion, proportioning) updating one iterate, gradient and step
 /// length; split up, each part would take most of that state as arguments.
+#[allow(clippy::too_many_arguments)]
 pub fn solve(
     apply: &mut dyn FnMut(&[f64], &mut [f64]),
     mut precondition: Option<Preconditioner>,
@@ -401,7 +398,6 @@ mod tests {
             at.iter().zip(values).for_each(|(&k, &v)| x[k] = v);
             product(&x, out);
             taken += 1;
-            true
         };
         let mut full = product;
         let mut l = vec![0.0; m];

@@ -45,10 +45,9 @@ impl Contacts for System {
             .apply_with_pairs(self.plane.dims(), &self.radius, &self.step_y, f, &self.step_pairs, v);
     }
 
-    fn mobility_sparse(&mut self, sources: &[usize], f: &[f64], v: &mut [f64]) -> bool {
+    fn mobility_sparse(&mut self, sources: &[usize], f: &[f64], v: &mut [f64]) {
         self.mobility
             .apply_sparse(self.plane.dims(), &self.radius, &self.step_y, sources, f, v);
-        true
     }
 
     fn candidates(&mut self, u: &[f64], h: f64, skin: f64, out: &mut Vec<Contact>) {

@@ -166,21 +166,18 @@ impl Frozen {
         // The same for the few contacts an expansion's projection opens:
         // their spheres' forces only (zeroed again after).
         let (mut fs, mut vs, mut sources) = (vec![0.0; n * dims], vec![0.0; n * dims], vec![]);
-        let mut sparse = |at: &[usize], values: &[f64], out: &mut [f64]| -> bool {
+        let mut sparse = |at: &[usize], values: &[f64], out: &mut [f64]| {
             let picked: Vec<Contact> = at.iter().map(|&k| contacts[k]).collect();
             spread_into(&picked, values, n, dims, &mut fs, &mut sources);
-            let done = cell.borrow_mut().mobility_sparse(&sources, &fs, &mut vs);
+            cell.borrow_mut().mobility_sparse(&sources, &fs, &mut vs);
             for &i in &sources {
                 (0..dims).for_each(|d| fs[d * n + i] = 0.0);
             }
-            if done {
-                gather(contacts, &vs, n, dims, out);
-                out.iter_mut().for_each(|o| *o *= h);
-                for (&k, &x) in at.iter().zip(values) {
-                    out[k] += compliance * x;
-                }
+            gather(contacts, &vs, n, dims, out);
+            out.iter_mut().for_each(|o| *o *= h);
+            for (&k, &x) in at.iter().zip(values) {
+                out[k] += compliance * x;
             }
-            done
         };
         let outcome = if m == 0 {
             qp::Outcome {

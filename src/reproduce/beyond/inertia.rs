@@ -256,13 +256,13 @@ fn answer(rows: &[Row], paper: f64) -> String {
             l.iter().map(|&st| label(st)).collect::<Vec<_>>().join(", ")
         }
     };
-    write!(
+    writeln!(
         md,
         "A head and tail in at least half of the second half's frames: {}; in fewer: {}. Where the common motion \
          relaxes slower than the run, the pile is still accelerating from rest, near free fall, and the paper's head \
          and tail belong on its time scale to the faster-relaxing piles. Whether they form once the common motion has \
          relaxed, hundreds of flow times on, these runs do not settle, nor the paper's 2000 spheres (the top view's \
-         circle and line: below).\n",
+         circle and line: below).",
         list(&with),
         list(&without)
     )

@@ -2,7 +2,7 @@
 //! one head, and the linear starter's head count, at finite Stokes number
 //! against the overdamped model (the side view: `inertia.rs`).
 
-use super::inertia::{label, MTS_UP_TO};
+use super::inertia::{label, MTS_UP_TO, OUTER};
 use crate::analysis::run::Findings;
 use crate::error::Result;
 use crate::reproduce::context::{Context, Ensemble};
@@ -54,8 +54,9 @@ fn starter_scene(starter: &str, preset: &str) -> Result<Scene> {
 
 /// The starter's scene at Stokes number `st` (0: overdamped, as it is;
 /// else with inertia, mass from `[dynamics] stokes`, error per step 0.01
-/// radii as the side view's inertial runs: `mts-inertial` at the preset's
-/// outer step up to `MTS_UP_TO`, `exponential` above).
+/// radii as the side view's inertial runs: `mts-inertial` at the side
+/// view's outer step, the presets' `mts` step, up to `MTS_UP_TO`,
+/// `exponential` above).
 fn scene(base: Scene, st: f64) -> Result<Scene> {
     if st == 0.0 {
         return Ok(base);
@@ -65,19 +66,13 @@ fn scene(base: Scene, st: f64) -> Result<Scene> {
     config.dynamics.stokes = Some(st);
     if st <= MTS_UP_TO {
         config.integrator.kind = "mts-inertial".into();
+        config.integrator.dt = Some(OUTER);
     } else {
         config.integrator.kind = "exponential".into();
         config.integrator.dt = None;
     }
     config.integrator.tolerance = 0.01;
     Scene::from_config(config, &base.source, &base.base)
-}
-
-/// The presets' `mts` outer step, in flow times, which `mts-inertial`
-/// takes too.
-fn outer_step() -> Result<f64> {
-    let dt = Scene::preset(STARTERS[0].1)?.config.integrator.dt;
-    Ok(dt.unwrap_or(f64::NAN))
 }
 
 /// The paper's own St of a top-view preset's spheres (tau_p U0 / a in
@@ -155,7 +150,7 @@ pub fn section(ctx: &mut Context) -> Result<String> {
         number(line.1),
         ST.map(number).join(", "),
         number(MTS_UP_TO),
-        number(outer_step()?)
+        number(OUTER)
     );
     let (mut rows, mut facts) = (vec![], vec![]);
     for (starter, preset) in STARTERS {
@@ -253,9 +248,12 @@ fn against((x, sx): (f64, f64), (b, sb): (f64, f64)) -> &'static str {
     } else if x < b - bar {
         "fewer than"
     } else {
-        "within two spreads of"
+        WITHIN
     }
 }
+
+/// [`against`]'s word for a value within two spreads.
+const WITHIN: &str = "within two spreads of";
 
 /// The answer in words from the facts.
 fn answer(facts: &[Fact]) -> String {
@@ -347,7 +345,7 @@ fn verdict(v: &[(f64, &str, &str)]) -> String {
         let here: Vec<&(f64, &str, &str)> = v.iter().filter(|x| x.0 == st).collect();
         let off: Vec<String> = here
             .iter()
-            .filter(|x| x.2 != "within two spreads of")
+            .filter(|x| x.2 != WITHIN)
             .map(|x| format!("the {} {} the overdamped heads", x.1, x.2))
             .collect();
         if off.is_empty() {
@@ -410,7 +408,13 @@ mod tests {
             assert_eq!(s.flow_time(), od.flow_time());
             assert_eq!(s.physics.alpha(5e-4), od.physics.alpha(5e-4));
         }
-        assert_eq!(outer_step().unwrap(), super::super::inertia::OUTER);
+        for (_, preset) in STARTERS {
+            assert_eq!(
+                Scene::preset(preset).unwrap().config.integrator.dt,
+                Some(OUTER),
+                "{preset}"
+            );
+        }
         // The line at half its preset's length keeps its thickness.
         let preset = super::super::law::band(&Scene::preset("line-small").unwrap());
         let half = super::super::law::band(&starter_scene("line", "line-small").unwrap());
