@@ -642,7 +642,8 @@ fn reproduce_question_is_checked_before_any_run() {
     assert!(e.contains("--beyond-only"), "{e}");
     let e = err(&["--beyond-only", "--question", "inertial"]);
     assert!(
-        e.contains("`inertial`") && e.contains("law, mixtures, 3d, inertia, inertia-top, frontal"),
+        e.contains("`inertial`")
+            && e.contains("law, mixtures, 3d, inertia, inertia-top, inertia-law, frontal, frontal-inertia"),
         "{e}"
     );
     let e = err(&["--beyond-only", "--question", "3d"]);

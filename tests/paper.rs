@@ -331,9 +331,35 @@ fn reproduce_beyond_writes_its_document() {
             figs.insert(r[0].to_string());
         }
     }
-    assert_eq!(figs.len(), 5, "{figs:?}");
-    for q in ["## 1.", "## 2.", "## 3.", "## 4."] {
-        let part = &beyond[beyond.find(q).unwrap_or_else(|| panic!("no section {q}"))..];
-        assert!(part.contains("**Answer.**"), "{q} has no answer");
+    let expected = [
+        "beyond-law",
+        "beyond-mixture",
+        "beyond-3d",
+        "beyond-inertia",
+        "beyond-inertia-top",
+        "beyond-inertia-law",
+        "frontal-angle-long",
+    ];
+    assert_eq!(figs, expected.iter().map(|s| s.to_string()).collect(), "{figs:?}");
+    let heads = [
+        "## 1.",
+        "## 2.",
+        "## 3.",
+        "## 4.",
+        "### The top view with inertia",
+        "### The line's law with inertia",
+        "### The frontal angle over ",
+        "### The frontal angle at finite St",
+    ];
+    for (k, q) in heads.iter().enumerate() {
+        let at = beyond.find(q).unwrap_or_else(|| panic!("no section {q}"));
+        let end = heads[k + 1..]
+            .iter()
+            .find_map(|n| beyond.find(n))
+            .unwrap_or(beyond.find("\n## Runs").unwrap());
+        assert!(beyond[at..end].contains("**Answer.**"), "{q} has no answer");
     }
+    // The frontal parts' rows, each in its own part.
+    let finite = &beyond[beyond.find("### The frontal angle at finite St").unwrap()..];
+    assert!(finite.contains("St = 1.000, 90 deg front") && !finite.contains("| overdamped, 45 deg front |"));
 }

@@ -266,7 +266,7 @@ enum Command {
         #[arg(long, conflicts_with = "beyond")]
         beyond_only: bool,
         /// With --beyond-only, answer only these questions again (comma
-        /// separated: law, mixtures, 3d, inertia, inertia-top, frontal); the others'
+        /// separated: law, mixtures, 3d, inertia, inertia-top, inertia-law, frontal, frontal-inertia); the others'
         /// text, rows and runs stay as OUT's BEYOND.md and results.csv have them.
         #[arg(long, default_value = "", value_name = "LIST", requires = "beyond_only")]
         question: String,

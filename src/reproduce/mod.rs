@@ -102,8 +102,8 @@ pub fn reproduce(plan: &Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(
         };
         let md = beyond::beyond(&mut ctx, &questions, existing.as_deref().map(|d| (d, path.as_path())))?;
         std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
-        let answered = |figure: &str| questions.iter().any(|q| q.owns_figure(figure));
-        return results::write_keeping_ranked(&results, |figure| !answered(figure), &ctx.rows, beyond::rank);
+        let answered = |figure: &str, reading: &str| questions.iter().any(|q| q.owns_row(figure, reading));
+        return results::write_keeping_ranked(&results, |f, r| !answered(f, r), &ctx.rows, beyond::rank);
     }
     if !plan.questions.is_empty() {
         return Err(Error::Invalid {

@@ -96,23 +96,26 @@ pub fn table(rows: &[Row]) -> String {
 
 /// Writes `rows` as CSV (fields with commas quoted).
 pub fn write(path: &Path, rows: &[Row]) -> Result<()> {
-    write_keeping(path, |_| false, rows)
+    write_keeping(path, |_, _| false, rows)
 }
 
-/// Writes `rows` after those rows already in `path` whose figure `keep`
-/// keeps (none without a file).
-pub fn write_keeping(path: &Path, keep: impl Fn(&str) -> bool, rows: &[Row]) -> Result<()> {
-    write_keeping_ranked(path, keep, rows, |_| 0)
+/// Writes `rows` after those rows already in `path` whose figure and
+/// reading `keep` keeps (none without a file).
+pub fn write_keeping(path: &Path, keep: impl Fn(&str, &str) -> bool, rows: &[Row]) -> Result<()> {
+    write_keeping_ranked(path, keep, rows, |_, _| 0)
 }
 
 /// As [`write_keeping`], the kept rows and `rows` then ordered by the
-/// `rank` of their figure (stably: each keeps its place among its rank's).
+/// `rank` of their figure and reading (stably: each keeps its place among
+/// its rank's).
 pub fn write_keeping_ranked(
     path: &Path,
-    keep: impl Fn(&str) -> bool,
+    keep: impl Fn(&str, &str) -> bool,
     rows: &[Row],
-    rank: impl Fn(&str) -> usize,
+    rank: impl Fn(&str, &str) -> usize,
 ) -> Result<()> {
+    // The figure and reading of a record (HEADER's first and fourth).
+    let key = |r: &csv::StringRecord| (r.get(0).unwrap_or("").to_string(), r.get(3).unwrap_or("").to_string());
     let mut kept = vec![];
     if path.is_file() {
         let mut r = csv::Reader::from_path(path).map_err(|e| Error::io(path, e.into()))?;
@@ -122,7 +125,8 @@ pub fn write_keeping_ranked(
                 row: k + 2,
                 message: e.to_string(),
             })?;
-            if record.get(0).is_some_and(&keep) {
+            let (figure, reading) = key(&record);
+            if keep(&figure, &reading) {
                 kept.push(record);
             }
         }
@@ -133,7 +137,10 @@ pub fn write_keeping_ranked(
             .chain(r.cells())
             .collect::<csv::StringRecord>()
     }));
-    all.sort_by_key(|r| rank(r.get(0).unwrap_or("")));
+    all.sort_by_key(|r| {
+        let (figure, reading) = key(r);
+        rank(&figure, &reading)
+    });
     let io = |e: csv::Error| Error::io(path, e.into());
     let mut w = csv::Writer::from_path(path).map_err(io)?;
     w.write_record(HEADER.split(',')).map_err(io)?;
@@ -169,7 +176,7 @@ mod tests {
             &[row("fig3", "heads, with a comma", 2.0), row("beyond-x", "old", 1.0)],
         )
         .unwrap();
-        write_keeping(&path, |f| !f.starts_with("beyond-"), &[row("beyond-x", "new", 4.0)]).unwrap();
+        write_keeping(&path, |f, _| !f.starts_with("beyond-"), &[row("beyond-x", "new", 4.0)]).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(

@@ -1,8 +1,10 @@
 //! The side view's frontal angle over long runs, from the triangle's own
-//! front and from steeper ones, overdamped and at the paper's St: does it
-//! tend to the follow-up paper's ~60 degrees, and from which side?
+//! front and from steeper ones, overdamped and at the paper's St, and (a
+//! part of its own) at St = 0.1, 1 and 10: does it tend to the follow-up
+//! paper's ~60 degrees, and from which side?
 
-use super::inertia::{label, scene, COUNT};
+use super::inertia::{label, scene, COUNT, OUTER};
+use super::Question;
 use crate::analysis::run::Findings;
 use crate::error::Result;
 use crate::plots::Series;
@@ -19,9 +21,43 @@ const SAMPLES: usize = 5;
 const FRONTS: [f64; 3] = [45.0, 70.0, 90.0];
 /// The windows (flow times) a row averages the angle over: the start (the
 /// starter's front as measured), early, the second half, the end.
-const WINDOWS: [(f64, f64); 4] = [(0.0, 0.0), (10.0, 20.0), (75.0, 150.0), (140.0, 150.0)];
+const WINDOWS: [(f64, f64); 4] = [(0.0, 0.0), (10.0, 20.0), LATE, (140.0, 150.0)];
+/// The second half.
+const LATE: (f64, f64) = (75.0, 150.0);
 /// The follow-up paper's frontal angle (Niiya, Awazu & Nishimori 2020).
 const FOLLOW_UP: f64 = 60.0;
+/// The finite Stokes numbers of the second part, between the overdamped
+/// model and the paper's (all run by `mts-inertial`).
+pub(super) const FINITE: [f64; 3] = [0.1, 1.0, 10.0];
+
+/// An ensemble's name: its dynamics, and its front unless the triangle's own.
+fn name(st: f64, front: f64) -> String {
+    let base = if st == 0.0 {
+        "od".to_string()
+    } else {
+        format!("st{}", number(st))
+    };
+    if front == FRONTS[0] {
+        format!("beyond-inertia-long-{base}")
+    } else {
+        format!("beyond-inertia-long-{base}-f{front:.0}")
+    }
+}
+
+/// Whether a long run's ensemble (by name) is the finite-St part's.
+pub(super) fn finite_ensemble(ensemble: &str) -> bool {
+    FINITE.iter().any(|&st| {
+        let base = name(st, FRONTS[0]);
+        ensemble == base || ensemble.strip_prefix(&base).is_some_and(|r| r.starts_with("-f"))
+    })
+}
+
+/// Whether a row's reading is the finite-St part's.
+pub(super) fn finite_reading(reading: &str) -> bool {
+    FINITE
+        .iter()
+        .any(|&st| reading.starts_with(&format!("{}, ", label(st))))
+}
 
 fn reading(st: f64, front: f64) -> String {
     format!("{}, {front:.0} deg front", label(st))
@@ -64,29 +100,34 @@ fn mean_curve(e: &Ensemble, front: f64) -> Series {
     Series::line(format!("{front:.0} deg front"), points).with_errors(errors)
 }
 
-/// The section: the runs, their rows, a chart per dynamics, the answer.
+/// The overdamped and paper-St part: the runs, their rows, a chart per
+/// dynamics, the answer.
 pub fn section(ctx: &mut Context, paper: f64) -> Result<String> {
+    part(ctx, &[0.0, paper], question(paper), false)
+}
+
+/// The finite-St part, as the first, its answer with each mean curve's
+/// lowest angle on the way (its fronts fall below 60 and may come back)
+/// and the late share of frames with a head and tail.
+pub fn finite(ctx: &mut Context) -> Result<String> {
+    part(ctx, &FINITE, question_finite(), true)
+}
+
+fn part(ctx: &mut Context, dynamics: &[f64], mut md: String, finite: bool) -> Result<String> {
+    let mut shares = String::new();
     let mut rows = vec![];
     let mut charts = vec![];
-    for st in [0.0, paper] {
+    let mut lows = String::new();
+    for &st in dynamics {
         let mut curves = vec![];
         for front in FRONTS {
-            let base = if st == 0.0 {
-                "od".to_string()
-            } else {
-                format!("st{}", number(st))
-            };
             // The triangle's own front keeps its scene (no key), and so its runs.
-            let (name, key) = if front == FRONTS[0] {
-                (format!("beyond-inertia-long-{base}"), None)
-            } else {
-                (format!("beyond-inertia-long-{base}-f{front:.0}"), Some(front))
-            };
+            let key = (front != FRONTS[0]).then_some(front);
             let what = format!(
                 "{COUNT}-sphere side-view triangle, {}, {LONG:.0} flow times",
                 reading(st, front)
             );
-            let e = ctx.ensemble(&name, &scene(st, LONG, key)?, SAMPLES, &what)?;
+            let e = ctx.ensemble(&name(st, front), &scene(st, LONG, key)?, SAMPLES, &what)?;
             let flow = e.flow_time();
             for w in WINDOWS {
                 let each: Vec<f64> = e.runs.iter().map(|r| window(r, flow, w)).collect();
@@ -99,6 +140,20 @@ pub fn section(ctx: &mut Context, paper: f64) -> Result<String> {
                 ));
             }
             curves.push(mean_curve(&e, front));
+            if finite {
+                let share = head_tail_share(&e);
+                write!(shares, "{} from {front:.0} deg {}, ", label(st), number(share.0)).unwrap();
+                rows.push(Row::measured(
+                    "frontal-angle-long",
+                    format!("frames with a head and tail (flow times {:.0}-{:.0})", LATE.0, LATE.1),
+                    ("small", &reading(st, front)),
+                    share,
+                    e.runs.len(),
+                ));
+            }
+        }
+        if finite {
+            lows.push_str(&lowest(st, &curves));
         }
         curves.push(Series::line(
             format!("follow-up's {FOLLOW_UP:.0} deg"),
@@ -118,9 +173,20 @@ pub fn section(ctx: &mut Context, paper: f64) -> Result<String> {
         )?;
         charts.push((st, file));
     }
-    let mut md = question(paper);
     md.push_str(&table(&rows));
-    md.push_str(&answer(&rows, paper));
+    md.push_str(&answer(&rows, dynamics));
+    if finite {
+        writeln!(
+            md,
+            "\nOn the way, the mean angle's lowest (the charts): {}\n\nThe share of frames with a head and tail \
+             over flow times {:.0}-{:.0} (section 4's criterion): {}.",
+            lows.trim_end(),
+            LATE.0,
+            LATE.1,
+            shares.trim_end().trim_end_matches(','),
+        )
+        .unwrap();
+    }
     for (st, file) in charts {
         writeln!(md, "\n![{}]({file})", label(st)).unwrap();
     }
@@ -128,8 +194,44 @@ pub fn section(ctx: &mut Context, paper: f64) -> Result<String> {
     Ok(md)
 }
 
+/// The samples' share of frames with a head and tail over `LATE`: whether
+/// they come once the common motion has relaxed (section 4's 36 flow
+/// times end before it does at St >= 1).
+fn head_tail_share(e: &Ensemble) -> (f64, f64) {
+    let flow = e.flow_time();
+    let each: Vec<f64> = e
+        .runs
+        .iter()
+        .map(|r| {
+            mean_where(
+                &r.side,
+                |s| (LATE.0..=LATE.1).contains(&(s.time / flow)),
+                |s| f64::from(crate::reproduce::side::head_tail(s)),
+            )
+        })
+        .collect();
+    mean_sd(&each)
+}
+
+/// Each starter's mean curve's lowest angle and when, at `st`.
+fn lowest(st: f64, curves: &[Series]) -> String {
+    let each: Vec<String> = curves
+        .iter()
+        .zip(FRONTS)
+        .map(|(c, front)| {
+            let low = c
+                .points
+                .iter()
+                .filter(|p| p.1.is_finite())
+                .fold((f64::NAN, f64::INFINITY), |m, p| if p.1 < m.1 { *p } else { m });
+            format!("from {front:.0} deg {} deg at flow time {:.0}", number(low.1), low.0)
+        })
+        .collect();
+    format!("{}, {}. ", label(st), each.join(", "))
+}
+
 fn question(paper: f64) -> String {
-    let start = super::Question::Frontal.start();
+    let start = Question::Frontal.start();
     format!(
         "{start}{LONG:.0} flow times\n\n\
          **Question.** The follow-up paper (Niiya, Awazu & Nishimori 2020) reports that the side view's frontal angle \
@@ -144,10 +246,25 @@ fn question(paper: f64) -> String {
     )
 }
 
+fn question_finite() -> String {
+    let st: Vec<String> = FINITE.iter().map(|&s| number(s)).collect();
+    format!(
+        "{}\n\n\
+         **Question.** Between the overdamped model and the paper's St (the part above), where does the frontal angle \
+         go: toward the overdamped front's ~60 degrees, or the paper-St front's flat one, and from which side?\n\n\
+         **Runs.** The same {COUNT}-sphere pile, starters, {LONG:.0} flow times and {SAMPLES} samples (seeds \
+         1-{SAMPLES}) as the part above, at St = {} by `mts-inertial` (the fluid's pair terms frozen over {} flow \
+         times, inner steps at 0.01 radii, as section 4's side view). Each row as the part above.\n\n",
+        Question::FrontalInertia.start().trim_end(),
+        st.join(", "),
+        number(OUTER),
+    )
+}
+
 /// The answer in words from the rows: per dynamics, each starter's angle
 /// at the start and the end, the starters' range, and which approach 60
 /// from where.
-fn answer(rows: &[Row], paper: f64) -> String {
+fn answer(rows: &[Row], dynamics: &[f64]) -> String {
     let get = |st: f64, front: f64, w: (f64, f64)| {
         rows.iter()
             .find(|r| r.reading == reading(st, front) && r.quantity == quantity(w))
@@ -155,10 +272,10 @@ fn answer(rows: &[Row], paper: f64) -> String {
     };
     let (start, end) = (WINDOWS[0], WINDOWS[3]);
     let mut md = String::from("\n**Answer.** ");
-    for st in [0.0, paper] {
+    for &st in dynamics {
         write!(md, "{}: ", label(st)).unwrap();
         let (mut from_above, mut from_below) = (vec![], vec![]);
-        let (mut starts, mut ends) = (vec![], vec![]);
+        let (mut starts, mut ends, mut end_sd) = (vec![], vec![], vec![]);
         for front in FRONTS {
             let ((a, sa), (b, sb)) = (get(st, front, start), get(st, front, end));
             write!(
@@ -182,6 +299,7 @@ fn answer(rows: &[Row], paper: f64) -> String {
             }
             starts.push(a);
             ends.push(b);
+            end_sd.push(sb);
         }
         let range = |v: &[f64]| {
             v.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - v.iter().cloned().fold(f64::INFINITY, f64::min)
@@ -205,14 +323,29 @@ fn answer(rows: &[Row], paper: f64) -> String {
             list(&from_below),
         )
         .unwrap();
-        // Forgotten: the starters' spread shrunk to under a quarter.
+        // Forgotten: the starters' spread shrunk to under a quarter; kept:
+        // the highest and lowest ends apart by more than two spreads.
         let (r0, r1) = (range(&starts), range(&ends));
         let far = ends.iter().map(|e| (e - FOLLOW_UP).abs()).fold(0.0, f64::max);
+        let at = |best: fn(f64, f64) -> bool| (0..ends.len()).reduce(|i, j| if best(ends[j], ends[i]) { j } else { i });
+        let bar = match (at(|x, y| x > y), at(|x, y| x < y)) {
+            (Some(hi), Some(lo)) => 2.0 * (end_sd[hi].powi(2) + end_sd[lo].powi(2)).sqrt(),
+            _ => f64::NAN,
+        };
+        let verdict = if r1 < 0.25 * r0 {
+            format!("the front forgets its starter by {LONG:.0} flow times")
+        } else if r1 > bar {
+            format!("the front keeps its starter by {LONG:.0} flow times")
+        } else {
+            format!(
+                "these samples do not tell whether the front keeps its starter by {LONG:.0} flow times (the ends' \
+                 range is within two spreads combined, {} deg)",
+                number(bar)
+            )
+        };
         write!(
             md,
-            "So under these dynamics the front {} its starter by {LONG:.0} flow times, and every starter ends within {} deg \
-             of {FOLLOW_UP:.0}. ",
-            if r1 < 0.25 * r0 { "forgets" } else { "keeps" },
+            "So under these dynamics {verdict}, and every starter ends within {} deg of {FOLLOW_UP:.0}. ",
             number(far),
         )
         .unwrap();

@@ -27,14 +27,35 @@ const STARTERS: [(&str, &str); 2] = [("circle", "circle-small"), ("line", "line-
 /// The line's share of its preset's band length and spheres: half, at its
 /// thickness and area fraction (section 1: the count is in proportion to
 /// the length), so that its inertial samples cost what the circle's do.
-const LINE_SHARE: f64 = 0.5;
+pub(super) const LINE_SHARE: f64 = 0.5;
 
 /// The starter's overdamped scene: the preset, the line at its share.
 fn starter_scene(starter: &str, preset: &str) -> Result<Scene> {
-    let base = Scene::preset(preset)?;
-    if starter != "line" {
-        return Ok(base);
+    if starter == "line" {
+        line_scene(LINE_SHARE)
+    } else {
+        Scene::preset(preset)
     }
+}
+
+/// A starter's ensemble at Stokes number `st` (0: overdamped).
+pub(super) fn ensemble_name(starter: &str, st: f64) -> String {
+    if st == 0.0 {
+        format!("beyond-inertia-top-{starter}-od")
+    } else {
+        format!("beyond-inertia-top-{starter}-st{}", number(st))
+    }
+}
+
+/// What the line's ensemble at `share` and `st` is, for the Runs table.
+pub(super) fn line_what(share: f64, st: f64) -> String {
+    format!("`line-small` at {} of its length, {}", number(share), label(st))
+}
+
+/// `line-small` at `share` of its band's length and spheres, at its
+/// thickness and area fraction.
+pub(super) fn line_scene(share: f64) -> Result<Scene> {
+    let base = Scene::preset("line-small")?;
     let (l, w, n) = super::law::band(&base);
     let mut config = base.config.clone();
     let si = if config.units.reduced {
@@ -43,9 +64,9 @@ fn starter_scene(starter: &str, preset: &str) -> Result<Scene> {
         config.initial.radius
     };
     config.initial.set_random(
-        (n as f64 * LINE_SHARE).round() as usize,
+        (n as f64 * share).round() as usize,
         Shape::Line {
-            band_length: l * LINE_SHARE * si,
+            band_length: l * share * si,
             band_thickness: w * si,
         },
     );
@@ -57,7 +78,7 @@ fn starter_scene(starter: &str, preset: &str) -> Result<Scene> {
 /// radii as the side view's inertial runs: `mts-inertial` at the side
 /// view's outer step, the presets' `mts` step, up to `MTS_UP_TO`,
 /// `exponential` above).
-fn scene(base: Scene, st: f64) -> Result<Scene> {
+pub(super) fn scene(base: Scene, st: f64) -> Result<Scene> {
     if st == 0.0 {
         return Ok(base);
     }
@@ -85,7 +106,7 @@ fn paper_stokes(preset: &str) -> Result<f64> {
 
 /// When the head count first rises above the first frame's (s); NaN
 /// if it never does.
-fn onset(r: &Findings) -> f64 {
+pub(super) fn onset(r: &Findings) -> f64 {
     let first = r.heads.first().map_or(0, |h| h.1.len());
     r.heads.iter().find(|h| h.1.len() > first).map_or(f64::NAN, |h| h.0)
 }
@@ -157,14 +178,10 @@ pub fn section(ctx: &mut Context) -> Result<String> {
         let paper = paper_stokes(preset)?;
         let mut series = vec![];
         for st in std::iter::once(0.0).chain(ST).chain([paper]) {
-            let name = if st == 0.0 {
-                format!("beyond-inertia-top-{starter}-od")
-            } else {
-                format!("beyond-inertia-top-{starter}-st{}", number(st))
-            };
+            let name = ensemble_name(starter, st);
             let base = starter_scene(starter, preset)?;
             let what = match starter {
-                "line" => format!("`{preset}` at {} of its length, {}", number(LINE_SHARE), label(st)),
+                "line" => line_what(LINE_SHARE, st),
                 _ => format!("`{preset}`, {}", label(st)),
             };
             let e = ctx.ensemble(&name, &scene(base, st)?, SAMPLES, &what)?;

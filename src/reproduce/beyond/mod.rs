@@ -5,6 +5,7 @@
 
 mod frontal;
 mod inertia;
+mod inertia_law;
 mod inertia_top;
 mod law;
 mod mixtures;
@@ -28,7 +29,7 @@ pub fn beyond(ctx: &mut Context, questions: &[Question], existing: Option<(&str,
          runs the two share are run once, or alone by `nadare reproduce --beyond-only` (one question again by `--question NAME`). The paper (Niiya, Awazu & Nishimori) closes with what it did not settle: \
          what determines the mean head size, whether mixed particle sizes sort between the front and the rear, \
          particle inertia, and three-dimensional simulation. Every number below is a row of `results.csv` \
-         (figures `beyond-law`, `beyond-mixture`, `beyond-3d`, `beyond-inertia`, `beyond-inertia-top`, `frontal-angle-long`).\n\n",
+         (figures `beyond-law`, `beyond-mixture`, `beyond-3d`, `beyond-inertia`, `beyond-inertia-top`, `beyond-inertia-law`, `frontal-angle-long`).\n\n",
     );
     let mut runs = vec![];
     for q in Question::ALL {
@@ -40,7 +41,9 @@ pub fn beyond(ctx: &mut Context, questions: &[Question], existing: Option<(&str,
                 Question::ThreeD => three_d::section(ctx)?,
                 Question::Inertia => inertia::section(ctx)?,
                 Question::InertiaTop => inertia_top::section(ctx)?,
+                Question::InertiaLaw => inertia_law::section(ctx)?,
                 Question::Frontal => frontal::section(ctx, inertia::paper_stokes()?)?,
+                Question::FrontalInertia => frontal::finite(ctx)?,
             };
             md.push_str(&text);
             runs.extend(ctx.ran[before..].iter().map(|c| c.row()));
@@ -54,6 +57,11 @@ pub fn beyond(ctx: &mut Context, questions: &[Question], existing: Option<(&str,
             runs.extend(parts::kept_runs(doc, |name| q.owns_ensemble(name)));
         }
     }
+    // A part may read another's runs (the line's law, the top view's at one
+    // length): the Runs table lists each ensemble once, where it first comes.
+    let name = |line: &str| line.split('|').nth(1).map(str::trim).unwrap_or_default().to_string();
+    let mut seen = std::collections::HashSet::new();
+    runs.retain(|line| seen.insert(name(line)));
     md.push_str(parts::RUNS);
     md.push('\n');
     md.push_str(COST_HEADER);
@@ -69,10 +77,10 @@ pub fn beyond(ctx: &mut Context, questions: &[Question], existing: Option<(&str,
 
 /// Where a row of `results.csv` goes: the report's first, then each
 /// question's in the document's order.
-pub fn rank(figure: &str) -> usize {
+pub fn rank(figure: &str, reading: &str) -> usize {
     Question::ALL
         .iter()
-        .position(|q| q.owns_figure(figure))
+        .position(|q| q.owns_row(figure, reading))
         .map_or(0, |k| k + 1)
 }
 

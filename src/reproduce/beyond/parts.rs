@@ -14,17 +14,21 @@ pub enum Question {
     ThreeD,
     Inertia,
     InertiaTop,
+    InertiaLaw,
     Frontal,
+    FrontalInertia,
 }
 
 impl Question {
-    pub const ALL: [Question; 6] = [
+    pub const ALL: [Question; 8] = [
         Question::Law,
         Question::Mixtures,
         Question::ThreeD,
         Question::Inertia,
         Question::InertiaTop,
+        Question::InertiaLaw,
         Question::Frontal,
+        Question::FrontalInertia,
     ];
 
     /// The name `--question` takes.
@@ -35,7 +39,9 @@ impl Question {
             Question::ThreeD => "3d",
             Question::Inertia => "inertia",
             Question::InertiaTop => "inertia-top",
+            Question::InertiaLaw => "inertia-law",
             Question::Frontal => "frontal",
+            Question::FrontalInertia => "frontal-inertia",
         }
     }
 
@@ -48,21 +54,26 @@ impl Question {
             Question::ThreeD => "## 3. A three-dimensional avalanche\n",
             Question::Inertia => "\n## 4. Particle inertia\n",
             Question::InertiaTop => "\n### The top view with inertia\n",
+            Question::InertiaLaw => "\n### The line's law with inertia\n",
             Question::Frontal => "\n### The frontal angle over ",
+            Question::FrontalInertia => "\n### The frontal angle at finite St\n",
         }
     }
 
-    /// Whether a row of `results.csv` (by its figure) is this part's.
-    pub fn owns_figure(self, figure: &str) -> bool {
-        figure
-            == match self {
-                Question::Law => "beyond-law",
-                Question::Mixtures => "beyond-mixture",
-                Question::ThreeD => "beyond-3d",
-                Question::Inertia => "beyond-inertia",
-                Question::InertiaTop => super::inertia_top::FIGURE,
-                Question::Frontal => "frontal-angle-long",
-            }
+    /// Whether a row of `results.csv` (by its figure and reading) is this
+    /// part's: the long runs' rows are the two frontal parts', by dynamics.
+    pub fn owns_row(self, figure: &str, reading: &str) -> bool {
+        let frontal = figure == "frontal-angle-long";
+        match self {
+            Question::Law => figure == "beyond-law",
+            Question::Mixtures => figure == "beyond-mixture",
+            Question::ThreeD => figure == "beyond-3d",
+            Question::Inertia => figure == "beyond-inertia",
+            Question::InertiaTop => figure == super::inertia_top::FIGURE,
+            Question::InertiaLaw => figure == super::inertia_law::FIGURE,
+            Question::Frontal => frontal && !super::frontal::finite_reading(reading),
+            Question::FrontalInertia => frontal && super::frontal::finite_reading(reading),
+        }
     }
 
     /// Whether an ensemble (a line of the Runs table, by its name) is this
@@ -70,13 +81,16 @@ impl Question {
     pub fn owns_ensemble(self, name: &str) -> bool {
         let long = name.starts_with("beyond-inertia-long");
         let top = name.starts_with("beyond-inertia-top-");
+        let law = name.starts_with("beyond-inertia-law-");
         match self {
             Question::Law => name.starts_with("line-small"),
             Question::Mixtures => name.starts_with("mix-"),
             Question::ThreeD => name.starts_with("beyond-3d-"),
-            Question::Inertia => name.starts_with("beyond-inertia-") && !long && !top,
+            Question::Inertia => name.starts_with("beyond-inertia-") && !long && !top && !law,
             Question::InertiaTop => top,
-            Question::Frontal => long,
+            Question::InertiaLaw => law,
+            Question::Frontal => long && !super::frontal::finite_ensemble(name),
+            Question::FrontalInertia => long && super::frontal::finite_ensemble(name),
         }
     }
 }
@@ -189,19 +203,33 @@ mod tests {
         assert_eq!(of("beyond-3d-rpy-wall"), [Question::ThreeD]);
         assert_eq!(of("beyond-inertia-st10.00"), [Question::Inertia]);
         assert_eq!(of("beyond-inertia-top-line-od"), [Question::InertiaTop]);
+        assert_eq!(of("beyond-inertia-law-L700-st1.000"), [Question::InertiaLaw]);
         assert_eq!(of("beyond-inertia-long-od-f70"), [Question::Frontal]);
+        assert_eq!(of("beyond-inertia-long-st68.74"), [Question::Frontal]);
+        assert_eq!(of("beyond-inertia-long-st1.000-f90"), [Question::FrontalInertia]);
+        assert_eq!(of("beyond-inertia-long-st10.00"), [Question::FrontalInertia]);
         let kept = kept_runs(&d, |n| !Question::Inertia.owns_ensemble(n));
         assert_eq!(kept.len(), 3);
         assert!(kept.iter().all(|l| !l.contains("st10.00")), "{kept:?}");
-        for fig in [
-            "beyond-law",
-            "beyond-mixture",
-            "beyond-3d",
-            "beyond-inertia",
-            "beyond-inertia-top",
-            "frontal-angle-long",
+        for (fig, reading) in [
+            ("beyond-law", "L/W"),
+            ("beyond-mixture", "R = 2"),
+            ("beyond-3d", "rpy-wall"),
+            ("beyond-inertia", "St = 1.000"),
+            ("beyond-inertia-top", "line, St = 1.000"),
+            ("beyond-inertia-law", "line, St = 1.000"),
+            ("frontal-angle-long", "overdamped, 45 deg front"),
+            ("frontal-angle-long", "St = 68.74, 90 deg front"),
+            ("frontal-angle-long", "St = 1.000, 70 deg front"),
+            ("frontal-angle-long", "St = 10.00, 45 deg front"),
         ] {
-            assert_eq!(Question::ALL.iter().filter(|q| q.owns_figure(fig)).count(), 1, "{fig}");
+            let owners: Vec<Question> = Question::ALL.into_iter().filter(|q| q.owns_row(fig, reading)).collect();
+            assert_eq!(owners.len(), 1, "{fig}, {reading}");
+            let finite = reading.starts_with("St = 1.000") || reading.starts_with("St = 10.00");
+            assert_eq!(
+                owners[0] == Question::FrontalInertia,
+                fig.starts_with("frontal") && finite
+            );
         }
     }
 
