@@ -279,7 +279,9 @@ fn converges_to_hard_spheres(integrator: &str) {
 /// `reproduce --beyond` on a short plan (2 % of each run): every figure
 /// BEYOND.md links is written, its numbers are rows of results.csv shown
 /// in its tables, and each of its questions has its answer. Ignored by
-/// default (about 2 CPU minutes); `cargo test --release -- --ignored`.
+/// default (some 35 minutes on 2 cores, measured beside a CI run: every
+/// part's ensembles, the 150-flow-time ones at 3 flow times);
+/// `cargo test --release -- --ignored`.
 #[test]
 #[ignore]
 fn reproduce_beyond_writes_its_document() {
