@@ -1,7 +1,7 @@
 //! The linear starter's head-count law with inertia: the count against
 //! the band's length at finite Stokes number beside the overdamped model
-//! (section 1's law, at one St each; the counts at one length:
-//! `inertia_top.rs`).
+//! (section 1's law, fitted per Stokes number; the counts at one length
+//! are `inertia_top.rs`'s).
 
 use super::inertia::label;
 use super::inertia_top::{ensemble_name, line_scene, line_what, onset, scene, LINE_SHARE};
