@@ -94,6 +94,11 @@ pub fn table(rows: &[Row]) -> String {
     s
 }
 
+/// A record's figure and reading (HEADER's first and fourth fields).
+fn figure_reading(r: &csv::StringRecord) -> (&str, &str) {
+    (r.get(0).unwrap_or(""), r.get(3).unwrap_or(""))
+}
+
 /// Writes `rows` as CSV (fields with commas quoted).
 pub fn write(path: &Path, rows: &[Row]) -> Result<()> {
     write_keeping(path, |_, _| false, rows)
@@ -114,8 +119,6 @@ pub fn write_keeping_ranked(
     rows: &[Row],
     rank: impl Fn(&str, &str) -> usize,
 ) -> Result<()> {
-    // The figure and reading of a record (HEADER's first and fourth).
-    let key = |r: &csv::StringRecord| (r.get(0).unwrap_or("").to_string(), r.get(3).unwrap_or("").to_string());
     let mut kept = vec![];
     if path.is_file() {
         let mut r = csv::Reader::from_path(path).map_err(|e| Error::io(path, e.into()))?;
@@ -125,8 +128,8 @@ pub fn write_keeping_ranked(
                 row: k + 2,
                 message: e.to_string(),
             })?;
-            let (figure, reading) = key(&record);
-            if keep(&figure, &reading) {
+            let (figure, reading) = figure_reading(&record);
+            if keep(figure, reading) {
                 kept.push(record);
             }
         }
@@ -138,8 +141,8 @@ pub fn write_keeping_ranked(
             .collect::<csv::StringRecord>()
     }));
     all.sort_by_key(|r| {
-        let (figure, reading) = key(r);
-        rank(&figure, &reading)
+        let (figure, reading) = figure_reading(r);
+        rank(figure, reading)
     });
     let io = |e: csv::Error| Error::io(path, e.into());
     let mut w = csv::Writer::from_path(path).map_err(io)?;

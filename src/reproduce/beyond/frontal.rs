@@ -3,7 +3,7 @@
 //! part of its own) at St = 0.1, 1 and 10: does it tend to the follow-up
 //! paper's ~60 degrees, and from which side?
 
-use super::inertia::{label, scene, COUNT, OUTER};
+use super::inertia::{label, scene, tag, COUNT, OUTER};
 use super::Question;
 use crate::analysis::run::Findings;
 use crate::error::Result;
@@ -32,11 +32,7 @@ pub(super) const FINITE: [f64; 3] = [0.1, 1.0, 10.0];
 
 /// An ensemble's name: its dynamics, and its front unless the triangle's own.
 fn name(st: f64, front: f64) -> String {
-    let base = if st == 0.0 {
-        "od".to_string()
-    } else {
-        format!("st{}", number(st))
-    };
+    let base = tag(st);
     if front == FRONTS[0] {
         format!("beyond-inertia-long-{base}")
     } else {
@@ -159,11 +155,7 @@ fn part(ctx: &mut Context, dynamics: &[f64], mut md: String, finite: bool) -> Re
             format!("follow-up's {FOLLOW_UP:.0} deg"),
             vec![(0.0, FOLLOW_UP), (LONG, FOLLOW_UP)],
         ));
-        let file = if st == 0.0 {
-            "frontal-angle-long-od.png".to_string()
-        } else {
-            format!("frontal-angle-long-st{}.png", number(st))
-        };
+        let file = format!("frontal-angle-long-{}.png", tag(st));
         ctx.chart(
             &file,
             &format!("Frontal angle (line fit), {}: mean of {SAMPLES} samples", label(st)),

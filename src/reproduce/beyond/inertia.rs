@@ -63,6 +63,16 @@ pub(super) fn scene(st: f64, flow_times: f64, front_deg: Option<f64>) -> Result<
     Scene::from_toml(&text, Path::new("beyond-inertia"), Path::new("."))
 }
 
+/// A Stokes number's part of ensemble and file names: `od` (overdamped)
+/// or `st` and the number.
+pub(super) fn tag(st: f64) -> String {
+    if st == 0.0 {
+        "od".into()
+    } else {
+        format!("st{}", number(st))
+    }
+}
+
 pub(super) fn label(st: f64) -> String {
     if st == 0.0 {
         "overdamped".into()
@@ -129,11 +139,7 @@ pub fn section(ctx: &mut Context) -> Result<String> {
     let mut rows = vec![];
     let mut travel = vec![];
     for &(st, samples) in &points {
-        let name = if st == 0.0 {
-            "beyond-inertia-od".to_string()
-        } else {
-            format!("beyond-inertia-st{}", number(st))
-        };
+        let name = format!("beyond-inertia-{}", tag(st));
         let what = format!(
             "{COUNT}-sphere side-view triangle, {}, {FLOW_TIMES:.0} flow times",
             label(st)

@@ -3,7 +3,7 @@
 //! (section 1's law, fitted per Stokes number; the counts at one length
 //! are `inertia_top.rs`'s).
 
-use super::inertia::label;
+use super::inertia::{label, tag};
 use super::inertia_top::{ensemble_name, line_scene, line_what, onset, scene, LINE_SHARE};
 use crate::error::Result;
 use crate::plots::Series;
@@ -28,14 +28,10 @@ const LEFT_OUT: f64 = 10.0;
 /// The ensemble's name: the top-view part's at its share.
 fn name(share: f64, st: f64, length: f64) -> String {
     if share == LINE_SHARE {
-        return ensemble_name("line", st);
+        ensemble_name("line", st)
+    } else {
+        format!("beyond-inertia-law-L{length:.0}-{}", tag(st))
     }
-    let top = ensemble_name("line", st);
-    top.replacen(
-        "beyond-inertia-top-line",
-        &format!("beyond-inertia-law-L{length:.0}"),
-        1,
-    )
 }
 
 /// One Stokes number's points: per length (radii), each run's late count

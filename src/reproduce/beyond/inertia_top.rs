@@ -2,7 +2,7 @@
 //! one head, and the linear starter's head count, at finite Stokes number
 //! against the overdamped model (the side view: `inertia.rs`).
 
-use super::inertia::{label, MTS_UP_TO, OUTER};
+use super::inertia::{label, tag, MTS_UP_TO, OUTER};
 use crate::analysis::run::Findings;
 use crate::error::Result;
 use crate::reproduce::context::{Context, Ensemble};
@@ -40,11 +40,7 @@ fn starter_scene(starter: &str, preset: &str) -> Result<Scene> {
 
 /// A starter's ensemble at Stokes number `st` (0: overdamped).
 pub(super) fn ensemble_name(starter: &str, st: f64) -> String {
-    if st == 0.0 {
-        format!("beyond-inertia-top-{starter}-od")
-    } else {
-        format!("beyond-inertia-top-{starter}-st{}", number(st))
-    }
+    format!("beyond-inertia-top-{starter}-{}", tag(st))
 }
 
 /// What the line's ensemble at `share` and `st` is, for the Runs table.
