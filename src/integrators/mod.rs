@@ -160,6 +160,24 @@ pub trait Contacts {
         let _ = sources;
         self.mobility(f, v);
     }
+    /// Keeps the near field of the prepared configuration, on two grids
+    /// of square (cubic) blocks of side `block` (a length), the second
+    /// shifted by half a block: each sphere's own mobility and the pair
+    /// terms of the pairs inside one block, for [`Contacts::mobility_near`].
+    /// False where the mobility has no pair terms (the programme then
+    /// takes full products only).
+    fn near_field(&mut self, block: f64) -> bool {
+        let _ = block;
+        false
+    }
+    /// v = M_near f on grid 0 or 1 of [`Contacts::near_field`]: O(N) where
+    /// the full product is O(N^2) (or a fast far field's). Each block is a
+    /// principal submatrix of M, so M_near is positive semi-definite where
+    /// M is (a pair sum cut at a distance need not be).
+    fn mobility_near(&mut self, grid: usize, f: &[f64], v: &mut [f64]) {
+        let _ = grid;
+        self.mobility(f, v);
+    }
     /// The contacts of the prepared configuration whose gap is below
     /// `skin` plus `h` times the relative speed of their spheres under
     /// velocity `u` (so that a step of `h` at `u` cannot close a gap it

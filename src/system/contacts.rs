@@ -6,6 +6,57 @@ use crate::integrators::{Contact, Contacts};
 use crate::mobility::MobilityKind;
 use crate::state::separation;
 
+/// A pair of the near field: M_ij = a I + b r r^T (1/mu included), r =
+/// y_i - y_j.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct NearPair {
+    i: u32,
+    j: u32,
+    r: [f64; 3],
+    a: f64,
+    b: f64,
+}
+
+impl System {
+    /// The pairs inside one block of side `block`, the grid shifted by
+    /// `shift` blocks, with their tensors (the pair sum's kernel without
+    /// the slope's images: free-space blocks are principal submatrices of
+    /// the free-space M, positive semi-definite as it is).
+    fn blocks(&self, block: f64, shift: f64, out: &mut Vec<NearPair>) {
+        let (n, dims) = (self.radius.len(), self.plane.dims());
+        let y = &self.step_y;
+        let inv_mu = 1.0 / self.physics.viscosity;
+        let lo: Vec<f64> = (0..dims)
+            .map(|d| y[d * n..(d + 1) * n].iter().cloned().fold(f64::INFINITY, f64::min))
+            .collect();
+        let cell = |i: usize| -> [i64; 3] {
+            let mut c = [0; 3];
+            (0..dims).for_each(|d| c[d] = ((y[d * n + i] - lo[d]) / block + shift) as i64);
+            c
+        };
+        let mut order: Vec<([i64; 3], u32)> = (0..n).map(|i| (cell(i), i as u32)).collect();
+        order.sort_unstable();
+        out.clear();
+        for group in order.chunk_by(|a, b| a.0 == b.0) {
+            for (k, a) in group.iter().enumerate() {
+                for b in &group[k + 1..] {
+                    let (i, j) = (a.1 as usize, b.1 as usize);
+                    let (r, r2) = separation(dims, y, n, i, j);
+                    if let Some((pa, pb)) = self.mobility.kind.pair(self.radius[i], self.radius[j], r2) {
+                        out.push(NearPair {
+                            i: a.1,
+                            j: b.1,
+                            r,
+                            a: pa * inv_mu,
+                            b: pb * inv_mu,
+                        });
+                    }
+                }
+            }
+        }
+    }
+}
+
 impl Contacts for System {
     fn shape(&self) -> (usize, usize) {
         (self.radius.len(), self.plane.dims())
@@ -48,6 +99,36 @@ impl Contacts for System {
     fn mobility_sparse(&mut self, sources: &[usize], f: &[f64], v: &mut [f64]) {
         self.mobility
             .apply_sparse(self.plane.dims(), &self.radius, &self.step_y, sources, f, v);
+    }
+
+    fn near_field(&mut self, block: f64) -> bool {
+        if self.mobility.kind == MobilityKind::StokesDrag {
+            return false;
+        }
+        let n = self.radius.len();
+        for (grid, shift) in [0.0, 0.5].into_iter().enumerate() {
+            let mut near = std::mem::take(&mut self.step_near[grid]);
+            self.blocks(block, shift, &mut near);
+            self.step_near[grid] = near;
+        }
+        n > 0
+    }
+
+    fn mobility_near(&mut self, grid: usize, f: &[f64], v: &mut [f64]) {
+        let (n, dims) = (self.radius.len(), self.plane.dims());
+        for (i, d) in self.drag.iter().enumerate() {
+            (0..dims).for_each(|k| v[k * n + i] = f[k * n + i] / d);
+        }
+        for p in &self.step_near[grid] {
+            let (i, j) = (p.i as usize, p.j as usize);
+            let (ri, rj) = (0..dims).fold((0.0, 0.0), |(ri, rj), k| {
+                (ri + p.r[k] * f[k * n + j], rj + p.r[k] * f[k * n + i])
+            });
+            for k in 0..dims {
+                v[k * n + i] += p.a * f[k * n + j] + p.b * ri * p.r[k];
+                v[k * n + j] += p.a * f[k * n + i] + p.b * rj * p.r[k];
+            }
+        }
     }
 
     fn candidates(&mut self, u: &[f64], h: f64, skin: f64, out: &mut Vec<Contact>) {

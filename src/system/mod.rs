@@ -40,6 +40,9 @@ pub struct System {
     step_pairs: Vec<Pair>,
     step_cells: CellList,
     step_found: Vec<Pair>,
+    /// The prepared configuration's near field (its pairs closer than the
+    /// programme's reach, with their tensors; see [`Contacts::near_field`]).
+    step_near: [Vec<contacts::NearPair>; 2],
     /// Hard spheres: no springs; the contact forces are those the last
     /// contact-implicit step found, which the output then reports.
     rigid: bool,
@@ -74,6 +77,7 @@ impl System {
             step_pairs: Vec::new(),
             step_cells: CellList::default(),
             step_found: Vec::new(),
+            step_near: [Vec::new(), Vec::new()],
             rigid: false,
             contact_force: Vec::new(),
             masses: None,

@@ -21,6 +21,7 @@
 //! energy falls monotonically, which BDF2 does not give).
 
 mod near;
+mod split;
 mod step;
 #[cfg(test)]
 mod tests;

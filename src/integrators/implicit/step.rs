@@ -2,11 +2,16 @@
 //! configuration, the step's programme, and its solution.
 
 use super::near::Near;
+use super::split;
 use crate::integrators::qp;
 use crate::integrators::{Contact, Contacts};
 
 /// Products one programme may take before the step is shrunk.
 const QP_MAX_ITER: usize = 2000;
+/// The side of the near field's blocks, in smallest radii, in a plane and
+/// in 3D: some 60 spheres of a pile each (measured in docs/performance.md,
+/// "Inside the side view's programmes").
+const BLOCK: [f64; 2] = [16.0, 8.0];
 
 /// The contacts linearised at a prepared configuration: the candidate set,
 /// the diagonal of J M J^T and the closing rates without contacts. Steps of
@@ -15,9 +20,13 @@ const QP_MAX_ITER: usize = 2000;
 pub(super) struct Frozen {
     pub contacts: Vec<Contact>,
     diag: Vec<f64>,
-    ext: Vec<f64>,
+    /// M F_ext: the velocity without contacts.
+    drift: Vec<f64>,
     /// J M F_ext: each contact's closing rate under the external forces.
     closing: Vec<f64>,
+    /// Whether the system keeps a near field (the programme is then
+    /// solved with the far field frozen, [`split`]).
+    split: bool,
 }
 
 /// One tried step.
@@ -127,10 +136,12 @@ impl Frozen {
         c.mobility(&ext, &mut v_ext);
         let mut closing = vec![0.0; contacts.len()];
         gather(&contacts, &v_ext, n, dims, &mut closing);
+        let split = c.near_field(BLOCK[dims - 2] * c.length_scale());
         Frozen {
+            split,
             contacts,
             diag,
-            ext,
+            drift: v_ext,
             closing,
         }
     }
@@ -179,14 +190,40 @@ impl Frozen {
                 out[k] += compliance * x;
             }
         };
+        // The same with the near field only: the frozen programmes' product.
+        let (mut fn_, mut vn) = (vec![0.0; n * dims], vec![0.0; n * dims]);
+        let mut apply_near = |grid: usize, x: &[f64], out: &mut [f64]| {
+            spread(contacts, x, n, dims, &mut fn_);
+            cell.borrow_mut().mobility_near(grid, &fn_, &mut vn);
+            gather(contacts, &vn, n, dims, out);
+            for (o, x) in out.iter_mut().zip(x) {
+                *o = h * *o + compliance * x;
+            }
+        };
+        let mut precondition = |free: &[bool], r: &[f64], z: &mut [f64]| near.sweep(free, r, z);
+        let split = if m > 0 && self.split {
+            split::solve(
+                &mut apply,
+                &mut apply_near,
+                &mut precondition,
+                &q,
+                &d,
+                &mut lambda,
+                tol,
+                QP_MAX_ITER,
+            )
+        } else {
+            None
+        };
         let outcome = if m == 0 {
             qp::Outcome {
                 iterations: 0,
                 residual: 0.0,
                 converged: true,
             }
+        } else if let Some(o) = split {
+            o
         } else {
-            let mut precondition = |free: &[bool], r: &[f64], z: &mut [f64]| near.sweep(free, r, z);
             qp::solve(
                 &mut apply,
                 Some(&mut precondition),
@@ -198,11 +235,15 @@ impl Frozen {
                 QP_MAX_ITER,
             )
         };
-        // dy = h M (F_ext + J^T l).
-        spread(&self.contacts, &lambda, n, dims, &mut f);
-        f.iter_mut().zip(&self.ext).for_each(|(a, b)| *a += b);
-        cell.borrow_mut().mobility(&f, &mut v);
-        let dy: Vec<f64> = v.iter().map(|x| h * x).collect();
+        // dy = h (M F_ext + M J^T l): the split's last product was at the
+        // l it returned; without contacts there is nothing to add.
+        if m == 0 {
+            v.iter_mut().for_each(|x| *x = 0.0);
+        } else if split.is_none() {
+            spread(&self.contacts, &lambda, n, dims, &mut f);
+            cell.borrow_mut().mobility(&f, &mut v);
+        }
+        let dy: Vec<f64> = v.iter().zip(&self.drift).map(|(x, d)| h * (x + d)).collect();
         let mut predicted = vec![0.0; m];
         gather(&self.contacts, &dy, n, dims, &mut predicted);
         for (p, ct) in predicted.iter_mut().zip(&self.contacts) {
