@@ -137,7 +137,8 @@ enum Sample {
 /// there are threads, each on one thread (`docs/performance.md`: two
 /// samples at once on one thread each beat one at a time on two), and
 /// returns each new run's wall time (none for a resumed one), in order,
-/// saying after each batch how many are made.
+/// saying after each run how many are made. A thread that finishes takes
+/// the next run, so none waits for a longer run beside it.
 /// A run's bits do not depend on its threads, so neither does the report.
 fn run_all(
     name: &str,
@@ -145,33 +146,42 @@ fn run_all(
     base: &Scene,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Vec<Option<f64>>> {
-    let jobs = rayon::current_num_threads().max(1);
-    let mut walls = Vec::with_capacity(todo.len());
-    for batch in todo.chunks(jobs) {
-        let results: Vec<Result<Option<f64>>> = std::thread::scope(|scope| {
-            let handles: Vec<_> = batch
-                .iter()
-                .map(|(dir, config, resume)| {
-                    scope.spawn(move || {
-                        let pool = rayon::ThreadPoolBuilder::new()
-                            .num_threads(1)
-                            .build()
-                            .map_err(|e| Error::Runtime(e.to_string()))?;
-                        pool.install(|| run_one(dir, config, *resume, base))
-                    })
-                })
-                .collect();
-            handles
-                .into_iter()
-                .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
-                .collect()
-        });
-        for r in results {
-            walls.push(r?);
+    let jobs = rayon::current_num_threads().max(1).min(todo.len());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut walls: Vec<Option<Result<Option<f64>>>> = (0..todo.len()).map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let (sent, received) = std::sync::mpsc::channel();
+        for _ in 0..jobs {
+            let (sent, next) = (sent.clone(), &next);
+            scope.spawn(move || {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build();
+                loop {
+                    let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some((dir, config, resume)) = todo.get(k) else { break };
+                    let wall = match &pool {
+                        Ok(pool) => pool.install(|| run_one(dir, config, *resume, base)),
+                        Err(e) => Err(Error::Runtime(e.to_string())),
+                    };
+                    let failed = wall.is_err();
+                    if sent.send((k, wall)).is_err() || failed {
+                        break;
+                    }
+                }
+            });
         }
-        progress(&format!("{name}: {} of {} runs made", walls.len(), todo.len()));
-    }
-    Ok(walls)
+        drop(sent);
+        let mut made = 0;
+        for (k, wall) in received {
+            made += 1;
+            walls[k] = Some(wall);
+            progress(&format!("{name}: {made} of {} runs made", todo.len()));
+        }
+    });
+    // A thread stops at its first error; the runs it left are not made.
+    walls
+        .into_iter()
+        .map(|w| w.unwrap_or_else(|| Err(Error::Runtime(format!("{name}: a run was not made after another failed")))))
+        .collect()
 }
 
 /// One run in `dir` (resumed, or made and its wall time recorded).
