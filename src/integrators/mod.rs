@@ -164,8 +164,8 @@ pub trait Contacts {
     /// of square (cubic) blocks of side `block` (a length), the second
     /// shifted by half a block: each sphere's own mobility and the pair
     /// terms of the pairs inside one block, for [`Contacts::mobility_near`].
-    /// False where the mobility has no pair terms (the programme then
-    /// takes full products only).
+    /// False where the mobility has no pair terms or its blocks need not
+    /// be positive definite (the programme then takes full products only).
     fn near_field(&mut self, block: f64) -> bool {
         let _ = block;
         false

@@ -157,7 +157,9 @@ fn run_all(
                 let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build();
                 loop {
                     let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some((dir, config, resume)) = todo.get(k) else { break };
+                    let Some((dir, config, resume)) = todo.get(k) else {
+                        break;
+                    };
                     let wall = match &pool {
                         Ok(pool) => pool.install(|| run_one(dir, config, *resume, base)),
                         Err(e) => Err(Error::Runtime(e.to_string())),
@@ -180,7 +182,13 @@ fn run_all(
     // A thread stops at its first error; the runs it left are not made.
     walls
         .into_iter()
-        .map(|w| w.unwrap_or_else(|| Err(Error::Runtime(format!("{name}: a run was not made after another failed")))))
+        .map(|w| {
+            w.unwrap_or_else(|| {
+                Err(Error::Runtime(format!(
+                    "{name}: a run was not made after another failed"
+                )))
+            })
+        })
         .collect()
 }
 

@@ -102,7 +102,9 @@ impl Contacts for System {
     }
 
     fn near_field(&mut self, block: f64) -> bool {
-        if self.mobility.kind == MobilityKind::StokesDrag {
+        // Stokes drag has no pair terms; the paper's far-field tensor is
+        // not positive definite once spheres overlap, nor are its blocks.
+        if matches!(self.mobility.kind, MobilityKind::StokesDrag | MobilityKind::RpPaper) {
             return false;
         }
         let n = self.radius.len();

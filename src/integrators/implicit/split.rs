@@ -41,23 +41,22 @@ fn residual(l: &[f64], w: &[f64], d: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Solves the programme of [`qp::solve`] (`full` its product, `d` its
-/// diagonal) from the warm start `l`, with the frozen programmes' product
+/// The programme of [`qp::solve`]: its q, its diagonal d, the tolerance
+/// and the products the frozen programmes may take.
+pub(super) type Programme<'a> = (&'a [f64], &'a [f64], f64, usize);
+
+/// Solves the programme (`full` its product) from the warm start `l`, with the frozen programmes' product
 /// `near` (and its preconditioner). Returns the outcome, its `iterations`
 /// the full products taken; or None, with `l` the best forces reached,
 /// when it has not converged in [`MAX_OUTER`] full products.
-#[allow(clippy::too_many_arguments)]
 pub(super) fn solve(
     full: &mut dyn FnMut(&[f64], &mut [f64]),
     near: NearProduct,
     precondition: qp::Preconditioner,
-    q: &[f64],
-    d: &[f64],
+    programme: Programme,
     l: &mut [f64],
-    tol: f64,
-    max_iter: usize,
 ) -> Option<qp::Outcome> {
-    iterate(full, near, precondition, (q, d, tol, max_iter), l, DEPTH)
+    iterate(full, near, precondition, programme, l, DEPTH)
 }
 
 /// [`solve`] with Anderson mixing over `depth` differences (none: the
@@ -66,7 +65,7 @@ fn iterate(
     full: &mut dyn FnMut(&[f64], &mut [f64]),
     near: NearProduct,
     precondition: qp::Preconditioner,
-    (q, d, tol, max_iter): (&[f64], &[f64], f64, usize),
+    (q, d, tol, max_iter): Programme,
     l: &mut [f64],
     depth: usize,
 ) -> Option<qp::Outcome> {
@@ -266,7 +265,7 @@ mod tests {
             let none = iterate(&mut apply, &mut part, &mut halve, (&q, &d, 1e-9, 20_000), &mut plain, 0);
             products.set(0);
             let mut l = warm.clone();
-            let split = solve(&mut apply, &mut part, &mut halve, &q, &d, &mut l, 1e-9, 20_000);
+            let split = solve(&mut apply, &mut part, &mut halve, (&q, &d, 1e-9, 20_000), &mut l);
             let out = split.expect("the split converges");
             let apart = l.iter().zip(&whole).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             assert!(

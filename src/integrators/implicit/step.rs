@@ -146,6 +146,14 @@ impl Frozen {
         }
     }
 
+    /// The programme's q = g + h J M F_ext and the diagonal of its matrix
+    /// h J M J^T + I/k, for a step of `h`.
+    fn programme(&self, h: f64, compliance: f64) -> (Vec<f64>, Vec<f64>) {
+        let q = self.contacts.iter().zip(&self.closing).map(|(ct, r)| ct.gap + h * r);
+        let d = self.diag.iter().map(|x| h * x.max(0.0) + compliance);
+        (q.collect(), d.collect())
+    }
+
     /// Backward Euler over `h` from the configuration `c` holds prepared
     /// (this one's), from the warm start `lambda`, the programme solved to
     /// `tol` (a gap).
@@ -153,14 +161,7 @@ impl Frozen {
         let (n, dims) = c.shape();
         let m = self.contacts.len();
         let compliance = c.compliance();
-        // q = g + h J M F_ext.
-        let q: Vec<f64> = self
-            .contacts
-            .iter()
-            .zip(&self.closing)
-            .map(|(ct, r)| ct.gap + h * r)
-            .collect();
-        let d: Vec<f64> = self.diag.iter().map(|x| h * x.max(0.0) + compliance).collect();
+        let (q, d) = self.programme(h, compliance);
         let near = Near::new(c, &self.contacts, dims, h, compliance);
         let contacts = &self.contacts;
         let cell = std::cell::RefCell::new(&mut *c);
@@ -202,16 +203,8 @@ impl Frozen {
         };
         let mut precondition = |free: &[bool], r: &[f64], z: &mut [f64]| near.sweep(free, r, z);
         let split = if m > 0 && self.split {
-            split::solve(
-                &mut apply,
-                &mut apply_near,
-                &mut precondition,
-                &q,
-                &d,
-                &mut lambda,
-                tol,
-                QP_MAX_ITER,
-            )
+            let programme = (&q[..], &d[..], tol, QP_MAX_ITER);
+            split::solve(&mut apply, &mut apply_near, &mut precondition, programme, &mut lambda)
         } else {
             None
         };
