@@ -107,13 +107,12 @@ impl Contacts for System {
         if matches!(self.mobility.kind, MobilityKind::StokesDrag | MobilityKind::RpPaper) {
             return false;
         }
-        let n = self.radius.len();
         for (grid, shift) in [0.0, 0.5].into_iter().enumerate() {
             let mut near = std::mem::take(&mut self.step_near[grid]);
             self.blocks(block, shift, &mut near);
             self.step_near[grid] = near;
         }
-        n > 0
+        true
     }
 
     fn mobility_near(&mut self, grid: usize, f: &[f64], v: &mut [f64]) {

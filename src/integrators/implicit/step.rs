@@ -9,8 +9,9 @@ use crate::integrators::{Contact, Contacts};
 /// Products one programme may take before the step is shrunk.
 const QP_MAX_ITER: usize = 2000;
 /// The side of the near field's blocks, in smallest radii, in a plane and
-/// in 3D: some 60 spheres of a pile each (measured in docs/performance.md,
-/// "Inside the side view's programmes").
+/// in 3D: in a plane tuned on the side view's pile (docs/performance.md,
+/// "Inside the side view's programmes"), some 60 spheres a block; in 3D
+/// set to hold about as many, not tuned.
 const BLOCK: [f64; 2] = [16.0, 8.0];
 
 /// The contacts linearised at a prepared configuration: the candidate set,
@@ -67,6 +68,25 @@ fn spread_into(contacts: &[Contact], l: &[f64], n: usize, dims: usize, f: &mut [
                 f[d * n + i] += sign * l * c.normal[d];
             }
         }
+    }
+}
+
+/// out = (h J M J^T + I/k) x, the programme's product, with the mobility
+/// product `mobility` (the full one or the near field's) through the
+/// buffers `f` and `v`.
+fn product(
+    contacts: &[Contact],
+    (n, dims, h, compliance): (usize, usize, f64, f64),
+    x: &[f64],
+    out: &mut [f64],
+    (f, v): (&mut [f64], &mut [f64]),
+    mobility: impl FnOnce(&[f64], &mut [f64]),
+) {
+    spread(contacts, x, n, dims, f);
+    mobility(f, v);
+    gather(contacts, v, n, dims, out);
+    for (o, x) in out.iter_mut().zip(x) {
+        *o = h * *o + compliance * x;
     }
 }
 
@@ -168,12 +188,8 @@ impl Frozen {
         let mut f = vec![0.0; n * dims];
         let mut v = vec![0.0; n * dims];
         let mut apply = |x: &[f64], out: &mut [f64]| {
-            spread(contacts, x, n, dims, &mut f);
-            cell.borrow_mut().mobility(&f, &mut v);
-            gather(contacts, &v, n, dims, out);
-            for (o, x) in out.iter_mut().zip(x) {
-                *o = h * *o + compliance * x;
-            }
+            let mobility = |f: &[f64], v: &mut [f64]| cell.borrow_mut().mobility(f, v);
+            product(contacts, (n, dims, h, compliance), x, out, (&mut f, &mut v), mobility);
         };
         // The same for the few contacts an expansion's projection opens:
         // their spheres' forces only (zeroed again after).
@@ -194,12 +210,15 @@ impl Frozen {
         // The same with the near field only: the frozen programmes' product.
         let (mut fn_, mut vn) = (vec![0.0; n * dims], vec![0.0; n * dims]);
         let mut apply_near = |grid: usize, x: &[f64], out: &mut [f64]| {
-            spread(contacts, x, n, dims, &mut fn_);
-            cell.borrow_mut().mobility_near(grid, &fn_, &mut vn);
-            gather(contacts, &vn, n, dims, out);
-            for (o, x) in out.iter_mut().zip(x) {
-                *o = h * *o + compliance * x;
-            }
+            let mobility = |f: &[f64], v: &mut [f64]| cell.borrow_mut().mobility_near(grid, f, v);
+            product(
+                contacts,
+                (n, dims, h, compliance),
+                x,
+                out,
+                (&mut fn_, &mut vn),
+                mobility,
+            );
         };
         let mut precondition = |free: &[bool], r: &[f64], z: &mut [f64]| near.sweep(free, r, z);
         let split = if m > 0 && self.split {
