@@ -1,28 +1,18 @@
 //! The system as contact-implicit integrators see it: spheres with linear
 //! springs under a mobility (see [`Contacts`]).
 
+use super::near::NearField;
 use super::System;
 use crate::integrators::{Contact, Contacts};
 use crate::mobility::MobilityKind;
 use crate::state::separation;
-
-/// A pair of the near field: M_ij = a I + b r r^T (1/mu included), r =
-/// y_i - y_j.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct NearPair {
-    i: u32,
-    j: u32,
-    r: [f64; 3],
-    a: f64,
-    b: f64,
-}
 
 impl System {
     /// The pairs inside one block of side `block`, the grid shifted by
     /// `shift` blocks, with their tensors (the pair sum's kernel without
     /// the slope's images: free-space blocks are principal submatrices of
     /// the free-space M, positive semi-definite as it is).
-    fn blocks(&self, block: f64, shift: f64, out: &mut Vec<NearPair>) {
+    fn blocks(&self, block: f64, shift: f64, out: &mut NearField) {
         let (n, dims) = (self.radius.len(), self.plane.dims());
         let y = &self.step_y;
         let inv_mu = 1.0 / self.physics.viscosity;
@@ -36,20 +26,14 @@ impl System {
         };
         let mut order: Vec<([i64; 3], u32)> = (0..n).map(|i| (cell(i), i as u32)).collect();
         order.sort_unstable();
-        out.clear();
+        out.reset(&self.drag);
         for group in order.chunk_by(|a, b| a.0 == b.0) {
             for (k, a) in group.iter().enumerate() {
                 for b in &group[k + 1..] {
                     let (i, j) = (a.1 as usize, b.1 as usize);
                     let (r, r2) = separation(dims, y, n, i, j);
                     if let Some((pa, pb)) = self.mobility.kind.pair(self.radius[i], self.radius[j], r2) {
-                        out.push(NearPair {
-                            i: a.1,
-                            j: b.1,
-                            r,
-                            a: pa * inv_mu,
-                            b: pb * inv_mu,
-                        });
+                        out.push(dims, a.1, b.1, &r, (pa * inv_mu, pb * inv_mu));
                     }
                 }
             }
@@ -116,20 +100,7 @@ impl Contacts for System {
     }
 
     fn mobility_near(&mut self, grid: usize, f: &[f64], v: &mut [f64]) {
-        let (n, dims) = (self.radius.len(), self.plane.dims());
-        for (i, d) in self.drag.iter().enumerate() {
-            (0..dims).for_each(|k| v[k * n + i] = f[k * n + i] / d);
-        }
-        for p in &self.step_near[grid] {
-            let (i, j) = (p.i as usize, p.j as usize);
-            let (ri, rj) = (0..dims).fold((0.0, 0.0), |(ri, rj), k| {
-                (ri + p.r[k] * f[k * n + j], rj + p.r[k] * f[k * n + i])
-            });
-            for k in 0..dims {
-                v[k * n + i] += p.a * f[k * n + j] + p.b * ri * p.r[k];
-                v[k * n + j] += p.a * f[k * n + i] + p.b * rj * p.r[k];
-            }
-        }
+        self.step_near[grid].apply(self.plane.dims(), f, v);
     }
 
     fn candidates(&mut self, u: &[f64], h: f64, skin: f64, out: &mut Vec<Contact>) {

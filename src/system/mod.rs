@@ -2,6 +2,7 @@
 
 mod contacts;
 mod inertia;
+mod near;
 
 use crate::forces::stiffness::Stiffness;
 use crate::forces::{ContactStats, ForceField};
@@ -42,7 +43,7 @@ pub struct System {
     step_found: Vec<Pair>,
     /// The prepared configuration's near field (its pairs closer than the
     /// programme's reach, with their tensors; see [`Contacts::near_field`]).
-    step_near: [Vec<contacts::NearPair>; 2],
+    step_near: [near::NearField; 2],
     /// Hard spheres: no springs; the contact forces are those the last
     /// contact-implicit step found, which the output then reports.
     rigid: bool,
@@ -77,7 +78,7 @@ impl System {
             step_pairs: Vec::new(),
             step_cells: CellList::default(),
             step_found: Vec::new(),
-            step_near: [Vec::new(), Vec::new()],
+            step_near: Default::default(),
             rigid: false,
             contact_force: Vec::new(),
             masses: None,
