@@ -145,6 +145,15 @@ pub struct HydrodynamicsConfig {
     pub accuracy: Option<f64>,
 }
 
+impl HydrodynamicsConfig {
+    /// Every pair summed: for a scene cut to a few hundred spheres, where
+    /// the fast method costs as much as the sum it replaces.
+    pub fn direct(&mut self) {
+        self.far_field = FarFieldKind::Direct;
+        self.accuracy = None;
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum FarFieldKind {

@@ -28,6 +28,7 @@ pub fn alpha(ctx: &mut Context) -> Result<String> {
     for alpha in alphas.iter().map(|&x| Some(x)).chain([None]) {
         let mut config = base.config.clone();
         config.initial.set_random(WALL_COUNT, WALL_SHAPE);
+        config.hydrodynamics.direct();
         config.contact.stiffness = None;
         config.contact.alpha = alpha;
         config.contact.rigid = alpha.is_none();

@@ -30,6 +30,7 @@ pub fn hydrodynamics(ctx: &mut Context) -> Result<String> {
         let mobility = kind.name();
         let mut config = base.config.clone();
         config.initial.set_random(WALL_COUNT, WALL_SHAPE);
+        config.hydrodynamics.direct();
         config.hydrodynamics.mobility = kind;
         let scene = Scene::from_config(config, &base.source, &base.base)?;
         let name = format!("side-{mobility}");

@@ -138,6 +138,9 @@ impl Point {
         let mut config = base.config.clone();
         let r = config.initial.random_mut().expect(PAPER_PRESETS_ARE_RANDOM);
         let count = if self.view == View::Side { SIDE_COUNT } else { r.count };
+        if count < r.count {
+            config.hydrodynamics.direct();
+        }
         let grow = (count as f64 / r.count as f64 * self.sections()).sqrt();
         r.count = count;
         r.shape = r.shape.scaled(grow);
