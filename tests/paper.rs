@@ -174,11 +174,23 @@ fn reproduce_writes_a_report_whose_tables_are_its_results() {
     ] {
         assert!(figs.contains(f), "no {f} rows");
     }
-    // Again: every run is reused.
+    // Again, over a results.csv that also holds a row of BEYOND.md (an
+    // earlier --beyond's): every run is reused, the report's rows are
+    // written once more, and BEYOND.md's row stays.
+    let csv = out.join("results.csv");
+    let first = std::fs::read_to_string(&csv).unwrap();
+    let planted = "beyond-3d,fingers across the slope,small,\"rpy-wall, N = 10000\",,5.1,0.3,5";
+    std::fs::write(&csv, format!("{first}{planted}\n")).unwrap();
     let again = reproduce();
     assert!(again.status.success());
     let log = String::from_utf8_lossy(&again.stderr);
     assert!(!log.contains(" s)") && log.contains("(reused)"), "{log}");
+    let second = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(
+        second,
+        format!("{first}{planted}\n"),
+        "results.csv after the second call"
+    );
     let bad = Command::cargo_bin("nadare")
         .unwrap()
         .args(["reproduce", "--time-factor", "2"])

@@ -310,7 +310,8 @@ impl<'a> Context<'a> {
             name: e.name.clone(),
             samples,
             wall: e.wall,
-            cpu: e.cpu.iter().sum(),
+            // A fold from +0: an empty f64 sum is -0, printed "-0".
+            cpu: e.cpu.iter().fold(0.0, |a, c| a + c),
             fastest: e.cpu.iter().cloned().fold(f64::INFINITY, f64::min),
             timed: e.timed,
             reused: e.reused,

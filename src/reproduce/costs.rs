@@ -6,7 +6,8 @@ use std::fmt::Write as _;
 /// The table of what every ensemble cost.
 pub fn costs(ctx: &Context, total: f64) -> String {
     // CPU seconds recorded, by kind of ensemble.
-    let cpu = |pick: &dyn Fn(&str) -> bool| -> f64 { ctx.ran.iter().filter(|r| pick(&r.name)).map(|r| r.cpu).sum() };
+    let cpu =
+        |pick: &dyn Fn(&str) -> bool| -> f64 { ctx.ran.iter().filter(|r| pick(&r.name)).fold(0.0, |a, r| a + r.cpu) };
     let adaptive = cpu(&|n| n.ends_with("-adaptive"));
     let side = cpu(&|n| n.starts_with("side") && !n.ends_with("-adaptive"));
     let top = cpu(&|n| n.starts_with("circle") || n.starts_with("line"));

@@ -63,7 +63,7 @@ pub struct Plan {
 /// What `reproduce` writes besides the paper's report.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Beyond {
-    /// The report alone.
+    /// The report alone; `results.csv` keeps `BEYOND.md`'s rows it holds.
     No,
     /// The report and `BEYOND.md`.
     Also,
@@ -129,6 +129,8 @@ pub fn reproduce(plan: &Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(
         let md = beyond::beyond(&mut ctx, &questions, None)?;
         let path = out.join("BEYOND.md");
         std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
+        return results::write(&results, &ctx.rows);
     }
-    results::write(&results, &ctx.rows)
+    // The report again: BEYOND.md's rows, made by an earlier --beyond, stay.
+    results::write_keeping_ranked(&results, |f, r| beyond::rank(f, r) > 0, &ctx.rows, beyond::rank)
 }
