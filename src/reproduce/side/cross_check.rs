@@ -10,7 +10,8 @@ use std::fmt::Write as _;
 
 /// The side presets' `implicit` runs against `adaptive` at tolerance 1e-2
 /// (the integrator the side view used before `implicit`; its steps held
-/// near the contact time): sample 1 of each, last frame.
+/// near the contact time) with the direct sum: sample 1 of each, last
+/// frame.
 pub fn cross_check(ctx: &mut Context) -> Result<String> {
     let presets = ctx.plan.cross_check.clone();
     if presets.is_empty() {
@@ -19,7 +20,7 @@ pub fn cross_check(ctx: &mut Context) -> Result<String> {
     let mut md = String::from(
         "## The side view's integrator, checked\n\n\
          The side presets run `implicit` (contact-implicit Euler, `docs/model.md`). The same scenes with `adaptive` at \
-         tolerance 1e-2, sample 1, last frame (`implicit` / `adaptive`), and their cost (wall time of one run, its threads):\n\n\
+         tolerance 1e-2 and every pair summed (the presets use the fast multipole method), sample 1, last frame (`implicit` / `adaptive`), and their cost (wall time of one run, its threads):\n\n\
          | preset | ",
     );
     md.push_str(&MEASURES.join(" | "));
@@ -41,12 +42,14 @@ pub fn cross_check(ctx: &mut Context) -> Result<String> {
         config.integrator.kind = "adaptive".into();
         config.integrator.tolerance = 1e-2;
         config.integrator.dt = None;
+        // Every pair summed: the check holds the presets' fast far field too.
+        config.hydrodynamics.direct();
         let scene = Scene::from_config(config, &base.source, &base.base)?;
         let slow = ctx.ensemble(
             &format!("{name}-adaptive"),
             &scene,
             1,
-            &format!("{name} with adaptive at 1e-2"),
+            &format!("{name} with adaptive at 1e-2, every pair summed"),
         )?;
         let a = fast.radius();
         let (f, s) = (measures(&fast.runs[0], a), measures(&slow.runs[0], a));
