@@ -1,7 +1,7 @@
 //! The near field of a contact-implicit step's programme: the pair tensors
 //! inside blocks, stored as the symmetric blocks M_ij themselves so that a
 //! product is a stream of multiply-adds with the plane's own dimension
-//! (the product runs tens of times a step; building it, once).
+//! (the product runs many times a step; building it, once).
 
 /// Pairs (i, j) with M_ij = M_ji in upper-triangle order: xx, xy, yy in
 /// the plane; xx, xy, xz, yy, yz, zz in 3D.
@@ -50,10 +50,10 @@ impl NearField {
                 *v = f * m;
             }
         }
+        // A plane's spheres move in 2 dimensions, a 3D scene's in 3.
         match dims {
             2 => self.apply_fixed::<2>(n, f, v),
-            3 => self.apply_fixed::<3>(n, f, v),
-            _ => self.apply_fixed::<1>(n, f, v),
+            _ => self.apply_fixed::<3>(n, f, v),
         }
     }
 
