@@ -26,14 +26,14 @@ impl System {
         };
         let mut order: Vec<([i64; 3], u32)> = (0..n).map(|i| (cell(i), i as u32)).collect();
         order.sort_unstable();
-        out.reset(&self.drag);
+        out.reset(dims, &self.drag);
         for group in order.chunk_by(|a, b| a.0 == b.0) {
             for (k, a) in group.iter().enumerate() {
                 for b in &group[k + 1..] {
                     let (i, j) = (a.1 as usize, b.1 as usize);
                     let (r, r2) = separation(dims, y, n, i, j);
                     if let Some((pa, pb)) = self.mobility.kind.pair(self.radius[i], self.radius[j], r2) {
-                        out.push(dims, a.1, b.1, &r, (pa * inv_mu, pb * inv_mu));
+                        out.push(a.1, b.1, &r, (pa * inv_mu, pb * inv_mu));
                     }
                 }
             }
@@ -100,7 +100,7 @@ impl Contacts for System {
     }
 
     fn mobility_near(&mut self, grid: usize, f: &[f64], v: &mut [f64]) {
-        self.step_near[grid].apply(self.plane.dims(), f, v);
+        self.step_near[grid].apply(f, v);
     }
 
     fn candidates(&mut self, u: &[f64], h: f64, skin: f64, out: &mut Vec<Contact>) {

@@ -7,6 +7,7 @@
 /// the plane; xx, xy, xz, yy, yz, zz in 3D.
 #[derive(Debug, Clone, Default)]
 pub(super) struct NearField {
+    dims: usize,
     pairs: Vec<[u32; 2]>,
     tensors: Vec<f64>,
     /// The spheres' own mobilities, 1 / (6 pi mu a_i).
@@ -19,8 +20,10 @@ fn entries(dims: usize) -> usize {
 }
 
 impl NearField {
-    /// Empties the field, for spheres of inverse mobilities `drag`.
-    pub(super) fn reset(&mut self, drag: &[f64]) {
+    /// Empties the field, for spheres of inverse mobilities `drag` moving
+    /// in `dims` dimensions.
+    pub(super) fn reset(&mut self, dims: usize, drag: &[f64]) {
+        self.dims = dims;
         self.pairs.clear();
         self.tensors.clear();
         self.inverse_drag.clear();
@@ -28,10 +31,10 @@ impl NearField {
     }
 
     /// Adds the pair (i, j) with M_ij = a I + b r r^T.
-    pub(super) fn push(&mut self, dims: usize, i: u32, j: u32, r: &[f64; 3], (a, b): (f64, f64)) {
+    pub(super) fn push(&mut self, i: u32, j: u32, r: &[f64; 3], (a, b): (f64, f64)) {
         self.pairs.push([i, j]);
-        for k in 0..dims {
-            for l in k..dims {
+        for k in 0..self.dims {
+            for l in k..self.dims {
                 let delta = if k == l { a } else { 0.0 };
                 self.tensors.push(delta + b * r[k] * r[l]);
             }
@@ -39,8 +42,8 @@ impl NearField {
     }
 
     /// v = D^-1 f + the pair terms, both ways.
-    pub(super) fn apply(&self, dims: usize, f: &[f64], v: &mut [f64]) {
-        let n = self.inverse_drag.len();
+    pub(super) fn apply(&self, f: &[f64], v: &mut [f64]) {
+        let (n, dims) = (self.inverse_drag.len(), self.dims);
         for k in 0..dims {
             for ((v, f), m) in v[k * n..(k + 1) * n]
                 .iter_mut()
@@ -106,7 +109,7 @@ mod tests {
                 (2, 3, [-0.6, 0.9, 0.5], (0.3, 0.05)),
             ];
             let mut near = NearField::default();
-            near.reset(&drag);
+            near.reset(dims, &drag);
             let mut dense = vec![0.0; n * dims * n * dims];
             for i in 0..n {
                 for k in 0..dims {
@@ -114,7 +117,7 @@ mod tests {
                 }
             }
             for &(i, j, r, (a, b)) in &pairs {
-                near.push(dims, i, j, &r, (a, b));
+                near.push(i, j, &r, (a, b));
                 for k in 0..dims {
                     for l in 0..dims {
                         let m = if k == l { a } else { 0.0 } + b * r[k] * r[l];
@@ -126,7 +129,7 @@ mod tests {
             }
             let f: Vec<f64> = (0..n * dims).map(|k| (k as f64 * 0.7).sin()).collect();
             let mut v = vec![0.0; n * dims];
-            near.apply(dims, &f, &mut v);
+            near.apply(&f, &mut v);
             for (row, v) in v.iter().enumerate() {
                 let want: f64 = (0..n * dims).map(|c| dense[row * n * dims + c] * f[c]).sum();
                 assert!((v - want).abs() < 1e-14, "dims {dims} row {row}: {v} against {want}");

@@ -1,6 +1,6 @@
 //! The side view against alpha, down to hard spheres.
 
-use super::{measures, MEASURES, WALL_COUNT, WALL_SHAPE};
+use super::{measures, small_pile, MEASURES, WALL_COUNT};
 use crate::error::Result;
 use crate::reproduce::context::Context;
 use crate::reproduce::preset_name;
@@ -26,9 +26,7 @@ pub fn alpha(ctx: &mut Context) -> Result<String> {
     md.push_str(" |\n|---|---|---|---|---|---|---|\n");
     let mut runs = vec![];
     for alpha in alphas.iter().map(|&x| Some(x)).chain([None]) {
-        let mut config = base.config.clone();
-        config.initial.set_random(WALL_COUNT, WALL_SHAPE);
-        config.hydrodynamics.direct();
+        let mut config = small_pile(&base.config);
         config.contact.stiffness = None;
         config.contact.alpha = alpha;
         config.contact.rigid = alpha.is_none();

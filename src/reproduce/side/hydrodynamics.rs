@@ -1,6 +1,6 @@
 //! What the slope's own hydrodynamics changes in the side view.
 
-use super::{rows_of, WALL_COUNT, WALL_SHAPE, WALL_TRIANGLE};
+use super::{rows_of, small_pile, WALL_COUNT, WALL_TRIANGLE};
 use crate::analysis::run::Findings;
 use crate::error::Result;
 use crate::mobility::MobilityKind;
@@ -28,9 +28,7 @@ pub fn hydrodynamics(ctx: &mut Context) -> Result<String> {
     let (mut rows, mut fronts, mut pictures) = (vec![], vec![], vec![]);
     for kind in [MobilityKind::Rpy, MobilityKind::RpyWall, MobilityKind::StokesDrag] {
         let mobility = kind.name();
-        let mut config = base.config.clone();
-        config.initial.set_random(WALL_COUNT, WALL_SHAPE);
-        config.hydrodynamics.direct();
+        let mut config = small_pile(&base.config);
         config.hydrodynamics.mobility = kind;
         let scene = Scene::from_config(config, &base.source, &base.base)?;
         let name = format!("side-{mobility}");

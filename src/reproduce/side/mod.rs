@@ -18,7 +18,7 @@ use super::context::Ensemble;
 use super::results::Row;
 use super::stats::mean_sd;
 use crate::analysis::run::{Findings, SideFrame};
-use crate::scenes::Shape;
+use crate::scenes::{SceneConfig, Shape};
 
 /// The follow-up paper's frontal angle (degrees).
 const PAPER_ANGLE: f64 = 60.0;
@@ -31,6 +31,16 @@ const WALL_SHAPE: Shape = Shape::Triangle {
     triangle_height: WALL_TRIANGLE,
     front_angle_deg: None,
 };
+
+/// The hydrodynamics and alpha sections' pile: `base`'s scene cut to
+/// [`WALL_COUNT`] spheres, every pair summed (at 500 spheres the fast
+/// method costs what it saves).
+fn small_pile(base: &SceneConfig) -> SceneConfig {
+    let mut config = base.clone();
+    config.initial.set_random(WALL_COUNT, WALL_SHAPE);
+    config.hydrodynamics.direct();
+    config
+}
 
 fn last(r: &Findings) -> Option<&SideFrame> {
     r.side.last()
