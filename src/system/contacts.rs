@@ -1,7 +1,7 @@
 //! The system as contact-implicit integrators see it: spheres with linear
 //! springs under a mobility (see [`Contacts`]).
 
-use super::near::NearField;
+use super::near::{NearField, COARSE_RADIUS};
 use super::System;
 use crate::integrators::{Contact, Contacts};
 use crate::mobility::MobilityKind;
@@ -27,7 +27,14 @@ impl System {
         let mut order: Vec<([i64; 3], u32)> = (0..n).map(|i| (cell(i), i as u32)).collect();
         order.sort_unstable();
         out.reset(dims, &self.drag);
-        for group in order.chunk_by(|a, b| a.0 == b.0) {
+        let (mut block_of, mut centres) = (vec![0; n], vec![]);
+        for (g, group) in order.chunk_by(|a, b| a.0 == b.0).enumerate() {
+            let mut centre = [0.0; 3];
+            for a in group {
+                block_of[a.1 as usize] = g as u32;
+                (0..dims).for_each(|d| centre[d] += y[d * n + a.1 as usize] / group.len() as f64);
+            }
+            centres.push(centre);
             for (k, a) in group.iter().enumerate() {
                 for b in &group[k + 1..] {
                     let (i, j) = (a.1 as usize, b.1 as usize);
@@ -37,6 +44,12 @@ impl System {
                     }
                 }
             }
+        }
+        // Measured to pay in the plane in free space (docs/performance.md);
+        // on 3D wedges of 3000 spheres it took more full products, with the
+        // slope's images (404 against 335) and without (633 against 543).
+        if self.mobility.kind == MobilityKind::Rpy && dims == 2 {
+            out.coarsen(block_of, &centres, COARSE_RADIUS * block, inv_mu);
         }
     }
 }

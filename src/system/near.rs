@@ -1,7 +1,16 @@
 //! The near field of a contact-implicit step's programme: the pair tensors
 //! inside blocks, stored as the symmetric blocks M_ij themselves so that a
 //! product is a stream of multiply-adds with the plane's own dimension
-//! (the product runs many times a step; building it, once).
+//! (the product runs many times a step; building it, once); and, in a
+//! free-space plane, a coarse level over the same blocks that carries the
+//! far field's collective part.
+
+use crate::mobility::kernels;
+
+/// The coarse level's spheres' radius, in block sides: tuned on
+/// side-small (seed 1, 4 flow times; 0.4 to 1.0 were within a few per cent
+/// of each other, docs/performance.md).
+pub(super) const COARSE_RADIUS: f64 = 0.7;
 
 /// Pairs (i, j) with M_ij = M_ji in upper-triangle order: xx, xy, yy in
 /// the plane; xx, xy, xz, yy, yz, zz in 3D.
@@ -12,6 +21,25 @@ pub(super) struct NearField {
     tensors: Vec<f64>,
     /// The spheres' own mobilities, 1 / (6 pi mu a_i).
     inverse_drag: Vec<f64>,
+    coarse: Coarse,
+}
+
+/// Each block's total force moves every sphere of every block by the RPY
+/// tensor of spheres of one radius at the blocks' centroids: positive
+/// definite (RPY is, for any placement of equal spheres), so the near
+/// field stays a convex programme's matrix. It approximates the far
+/// field's pairs across blocks by their blocks' monopoles (the pile's
+/// weight carried down to the slope, which the blocks alone leave to the
+/// outer iterations) and adds a uniform term inside each block.
+#[derive(Debug, Clone, Default)]
+struct Coarse {
+    block_of: Vec<u32>,
+    /// Blocks times the dimension; zero without a coarse level.
+    dof: usize,
+    /// dof x dof, row-major, block-major rows (block b, axis k at b dims + k).
+    tensor: Vec<f64>,
+    sums: Vec<f64>,
+    moved: Vec<f64>,
 }
 
 /// Entries of a symmetric dims x dims tensor.
@@ -28,6 +56,38 @@ impl NearField {
         self.tensors.clear();
         self.inverse_drag.clear();
         self.inverse_drag.extend(drag.iter().map(|d| 1.0 / d));
+        self.coarse.dof = 0;
+    }
+
+    /// Adds the coarse level over blocks with centroids `centres`, sphere i
+    /// in block `block_of[i]`, for coarse spheres of radius `radius` in a
+    /// fluid of viscosity 1 / `inv_mu`; not where its dense tensor would
+    /// hold more numbers than the pairs' (its product would then cost more
+    /// than theirs: above some 10^4 spheres).
+    pub(super) fn coarsen(&mut self, block_of: Vec<u32>, centres: &[[f64; 3]], radius: f64, inv_mu: f64) {
+        let dims = self.dims;
+        let dof = centres.len() * dims;
+        if dof * dof > self.tensors.len() {
+            return;
+        }
+        let c = &mut self.coarse;
+        c.block_of = block_of;
+        c.dof = dof;
+        c.tensor.clear();
+        c.tensor.resize(dof * dof, 0.0);
+        for (b, xb) in centres.iter().enumerate() {
+            for (e, xe) in centres.iter().enumerate() {
+                let mut r = [0.0; 3];
+                (0..dims).for_each(|d| r[d] = xb[d] - xe[d]);
+                let (a, bb) = kernels::rpy(radius, radius, r.iter().map(|x| x * x).sum());
+                for k in 0..dims {
+                    for l in 0..dims {
+                        let delta = if k == l { a } else { 0.0 };
+                        c.tensor[(b * dims + k) * dof + e * dims + l] = (delta + bb * r[k] * r[l]) * inv_mu;
+                    }
+                }
+            }
+        }
     }
 
     /// Adds the pair (i, j) with M_ij = a I + b r r^T.
@@ -41,8 +101,8 @@ impl NearField {
         }
     }
 
-    /// v = D^-1 f + the pair terms, both ways.
-    pub(super) fn apply(&self, f: &[f64], v: &mut [f64]) {
+    /// v = D^-1 f + the pair terms, both ways, + the coarse level's.
+    pub(super) fn apply(&mut self, f: &[f64], v: &mut [f64]) {
         let (n, dims) = (self.inverse_drag.len(), self.dims);
         for k in 0..dims {
             for ((v, f), m) in v[k * n..(k + 1) * n]
@@ -57,6 +117,30 @@ impl NearField {
         match dims {
             2 => self.apply_fixed::<2>(n, f, v),
             _ => self.apply_fixed::<3>(n, f, v),
+        }
+        self.apply_coarse(n, f, v);
+    }
+
+    fn apply_coarse(&mut self, n: usize, f: &[f64], v: &mut [f64]) {
+        let (c, dims) = (&mut self.coarse, self.dims);
+        if c.dof == 0 {
+            return;
+        }
+        c.sums.clear();
+        c.sums.resize(c.dof, 0.0);
+        for k in 0..dims {
+            for (b, f) in c.block_of.iter().zip(&f[k * n..(k + 1) * n]) {
+                c.sums[*b as usize * dims + k] += f;
+            }
+        }
+        c.moved.clear();
+        let rows = c.tensor.chunks_exact(c.dof);
+        c.moved
+            .extend(rows.map(|row| row.iter().zip(&c.sums).map(|(a, b)| a * b).sum::<f64>()));
+        for k in 0..dims {
+            for (b, v) in c.block_of.iter().zip(&mut v[k * n..(k + 1) * n]) {
+                *v += c.moved[*b as usize * dims + k];
+            }
         }
     }
 
@@ -96,7 +180,8 @@ mod tests {
     use super::*;
 
     /// The stored product is the dense one of a I + b r r^T, both ways,
-    /// with the self terms, in the plane and in 3D.
+    /// with the self terms and the coarse level's blocks, in the plane and
+    /// in 3D.
     #[test]
     fn the_product_is_the_dense_one() {
         for dims in [2, 3] {
@@ -107,6 +192,9 @@ mod tests {
                 (0u32, 2u32, [0.3, -1.2, 0.7], (0.4, 0.25)),
                 (1, 3, [1.1, 0.2, -0.4], (0.2, -0.1)),
                 (2, 3, [-0.6, 0.9, 0.5], (0.3, 0.05)),
+                (0, 1, [0.5, 0.5, -0.3], (0.1, 0.02)),
+                (0, 3, [-0.2, 0.8, 0.1], (0.15, -0.03)),
+                (1, 2, [0.7, -0.1, 0.9], (0.05, 0.04)),
             ];
             let mut near = NearField::default();
             near.reset(dims, &drag);
@@ -127,6 +215,24 @@ mod tests {
                     }
                 }
             }
+            // Spheres 0 and 2 in one block, 1 and 3 in another (all six pairs
+            // pushed, so that the coarse tensor is not the larger).
+            let centres = [[0.1, 0.4, -0.2], [1.9, 0.3, 0.6]];
+            near.coarsen(vec![0, 1, 0, 1], &centres, 0.8, 1.0);
+            assert_eq!(near.coarse.dof, 2 * dims);
+            for (i, b) in [0, 1, 0, 1].into_iter().enumerate() {
+                for (j, e) in [0, 1, 0, 1].into_iter().enumerate() {
+                    let mut r = [0.0; 3];
+                    (0..dims).for_each(|d| r[d] = centres[b][d] - centres[e][d]);
+                    let (a, bb) = kernels::rpy(0.8, 0.8, r.iter().map(|x| x * x).sum());
+                    for k in 0..dims {
+                        for l in 0..dims {
+                            let m = if k == l { a } else { 0.0 } + bb * r[k] * r[l];
+                            dense[(k * n + i) * n * dims + l * n + j] += m;
+                        }
+                    }
+                }
+            }
             let f: Vec<f64> = (0..n * dims).map(|k| (k as f64 * 0.7).sin()).collect();
             let mut v = vec![0.0; n * dims];
             near.apply(&f, &mut v);
@@ -134,6 +240,36 @@ mod tests {
                 let want: f64 = (0..n * dims).map(|c| dense[row * n * dims + c] * f[c]).sum();
                 assert!((v - want).abs() < 1e-14, "dims {dims} row {row}: {v} against {want}");
             }
+        }
+    }
+
+    /// The coarse level is positive definite on its own: f . M f > 0 for
+    /// random forces, with the spheres' own terms negligible and the pairs'
+    /// zero, over blocks whose coarse spheres overlap (where the far-field
+    /// formula alone would not be); and it is left out where its tensor
+    /// would outgrow the pairs'.
+    #[test]
+    fn the_coarse_level_is_positive_definite() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let (n, dims, blocks) = (60, 2, 6);
+        let mut near = NearField::default();
+        near.reset(dims, &vec![1e12; n]);
+        let centres: Vec<[f64; 3]> = (0..blocks)
+            .map(|b| [b as f64 * 0.9, rng.random::<f64>(), 0.0])
+            .collect();
+        let block_of = || (0..n as u32).map(|i| i % blocks as u32).collect::<Vec<_>>();
+        near.coarsen(block_of(), &centres, 1.0, 1.0);
+        assert_eq!(near.coarse.dof, 0, "a coarse level bigger than its near field");
+        (0..n as u32 - 1).for_each(|i| near.push(i, i + 1, &[1.0, 0.0, 0.0], (0.0, 0.0)));
+        near.coarsen(block_of(), &centres, 1.0, 1.0);
+        assert_eq!(near.coarse.dof, blocks * dims);
+        let mut v = vec![0.0; n * dims];
+        for _ in 0..200 {
+            let f: Vec<f64> = (0..n * dims).map(|_| rng.random::<f64>() - 0.5).collect();
+            near.apply(&f, &mut v);
+            let energy: f64 = f.iter().zip(&v).map(|(a, b)| a * b).sum();
+            assert!(energy > 0.0, "f . M f = {energy}");
         }
     }
 }
