@@ -42,14 +42,18 @@ fn residual(l: &[f64], w: &[f64], d: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The programme of [`qp::solve`]: its q, its diagonal d, the tolerance
-/// and the products the frozen programmes may take.
-pub(super) type Programme<'a> = (&'a [f64], &'a [f64], f64, usize);
+/// The programme of [`qp::solve`] without its q (the full product's):
+/// its diagonal d, the tolerance and the products the frozen programmes
+/// may take.
+pub(super) type Programme<'a> = (&'a [f64], f64, usize);
 
-/// Solves the programme (`full` its product) from the warm start `l`, with the frozen programmes' product
-/// `near` (and its preconditioner). Returns the outcome, its `iterations`
-/// the full products taken; or None, with `l` the best forces reached,
-/// when it has not converged in [`MAX_OUTER`] full products.
+/// Solves the programme from the warm start `l`, `full(l, w)` writing
+/// its gradient w = q + A l (one full product: q's drift under the
+/// external forces is the same product's, M (F_ext + J^T l)), with the
+/// frozen programmes' product `near` (and its preconditioner). Returns
+/// the outcome, its `iterations` the full products taken; or None, with
+/// `l` the best forces reached, when it has not converged in
+/// [`MAX_OUTER`] full products.
 pub(super) fn solve(
     full: &mut dyn FnMut(&[f64], &mut [f64]),
     near: NearProduct,
@@ -66,21 +70,18 @@ fn iterate(
     full: &mut dyn FnMut(&[f64], &mut [f64]),
     near: NearProduct,
     precondition: qp::Preconditioner,
-    (q, d, tol, max_iter): Programme,
+    (d, tol, max_iter): Programme,
     l: &mut [f64],
     depth: usize,
 ) -> Option<qp::Outcome> {
-    let m = q.len();
+    let m = d.len();
     l.iter_mut().for_each(|x| *x = x.max(0.0));
-    let (mut al, mut nl, mut frozen, mut w) = (vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+    let (mut nl, mut frozen, mut w) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
     // Anderson's history: the map's values G and residuals G - l.
     let (mut gs, mut fs): (Vec<Vec<f64>>, Vec<Vec<f64>>) = (vec![], vec![]);
     let mut best = (f64::INFINITY, l.to_vec());
     for outer in 1..=MAX_OUTER {
-        full(l, &mut al);
-        for k in 0..m {
-            w[k] = al[k] + q[k];
-        }
+        full(l, &mut w);
         let r = residual(l, &w, d);
         if !r.is_finite() {
             break;
@@ -100,7 +101,7 @@ fn iterate(
         let grid = outer % 2;
         near(grid, l, &mut nl);
         for k in 0..m {
-            frozen[k] = q[k] + al[k] - nl[k];
+            frozen[k] = w[k] - nl[k];
         }
         let mut g = l.to_vec();
         let inner = qp::solve(
@@ -262,11 +263,15 @@ mod tests {
             let mut halve = |free: &[bool], r: &[f64], z: &mut [f64]| {
                 (0..r.len()).for_each(|k| z[k] = if free[k] { r[k] / 2.0 } else { 0.0 })
             };
+            let mut gradient = |x: &[f64], o: &mut [f64]| {
+                apply(x, o);
+                o.iter_mut().zip(&q).for_each(|(o, q)| *o += q);
+            };
             let mut plain = warm.clone();
-            let none = iterate(&mut apply, &mut part, &mut halve, (&q, &d, 1e-9, 20_000), &mut plain, 0);
+            let none = iterate(&mut gradient, &mut part, &mut halve, (&d, 1e-9, 20_000), &mut plain, 0);
             products.set(0);
             let mut l = warm.clone();
-            let split = solve(&mut apply, &mut part, &mut halve, (&q, &d, 1e-9, 20_000), &mut l);
+            let split = solve(&mut gradient, &mut part, &mut halve, (&d, 1e-9, 20_000), &mut l);
             let out = split.expect("the split converges");
             let apart = l.iter().zip(&whole).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             assert!(

@@ -15,19 +15,26 @@ const QP_MAX_ITER: usize = 2000;
 const BLOCK: [f64; 2] = [16.0, 8.0];
 
 /// The contacts linearised at a prepared configuration: the candidate set,
-/// the diagonal of J M J^T and the closing rates without contacts. Steps of
-/// any length from that configuration share it (the extrapolated variant
-/// takes a step and a half step from one).
+/// the diagonal of J M J^T and the external forces. Steps of any length
+/// from that configuration share it (the extrapolated variant takes a step
+/// and a half step from one).
 pub(super) struct Frozen {
     pub contacts: Vec<Contact>,
     diag: Vec<f64>,
-    /// M F_ext: the velocity without contacts.
-    drift: Vec<f64>,
-    /// J M F_ext: each contact's closing rate under the external forces.
-    closing: Vec<f64>,
+    /// F_ext, the forces without contacts.
+    external: Vec<f64>,
     /// Whether the system keeps a near field (the programme is then
-    /// solved with the far field frozen, [`split`]).
+    /// solved with the far field frozen, [`split`], whose full products
+    /// carry the external forces too: no product of its own for them).
     split: bool,
+}
+
+/// M F_ext, the velocity without contacts, and J M F_ext, each contact's
+/// closing rate under the external forces: the programme's q without the
+/// split (one full product).
+struct Drift {
+    velocity: Vec<f64>,
+    closing: Vec<f64>,
 }
 
 /// One tried step.
@@ -150,28 +157,31 @@ impl Frozen {
         c.candidates(u, h, skin, &mut contacts);
         let mut diag = vec![];
         c.diagonal(&contacts, &mut diag);
-        let mut ext = vec![0.0; n * dims];
-        c.external_force(&mut ext);
-        let mut v_ext = vec![0.0; n * dims];
-        c.mobility(&ext, &mut v_ext);
-        let mut closing = vec![0.0; contacts.len()];
-        gather(&contacts, &v_ext, n, dims, &mut closing);
+        let mut external = vec![0.0; n * dims];
+        c.external_force(&mut external);
         let split = c.near_field(BLOCK[dims - 2] * c.length_scale());
         Frozen {
             split,
             contacts,
             diag,
-            drift: v_ext,
-            closing,
+            external,
         }
     }
 
-    /// The programme's q = g + h J M F_ext and the diagonal of its matrix
-    /// h J M J^T + I/k, for a step of `h`.
-    fn programme(&self, h: f64, compliance: f64) -> (Vec<f64>, Vec<f64>) {
-        let q = self.contacts.iter().zip(&self.closing).map(|(ct, r)| ct.gap + h * r);
-        let d = self.diag.iter().map(|x| h * x.max(0.0) + compliance);
-        (q.collect(), d.collect())
+    /// One full product: M F_ext and its closing rates.
+    fn drift(&self, c: &mut dyn Contacts) -> Drift {
+        let (n, dims) = c.shape();
+        let mut velocity = vec![0.0; n * dims];
+        c.mobility(&self.external, &mut velocity);
+        let mut closing = vec![0.0; self.contacts.len()];
+        gather(&self.contacts, &velocity, n, dims, &mut closing);
+        Drift { velocity, closing }
+    }
+
+    /// The diagonal of the programme's matrix h J M J^T + I/k, for a step
+    /// of `h`.
+    fn diagonal(&self, h: f64, compliance: f64) -> Vec<f64> {
+        self.diag.iter().map(|x| h * x.max(0.0) + compliance).collect()
     }
 
     /// Backward Euler over `h` from the configuration `c` holds prepared
@@ -181,8 +191,95 @@ impl Frozen {
         let (n, dims) = c.shape();
         let m = self.contacts.len();
         let compliance = c.compliance();
-        let (q, d) = self.programme(h, compliance);
         let near = Near::new(c, &self.contacts, dims, h, compliance);
+        let split = if m > 0 && self.split {
+            self.split(c, (h, tol, compliance), &near, &mut lambda)
+        } else {
+            None
+        };
+        let (dy, converged) = match split {
+            Some(done) => done,
+            None => self.whole(c, (h, tol, compliance), &near, &mut lambda),
+        };
+        let mut predicted = vec![0.0; m];
+        gather(&self.contacts, &dy, n, dims, &mut predicted);
+        for (p, ct) in predicted.iter_mut().zip(&self.contacts) {
+            *p += ct.gap;
+        }
+        Tried {
+            dy,
+            lambda,
+            predicted,
+            converged,
+        }
+    }
+
+    /// The programme with the far field frozen ([`split`]): the step's
+    /// displacement and whether it converged; None if it did not, `lambda`
+    /// then the best forces it reached.
+    fn split(
+        &self,
+        c: &mut dyn Contacts,
+        (h, tol, compliance): (f64, f64, f64),
+        near: &Near,
+        lambda: &mut [f64],
+    ) -> Option<(Vec<f64>, bool)> {
+        let (n, dims) = c.shape();
+        let contacts = &self.contacts;
+        let cell = std::cell::RefCell::new(&mut *c);
+        let (mut f, mut v) = (vec![0.0; n * dims], vec![0.0; n * dims]);
+        // v = M (F_ext + J^T x) and the gradient g + h J v + x/k.
+        let mut gradient = |x: &[f64], out: &mut [f64]| {
+            spread(contacts, x, n, dims, &mut f);
+            f.iter_mut().zip(&self.external).for_each(|(f, e)| *f += e);
+            cell.borrow_mut().mobility(&f, &mut v);
+            gather(contacts, &v, n, dims, out);
+            for ((o, x), ct) in out.iter_mut().zip(x).zip(contacts) {
+                *o = ct.gap + h * *o + compliance * x;
+            }
+        };
+        let (mut fn_, mut vn) = (vec![0.0; n * dims], vec![0.0; n * dims]);
+        let mut apply_near = |grid: usize, x: &[f64], out: &mut [f64]| {
+            let mobility = |f: &[f64], v: &mut [f64]| cell.borrow_mut().mobility_near(grid, f, v);
+            product(
+                contacts,
+                (n, dims, h, compliance),
+                x,
+                out,
+                (&mut fn_, &mut vn),
+                mobility,
+            );
+        };
+        let mut precondition = |free: &[bool], r: &[f64], z: &mut [f64]| near.sweep(free, r, z);
+        let d = self.diagonal(h, compliance);
+        let programme = (&d[..], tol, QP_MAX_ITER);
+        let outcome = split::solve(&mut gradient, &mut apply_near, &mut precondition, programme, lambda)?;
+        // The last full product was at the forces returned.
+        Some((v.iter().map(|x| h * x).collect(), outcome.converged))
+    }
+
+    /// The whole programme by MPRGP on full products: the step's
+    /// displacement and whether it converged.
+    fn whole(
+        &self,
+        c: &mut dyn Contacts,
+        (h, tol, compliance): (f64, f64, f64),
+        near: &Near,
+        lambda: &mut [f64],
+    ) -> (Vec<f64>, bool) {
+        let (n, dims) = c.shape();
+        let m = self.contacts.len();
+        let drift = self.drift(c);
+        if m == 0 {
+            return (drift.velocity.iter().map(|x| h * x).collect(), true);
+        }
+        let q: Vec<f64> = self
+            .contacts
+            .iter()
+            .zip(&drift.closing)
+            .map(|(ct, r)| ct.gap + h * r)
+            .collect();
+        let d = self.diagonal(h, compliance);
         let contacts = &self.contacts;
         let cell = std::cell::RefCell::new(&mut *c);
         let mut f = vec![0.0; n * dims];
@@ -207,66 +304,22 @@ impl Frozen {
                 out[k] += compliance * x;
             }
         };
-        // The same with the near field only: the frozen programmes' product.
-        let (mut fn_, mut vn) = (vec![0.0; n * dims], vec![0.0; n * dims]);
-        let mut apply_near = |grid: usize, x: &[f64], out: &mut [f64]| {
-            let mobility = |f: &[f64], v: &mut [f64]| cell.borrow_mut().mobility_near(grid, f, v);
-            product(
-                contacts,
-                (n, dims, h, compliance),
-                x,
-                out,
-                (&mut fn_, &mut vn),
-                mobility,
-            );
-        };
         let mut precondition = |free: &[bool], r: &[f64], z: &mut [f64]| near.sweep(free, r, z);
-        let split = if m > 0 && self.split {
-            let programme = (&q[..], &d[..], tol, QP_MAX_ITER);
-            split::solve(&mut apply, &mut apply_near, &mut precondition, programme, &mut lambda)
-        } else {
-            None
-        };
-        let outcome = if m == 0 {
-            qp::Outcome {
-                iterations: 0,
-                residual: 0.0,
-                converged: true,
-            }
-        } else if let Some(o) = split {
-            o
-        } else {
-            qp::solve(
-                &mut apply,
-                Some(&mut precondition),
-                Some(&mut sparse),
-                &q,
-                &d,
-                &mut lambda,
-                tol,
-                QP_MAX_ITER,
-            )
-        };
-        // dy = h (M F_ext + M J^T l): the split's last product was at the
-        // l it returned; without contacts there is nothing to add.
-        if m == 0 {
-            v.iter_mut().for_each(|x| *x = 0.0);
-        } else if split.is_none() {
-            spread(&self.contacts, &lambda, n, dims, &mut f);
-            cell.borrow_mut().mobility(&f, &mut v);
-        }
-        let dy: Vec<f64> = v.iter().zip(&self.drift).map(|(x, d)| h * (x + d)).collect();
-        let mut predicted = vec![0.0; m];
-        gather(&self.contacts, &dy, n, dims, &mut predicted);
-        for (p, ct) in predicted.iter_mut().zip(&self.contacts) {
-            *p += ct.gap;
-        }
-        Tried {
-            dy,
+        let outcome = qp::solve(
+            &mut apply,
+            Some(&mut precondition),
+            Some(&mut sparse),
+            &q,
+            &d,
             lambda,
-            predicted,
-            converged: outcome.converged,
-        }
+            tol,
+            QP_MAX_ITER,
+        );
+        // dy = h (M F_ext + M J^T l).
+        spread(&self.contacts, lambda, n, dims, &mut f);
+        cell.borrow_mut().mobility(&f, &mut v);
+        let dy = v.iter().zip(&drift.velocity).map(|(x, d)| h * (x + d)).collect();
+        (dy, outcome.converged)
     }
 
     /// How far the gaps at `y` (this step's result) departed from their
