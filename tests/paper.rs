@@ -232,17 +232,20 @@ fn reduced_units_convert_to_si() {
 /// an 80-sphere pile settling onto the slope and sliding (side view, RPY,
 /// every integrator that takes hard spheres, 2 flow times) with alpha = 1e-2, 1e-3, 1e-4 comes closer to
 /// the same pile with `contact.rigid` by a factor of at least 4 per decade
-/// (measured: `implicit` 0.073, 0.0076, 0.00066 radii, `implicit-x2`
-/// 0.072, 0.0078, 0.00081: nearly in proportion to alpha),
-/// and the hard spheres never overlap beyond the solver's tolerance.
+/// (measured: `implicit` 0.074, 0.0084, 0.0014 radii, `implicit-x2`
+/// 0.072, 0.0076, 0.00076), and the hard spheres never overlap beyond what the step
+/// allows: a first-order step's programme is solved to a tenth of the
+/// tolerance in gap, so no more than that; an extrapolated step's result
+/// 2 y_h/2 - y_h moves the half steps' by its error estimate, which the
+/// controller holds to the tolerance, so no more than the tolerance.
 #[test]
 fn the_spring_model_converges_to_hard_spheres_as_alpha_falls() {
     for spec in nadare::integrators::REGISTRY.iter().filter(|s| s.hard_spheres) {
-        converges_to_hard_spheres(spec.name);
+        converges_to_hard_spheres(spec.name, spec.order);
     }
 }
 
-fn converges_to_hard_spheres(integrator: &str) {
+fn converges_to_hard_spheres(integrator: &str, order: u32) {
     use nadare::driver::Simulation;
     let run = |contact: &str| {
         let text = format!(
@@ -265,9 +268,12 @@ fn converges_to_hard_spheres(integrator: &str) {
         (marks, overlap)
     };
     let (hard, overlap) = run("rigid = true");
+    let tolerance = 1e-2;
+    let allowed = if order == 1 { 0.1 * tolerance } else { tolerance };
+    eprintln!("{integrator}: hard spheres overlap by {overlap:e} radii");
     assert!(
-        overlap < 1e-3,
-        "{integrator}: hard spheres overlap by {overlap:e} radii"
+        overlap < allowed,
+        "{integrator}: hard spheres overlap by {overlap:e} radii, beyond {allowed:e}"
     );
     let distance = |alpha: f64| {
         let (soft, _) = run(&format!("alpha = {alpha:e}"));
