@@ -173,9 +173,9 @@ pub trait Contacts {
     /// v = M_near f on grid 0 or 1 of [`Contacts::near_field`]: O(N) where
     /// the full product is O(N^2) (or a fast far field's). Each block is a
     /// principal submatrix of M, so M_near is positive semi-definite where
-    /// M is (a pair sum cut at a distance need not be); in a free-space plane a
-    /// coarse level over the blocks (positive definite too) adds the far
-    /// field's collective part.
+    /// M is (a pair sum cut at a distance need not be); in a free-space
+    /// plane a coarse level over the blocks (positive definite too) adds
+    /// the far field's collective part.
     fn mobility_near(&mut self, grid: usize, f: &[f64], v: &mut [f64]) {
         let _ = grid;
         self.mobility(f, v);

@@ -27,14 +27,21 @@ impl System {
         let mut order: Vec<([i64; 3], u32)> = (0..n).map(|i| (cell(i), i as u32)).collect();
         order.sort_unstable();
         out.reset(dims, &self.drag);
-        let (mut block_of, mut centres) = (vec![0; n], vec![]);
+        // The coarse level measured to pay in the plane in free space
+        // (docs/performance.md); on 3D wedges of 3000 spheres it took more
+        // full products, with the slope's images (404 against 335) and
+        // without (633 against 543).
+        let coarse = self.mobility.kind == MobilityKind::Rpy && dims == 2;
+        let (mut block_of, mut centres) = (vec![0; if coarse { n } else { 0 }], vec![]);
         for (g, group) in order.chunk_by(|a, b| a.0 == b.0).enumerate() {
-            let mut centre = [0.0; 3];
-            for a in group {
-                block_of[a.1 as usize] = g as u32;
-                (0..dims).for_each(|d| centre[d] += y[d * n + a.1 as usize] / group.len() as f64);
+            if coarse {
+                let mut centre = [0.0; 3];
+                for a in group {
+                    block_of[a.1 as usize] = g as u32;
+                    (0..dims).for_each(|d| centre[d] += y[d * n + a.1 as usize] / group.len() as f64);
+                }
+                centres.push(centre);
             }
-            centres.push(centre);
             for (k, a) in group.iter().enumerate() {
                 for b in &group[k + 1..] {
                     let (i, j) = (a.1 as usize, b.1 as usize);
@@ -45,10 +52,7 @@ impl System {
                 }
             }
         }
-        // Measured to pay in the plane in free space (docs/performance.md);
-        // on 3D wedges of 3000 spheres it took more full products, with the
-        // slope's images (404 against 335) and without (633 against 543).
-        if self.mobility.kind == MobilityKind::Rpy && dims == 2 {
+        if coarse {
             out.coarsen(block_of, &centres, COARSE_RADIUS * block, inv_mu);
         }
     }

@@ -1,10 +1,10 @@
 //! The step's programme with the far field frozen.
 //!
 //! A = A_near + A_far: A_near = h J M_near J^T + I/k holds the spheres' own
-//! mobility and the pair terms of close pairs (sparse, O(N) a product;
-//! in a free-space plane also the blocks' monopoles, a small dense level that
-//! carries the pile's collective motion), A_far the rest of the pair sum (smooth, and nearly the same at both
-//! spheres of a contact). Each outer iteration takes one full product, at
+//! mobility and the pair terms of close pairs (sparse, O(N) a product; in
+//! a free-space plane also the blocks' monopoles, a small dense level that
+//! carries the pile's collective motion), A_far the rest of the pair sum
+//! (smooth, and nearly the same at both spheres of a contact). Each outer iteration takes one full product, at
 //! the current forces l: the contact law's residual of the whole programme
 //! there, and the far field's closing rates A_far l. Then the programme
 //! with those rates frozen, min 1/2 l^T A_near l + (q + A_far l_k)^T l over
