@@ -63,7 +63,8 @@ impl NearField {
     /// in block `block_of[i]`, for coarse spheres of radius `radius` in a
     /// fluid of viscosity 1 / `inv_mu`; not where its dense tensor would
     /// hold more numbers than the pairs' (its product would then cost more
-    /// than theirs: above some 10^4 spheres).
+    /// than theirs: with some 60 spheres a block, past about 8 x 10^4
+    /// spheres).
     pub(super) fn coarsen(&mut self, block_of: Vec<u32>, centres: &[[f64; 3]], radius: f64, inv_mu: f64) {
         let dims = self.dims;
         let dof = centres.len() * dims;
