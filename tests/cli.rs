@@ -435,9 +435,11 @@ fn presets_list_the_papers_runs() {
 /// frame, one head in every frame as wide as the disk, the maps and the
 /// figures; on a folder that is not a run, an error naming the missing
 /// file.
-/// A 3D heap on the slope is analysed by its projections, both ways, and
-/// by the height of its layer: the heads across the slope, the head and
-/// tail along it, and a height field whose crest stands at the front.
+/// A 3D heap on the slope is analysed by its projections, both ways, by
+/// the height of its layer and by its slices: the heads across the slope,
+/// the head and tail along it, a height field whose crest stands at the
+/// front, the slices' frontal angles; and rendered from above, from the side
+/// and obliquely.
 #[test]
 fn analyze_sees_a_3d_avalanche_from_above_and_from_the_side() {
     let dir = tempfile::tempdir().unwrap();
@@ -459,8 +461,31 @@ fn analyze_sees_a_3d_avalanche_from_above_and_from_the_side() {
         "side-pile.png",
         "height.csv",
         "height.png",
+        "slices.csv",
+        "frontal-across.png",
+        "head-profile.csv",
+        "head-profile.png",
     ] {
         assert!(an.join(f).is_file(), "{f} missing");
+    }
+    // Slices 4 a thick across the 15 a heap: up to 5 a frame, each standing
+    // across the heap (it spreads by a few radii).
+    let slices = std::fs::read_to_string(an.join("slices.csv")).unwrap();
+    let xs: Vec<f64> = slices
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert!(xs.len() >= 4 && xs.len() <= 4 * 6, "{} slices", xs.len());
+    assert!(xs.iter().all(|x| x.abs() < 15e-3), "{xs:?}");
+    let drawn = nadare()
+        .args(["render", "--frames", "-1", "--relative"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(drawn.status.success(), "{}", String::from_utf8_lossy(&drawn.stderr));
+    for f in ["frame-0003.png", "side-frame-0003.png", "oblique-frame-0003.png"] {
+        assert!(out.join("render").join(f).is_file(), "render/{f} missing");
     }
     let rows: Vec<Vec<f64>> = std::fs::read_to_string(an.join("height.csv"))
         .unwrap()

@@ -1,10 +1,12 @@
 //! `nadare render`: pictures of the run itself. Chosen frames as PNG
 //! snapshots and the whole run as an animated GIF, spheres to scale at true
-//! aspect, coloured by their speed, optionally in the frame moving with the
-//! front. The view follows the plane: the slope seen from above (x across,
-//! y along) for `top`, from the side (y along, z up) for `side`, and both
-//! for `3d` (the side view's pictures named `side-...`), the spheres
-//! nearest the eye drawn last.
+//! aspect, coloured by their speed (or by their along-slope velocity
+//! relative to the front's), optionally in the frame moving with the front. The view
+//! follows the plane: the slope seen from above (x across, y along) for
+//! `top`, from the side (y along, z up) for `side`, and for `3d` those two
+//! and an oblique view from downslope, [`ELEVATION`] degrees above the
+//! slope (pictures named `side-...` and `oblique-...`), the spheres nearest
+//! the eye drawn last.
 
 use super::frames::{read_frames, Frame};
 use crate::error::{Error, Result};
@@ -25,7 +27,13 @@ pub struct Options {
     /// Also write the whole run as `animation.gif` (`moving-animation.gif`
     /// in the moving frame, as the snapshots are `moving-frame-NNNN.png`).
     pub animate: bool,
+    /// Colour by the along-slope velocity relative to the front's (the mean
+    /// of the 1 % most downslope spheres), in U0, rather than by the speed.
+    pub relative: bool,
 }
+
+/// The oblique view's elevation above the slope, in degrees.
+pub const ELEVATION: f64 = 30.0;
 
 /// What was written.
 #[derive(Debug, Clone)]
@@ -35,7 +43,8 @@ pub struct Rendered {
     pub skipped: Option<String>,
 }
 
-/// Pixels across the pictures.
+/// Pixels across the pictures (twice as many for a 3D state, whose layer
+/// is wide across the slope).
 const WIDTH: u32 = 1000;
 /// Pixels across the animation (smaller: one image per frame).
 const GIF_WIDTH: u32 = 720;
@@ -66,13 +75,20 @@ pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
         source.trim_start_matches('<').trim_end_matches('>'),
         frames[0].radius.len()
     );
-    let views: Vec<(Plane, &str)> = match plane {
-        Plane::ThreeD => vec![(Plane::Top, ""), (Plane::Side, "side-")],
-        p => vec![(p, "")],
+    let solid = plane == Plane::ThreeD;
+    let mut views: Vec<(Axes, &str)> = match plane {
+        Plane::ThreeD => vec![
+            (Axes::of(Plane::Top, solid, opts.moving), ""),
+            (Axes::of(Plane::Side, solid, opts.moving), "side-"),
+        ],
+        p => vec![(Axes::of(p, solid, opts.moving), "")],
     };
+    if solid {
+        views.push((Axes::oblique(opts.moving), "oblique-"));
+    }
     let mut pictures = vec![];
-    for (seen, side) in views {
-        let view = View::new(&frames, Axes::of(seen, plane == Plane::ThreeD, opts.moving), a, u0);
+    for (axes, side) in views {
+        let view = View::new(&frames, axes, a, u0, opts.relative);
         // The moving frame's pictures get names of their own, so that they
         // do not overwrite the fixed frame's.
         let prefix = format!("{side}{}", if opts.moving { "moving-" } else { "" });
@@ -80,8 +96,8 @@ pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
             let path = out.join(format!("{prefix}frame-{k:04}.png"));
             render::spheres(
                 &path,
-                &title,
-                WIDTH,
+                &format!("{title}{}", view.axes.seen),
+                if solid { 2 * WIDTH } else { WIDTH },
                 &[view.panel(&frames[k])],
                 &view.scale,
                 view.axes.labels,
@@ -91,7 +107,15 @@ pub fn render(dir: &Path, opts: &Options) -> Result<Rendered> {
         if opts.animate {
             let path = out.join(format!("{prefix}animation.gif"));
             let all: Vec<Vec<Panel>> = frames.iter().map(|f| vec![view.panel(f)]).collect();
-            render::animation(&path, &title, GIF_WIDTH, &all, &view.scale, view.axes.labels, GIF_DELAY)?;
+            render::animation(
+                &path,
+                &format!("{title}{}", view.axes.seen),
+                GIF_WIDTH,
+                &all,
+                &view.scale,
+                view.axes.labels,
+                GIF_DELAY,
+            )?;
             pictures.push(path);
         }
     }
@@ -121,18 +145,31 @@ fn chosen_frames(asked: &[i64], n: usize, dir: &Path) -> Result<Vec<usize>> {
         .collect()
 }
 
-/// Which coordinates go across and up the screen, and from where.
+/// Which directions go across and up the screen, and from where.
 struct Axes {
-    /// Coordinate indices; `up` grows upslope in the top view and away
-    /// from the slope in the side view.
-    across: usize,
-    up: usize,
+    /// Unit vectors; `up` grows upslope in the top view and away from the
+    /// slope in the side view.
+    across: [f64; 3],
+    up: [f64; 3],
     labels: (&'static str, &'static str),
-    /// The coordinate toward the eye, for a 3D state (its spheres drawn in
+    /// The direction toward the eye, for a 3D state (its spheres drawn in
     /// its order, the nearest last).
-    depth: Option<usize>,
+    depth: Option<[f64; 3]>,
     /// In the frame moving with the front.
     moving: bool,
+    /// What the pictures' title adds: where the eye is, if not plain.
+    seen: String,
+}
+
+/// The unit vector along coordinate `d`.
+fn unit(d: usize) -> [f64; 3] {
+    let mut e = [0.0; 3];
+    e[d] = 1.0;
+    e
+}
+
+fn dot(p: &[f64; 3], q: &[f64; 3]) -> f64 {
+    p[0] * q[0] + p[1] * q[1] + p[2] * q[2]
 }
 
 impl Axes {
@@ -154,11 +191,27 @@ impl Axes {
             ),
         };
         Axes {
-            across,
-            up,
+            across: unit(across),
+            up: unit(up),
             labels,
-            depth: solid.then_some(depth),
+            depth: solid.then_some(unit(depth)),
             moving,
+            seen: String::new(),
+        }
+    }
+
+    /// A 3D state seen from downslope, [`ELEVATION`] degrees above the
+    /// slope: across the slope stays across the screen (x to the right),
+    /// and up the screen is the slope's normal tilted away from the eye.
+    fn oblique(moving: bool) -> Axes {
+        let (s, c) = ELEVATION.to_radians().sin_cos();
+        Axes {
+            across: [1.0, 0.0, 0.0],
+            up: [0.0, s, c],
+            labels: ("x (m), across the slope", "up (m)"),
+            depth: Some([0.0, -c, s]),
+            moving,
+            seen: format!(", seen from downslope {ELEVATION} degrees above the slope"),
         }
     }
 
@@ -175,7 +228,7 @@ impl Axes {
     /// Where a centre `p` goes on the screen, its frame shifted by `shift`.
     fn screen(&self, p: &[f64; 3], shift: f64) -> (f64, f64) {
         let q = [p[0], p[1] - shift, p[2]];
-        (q[self.across], q[self.up])
+        (dot(&q, &self.across), dot(&q, &self.up))
     }
 }
 
@@ -185,6 +238,7 @@ struct View {
     axes: Axes,
     a: f64,
     u0: f64,
+    relative: bool,
     x: (f64, f64),
     y: (f64, f64),
     scale: Scale,
@@ -194,15 +248,20 @@ impl View {
     /// The extent of all `frames` with a margin, and a scale that ends at
     /// the 99th percentile of the speeds (a few spheres pushed apart at
     /// the start would otherwise wash out the rest).
-    fn new(frames: &[Frame], axes: Axes, a: f64, u0: f64) -> View {
+    fn new(frames: &[Frame], axes: Axes, a: f64, u0: f64, relative: bool) -> View {
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         let mut speeds = vec![];
-        for f in frames {
+        for (k, f) in frames.iter().enumerate() {
             let s = axes.shift(f);
+            let front = front_velocity(f);
             for (p, v) in f.position.iter().zip(&f.velocity) {
                 let (x, y) = axes.screen(p, s);
                 (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
-                speeds.push(speed(v, u0));
+                // Relative speeds are largest as the starter spreads: their
+                // scale is the flow's, over the second half of the frames.
+                if !relative || 2 * k >= frames.len() {
+                    speeds.push(colour(v, front, u0, relative).abs());
+                }
             }
         }
         speeds.sort_by(f64::total_cmp);
@@ -214,11 +273,21 @@ impl View {
             u0,
             x: (x0 - margin, x1 + margin),
             y: (y0 - margin, y1 + margin),
-            scale: Scale {
-                label: "speed |v| / U0 (the top 1 % over all frames drawn at the end of the bar)".into(),
-                lo: 0.0,
-                hi: if top > 0.0 { top } else { 1.0 },
-                diverging: false,
+            relative,
+            scale: match (relative, if top > 0.0 { top } else { 1.0 }) {
+                (false, top) => Scale {
+                    label: "speed |v| / U0 (the top 1 % over all frames drawn at the end of the bar)".into(),
+                    lo: 0.0,
+                    hi: top,
+                    diverging: false,
+                },
+                (true, top) => Scale {
+                    label: "(v_y - v_front) / U0: blue ahead of the front's speed, red falling behind (the second half's top 1 % at the ends)"
+                        .into(),
+                    lo: -top,
+                    hi: top,
+                    diverging: true,
+                },
             },
         }
     }
@@ -226,9 +295,10 @@ impl View {
     fn panel(&self, f: &Frame) -> Panel {
         let s = self.axes.shift(f);
         let mut order: Vec<usize> = (0..f.position.len()).collect();
-        if let Some(d) = self.axes.depth {
-            order.sort_by(|&i, &j| f.position[i][d].total_cmp(&f.position[j][d]));
+        if let Some(d) = &self.axes.depth {
+            order.sort_by(|&i, &j| dot(&f.position[i], d).total_cmp(&dot(&f.position[j], d)));
         }
+        let front = front_velocity(f);
         Panel {
             title: format!(
                 "t = {} a/U0 ({:.3e} s){}",
@@ -250,7 +320,7 @@ impl View {
                         x,
                         y,
                         r: f.radius[i],
-                        value: speed(&f.velocity[i], self.u0),
+                        value: colour(&f.velocity[i], front, self.u0, self.relative),
                     }
                 })
                 .collect(),
@@ -259,9 +329,24 @@ impl View {
     }
 }
 
-/// A velocity's magnitude, in U0.
-fn speed(v: &[f64; 3], u0: f64) -> f64 {
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() / u0
+/// A sphere's colour value, in U0: its speed, or its along-slope velocity
+/// relative to the front's, `front` (negative: ahead of it, as in the side
+/// view's pictures).
+fn colour(v: &[f64; 3], front: f64, u0: f64, relative: bool) -> f64 {
+    if relative {
+        (v[1] - front) / u0
+    } else {
+        dot(v, v).sqrt() / u0
+    }
+}
+
+/// The front's along-slope velocity: the mean of the 1 % most downslope
+/// spheres' (at least one).
+fn front_velocity(f: &Frame) -> f64 {
+    let mut order: Vec<usize> = (0..f.position.len()).collect();
+    let k = (f.position.len() / 100).max(1);
+    order.select_nth_unstable_by(k - 1, |&i, &j| f.position[i][1].total_cmp(&f.position[j][1]));
+    order[..k].iter().map(|&i| f.velocity[i][1]).sum::<f64>() / k as f64
 }
 
 /// A flow time for a title: one decimal, or three significant digits below
@@ -271,5 +356,56 @@ fn flow_time(t: f64) -> String {
         format!("{t:.1}")
     } else {
         format!("{t:.2e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// From downslope at 30 degrees: height rises up the screen by cos 30,
+    /// distance upslope by sin 30, across stays across; a sphere downslope
+    /// is nearer the eye than one upslope, and one on top nearer than one
+    /// below it.
+    #[test]
+    fn the_oblique_view_tilts_the_slope_away_from_the_eye() {
+        let v = Axes::oblique(false);
+        let (s, c) = ELEVATION.to_radians().sin_cos();
+        let at = |p: [f64; 3], want: (f64, f64)| {
+            let (x, y) = v.screen(&p, 0.0);
+            assert!(
+                (x - want.0).abs() < 1e-15 && (y - want.1).abs() < 1e-15,
+                "{p:?}: {x}, {y}"
+            );
+        };
+        at([0.0, 0.0, 1.0], (0.0, c));
+        at([0.0, 1.0, 0.0], (0.0, s));
+        at([2.0, 0.0, 0.0], (2.0, 0.0));
+        let d = v.depth.unwrap();
+        assert!(dot(&[0.0, -1.0, 0.0], &d) > dot(&[0.0, 1.0, 0.0], &d));
+        assert!(dot(&[0.0, 0.0, 1.0], &d) > dot(&[0.0, 0.0, 0.0], &d));
+    }
+
+    /// 200 spheres, the two most downslope (1 %) moving at -2 and -4: the
+    /// front moves at -3; a sphere at -1 falls behind it (+2), one at -5 is
+    /// ahead (-2); without `relative`, the speed.
+    #[test]
+    fn relative_colours_are_taken_against_the_front() {
+        let n = 200;
+        let mut f = Frame {
+            time: 0.0,
+            id: (1..=n as u64).collect(),
+            radius: vec![1.0; n],
+            position: (0..n).map(|i| [0.0, i as f64, 0.0]).collect(),
+            velocity: vec![[0.0, -1.0, 0.0]; n],
+            force: vec![[0.0; 3]; n],
+        };
+        f.velocity[0] = [0.0, -2.0, 0.0];
+        f.velocity[1] = [0.0, -4.0, 0.0];
+        let front = front_velocity(&f);
+        assert_eq!(front, -3.0);
+        assert_eq!(colour(&[0.0, -1.0, 0.0], front, 1.0, true), 2.0);
+        assert_eq!(colour(&[0.0, -5.0, 0.0], front, 0.5, true), -4.0);
+        assert_eq!(colour(&[3.0, -4.0, 0.0], front, 1.0, false), 5.0);
     }
 }

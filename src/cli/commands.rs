@@ -155,11 +155,12 @@ pub(super) fn analyze(dir: &Path) -> Result<()> {
     Ok(())
 }
 
-pub(super) fn render(dir: &Path, frames: Vec<i64>, moving: bool, animate: bool) -> Result<()> {
+pub(super) fn render(dir: &Path, frames: Vec<i64>, moving: bool, animate: bool, relative: bool) -> Result<()> {
     let opts = nadare::analysis::render::Options {
         frames,
         moving,
         animate,
+        relative,
     };
     let r = nadare::analysis::render::render(dir, &opts)?;
     if let Some(note) = &r.skipped {

@@ -184,7 +184,8 @@ enum Command {
     },
     /// Pictures of a run: chosen frames as PNG snapshots and the whole run
     /// as an animated GIF, spheres to scale at true aspect, coloured by
-    /// speed. Writes into DIR/render.
+    /// speed; a 3D run also from the side and obliquely from downslope.
+    /// Writes into DIR/render.
     Render {
         /// The folder `nadare run` wrote.
         dir: PathBuf,
@@ -198,6 +199,9 @@ enum Command {
         /// Also write the whole run as animation.gif.
         #[arg(long)]
         animate: bool,
+        /// Colour by the along-slope velocity relative to the front's.
+        #[arg(long)]
+        relative: bool,
     },
     /// Measure speed: the pair sum, or run time against error.
     Bench {
@@ -423,7 +427,8 @@ pub fn main() -> Result<()> {
             frames,
             moving,
             animate,
-        } => commands::render(&dir, frames, moving, animate),
+            relative,
+        } => commands::render(&dir, frames, moving, animate, relative),
         Command::Analyze { dir } => commands::analyze(&dir),
         Command::Bench { what } => commands::bench(what),
         Command::Integrators => commands::integrators(),

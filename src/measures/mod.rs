@@ -3,13 +3,14 @@
 //! heads (`heads.rs`) and the side view's pile, head, tail and frontal angle
 //! (`side/`), on the density fields of `grid.rs`; size segregation along
 //! the flow (`segregation.rs`); the height of a 3D avalanche's layer
-//! (`height.rs`).
+//! (`height.rs`) and its slices along the slope (`slices.rs`).
 
 pub mod grid;
 pub mod heads;
 pub mod height;
 pub mod segregation;
 pub mod side;
+pub mod slices;
 
 use crate::forces::ContactStats;
 

@@ -92,4 +92,19 @@ pub const PRESETS: &[Preset] = &[
     paper!("side-small-radius", Radius, "paper, side view, small spheres"),
     paper!("side-medium-radius", Radius, "paper, side view, medium spheres"),
     paper!("side-large-radius", Radius, "paper, side view, large spheres"),
+    paper!(
+        "3d-wedge-small-radius",
+        Radius,
+        "3D on a no-slip slope (rpy-wall), a ridge of 10000 small spheres 667 a wide"
+    ),
+    paper!(
+        "3d-wedge-3e4-small-radius",
+        Radius,
+        "the same ridge 2000 a wide: 30000 spheres"
+    ),
+    paper!(
+        "3d-wedge-1e5-small-radius",
+        Radius,
+        "the same ridge 6670 a wide: 100000 spheres"
+    ),
 ];

@@ -11,18 +11,21 @@
 //! coloured by their along-slope velocity relative to the front (the
 //! paper's Fig. 7b), with the outline, head, tail and fitted front drawn.
 //! A 3D avalanche on the slope gets both, from its projections onto the
-//! slope and onto the side, and the height of its layer (height.csv,
-//! height.png). Here the front, for every run; each view's part in
+//! slope and onto the side, the height of its layer (height.csv,
+//! height.png) and its slices along the slope: the frontal angle across
+//! it and the head's height profile (`three_d.rs`). Here the front, for every run; each view's part in
 //! `top_view.rs` and `side_view.rs`.
 
 mod side_view;
+mod three_d;
 mod top_view;
+
+pub use three_d::SliceRow;
 
 pub use super::frames::SideFrame;
 use super::frames::{read_frames, Frame};
 use crate::error::{Error, Result};
 use crate::measures::heads::Head;
-use crate::measures::height::{crest, height_field};
 use crate::measures::{centroid_and_front, front_mean};
 use crate::plots::{self, Axis, Series};
 use crate::rundir::{read_record, TRAJECTORY};
@@ -55,6 +58,12 @@ pub struct Findings {
     /// Time, the layer's crest height, where it stands (y) and the mean
     /// height, of every frame (3D on the slope; m).
     pub height: Vec<(f64, f64, f64, f64)>,
+    /// Time and slices along the slope of every frame (3D on the slope).
+    pub slices: Vec<(f64, Vec<SliceRow>)>,
+    /// The head's height profile: distance behind the local front and mean
+    /// height (m), over the slices of the second half of the frames (3D on
+    /// the slope).
+    pub head_profile: Vec<(f64, f64)>,
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
@@ -95,6 +104,8 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
         front: fronts.iter().zip(&speeds).map(|(&(t, y), &v)| (t, y, v)).collect(),
         skipped,
         height: vec![],
+        slices: vec![],
+        head_profile: vec![],
     };
     let wall = record.scene.scene.wall.unwrap_or(plane != Plane::Top);
     // A 3D avalanche on the slope is seen both ways, by its projections:
@@ -113,41 +124,10 @@ pub fn analyze(dir: &Path) -> Result<Findings> {
         findings.side = side_view::side_view(&frames, &out, a, stokes_speed)?;
     }
     if plane == Plane::ThreeD && wall {
-        findings.height = height_over_time(&frames, a, &out)?;
+        findings.height = three_d::height_over_time(&frames, a, &out)?;
+        (findings.slices, findings.head_profile) = three_d::slices_over_time(&frames, a, &out)?;
     }
     Ok(findings)
-}
-
-/// Cell side of the height field, in mean radii.
-const HEIGHT_CELL: f64 = 4.0;
-
-/// The layer's height of every frame (height.csv), and the last frame's
-/// height field as a map (height.png).
-fn height_over_time(frames: &[Frame], a: f64, out: &Path) -> Result<Vec<(f64, f64, f64, f64)>> {
-    let mut table = String::from("time,crest_height,crest_y,mean_height\n");
-    let mut all = vec![];
-    for f in frames {
-        let g = height_field(&f.position, &f.radius, HEIGHT_CELL * a);
-        if let Some((top, y, mean)) = crest(&g) {
-            writeln!(table, "{:e},{top:e},{y:e},{mean:e}", f.time).unwrap();
-            all.push((f.time, top, y, mean));
-        }
-    }
-    write(&out.join("height.csv"), &table)?;
-    let last = frames.last().expect("at least one frame");
-    let mut g = height_field(&last.position, &last.radius, HEIGHT_CELL * a);
-    g.values.iter_mut().for_each(|v| *v /= a);
-    plots::positive_map(
-        &out.join("height.png"),
-        &format!(
-            "height of the layer, last frame (t = {:.4} s), cells of {HEIGHT_CELL} a",
-            last.time
-        ),
-        &g,
-        ("x (m), across the slope", "y (m), along the slope (downslope: -y)"),
-        "height above the slope / a (highest sphere top in the cell)",
-    )?;
-    Ok(all)
 }
 
 /// Band width of the segregation table, in mean radii.

@@ -1,86 +1,31 @@
-//! A three-dimensional avalanche: a ridge of spheres across the slope.
+//! A three-dimensional avalanche on a no-slip slope: ridges of 10^4 and
+//! 3x10^4 spheres across it (section 3), their measures in
+//! `three_d_rows.rs`.
 
+use super::three_d_rows::rows;
+use crate::analysis::render::{render, Options};
 use crate::analysis::run::Findings;
 use crate::error::Result;
 use crate::plots::Series;
-use crate::reproduce::context::Context;
+use crate::reproduce::context::{Context, Ensemble};
 use crate::reproduce::results::{number, table, Row};
-use crate::reproduce::stats::{mean_sd, second_half_mean as late};
-use crate::scenes::Scene;
+use crate::reproduce::stats::mean_sd;
 use std::fmt::Write as _;
-use std::path::Path;
 
-/// Samples per mobility.
-pub const SAMPLES: usize = 1;
-/// The ridge: spheres, and the wedge's legs and width in radii.
-const COUNT: usize = 3000;
-const BASE: f64 = 40.0;
-const HEIGHT: f64 = 12.0;
-const WIDTH: f64 = 200.0;
-/// Flow times run.
-const FLOW_TIMES: f64 = 20.0;
-const MOBILITIES: [&str; 2] = ["rpy", "rpy-wall"];
+/// The ensembles: preset, samples, spheres, and the ridge's width across
+/// the slope in radii (its other legs: 40 a along the slope, 12 a high).
+const ENSEMBLES: [(&str, usize, usize, f64); 2] = [
+    ("3d-wedge-small-radius", 5, 10_000, 667.0),
+    ("3d-wedge-3e4-small-radius", 3, 30_000, 2000.0),
+];
+/// The top view's law for the heads' spacing, in band thicknesses W
+/// (BEYOND.md section 1).
+const TOP_VIEW_SPACING: (f64, f64) = (2.1, 2.3);
+/// The follow-up's frontal angle (degrees).
+const FOLLOW_UP_ANGLE: f64 = 60.0;
 
-/// The ridge's scene with `mobility` (the paper's small spheres, radius
-/// reading: a = 1 mm, k = 10 N/m).
-fn scene(mobility: &str) -> Result<Scene> {
-    let text = format!(
-        "[units]\nreduced = true\n[scene]\nplane = \"3d\"\n[hydrodynamics]\nmobility = \"{mobility}\"\n\
-         [initial]\nkind = \"wedge\"\ncount = {COUNT}\nwedge_base = {BASE:?}\nwedge_height = {HEIGHT:?}\nwedge_width = {WIDTH:?}\n\
-         [integrator]\nkind = \"implicit\"\ntolerance = 0.1\n[run]\nt_end = {FLOW_TIMES:?}\noutput_interval = 1.0\n"
-    );
-    Scene::from_toml(&text, Path::new("beyond-3d"), Path::new("."))
-}
-
-/// The ensemble's measures, each run's mean over its second half, then
-/// their mean and spread over the samples.
-fn rows_of(e: &crate::reproduce::context::Ensemble, mobility: &str) -> Vec<Row> {
-    let a = e.radius();
-    let each = |f: &dyn Fn(&Findings) -> f64| mean_sd(&e.runs.iter().map(f).collect::<Vec<_>>());
-    let measures: [(&str, (f64, f64)); 8] = [
-        (
-            "heads across the slope (second half)",
-            each(&|r| late(&r.heads, |h| h.0, |h| h.1.len() as f64)),
-        ),
-        (
-            "heads across the slope (last frame)",
-            each(&|r| r.heads.last().map_or(f64::NAN, |h| h.1.len() as f64)),
-        ),
-        (
-            "side projection: frames with a head and tail (second half, the side view's criterion)",
-            each(&|r| late(&r.side, |s| s.time, |s| f64::from(crate::reproduce::side::head_tail(s)))),
-        ),
-        (
-            "head width / a (second half)",
-            each(&|r| {
-                late(
-                    &r.heads,
-                    |h| h.0,
-                    |h| mean_sd(&h.1.iter().map(|x| x.width / a).collect::<Vec<_>>()).0,
-                )
-            }),
-        ),
-        (
-            "side projection: head height / a (second half)",
-            each(&|r| late(&r.side, |s| s.time, |s| s.pile.head_height / a)),
-        ),
-        (
-            "side projection: tail length / a (second half)",
-            each(&|r| late(&r.side, |s| s.time, |s| s.pile.tail_length / a)),
-        ),
-        (
-            "side projection: tail share of the spheres (second half)",
-            each(&|r| late(&r.side, |s| s.time, |s| s.pile.tail_count as f64 / r.spheres as f64)),
-        ),
-        (
-            "layer crest height / a (second half)",
-            each(&|r| late(&r.height, |h| h.0, |h| h.1 / a)),
-        ),
-    ];
-    measures
-        .into_iter()
-        .map(|(q, v)| Row::measured("beyond-3d", q, ("small", mobility), v, e.runs.len()))
-        .collect()
+fn reading(n: usize) -> String {
+    format!("rpy-wall, N = {n}")
 }
 
 /// The section.
@@ -88,132 +33,263 @@ pub fn section(ctx: &mut Context) -> Result<String> {
     let start = super::Question::ThreeD.start();
     let mut md = format!(
         "{start}\n\
-         **Question.** Does a 3D front form heads across the slope and a head and tail along it at once?\n\n\
-         **Runs.** A ridge across the slope: {COUNT} spheres of the paper's small size (radius reading, a = 1 mm, \
-         k = 10 N/m, alpha = 7.7e-5) in a wedge (`initial.kind = \"wedge\"`) {BASE:.0} a along the slope, \
-         {HEIGHT:.0} a high at its upslope side and {WIDTH:.0} a across, resting on the slope (`plane = \"3d\"`, the \
-         slope a contact wall), `implicit` at tolerance 0.1, {FLOW_TIMES:.0} flow times, with `rpy` (the paper's \
-         hydrodynamics, no slope in the fluid) and `rpy-wall` (the no-slip slope's images), {SAMPLES} sample each. \
-         Measures from the 3D state: the top view's heads on its projection onto the slope, the side view's head \
-         and tail on its projection onto the side, and the height of the layer (the highest sphere top over cells \
-         of 4 a of the slope, `src/measures/height.rs`).\n\n"
+         **Question.** Does a 3D front on a no-slip slope break into fingers across the slope and a head and tail \
+         along it at once? Do the fingers follow the top view's law (count ~ L / W, spacing {:.1}-{:.1} W) with W \
+         the layer's thickness, and does the frontal angle approach the follow-up's ~{FOLLOW_UP_ANGLE:.0} degrees?\n\n\
+         **Runs.** A ridge across the slope (`initial.kind = \"wedge\"`: 40 a along the slope, 12 a high at its \
+         upslope side, volume fraction 0.26) of the paper's small spheres read as radii (a = 1 mm, k = 10 N/m, \
+         alpha = 7.7e-5), resting on the slope (`plane = \"3d\"`, the slope a contact wall and, by `rpy-wall`, a \
+         no-slip wall of the fluid), the far field by the fast method to 1e-2, `implicit` at tolerance 0.1, 36 \
+         flow times, a frame every flow time: ",
+        TOP_VIEW_SPACING.0, TOP_VIEW_SPACING.1
     );
-    let mut rows = vec![];
-    let (mut heads, mut crest, mut renders) = (vec![], vec![], vec![]);
-    for mobility in MOBILITIES {
-        let base = scene(mobility)?;
-        let name = format!("beyond-3d-{mobility}");
-        let what = format!("{COUNT}-sphere ridge in 3D, {mobility}");
-        let e = ctx.ensemble(&name, &base, SAMPLES, &what)?;
-        let a = e.radius();
-        let flow = e.flow_time();
-        rows.extend(rows_of(&e, mobility));
-        let r0 = &e.runs[0];
-        heads.push(Series::line(
-            format!("heads, {mobility}"),
-            r0.heads.iter().map(|(t, h)| (t / flow, h.len() as f64)).collect(),
-        ));
-        crest.push(Series::line(
-            format!("crest height / a, {mobility}"),
-            r0.height.iter().map(|h| (h.0 / flow, h.1 / a)).collect(),
-        ));
-        crest.push(Series::line(
-            format!("mean height / a, {mobility}"),
-            r0.height.iter().map(|h| (h.0 / flow, h.3 / a)).collect(),
-        ));
-        let dir = &e.dirs[0];
-        ctx.copy(&dir.join("analysis/heads-last.png"), &format!("{name}-top.png"))?;
-        ctx.copy(&dir.join("analysis/side-pile.png"), &format!("{name}-side.png"))?;
-        ctx.copy(&dir.join("analysis/height.png"), &format!("{name}-height.png"))?;
-        let pictures = crate::analysis::render::render(
-            dir,
-            &crate::analysis::render::Options {
-                frames: vec![-1],
-                ..Default::default()
-            },
-        )?;
-        let mut copied = vec![];
-        for p in &pictures.pictures {
-            let file = p.file_name().and_then(|f| f.to_str()).unwrap_or("frame.png");
-            let to = format!("{name}-render-{file}");
-            ctx.copy(p, &to)?;
-            copied.push(to);
-        }
-        renders.push(copied);
+    let listed: Vec<String> = ENSEMBLES
+        .iter()
+        .map(|(p, s, n, w)| format!("`{p}` ({n} spheres, {w:.0} a across, {s} samples)"))
+        .collect();
+    writeln!(
+        md,
+        "{}. `nadare reproduce --beyond-only --question 3d` runs them; the Runs table gives their cost. \
+         Measures from the 3D state, every frame, each run's mean over its second half: the fingers are the top \
+         view's heads on the projection onto the slope (`src/measures/heads.rs`), the head and tail the side \
+         view's on the projection onto the side, the layer's height the highest sphere top over cells of 4 a \
+         (`src/measures/height.rs`), and slices 4 a thick along the slope, each measured as a side-view pile \
+         (`src/measures/slices.rs`), give the frontal angle across the slope and the head's height profile \
+         behind each slice's own front.\n",
+        listed.join(" and ")
+    )
+    .unwrap();
+    let mut all = vec![];
+    let (mut charts, mut pictures) = (Charts::default(), String::new());
+    for (preset, samples, n, width) in ENSEMBLES {
+        let e = ctx.preset(preset, samples)?;
+        let width = width * e.radius();
+        all.extend(rows(&e, &reading(n), width));
+        charts.add(&e, n, width);
+        pictures.push_str(&figures(ctx, &e, preset, n)?);
     }
-    ctx.count_chart(
-        "beyond-3d-heads.png",
-        "3D ridge: heads across the slope (projection onto the slope), sample 1",
-        "t / (a/U0)",
-        "heads",
-        &heads,
-    )?;
-    ctx.chart(
-        "beyond-3d-height.png",
-        "3D ridge: height of the layer, sample 1",
-        "t / (a/U0)",
-        "height / a",
-        &crest,
-    )?;
-    md.push_str(&table(&rows));
-    md.push_str(&answer(&rows));
-    md.push_str("\n![heads over time](beyond-3d-heads.png)\n\n![height over time](beyond-3d-height.png)\n\n");
-    for (mobility, copied) in MOBILITIES.iter().zip(&renders) {
-        let name = format!("beyond-3d-{mobility}");
-        writeln!(
-            md,
-            "`{mobility}`, last frame: from above with the heads outlined, the side projection with head and tail, \
-             the layer's height, and the 3D state rendered from above and from the side.\n\n\
-             ![{name} top]({name}-top.png)\n\n![{name} side]({name}-side.png)\n\n![{name} height]({name}-height.png)\n"
-        )
-        .unwrap();
-        for c in copied {
-            writeln!(md, "![{c}]({c})\n").unwrap();
-        }
-    }
-    ctx.rows.extend(rows);
+    charts.draw(ctx)?;
+    md.push_str(&table(&all));
+    md.push_str(&answer(&all));
+    md.push_str(
+        "\n![fingers over time](beyond-3d-fingers.png)\n\n![front speed](beyond-3d-front.png)\n\n\
+         ![frontal angle](beyond-3d-frontal.png)\n\n![head profile](beyond-3d-profile.png)\n\n",
+    );
+    md.push_str(&pictures);
+    ctx.rows.extend(all);
     Ok(md)
 }
 
-/// The answer from the rows: heads across (more than one) and a tail
-/// along (a share of the spheres) at once?
-fn answer(rows: &[Row]) -> String {
-    let mut md = String::from("\n**Answer.** ");
-    for mobility in MOBILITIES {
-        let get = |q: &str| {
-            rows.iter()
-                .find(|r| r.reading == mobility && r.quantity.starts_with(q))
-                .map_or(f64::NAN, |r| r.ours)
+/// The charts over both ensembles: the mean over samples with their
+/// spread.
+#[derive(Default)]
+struct Charts {
+    fingers: Vec<Series>,
+    front: Vec<Series>,
+    frontal: Vec<Series>,
+    profile: Vec<Series>,
+}
+
+impl Charts {
+    fn add(&mut self, e: &Ensemble, n: usize, width: f64) {
+        let a = e.radius();
+        let heads = |r: &Findings| r.heads.len();
+        self.fingers.push(e.over_samples(
+            Series::line(format!("N = {n}"), vec![]),
+            heads,
+            |r, k| r.heads[k].0,
+            |r, k| r.heads[k].1.len() as f64 / (width / (100.0 * a)),
+        ));
+        self.front.push(e.over_samples(
+            Series::line(format!("N = {n}"), vec![]),
+            |r| r.front.len(),
+            |r, k| r.front[k].0,
+            |r, k| -r.front[k].2 / r.stokes_speed,
+        ));
+        let angle = |label: &str, f: fn(&crate::analysis::run::SliceRow) -> f64| {
+            e.over_samples(
+                Series::line(format!("{label}, N = {n}"), vec![]),
+                |r| r.slices.len(),
+                |r, k| r.slices[k].0,
+                move |r, k| {
+                    mean_sd(
+                        &r.slices[k]
+                            .1
+                            .iter()
+                            .map(f)
+                            .filter(|v| v.is_finite())
+                            .collect::<Vec<_>>(),
+                    )
+                    .0
+                },
+            )
         };
-        let (h, last, tail, both) = (
-            get("heads across the slope (second half)"),
-            get("heads across the slope (last frame)"),
-            get("side projection: tail share"),
-            get("side projection: frames with a head and tail"),
-        );
-        write!(
-            md,
-            "With `{mobility}` the front holds {} heads across the slope over the second half ({} in the last frame) \
-             and the side projection a tail of {} of the spheres, with a head and tail by the side view's criterion \
-             (a tail at least as long as the head and at most half its height) in {} of the second half's frames: {}. ",
-            number(h),
-            number(last),
-            number(tail),
-            number(both),
-            match (h > 1.5, both >= 0.5) {
-                (true, true) => "heads across and a head and tail along, at once",
-                (true, false) => "heads across, but no steady head and tail along",
-                (false, true) => "a head and tail along, but one head across",
-                (false, false) => "neither heads across nor a steady head and tail along",
-            }
-        )
-        .unwrap();
+        self.frontal.push(angle("slices' fit", |s| s.angle_fit_deg));
+        self.frontal.push(angle("slices' chord", |s| s.angle_chord_deg));
+        // The profiles' bins are the same in every run: the mean at each
+        // bin all runs reach.
+        let bins = e.runs.iter().map(|r| r.head_profile.len()).min().unwrap_or(0);
+        let (mut points, mut errors) = (vec![], vec![]);
+        for k in 0..bins {
+            let (m, sd) = mean_sd(&e.runs.iter().map(|r| r.head_profile[k].1 / a).collect::<Vec<_>>());
+            points.push((e.runs[0].head_profile[k].0 / a, m));
+            errors.push(sd);
+        }
+        self.profile
+            .push(Series::line(format!("N = {n}"), points).with_errors(errors));
     }
-    writeln!(
+
+    fn draw(&self, ctx: &Context) -> Result<()> {
+        let t = "t / (a/U0)";
+        ctx.chart(
+            "beyond-3d-fingers.png",
+            "3D ridge: fingers per 100 a across the slope (mean over samples, spread as bars)",
+            t,
+            "fingers per 100 a",
+            &self.fingers,
+        )?;
+        ctx.chart(
+            "beyond-3d-front.png",
+            "3D ridge: front speed (the 1 % most downslope spheres; mean over samples)",
+            t,
+            "front speed / U0",
+            &self.front,
+        )?;
+        ctx.chart(
+            "beyond-3d-frontal.png",
+            "3D ridge: frontal angle of slices 4 a thick (mean over slices, then samples)",
+            t,
+            "frontal angle (degrees)",
+            &self.frontal,
+        )?;
+        ctx.chart(
+            "beyond-3d-profile.png",
+            "3D ridge: the head's height behind its local front (second half; mean over samples)",
+            "distance behind the slice's front / a",
+            "mean outline height / a",
+            &self.profile,
+        )
+    }
+}
+
+/// Sample 1's pictures of ensemble `e`: the analysis' figures and the 3D
+/// state rendered in the frame moving with the front, coloured by the
+/// along-slope velocity relative to the front's; the first ensemble also as an
+/// animation seen obliquely.
+fn figures(ctx: &Context, e: &Ensemble, preset: &str, n: usize) -> Result<String> {
+    let dir = &e.dirs[0];
+    let mut md = format!(
+        "N = {n} (`{preset}`), sample 1, last frame: from above with the fingers outlined, the side projection \
+         with head and tail, the layer's height, the frontal angle across the slope, and the 3D state from above, \
+         from the side and from downslope 30 degrees above the slope, coloured by the along-slope velocity \
+         relative to the front's (blue ahead of it, red falling behind).\n\n"
+    );
+    for (from, to) in [
+        ("heads-last.png", "top"),
+        ("side-pile.png", "side"),
+        ("height.png", "height"),
+        ("frontal-across.png", "frontal-across"),
+    ] {
+        let name = format!("beyond-3d-{n}-{to}.png");
+        ctx.copy(&dir.join("analysis").join(from), &name)?;
+        writeln!(md, "![N = {n}, {to}]({name})\n").unwrap();
+    }
+    let first = preset == ENSEMBLES[0].0;
+    let drawn = render(
+        dir,
+        &Options {
+            frames: vec![-1],
+            moving: true,
+            animate: first,
+            relative: true,
+        },
+    )?;
+    for p in &drawn.pictures {
+        let file = p.file_name().and_then(|f| f.to_str()).unwrap_or("frame.png");
+        // Of the animations, only the oblique view's goes in the report.
+        if file.ends_with(".gif") && !file.starts_with("oblique") {
+            continue;
+        }
+        let to = format!("beyond-3d-{n}-render-{file}");
+        ctx.copy(p, &to)?;
+        writeln!(md, "![{to}]({to})\n").unwrap();
+    }
+    Ok(md)
+}
+
+/// The answer from the rows.
+fn answer(rows: &[Row]) -> String {
+    let get = |q: &str, n: usize| {
+        rows.iter()
+            .find(|r| r.reading == reading(n) && r.quantity.starts_with(q))
+            .map_or((f64::NAN, f64::NAN), |r| (r.ours, r.spread))
+    };
+    let (small, large) = (ENSEMBLES[0].2, ENSEMBLES[1].2);
+    let per = |n| get("fingers per 100 a", n);
+    let (p1, p3) = (per(small), per(large));
+    let same = (p1.0 - p3.0).abs() <= p1.1 + p3.1;
+    let ratio = |n| get("finger spacing / mean layer height", n);
+    let (r1, r3) = (ratio(small), ratio(large));
+    let within = |r: (f64, f64)| r.0 + r.1 >= TOP_VIEW_SPACING.0 && r.0 - r.1 <= TOP_VIEW_SPACING.1;
+    let ht = |n| get("side projection: frames with a head and tail", n).0;
+    let fit = |n| get("slices: frontal angle, fit", n);
+    let chord = |n| get("slices: frontal angle, chord", n);
+    let mut md = String::from("\n**Answer.** ");
+    write!(
         md,
-        "One sample per mobility and {FLOW_TIMES:.0} flow times: whether the heads' spacing across the slope follows \
-         the top view's law, and how the ridge's width sets it, is not settled by these runs."
+        "Fingers: {} +- {} per 100 a across the slope at N = {small} and {} +- {} at N = {large}, {}. Their \
+         spacing is {} +- {} (N = {small}) and {} +- {} (N = {large}) times the layer's mean height, {} the top \
+         view's {:.1}-{:.1} W. ",
+        number(p1.0),
+        number(p1.1),
+        number(p3.0),
+        number(p3.1),
+        if same {
+            "the same within their spreads: the count grows in proportion to the ridge's width L, as the top \
+             view's count ~ L / W"
+        } else {
+            "not the same within their spreads: the count does not grow in proportion to the ridge's width, or \
+             these samples cannot tell (more samples at the larger N would)"
+        },
+        number(r1.0),
+        number(r1.1),
+        number(r3.0),
+        number(r3.1),
+        match (within(r1), within(r3)) {
+            (true, true) => "both within",
+            (false, false) => "neither within",
+            _ => "one within",
+        },
+        TOP_VIEW_SPACING.0,
+        TOP_VIEW_SPACING.1,
     )
     .unwrap();
+    write!(
+        md,
+        "Along the slope, the side projection holds a head and tail by the side view's criterion in {} (N = \
+         {small}) and {} (N = {large}) of the second half's frames. The frontal angle of slices 4 a thick is {} +- \
+         {} degrees by the fit and {} +- {} by the chord at N = {small} ({} +- {} and {} +- {} at N = {large}), {} \
+         the follow-up's ~{FOLLOW_UP_ANGLE:.0} degrees, on heads {} a high in the slices (N = {small}) over a layer \
+         {} a thick on average.",
+        number(ht(small)),
+        number(ht(large)),
+        number(fit(small).0),
+        number(fit(small).1),
+        number(chord(small).0),
+        number(chord(small).1),
+        number(fit(large).0),
+        number(fit(large).1),
+        number(chord(large).0),
+        number(chord(large).1),
+        if chord(small).0 + chord(small).1 < FOLLOW_UP_ANGLE && chord(large).0 + chord(large).1 < FOLLOW_UP_ANGLE {
+            "below"
+        } else {
+            "not below"
+        },
+        number(get("slices: head height / a", small).0),
+        number(get("layer mean height / a", small).0),
+    )
+    .unwrap();
+    md.push('\n');
     md
 }

@@ -1,0 +1,176 @@
+//! Section 3's measures: each run's means over its second half, and the
+//! rows of their mean and spread over an ensemble's samples.
+
+use crate::analysis::run::{Findings, SliceRow};
+use crate::measures::heads::Head;
+use crate::reproduce::context::Ensemble;
+use crate::reproduce::results::Row;
+use crate::reproduce::side::head_tail;
+use crate::reproduce::stats::{mean_sd, second_half_mean as late};
+
+/// The quantities, in the rows' order.
+pub const QUANTITIES: [&str; 21] = [
+    "fingers across the slope",
+    "fingers per 100 a across the slope",
+    "finger spacing / a (mean gap between neighbouring fingers)",
+    "finger width / a",
+    "finger spacing / mean layer height",
+    "front speed / U0",
+    "layer crest height / a",
+    "layer mean height / a",
+    "side projection: frames with a head and tail (the side view's criterion)",
+    "side projection: head height / a",
+    "side projection: tail length / a",
+    "side projection: tail share of the spheres",
+    "side projection: frontal angle, fit (deg)",
+    "side projection: frontal angle, chord (deg)",
+    "slices: head height / a",
+    "slices: frontal angle, fit (deg)",
+    "slices: frontal angle, chord (deg)",
+    "slices: frontal angle (fit) spread across the slope (deg)",
+    "slices: head height at the fingers / between them",
+    "head profile: peak height / a",
+    "head profile: peak's distance behind the front / a",
+];
+
+/// The mean gap between neighbouring heads across the slope (NaN for
+/// fewer than two).
+pub fn spacing(heads: &[Head]) -> f64 {
+    let (lo, hi) = heads.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), h| {
+        (lo.min(h.x), hi.max(h.x))
+    });
+    if heads.len() < 2 {
+        return f64::NAN;
+    }
+    (hi - lo) / (heads.len() - 1) as f64
+}
+
+/// The mean of `f` over a frame's slices (its finite values).
+fn over_slices(rows: &[SliceRow], f: impl Fn(&SliceRow) -> f64) -> f64 {
+    mean_sd(&rows.iter().map(f).filter(|v| v.is_finite()).collect::<Vec<_>>()).0
+}
+
+/// The mean head height of the slices within a head's span across the
+/// slope over that of the slices outside every head.
+fn at_fingers(rows: &[SliceRow], heads: &[Head]) -> f64 {
+    let inside = |r: &SliceRow| heads.iter().any(|h| (r.x - h.x).abs() <= 0.5 * h.width);
+    let of = |keep: bool| over_slices(rows, |r| if inside(r) == keep { r.head_height } else { f64::NAN });
+    of(true) / of(false)
+}
+
+/// Run `r`'s measures in [`QUANTITIES`]' order, on a slope `width` wide
+/// (m).
+pub fn measures(r: &Findings, width: f64) -> Vec<f64> {
+    let (a, u0) = (r.radius, r.stokes_speed);
+    let heads = |f: &dyn Fn(&[Head]) -> f64| late(&r.heads, |h| h.0, |h| f(&h.1));
+    let side = |f: &dyn Fn(&crate::analysis::run::SideFrame) -> f64| late(&r.side, |s| s.time, f);
+    let slices = |f: &dyn Fn(&SliceRow) -> f64| late(&r.slices, |s| s.0, |s| over_slices(&s.1, f));
+    let count = heads(&|h| h.len() as f64);
+    let gap = heads(&spacing);
+    let mean_height = late(&r.height, |h| h.0, |h| h.3);
+    // Heads and slices of the same frame: both are measured on every frame.
+    let fingers = late(
+        &r.slices.iter().zip(&r.heads).collect::<Vec<_>>(),
+        |(s, _)| s.0,
+        |(s, h)| at_fingers(&s.1, &h.1),
+    );
+    let peak = r.head_profile.iter().copied().fold(
+        (f64::NAN, f64::NAN),
+        |p, q| if p.1.is_nan() || q.1 > p.1 { q } else { p },
+    );
+    vec![
+        count,
+        count / (width / (100.0 * a)),
+        gap / a,
+        heads(&|h| mean_sd(&h.iter().map(|x| x.width / a).collect::<Vec<_>>()).0),
+        gap / mean_height,
+        late(&r.front, |f| f.0, |f| -f.2 / u0),
+        late(&r.height, |h| h.0, |h| h.1 / a),
+        mean_height / a,
+        side(&|s| f64::from(head_tail(s))),
+        side(&|s| s.pile.head_height / a),
+        side(&|s| s.pile.tail_length / a),
+        side(&|s| s.pile.tail_count as f64 / r.spheres as f64),
+        side(&|s| s.pile.angle_fit_deg),
+        side(&|s| s.pile.angle_chord_deg),
+        slices(&|s| s.head_height / a),
+        slices(&|s| s.angle_fit_deg),
+        slices(&|s| s.angle_chord_deg),
+        late(
+            &r.slices,
+            |s| s.0,
+            |s| {
+                mean_sd(
+                    &s.1.iter()
+                        .map(|x| x.angle_fit_deg)
+                        .filter(|v| v.is_finite())
+                        .collect::<Vec<_>>(),
+                )
+                .1
+            },
+        ),
+        fingers,
+        peak.1 / a,
+        peak.0 / a,
+    ]
+}
+
+/// The ensemble's rows: each quantity's mean and spread over its samples,
+/// under `reading` (the mobility and N).
+pub fn rows(e: &Ensemble, reading: &str, width: f64) -> Vec<Row> {
+    let each: Vec<Vec<f64>> = e.runs.iter().map(|r| measures(r, width)).collect();
+    QUANTITIES
+        .iter()
+        .enumerate()
+        .map(|(q, name)| {
+            let v: Vec<f64> = each.iter().map(|m| m[q]).collect();
+            Row::measured("beyond-3d", *name, ("small", reading), mean_sd(&v), e.runs.len())
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn head(x: f64, width: f64) -> Head {
+        Head {
+            x,
+            width,
+            tip_y: 0.0,
+            thickness: 1.0,
+            count: 10,
+            columns: vec![],
+        }
+    }
+
+    #[test]
+    fn spacing_is_the_mean_gap_between_neighbours() {
+        let h = [head(3.0, 1.0), head(0.0, 1.0), head(1.0, 1.0)];
+        assert_eq!(spacing(&h), 1.5);
+        assert!(spacing(&h[..1]).is_nan());
+    }
+
+    /// Slices inside a head stand 3 high, those between heads 1: the ratio
+    /// is 3; a slice on a head's edge counts as inside.
+    #[test]
+    fn the_slices_at_the_fingers_are_told_from_those_between() {
+        let row = |x: f64, h: f64| SliceRow {
+            x,
+            front_y: 0.0,
+            head_height: h,
+            head_length: 1.0,
+            angle_fit_deg: 30.0,
+            angle_chord_deg: 20.0,
+        };
+        let rows = [
+            row(0.0, 3.0),
+            row(0.5, 3.0),
+            row(2.0, 1.0),
+            row(5.0, 3.0),
+            row(7.0, 1.0),
+        ];
+        let heads = [head(0.0, 1.0), head(5.0, 2.0)];
+        assert!((at_fingers(&rows, &heads) - 3.0).abs() < 1e-12);
+    }
+}
