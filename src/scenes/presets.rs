@@ -93,6 +93,11 @@ pub const PRESETS: &[Preset] = &[
     paper!("side-medium-radius", Radius, "paper, side view, medium spheres"),
     paper!("side-large-radius", Radius, "paper, side view, large spheres"),
     paper!(
+        "3d-wedge-narrow-small-radius",
+        Radius,
+        "3D on a no-slip slope (rpy-wall), a ridge of 3333 small spheres 222 a wide"
+    ),
+    paper!(
         "3d-wedge-small-radius",
         Radius,
         "3D on a no-slip slope (rpy-wall), a ridge of 10000 small spheres 667 a wide"

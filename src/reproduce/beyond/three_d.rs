@@ -1,6 +1,6 @@
-//! A three-dimensional avalanche on a no-slip slope: ridges of 10^4 and
-//! 3x10^4 spheres across it (section 3), their measures in
-//! `three_d_rows.rs`.
+//! A three-dimensional avalanche on a no-slip slope: ridges across it 222,
+//! 667 and 2000 radii wide, of 3333, 10^4 and 3x10^4 spheres (section 3),
+//! their measures in `three_d_rows.rs`.
 
 use super::three_d_rows::rows;
 use crate::analysis::render::{render, Options};
@@ -14,7 +14,8 @@ use std::fmt::Write as _;
 
 /// The ensembles: preset, samples, spheres, and the ridge's width across
 /// the slope in radii (its other legs: 40 a along the slope, 12 a high).
-const ENSEMBLES: [(&str, usize, usize, f64); 2] = [
+const ENSEMBLES: [(&str, usize, usize, f64); 3] = [
+    ("3d-wedge-narrow-small-radius", 5, 3333, 222.0),
     ("3d-wedge-small-radius", 5, 10_000, 667.0),
     ("3d-wedge-3e4-small-radius", 3, 30_000, 2000.0),
 ];
@@ -174,8 +175,8 @@ impl Charts {
 
 /// Sample 1's pictures of ensemble `e`: the analysis' figures and the 3D
 /// state rendered in the frame moving with the front, coloured by the
-/// along-slope velocity relative to the front's; the first ensemble also as an
-/// animation seen obliquely.
+/// along-slope velocity relative to the front's; the largest ensemble
+/// also as an animation seen obliquely.
 fn figures(ctx: &Context, e: &Ensemble, preset: &str, n: usize) -> Result<String> {
     let dir = &e.dirs[0];
     let mut md = format!(
@@ -194,13 +195,13 @@ fn figures(ctx: &Context, e: &Ensemble, preset: &str, n: usize) -> Result<String
         ctx.copy(&dir.join("analysis").join(from), &name)?;
         writeln!(md, "![N = {n}, {to}]({name})\n").unwrap();
     }
-    let first = preset == ENSEMBLES[0].0;
+    let largest = preset == ENSEMBLES[ENSEMBLES.len() - 1].0;
     let drawn = render(
         dir,
         &Options {
             frames: vec![-1],
             moving: true,
-            animate: first,
+            animate: largest,
             relative: true,
         },
     )?;
@@ -224,72 +225,59 @@ fn answer(rows: &[Row]) -> String {
             .find(|r| r.reading == reading(n) && r.quantity.starts_with(q))
             .map_or((f64::NAN, f64::NAN), |r| (r.ours, r.spread))
     };
-    let (small, large) = (ENSEMBLES[0].2, ENSEMBLES[1].2);
-    let per = |n| get("fingers per 100 a", n);
-    let (p1, p3) = (per(small), per(large));
-    let same = (p1.0 - p3.0).abs() <= p1.1 + p3.1;
-    let ratio = |n| get("finger spacing / mean layer height", n);
-    let (r1, r3) = (ratio(small), ratio(large));
-    let within = |r: (f64, f64)| r.0 + r.1 >= TOP_VIEW_SPACING.0 && r.0 - r.1 <= TOP_VIEW_SPACING.1;
-    let ht = |n| get("side projection: frames with a head and tail", n).0;
-    let fit = |n| get("slices: frontal angle, fit", n);
-    let chord = |n| get("slices: frontal angle, chord", n);
+    // Each quantity at every N, as "v +- s (N = n)", joined.
+    let each = |q: &str| {
+        ENSEMBLES
+            .iter()
+            .map(|e| {
+                let (v, s) = get(q, e.2);
+                format!("{} +- {} (N = {})", number(v), number(s), e.2)
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let per: Vec<(f64, f64)> = ENSEMBLES.iter().map(|e| get("fingers per 100 a", e.2)).collect();
+    let same = per.iter().all(|p| per.iter().all(|q| (p.0 - q.0).abs() <= p.1 + q.1));
+    let ratio: Vec<(f64, f64)> = ENSEMBLES
+        .iter()
+        .map(|e| get("finger spacing / mean layer height", e.2))
+        .collect();
+    let within = ratio
+        .iter()
+        .filter(|r| r.0 + r.1 >= TOP_VIEW_SPACING.0 && r.0 - r.1 <= TOP_VIEW_SPACING.1)
+        .count();
+    let below = ENSEMBLES.iter().all(|e| {
+        let (v, s) = get("slices: frontal angle, chord", e.2);
+        v + s < FOLLOW_UP_ANGLE
+    });
     let mut md = String::from("\n**Answer.** ");
     write!(
         md,
-        "Fingers: {} +- {} per 100 a across the slope at N = {small} and {} +- {} at N = {large}, {}. Their \
-         spacing is {} +- {} (N = {small}) and {} +- {} (N = {large}) times the layer's mean height, {} the top \
-         view's {:.1}-{:.1} W. ",
-        number(p1.0),
-        number(p1.1),
-        number(p3.0),
-        number(p3.1),
+        "Fingers per 100 a across the slope: {}; {}. Their spacing over the layer's mean height: {}; {} of {} \
+         within the top view's {:.1}-{:.1} W. Along the slope, the side projection holds a head and tail by the side \
+         view's criterion in {} of the second half's frames. The frontal angle of slices 4 a thick is {} degrees by \
+         the fit and {} by the chord, {} the follow-up's ~{FOLLOW_UP_ANGLE:.0} degrees, on heads {} a high in the \
+         slices over a layer {} a thick on average.\n",
+        each("fingers per 100 a"),
         if same {
-            "the same within their spreads: the count grows in proportion to the ridge's width L, as the top \
-             view's count ~ L / W"
+            "the same within their spreads at every width: the count grows in proportion to the ridge's width L, \
+             as the top view's count ~ L / W"
         } else {
-            "not the same within their spreads: the count does not grow in proportion to the ridge's width, or \
-             these samples cannot tell (more samples at the larger N would)"
+            "not all the same within their spreads: the count does not grow in proportion to the ridge's width, \
+             or these samples cannot tell (more samples would)"
         },
-        number(r1.0),
-        number(r1.1),
-        number(r3.0),
-        number(r3.1),
-        match (within(r1), within(r3)) {
-            (true, true) => "both within",
-            (false, false) => "neither within",
-            _ => "one within",
-        },
+        each("finger spacing / mean layer height"),
+        within,
+        ENSEMBLES.len(),
         TOP_VIEW_SPACING.0,
         TOP_VIEW_SPACING.1,
+        each("side projection: frames with a head and tail"),
+        each("slices: frontal angle, fit"),
+        each("slices: frontal angle, chord"),
+        if below { "all below" } else { "not all below" },
+        each("slices: head height / a"),
+        each("layer mean height / a"),
     )
     .unwrap();
-    write!(
-        md,
-        "Along the slope, the side projection holds a head and tail by the side view's criterion in {} (N = \
-         {small}) and {} (N = {large}) of the second half's frames. The frontal angle of slices 4 a thick is {} +- \
-         {} degrees by the fit and {} +- {} by the chord at N = {small} ({} +- {} and {} +- {} at N = {large}), {} \
-         the follow-up's ~{FOLLOW_UP_ANGLE:.0} degrees, on heads {} a high in the slices (N = {small}) over a layer \
-         {} a thick on average.",
-        number(ht(small)),
-        number(ht(large)),
-        number(fit(small).0),
-        number(fit(small).1),
-        number(chord(small).0),
-        number(chord(small).1),
-        number(fit(large).0),
-        number(fit(large).1),
-        number(chord(large).0),
-        number(chord(large).1),
-        if chord(small).0 + chord(small).1 < FOLLOW_UP_ANGLE && chord(large).0 + chord(large).1 < FOLLOW_UP_ANGLE {
-            "below"
-        } else {
-            "not below"
-        },
-        number(get("slices: head height / a", small).0),
-        number(get("layer mean height / a", small).0),
-    )
-    .unwrap();
-    md.push('\n');
     md
 }
