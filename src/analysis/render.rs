@@ -282,7 +282,8 @@ impl View {
                     diverging: false,
                 },
                 (true, top) => Scale {
-                    label: "(v_y - v_front) / U0: blue ahead of the front's speed, red falling behind (the second half's top 1 % at the ends)"
+                    label: "(v_y - v_front) / U0: blue ahead of the front's speed, red falling behind \
+                            (the second half's top 1 % at the ends)"
                         .into(),
                     lo: -top,
                     hi: top,

@@ -1,8 +1,8 @@
-//! A three-dimensional avalanche on a no-slip slope: ridges across it 222,
-//! 667 and 2000 radii wide, of 3333, 10^4 and 3x10^4 spheres (section 3),
-//! their measures in `three_d_rows.rs`.
+//! A three-dimensional avalanche on a no-slip slope: ridges across it 222
+//! and 667 radii wide, of 3333 and 10^4 spheres (section 3), their
+//! measures in `three_d_rows.rs`.
 
-use super::three_d_rows::rows;
+use super::three_d_rows::{rows, RIDGE};
 use crate::analysis::render::{render, Options};
 use crate::analysis::run::Findings;
 use crate::error::Result;
@@ -14,10 +14,9 @@ use std::fmt::Write as _;
 
 /// The ensembles: preset, samples, spheres, and the ridge's width across
 /// the slope in radii (its other legs: 40 a along the slope, 12 a high).
-const ENSEMBLES: [(&str, usize, usize, f64); 3] = [
+const ENSEMBLES: [(&str, usize, usize, f64); 2] = [
     ("3d-wedge-narrow-small-radius", 5, 3333, 222.0),
     ("3d-wedge-small-radius", 5, 10_000, 667.0),
-    ("3d-wedge-3e4-small-radius", 3, 30_000, 2000.0),
 ];
 /// The top view's law for the heads' spacing, in band thicknesses W
 /// (BEYOND.md section 1).
@@ -220,9 +219,10 @@ fn figures(ctx: &Context, e: &Ensemble, preset: &str, n: usize) -> Result<String
 
 /// The answer from the rows.
 fn answer(rows: &[Row]) -> String {
+    // A quantity by its name, less what its name adds in parentheses.
     let get = |q: &str, n: usize| {
         rows.iter()
-            .find(|r| r.reading == reading(n) && r.quantity.starts_with(q))
+            .find(|r| r.reading == reading(n) && (r.quantity == q || r.quantity.starts_with(&format!("{q} ("))))
             .map_or((f64::NAN, f64::NAN), |r| (r.ours, r.spread))
     };
     // Each quantity at every N, as "v +- s (N = n)", joined.
@@ -236,29 +236,47 @@ fn answer(rows: &[Row]) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let per: Vec<(f64, f64)> = ENSEMBLES.iter().map(|e| get("fingers per 100 a", e.2)).collect();
-    let same = per.iter().all(|p| per.iter().all(|q| (p.0 - q.0).abs() <= p.1 + q.1));
-    let ratio: Vec<(f64, f64)> = ENSEMBLES
+    let per: Vec<(f64, f64)> = ENSEMBLES
         .iter()
-        .map(|e| get("finger spacing / mean layer height", e.2))
+        .map(|e| get("fingers per 100 a across the slope", e.2))
         .collect();
-    let within = ratio
-        .iter()
-        .filter(|r| r.0 + r.1 >= TOP_VIEW_SPACING.0 && r.0 - r.1 <= TOP_VIEW_SPACING.1)
-        .count();
+    let same = per.iter().all(|p| per.iter().all(|q| (p.0 - q.0).abs() <= p.1 + q.1));
+    // How many widths put the spacing over `q`'s length within the top
+    // view's law.
+    let within = |q: &str| {
+        ENSEMBLES
+            .iter()
+            .map(|e| get(q, e.2))
+            .filter(|r| r.0 + r.1 >= TOP_VIEW_SPACING.0 && r.0 - r.1 <= TOP_VIEW_SPACING.1)
+            .count()
+    };
+    let (thick, high, long) = (
+        "finger spacing / mean layer height",
+        "finger spacing / the ridge's starting height",
+        "finger spacing / the ridge's starting length along the slope",
+    );
     let below = ENSEMBLES.iter().all(|e| {
         let (v, s) = get("slices: frontal angle, chord", e.2);
         v + s < FOLLOW_UP_ANGLE
     });
+    // Slowing: every width's front in the last frame below 0.8 of its
+    // second half's mean speed.
+    let slowing = ENSEMBLES
+        .iter()
+        .all(|e| get("front speed / U0, last frame", e.2).0 < 0.8 * get("front speed / U0", e.2).0);
     let mut md = String::from("\n**Answer.** ");
-    write!(
+    writeln!(
         md,
-        "Fingers per 100 a across the slope: {}; {}. Their spacing over the layer's mean height: {}; {} of {} \
-         within the top view's {:.1}-{:.1} W. Along the slope, the side projection holds a head and tail by the side \
-         view's criterion in {} of the second half's frames. The frontal angle of slices 4 a thick is {} degrees by \
-         the fit and {} by the chord, {} the follow-up's ~{FOLLOW_UP_ANGLE:.0} degrees, on heads {} a high in the \
-         slices over a layer {} a thick on average.\n",
-        each("fingers per 100 a"),
+        "Fingers per 100 a across the slope: {}; {}. Their spacing over the layer's mean height: {} ({} of {} \
+         widths within the top view's {:.1}-{:.1} W); over the ridge's starting height: {} ({} within); over its \
+         starting length along the slope, the top view's W: {} ({} within). {}: the front's speed is {} U0 \
+         over the second half and {} in the last frame, and the fingers per 100 a {} and {}. Along the slope, \
+         the side projection holds a head and tail by the side view's criterion in {} of the second half's \
+         frames. The frontal angle of slices 4 a thick is {} degrees by the fit and {} by the chord, {} the \
+         follow-up's ~{FOLLOW_UP_ANGLE:.0} degrees, on heads {} a high in the slices over a layer {} a thick on \
+         average. Every ridge here starts {:.0} a long and {:.0} a high: ridges of other starting lengths and \
+         heights would tell which of them the fingers' spacing follows.",
+        each("fingers per 100 a across the slope"),
         if same {
             "the same within their spreads at every width: the count grows in proportion to the ridge's width L, \
              as the top view's count ~ L / W"
@@ -266,17 +284,32 @@ fn answer(rows: &[Row]) -> String {
             "not all the same within their spreads: the count does not grow in proportion to the ridge's width, \
              or these samples cannot tell (more samples would)"
         },
-        each("finger spacing / mean layer height"),
-        within,
+        each(thick),
+        within(thick),
         ENSEMBLES.len(),
         TOP_VIEW_SPACING.0,
         TOP_VIEW_SPACING.1,
+        each(high),
+        within(high),
+        each(long),
+        within(long),
+        if slowing {
+            "The flow is not steady by 36 flow times"
+        } else {
+            "The front holds its speed"
+        },
+        each("front speed / U0"),
+        each("front speed / U0, last frame"),
+        each("fingers per 100 a across the slope"),
+        each("fingers per 100 a across the slope, last frame"),
         each("side projection: frames with a head and tail"),
         each("slices: frontal angle, fit"),
         each("slices: frontal angle, chord"),
         if below { "all below" } else { "not all below" },
         each("slices: head height / a"),
         each("layer mean height / a"),
+        RIDGE.0,
+        RIDGE.1,
     )
     .unwrap();
     md

@@ -8,14 +8,22 @@ use crate::reproduce::results::Row;
 use crate::reproduce::side::head_tail;
 use crate::reproduce::stats::{mean_sd, second_half_mean as late};
 
+/// The ridge every preset starts from: its length along the slope and its
+/// height, in radii.
+pub const RIDGE: (f64, f64) = (40.0, 12.0);
+
 /// The quantities, in the rows' order.
-pub const QUANTITIES: [&str; 21] = [
+pub const QUANTITIES: [&str; 25] = [
     "fingers across the slope",
     "fingers per 100 a across the slope",
+    "fingers per 100 a across the slope, last frame",
     "finger spacing / a (mean gap between neighbouring fingers)",
     "finger width / a",
     "finger spacing / mean layer height",
+    "finger spacing / the ridge's starting height (12 a)",
+    "finger spacing / the ridge's starting length along the slope (40 a)",
     "front speed / U0",
+    "front speed / U0, last frame",
     "layer crest height / a",
     "layer mean height / a",
     "side projection: frames with a head and tail (the side view's criterion)",
@@ -78,13 +86,18 @@ pub fn measures(r: &Findings, width: f64) -> Vec<f64> {
         (f64::NAN, f64::NAN),
         |p, q| if p.1.is_nan() || q.1 > p.1 { q } else { p },
     );
+    let per_100 = width / (100.0 * a);
     vec![
         count,
-        count / (width / (100.0 * a)),
+        count / per_100,
+        r.heads.last().map_or(f64::NAN, |h| h.1.len() as f64 / per_100),
         gap / a,
         heads(&|h| mean_sd(&h.iter().map(|x| x.width / a).collect::<Vec<_>>()).0),
         gap / mean_height,
+        gap / (RIDGE.1 * a),
+        gap / (RIDGE.0 * a),
         late(&r.front, |f| f.0, |f| -f.2 / u0),
+        r.front.last().map_or(f64::NAN, |f| -f.2 / u0),
         late(&r.height, |h| h.0, |h| h.1 / a),
         mean_height / a,
         side(&|s| f64::from(head_tail(s))),
