@@ -94,9 +94,10 @@ mod tests {
     const A: f64 = 1e-3;
 
     /// Touching spheres of radius A: columns 2 A apart across the slope
-    /// over [0, width) (at odd multiples of A, inside the slices), and in each column the side view's hexagonal
-    /// lattice (rows 2 A apart along the slope, sqrt(3) A in height)
-    /// wherever a sphere fits wholly under `top(x, y)`, y in [0, 400 A].
+    /// over [0, width) (at odd multiples of A, inside the slices), and in
+    /// each column the side view's hexagonal lattice (rows 2 A apart along
+    /// the slope, sqrt(3) A in height) wherever a sphere fits wholly under
+    /// `top(x, y)`, y in [0, 400 A].
     fn layer(width: f64, top: impl Fn(f64, f64) -> f64) -> Vec<[f64; 3]> {
         let mut pos = vec![];
         let mut x = A;

@@ -13,8 +13,8 @@
 //! A 3D avalanche on the slope gets both, from its projections onto the
 //! slope and onto the side, the height of its layer (height.csv,
 //! height.png) and its slices along the slope: the frontal angle across
-//! it and the head's height profile (`three_d.rs`). Here the front, for every run; each view's part in
-//! `top_view.rs` and `side_view.rs`.
+//! it and the head's height profile (`three_d.rs`). Here the front, for
+//! every run; each view's part in `top_view.rs` and `side_view.rs`.
 
 mod side_view;
 mod three_d;
