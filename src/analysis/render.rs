@@ -259,7 +259,7 @@ impl View {
                 (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
                 // Relative speeds are largest as the starter spreads: their
                 // scale is the flow's, over the second half of the frames.
-                if !relative || 2 * k >= frames.len() {
+                if !relative || 2 * k + 1 >= frames.len() {
                     speeds.push(colour(v, front, u0, relative).abs());
                 }
             }
@@ -405,6 +405,15 @@ mod tests {
         f.velocity[1] = [0.0, -4.0, 0.0];
         let front = front_velocity(&f);
         assert_eq!(front, -3.0);
+        // A run of one frame has a second half: that frame.
+        let view = View::new(
+            std::slice::from_ref(&f),
+            Axes::of(Plane::Top, false, false),
+            1.0,
+            1.0,
+            true,
+        );
+        assert!(view.scale.hi > 0.0);
         assert_eq!(colour(&[0.0, -1.0, 0.0], front, 1.0, true), 2.0);
         assert_eq!(colour(&[0.0, -5.0, 0.0], front, 0.5, true), -4.0);
         assert_eq!(colour(&[3.0, -4.0, 0.0], front, 1.0, false), 5.0);
