@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::plots::Series;
 use crate::reproduce::context::{Context, Ensemble};
 use crate::reproduce::results::{number, table, Row};
-use crate::reproduce::stats::mean_sd;
+use crate::reproduce::stats::{mean_sd, mean_where};
 use std::fmt::Write as _;
 
 /// The ensembles: preset, samples, spheres, and the ridge's width across
@@ -111,17 +111,7 @@ impl Charts {
                 Series::line(format!("{label}, N = {n}"), vec![]),
                 |r| r.slices.len(),
                 |r, k| r.slices[k].0,
-                move |r, k| {
-                    mean_sd(
-                        &r.slices[k]
-                            .1
-                            .iter()
-                            .map(f)
-                            .filter(|v| v.is_finite())
-                            .collect::<Vec<_>>(),
-                    )
-                    .0
-                },
+                move |r, k| mean_where(&r.slices[k].1, |_| true, f),
             )
         };
         self.frontal.push(angle("slices' fit", |s| s.angle_fit_deg));

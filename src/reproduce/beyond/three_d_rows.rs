@@ -6,7 +6,7 @@ use crate::measures::heads::Head;
 use crate::reproduce::context::Ensemble;
 use crate::reproduce::results::Row;
 use crate::reproduce::side::head_tail;
-use crate::reproduce::stats::{mean_sd, second_half_mean as late};
+use crate::reproduce::stats::{mean_sd, mean_where, second_half_mean as late};
 
 /// The ridge every preset starts from: its length along the slope and its
 /// height, in radii.
@@ -53,16 +53,11 @@ pub fn spacing(heads: &[Head]) -> f64 {
     (hi - lo) / (heads.len() - 1) as f64
 }
 
-/// The mean of `f` over a frame's slices (its finite values).
-fn over_slices(rows: &[SliceRow], f: impl Fn(&SliceRow) -> f64) -> f64 {
-    mean_sd(&rows.iter().map(f).filter(|v| v.is_finite()).collect::<Vec<_>>()).0
-}
-
 /// The mean head height of the slices within a head's span across the
 /// slope over that of the slices outside every head.
 fn at_fingers(rows: &[SliceRow], heads: &[Head]) -> f64 {
     let inside = |r: &SliceRow| heads.iter().any(|h| (r.x - h.x).abs() <= 0.5 * h.width);
-    let of = |keep: bool| over_slices(rows, |r| if inside(r) == keep { r.head_height } else { f64::NAN });
+    let of = |keep: bool| mean_where(rows, |r| inside(r) == keep, |r| r.head_height);
     of(true) / of(false)
 }
 
@@ -72,7 +67,7 @@ pub fn measures(r: &Findings, width: f64) -> Vec<f64> {
     let (a, u0) = (r.radius, r.stokes_speed);
     let heads = |f: &dyn Fn(&[Head]) -> f64| late(&r.heads, |h| h.0, |h| f(&h.1));
     let side = |f: &dyn Fn(&crate::analysis::run::SideFrame) -> f64| late(&r.side, |s| s.time, f);
-    let slices = |f: &dyn Fn(&SliceRow) -> f64| late(&r.slices, |s| s.0, |s| over_slices(&s.1, f));
+    let slices = |f: &dyn Fn(&SliceRow) -> f64| late(&r.slices, |s| s.0, |s| mean_where(&s.1, |_| true, f));
     let count = heads(&|h| h.len() as f64);
     let gap = heads(&spacing);
     let mean_height = late(&r.height, |h| h.0, |h| h.3);
