@@ -291,7 +291,7 @@ fn bad_input_gets_a_clear_error() {
         (
             "[initial]\nkind = \"spiral\"\n",
             None,
-            &["initial.kind", "spiral", "file, circle, line, triangle, wedge"],
+            &["initial.kind", "spiral", "file, circle, line, triangle, wedge, layer"],
         ),
         (
             "[scene]\nplane = \"side\"\n[initial]\nkind = \"wedge\"\n",
@@ -317,6 +317,16 @@ fn bad_input_gets_a_clear_error() {
             "[initial]\nkind = \"circle\"\nwedge_base = 0.01\n",
             None,
             &["initial.wedge_base belongs to the wedge starter"],
+        ),
+        (
+            "[scene]\nplane = \"side\"\n[initial]\nkind = \"layer\"\n",
+            None,
+            &["initial.kind", "3D layer", "scene.plane = \"3d\""],
+        ),
+        (
+            "[scene]\nplane = \"3d\"\n[initial]\nkind = \"wedge\"\nlayer_height = 0.01\n",
+            None,
+            &["initial.layer_height belongs to the layer starter"],
         ),
     ];
     for (scene, particles, needles) in cases {
@@ -429,6 +439,58 @@ fn presets_list_the_papers_runs() {
             }
         }
     }
+}
+
+/// The 3D presets under both readings are the same ridge in radii: the
+/// diameter reading's spheres half as large and its alpha a quarter
+/// (alpha = F_g / (k a) goes as a^2). The layer holds the 10^4 ridge's
+/// spheres at its volume fraction, within half its height.
+#[test]
+fn the_3d_readings_and_the_layer_differ_where_they_say() {
+    use nadare::scenes::Scene;
+    let alpha = |s: &Scene| s.physics.alpha(s.config.initial.radius);
+    let in_radii = |s: &Scene| -> Vec<[f64; 3]> {
+        let a = s.config.initial.radius;
+        (0..s.initial.len())
+            .map(|i| s.initial.position(i).map(|c| c / a))
+            .collect()
+    };
+    for (d, r) in [
+        ("3d-wedge-narrow-small", "3d-wedge-narrow-small-radius"),
+        ("3d-wedge-small", "3d-wedge-small-radius"),
+    ] {
+        let (d, r) = (Scene::preset(d).unwrap(), Scene::preset(r).unwrap());
+        assert_eq!(d.config.initial.radius, 0.5 * r.config.initial.radius);
+        assert!(
+            (alpha(&d) / alpha(&r) - 0.25).abs() < 1e-12,
+            "{} {}",
+            alpha(&d),
+            alpha(&r)
+        );
+        // The same seed and sizes in radii: the same placement, to round-off.
+        let (pd, pr) = (in_radii(&d), in_radii(&r));
+        assert_eq!(pd.len(), pr.len());
+        let worst = pd
+            .iter()
+            .zip(&pr)
+            .flat_map(|(p, q)| (0..3).map(move |k| (p[k] - q[k]).abs()))
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-9, "placements differ by {worst} radii");
+    }
+    let (layer, ridge) = (
+        Scene::preset("3d-layer-small-radius").unwrap(),
+        Scene::preset("3d-wedge-small-radius").unwrap(),
+    );
+    let ((_, phi_l), (_, phi_r)) = (layer.starter().unwrap(), ridge.starter().unwrap());
+    assert_eq!(layer.initial.len(), ridge.initial.len());
+    assert!((phi_l / phi_r - 1.0).abs() < 0.01, "volume fractions {phi_l} {phi_r}");
+    let top = |s: &Scene| in_radii(s).iter().map(|p| p[2]).fold(0.0, f64::max);
+    assert!(
+        top(&layer) < 6.0 && top(&ridge) > 9.0,
+        "tops {} {}",
+        top(&layer),
+        top(&ridge)
+    );
 }
 
 /// `analyze` on a short top-view run of a 300-sphere disk: one row per

@@ -98,9 +98,24 @@ pub const PRESETS: &[Preset] = &[
         "3D on a no-slip slope (rpy-wall), a ridge of 3333 small spheres 222 a wide"
     ),
     paper!(
+        "3d-wedge-narrow-small",
+        Diameter,
+        "the 3333-sphere ridge with the sizes read as diameters (a = 0.5 mm, alpha a quarter)"
+    ),
+    paper!(
         "3d-wedge-small-radius",
         Radius,
         "3D on a no-slip slope (rpy-wall), a ridge of 10000 small spheres 667 a wide"
+    ),
+    paper!(
+        "3d-layer-small-radius",
+        Radius,
+        "3D on a no-slip slope (rpy-wall), the line's band extruded: 10000 small spheres in a layer 6 a high, 40 a along the slope, 667 a across"
+    ),
+    paper!(
+        "3d-wedge-small",
+        Diameter,
+        "the 10000-sphere ridge with the sizes read as diameters (a = 0.5 mm, alpha a quarter)"
     ),
     paper!(
         "3d-wedge-3e4-small-radius",

@@ -160,6 +160,31 @@ pub fn wedge(
     })
 }
 
+/// `count` spheres in the box -length <= y <= 0, 0 <= z <= height,
+/// |x| <= width / 2 (`[length, height, width]`): the line's band extruded,
+/// a 3D layer resting on the slope with the wedge's footprint, wholly
+/// inside it and touching none other.
+pub fn layer(
+    count: usize,
+    a: f64,
+    polydispersity: f64,
+    mixture: Option<Mixture>,
+    [length, height, width]: [f64; 3],
+    seed: u64,
+) -> Result<(Vec<[f64; 3]>, Vec<f64>), String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let radius = radii(&mut rng, count, a, polydispersity, mixture);
+    place(&mut rng, radius, |rng, ai| {
+        let inside = |rng: &mut ChaCha8Rng, side: f64| ai + (side - 2.0 * ai).max(0.0) * rng.random::<f64>();
+        let (x, y, z) = (inside(rng, width) - 0.5 * width, -inside(rng, length), inside(rng, height));
+        [x, y, z]
+    })
+    .map_err(|placed| {
+        let fraction = count as f64 * 4.0 / 3.0 * std::f64::consts::PI * a.powi(3) / (length * height * width);
+        format!("could place only {placed} of {count} spheres without contact in a layer of {length} m by {height} m, {width} m wide (volume fraction {fraction:.2}); use fewer or smaller spheres or a larger layer")
+    })
+}
+
 /// `count` spheres wholly inside a ball of radius R centred at `centre`,
 /// touching none other (a sedimenting cloud).
 pub fn ball(
@@ -306,6 +331,28 @@ mod tests {
         assert!(p.iter().any(|q| q[0] > 0.002) && p.iter().any(|q| q[0] < -0.002));
         let e = wedge(3000, 1e-3, 0.0, None, [base, height, width], 7).unwrap_err();
         assert!(e.contains("wedge") && e.contains("volume fraction"), "{e}");
+    }
+
+    #[test]
+    fn layer_spheres_rest_inside_the_box() {
+        let (length, height, width) = (0.02, 0.006, 0.012);
+        let (p, r) = layer(80, 1e-3, 0.05, None, [length, height, width], 8).unwrap();
+        apart_and_inside(&p, &r, |q, a| {
+            q[0].abs() + a <= 0.5 * width + 1e-15
+                && q[1] <= -a
+                && q[1] - a >= -length - 1e-15
+                && q[2] >= a
+                && q[2] + a <= height + 1e-15
+        });
+        // It fills the box, not one corner of it: spheres near every face.
+        for (d, lo, hi) in [(0, -0.5 * width, 0.5 * width), (1, -length, 0.0), (2, 0.0, height)] {
+            assert!(
+                p.iter().any(|q| q[d] < lo + 0.002) && p.iter().any(|q| q[d] > hi - 0.002),
+                "axis {d}"
+            );
+        }
+        let e = layer(3000, 1e-3, 0.0, None, [length, height, width], 8).unwrap_err();
+        assert!(e.contains("layer") && e.contains("volume fraction"), "{e}");
     }
 
     #[test]

@@ -44,11 +44,17 @@ pub(super) struct Keys {
     wedge_height: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     wedge_width: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    layer_length: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    layer_height: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    layer_width: Option<f64>,
 }
 
 impl Keys {
     /// The size keys that were given, with their values.
-    fn sizes(&self) -> [(&'static str, Option<f64>); 8] {
+    fn sizes(&self) -> [(&'static str, Option<f64>); 11] {
         [
             ("disk_radius", self.disk_radius),
             ("band_length", self.band_length),
@@ -58,6 +64,9 @@ impl Keys {
             ("wedge_base", self.wedge_base),
             ("wedge_height", self.wedge_height),
             ("wedge_width", self.wedge_width),
+            ("layer_length", self.layer_length),
+            ("layer_height", self.layer_height),
+            ("layer_width", self.layer_width),
         ]
     }
 }
@@ -90,7 +99,10 @@ impl TryFrom<Keys> for InitialConfig {
                 ("large_fraction", k.large_fraction.is_some()),
             ] {
                 if given {
-                    return Err(foreign(key, "the random starters (circle, line, triangle, wedge)"));
+                    return Err(foreign(
+                        key,
+                        "the random starters (circle, line, triangle, wedge, layer)",
+                    ));
                 }
             }
             if let Some((key, _)) = k.sizes().iter().find(|(_, v)| v.is_some()) {
@@ -126,31 +138,7 @@ impl TryFrom<Keys> for InitialConfig {
         {
             return Err(foreign(key, &format!("the {} starter", owner(key))));
         }
-        let shape = match default {
-            Shape::Circle { .. } => Shape::Circle {
-                disk_radius: size("disk_radius"),
-            },
-            Shape::Line { .. } => Shape::Line {
-                band_length: size("band_length"),
-                band_thickness: size("band_thickness"),
-            },
-            Shape::Triangle { .. } => {
-                let (base, height) = (size("triangle_base"), size("triangle_height"));
-                Shape::Triangle {
-                    triangle_base: base,
-                    triangle_height: height,
-                    front_angle_deg: k
-                        .front_angle_deg
-                        .map(|deg| front_angle(deg, base, height))
-                        .transpose()?,
-                }
-            }
-            Shape::Wedge { .. } => Shape::Wedge {
-                wedge_base: size("wedge_base"),
-                wedge_height: size("wedge_height"),
-                wedge_width: size("wedge_width"),
-            },
-        };
+        let shape = sized(default, &size, k.front_angle_deg)?;
         let mixture = match (k.size_ratio, k.large_fraction) {
             (None, None) => None,
             (Some(size_ratio), Some(large_fraction)) => Some(Mixture {
@@ -171,6 +159,38 @@ impl TryFrom<Keys> for InitialConfig {
             }),
         })
     }
+}
+
+/// The starter `default`'s shape with its sizes from `size` (given, or
+/// its defaults).
+fn sized(default: &Shape, size: &dyn Fn(&str) -> f64, front_angle_deg: Option<f64>) -> Result<Shape, String> {
+    Ok(match default {
+        Shape::Circle { .. } => Shape::Circle {
+            disk_radius: size("disk_radius"),
+        },
+        Shape::Line { .. } => Shape::Line {
+            band_length: size("band_length"),
+            band_thickness: size("band_thickness"),
+        },
+        Shape::Triangle { .. } => {
+            let (base, height) = (size("triangle_base"), size("triangle_height"));
+            Shape::Triangle {
+                triangle_base: base,
+                triangle_height: height,
+                front_angle_deg: front_angle_deg.map(|deg| front_angle(deg, base, height)).transpose()?,
+            }
+        }
+        Shape::Wedge { .. } => Shape::Wedge {
+            wedge_base: size("wedge_base"),
+            wedge_height: size("wedge_height"),
+            wedge_width: size("wedge_width"),
+        },
+        Shape::Layer { .. } => Shape::Layer {
+            layer_length: size("layer_length"),
+            layer_height: size("layer_height"),
+            layer_width: size("layer_width"),
+        },
+    })
 }
 
 /// `initial.front_angle_deg`, checked: from the right triangle's front
@@ -215,7 +235,10 @@ impl From<InitialConfig> for Keys {
                         "triangle_height" => &mut k.triangle_height,
                         "wedge_base" => &mut k.wedge_base,
                         "wedge_height" => &mut k.wedge_height,
-                        _ => &mut k.wedge_width,
+                        "wedge_width" => &mut k.wedge_width,
+                        "layer_length" => &mut k.layer_length,
+                        "layer_height" => &mut k.layer_height,
+                        _ => &mut k.layer_width,
                     };
                     *slot = Some(v);
                 }

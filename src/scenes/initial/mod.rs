@@ -71,10 +71,18 @@ pub enum Shape {
         wedge_height: f64,
         wedge_width: f64,
     },
+    /// `layer`: the line's band extruded, a box resting on the slope
+    /// `layer_length` along it, `layer_height` high and `layer_width`
+    /// across it (3D).
+    Layer {
+        layer_length: f64,
+        layer_height: f64,
+        layer_width: f64,
+    },
 }
 
 /// Each shape with its default sizes: the paper's small spheres.
-pub const DEFAULTS: [Shape; 4] = [
+pub const DEFAULTS: [Shape; 5] = [
     Shape::Circle { disk_radius: 0.065 },
     // The paper's "10 particles thick" band cannot hold 2000 spheres
     // without contact (area fraction 0.9): twice that.
@@ -94,6 +102,12 @@ pub const DEFAULTS: [Shape; 4] = [
         wedge_height: 0.03,
         wedge_width: 0.03,
     },
+    // The wedge's volume and length along the slope, half its height.
+    Shape::Layer {
+        layer_length: 0.06,
+        layer_height: 0.015,
+        layer_width: 0.03,
+    },
 ];
 
 const COUNT: usize = 2000;
@@ -108,6 +122,7 @@ impl Shape {
             Shape::Line { .. } => "line",
             Shape::Triangle { .. } => "triangle",
             Shape::Wedge { .. } => "wedge",
+            Shape::Layer { .. } => "layer",
         }
     }
 
@@ -118,6 +133,7 @@ impl Shape {
             Shape::Line { .. } => (Plane::Top, "a top-view band across the slope"),
             Shape::Triangle { .. } => (Plane::Side, "a side-view pile on the slope"),
             Shape::Wedge { .. } => (Plane::ThreeD, "a 3D heap on the slope"),
+            Shape::Layer { .. } => (Plane::ThreeD, "a 3D layer on the slope"),
         }
     }
 
@@ -142,6 +158,15 @@ impl Shape {
                 ("wedge_base", wedge_base),
                 ("wedge_height", wedge_height),
                 ("wedge_width", wedge_width),
+            ],
+            Shape::Layer {
+                layer_length,
+                layer_height,
+                layer_width,
+            } => vec![
+                ("layer_length", layer_length),
+                ("layer_height", layer_height),
+                ("layer_width", layer_width),
             ],
         }
     }
@@ -177,13 +202,22 @@ impl Shape {
                 wedge_height: wedge_height * k,
                 wedge_width: wedge_width * k,
             },
+            Shape::Layer {
+                layer_length,
+                layer_height,
+                layer_width,
+            } => Shape::Layer {
+                layer_length: layer_length * k,
+                layer_height: layer_height * k,
+                layer_width: layer_width * k,
+            },
         }
     }
 
     /// What the spheres fill: their cross-sections in an area (2D shapes)
     /// or their volumes in a volume (3D).
     pub fn solid(&self) -> bool {
-        matches!(self, Shape::Wedge { .. })
+        matches!(self, Shape::Wedge { .. } | Shape::Layer { .. })
     }
 
     /// The share of the shape that spheres of these radii fill (area
@@ -216,6 +250,11 @@ impl Shape {
                 wedge_height,
                 wedge_width,
             } => 0.5 * wedge_base * wedge_height * wedge_width,
+            Shape::Layer {
+                layer_length,
+                layer_height,
+                layer_width,
+            } => layer_length * layer_height * layer_width,
         }
     }
 
@@ -240,6 +279,11 @@ impl Shape {
                 wedge_height,
                 wedge_width,
             } => format!("wedge {wedge_base:.3} m x {wedge_height:.3} m, {wedge_width:.3} m wide"),
+            Shape::Layer {
+                layer_length,
+                layer_height,
+                layer_width,
+            } => format!("layer {layer_length:.3} m x {layer_height:.4} m, {layer_width:.3} m wide"),
         }
     }
 
@@ -269,6 +313,11 @@ impl Shape {
                 wedge_height,
                 wedge_width,
             } => starters::wedge(n, a, poly, mix, [wedge_base, wedge_height, wedge_width], seed),
+            Shape::Layer {
+                layer_length,
+                layer_height,
+                layer_width,
+            } => starters::layer(n, a, poly, mix, [layer_length, layer_height, layer_width], seed),
         }
     }
 }
