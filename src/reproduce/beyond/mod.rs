@@ -11,6 +11,7 @@ mod law;
 mod mixtures;
 mod parts;
 mod three_d;
+mod three_d_answer;
 mod three_d_rows;
 
 use super::context::{Context, COST_HEADER};

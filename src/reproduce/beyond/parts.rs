@@ -85,7 +85,7 @@ impl Question {
         match self {
             Question::Law => name.starts_with("line-small"),
             Question::Mixtures => name.starts_with("mix-"),
-            Question::ThreeD => name.starts_with("3d-wedge-"),
+            Question::ThreeD => name.starts_with("3d-"),
             Question::Inertia => name.starts_with("beyond-inertia-") && !long && !top && !law,
             Question::InertiaTop => top,
             Question::InertiaLaw => law,
@@ -202,6 +202,7 @@ mod tests {
         assert_eq!(of("mix-side-r2-f0.2"), [Question::Mixtures]);
         assert_eq!(of("3d-wedge-small-radius"), [Question::ThreeD]);
         assert_eq!(of("3d-wedge-3e4-small-radius"), [Question::ThreeD]);
+        assert_eq!(of("3d-layer-small-radius"), [Question::ThreeD]);
         assert_eq!(of("beyond-inertia-st10.00"), [Question::Inertia]);
         assert_eq!(of("beyond-inertia-top-line-od"), [Question::InertiaTop]);
         assert_eq!(of("beyond-inertia-law-L700-st1.000"), [Question::InertiaLaw]);

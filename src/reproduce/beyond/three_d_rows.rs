@@ -8,9 +8,57 @@ use crate::reproduce::results::Row;
 use crate::reproduce::side::head_tail;
 use crate::reproduce::stats::{mean_sd, mean_where, second_half_mean as late};
 
-/// The ridge every preset starts from: its length along the slope and its
-/// height, in radii.
-pub const RIDGE: (f64, f64) = (40.0, 12.0);
+/// An ensemble of section 3: its preset, samples and spheres, and the
+/// starter it flows from, its legs in radii.
+pub struct Start {
+    pub preset: &'static str,
+    pub samples: usize,
+    pub spheres: usize,
+    /// `true` for the layer (`initial.kind = "layer"`), `false` for the
+    /// ridge (`"wedge"`).
+    pub layer: bool,
+    /// The paper's sizes read as diameters (a = 0.5 mm), not radii.
+    pub diameter: bool,
+    /// Along the slope.
+    pub length: f64,
+    /// Its starting height (the ridge's at its upslope side).
+    pub height: f64,
+    /// Across the slope.
+    pub width: f64,
+    /// Whether its sample 1 also goes in as an animation.
+    pub animate: bool,
+}
+
+impl Start {
+    /// How the text names it: by N alone for a ridge read as radii.
+    pub fn label(&self) -> String {
+        let n = self.spheres;
+        match (self.layer, self.diameter) {
+            (true, _) => format!("layer, N = {n}"),
+            (false, true) => format!("diameter, N = {n}"),
+            (false, false) => format!("N = {n}"),
+        }
+    }
+
+    /// Its rows' reading: the mobility and what `label` says.
+    pub fn reading(&self) -> String {
+        format!("rpy-wall, {}", self.label())
+    }
+
+    /// Its pictures' part of a file name.
+    pub fn tag(&self) -> String {
+        self.label().replace(", N = ", "-").replace("N = ", "")
+    }
+
+    /// What the text calls its starter.
+    pub fn starter(&self) -> &'static str {
+        if self.layer {
+            "layer"
+        } else {
+            "ridge"
+        }
+    }
+}
 
 /// The quantities, in the rows' order.
 pub const QUANTITIES: [&str; 25] = [
@@ -20,8 +68,8 @@ pub const QUANTITIES: [&str; 25] = [
     "finger spacing / a (mean gap between neighbouring fingers)",
     "finger width / a",
     "finger spacing / mean layer height",
-    "finger spacing / the ridge's starting height (12 a)",
-    "finger spacing / the ridge's starting length along the slope (40 a)",
+    "finger spacing / the starter's height",
+    "finger spacing / the starter's length along the slope",
     "front speed / U0",
     "front speed / U0, last frame",
     "layer crest height / a",
@@ -61,10 +109,11 @@ fn at_fingers(rows: &[SliceRow], heads: &[Head]) -> f64 {
     of(true) / of(false)
 }
 
-/// Run `r`'s measures in [`QUANTITIES`]' order, on a slope `width` wide
-/// (m).
-pub fn measures(r: &Findings, width: f64) -> Vec<f64> {
+/// Run `r`'s measures in [`QUANTITIES`]' order, from starter `s` of
+/// `nominal` radius (its legs' unit).
+pub fn measures(r: &Findings, s: &Start, nominal: f64) -> Vec<f64> {
     let (a, u0) = (r.radius, r.stokes_speed);
+    let width = s.width * nominal;
     let heads = |f: &dyn Fn(&[Head]) -> f64| late(&r.heads, |h| h.0, |h| f(&h.1));
     let side = |f: &dyn Fn(&crate::analysis::run::SideFrame) -> f64| late(&r.side, |s| s.time, f);
     let slices = |f: &dyn Fn(&SliceRow) -> f64| late(&r.slices, |s| s.0, |s| mean_where(&s.1, |_| true, f));
@@ -89,8 +138,8 @@ pub fn measures(r: &Findings, width: f64) -> Vec<f64> {
         gap / a,
         heads(&|h| mean_sd(&h.iter().map(|x| x.width / a).collect::<Vec<_>>()).0),
         gap / mean_height,
-        gap / (RIDGE.1 * a),
-        gap / (RIDGE.0 * a),
+        gap / (s.height * a),
+        gap / (s.length * a),
         late(&r.front, |f| f.0, |f| -f.2 / u0),
         r.front.last().map_or(f64::NAN, |f| -f.2 / u0),
         late(&r.height, |h| h.0, |h| h.1 / a),
@@ -124,15 +173,28 @@ pub fn measures(r: &Findings, width: f64) -> Vec<f64> {
 }
 
 /// The ensemble's rows: each quantity's mean and spread over its samples,
-/// under `reading` (the mobility and N).
-pub fn rows(e: &Ensemble, reading: &str, width: f64) -> Vec<Row> {
-    let each: Vec<Vec<f64>> = e.runs.iter().map(|r| measures(r, width)).collect();
+/// under the starter's reading; a quantity over one of its legs names the
+/// leg's length.
+pub fn rows(e: &Ensemble, s: &Start) -> Vec<Row> {
+    let each: Vec<Vec<f64>> = e.runs.iter().map(|r| measures(r, s, e.radius())).collect();
+    let reading = s.reading();
     QUANTITIES
         .iter()
         .enumerate()
         .map(|(q, name)| {
             let v: Vec<f64> = each.iter().map(|m| m[q]).collect();
-            Row::measured("beyond-3d", *name, ("small", reading), mean_sd(&v), e.runs.len())
+            let leg = match *name {
+                "finger spacing / the starter's height" => format!(" ({:.0} a)", s.height),
+                "finger spacing / the starter's length along the slope" => format!(" ({:.0} a)", s.length),
+                _ => String::new(),
+            };
+            Row::measured(
+                "beyond-3d",
+                format!("{name}{leg}"),
+                ("small", &reading),
+                mean_sd(&v),
+                e.runs.len(),
+            )
         })
         .collect()
 }
