@@ -70,9 +70,9 @@ pub fn section(ctx: &mut Context) -> Result<String> {
          **Runs.** Ridges across the slope (`initial.kind = \"wedge\"`: 40 a along the slope, 12 a high at their \
          upslope side, volume fraction 0.26) and a layer (`initial.kind = \"layer\"`, the line's band extruded: 40 \
          a along the slope and 6 a high, the 10^4 ridge's spheres and volume at half its height) of the paper's \
-         small spheres read as radii (a = 1 mm, k = 10 N/m, alpha = 7.7e-5; the narrow ridge also as diameters, \
-         a = 0.5 mm and alpha = 1.93e-5, a quarter, since alpha = F_g / (k a) goes as a^2), resting on the slope (`plane = \"3d\"`, the slope a contact wall and, by `rpy-wall`, a \
-         no-slip wall of the fluid), the far field by the fast method to 1e-2, `implicit` at tolerance 0.1, 36 \
+         small spheres read as radii (a = 1 mm, k = 10 N/m, alpha = 7.7e-5; the 3333 and 10^4 ridges also as \
+         diameters, a = 0.5 mm and alpha = 1.93e-5, a quarter, since alpha = F_g / (k a) goes as a^2), resting \
+         on the slope (`plane = \"3d\"`, the slope a contact wall and, by `rpy-wall`, a no-slip wall of the fluid), the far field by the fast method to 1e-2, `implicit` at tolerance 0.1, 36 \
          flow times, a frame every flow time: ",
         TOP_VIEW_SPACING.0, TOP_VIEW_SPACING.1
     );
@@ -211,8 +211,8 @@ impl Charts {
 fn figures(ctx: &Context, e: &Ensemble, s: &Start) -> Result<String> {
     let (dir, label, tag) = (&e.dirs[0], s.label(), s.tag());
     let mut md = format!(
-        "The {} of {} spheres{} (`{}`), sample 1, last frame: from above with the fingers outlined, the side projection \
-         with head and tail, the layer's height, the frontal angle across the slope, and the 3D state from above, \
+        "The {} of {} spheres{} (`{}`), sample 1, last frame: from above with the fingers outlined, the side \
+         projection with head and tail, the layer's height, the frontal angle across the slope, and the 3D state from above, \
          from the side and from downslope 30 degrees above the slope, coloured by the along-slope velocity \
          relative to the front's (blue ahead of it, red falling behind).\n\n",
         s.starter(),

@@ -54,8 +54,8 @@ pub(super) fn answer(rows: &[Row]) -> String {
     let mut md = String::from("\n**Answer.** ");
     writeln!(
         md,
-        "Fingers per 100 a across the slope: {}; those of the ridges read as radii are {}. Their spacing over the layer's mean height: {} \
-         ({} of {} ensembles within the top view's {:.1}-{:.1} W); over the starter's height: {} ({} within); \
+        "Fingers per 100 a across the slope: {}; those of the ridges read as radii are {}. Their spacing over \
+         the layer's mean height: {} ({} of {} ensembles within the top view's {:.1}-{:.1} W); over the starter's height: {} ({} within); \
          over its length along the slope, the top view's W: {} ({} within).{} {}: the front's speed is {} U0 \
          over the second half and {} in the last frame, and the fingers per 100 a {} and {}. Along the slope, \
          the side projection holds a head and tail by the side view's criterion in {} of the second half's \
@@ -108,7 +108,7 @@ fn heights(get: &dyn Fn(&str, &Start) -> (f64, f64)) -> String {
     for l in ENSEMBLES.iter().filter(|e| e.layer) {
         let Some(r) = ENSEMBLES
             .iter()
-            .find(|r| !r.layer && r.spheres == l.spheres && r.length == l.length)
+            .find(|r| !r.layer && r.diameter == l.diameter && r.spheres == l.spheres && r.length == l.length)
         else {
             continue;
         };
