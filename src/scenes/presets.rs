@@ -118,6 +118,11 @@ pub const PRESETS: &[Preset] = &[
         "the 10000-sphere ridge with the sizes read as diameters (a = 0.5 mm, alpha a quarter)"
     ),
     paper!(
+        "3d-layer-short-small-radius",
+        Radius,
+        "the same layer's spheres 20 a along the slope and 12 a high"
+    ),
+    paper!(
         "3d-wedge-3e4-small-radius",
         Radius,
         "the same ridge 2000 a wide: 30000 spheres"

@@ -1,7 +1,8 @@
 //! A three-dimensional avalanche on a no-slip slope: ridges across it 222,
-//! 667 and 2000 radii wide, of 3333, 10^4 and 3x10^4 spheres, and a layer
-//! of the 10^4 ridge's spheres at half its height (section 3), their
-//! measures in `three_d_rows.rs`, its answer in `three_d_answer.rs`.
+//! 667 and 2000 radii wide, of 3333, 10^4 and 3x10^4 spheres, and layers
+//! of the 10^4 ridge's spheres at half its height or half its length
+//! (section 3), their measures in `three_d_rows.rs`, its answer in
+//! `three_d_answer.rs`.
 
 use super::three_d_answer::answer;
 use super::three_d_rows::{rows, Start};
@@ -29,7 +30,7 @@ const fn ridge(preset: &'static str, samples: usize, spheres: usize, width: f64,
 }
 
 /// The ensembles, in the text's order.
-pub(super) const ENSEMBLES: [Start; 6] = [
+pub(super) const ENSEMBLES: [Start; 7] = [
     ridge("3d-wedge-narrow-small-radius", 5, 3333, 222.0, false),
     Start {
         diameter: true,
@@ -51,6 +52,17 @@ pub(super) const ENSEMBLES: [Start; 6] = [
         width: 667.0,
         animate: false,
     },
+    Start {
+        preset: "3d-layer-short-small-radius",
+        samples: 5,
+        spheres: 10_000,
+        layer: true,
+        diameter: false,
+        length: 20.0,
+        height: 12.0,
+        width: 667.0,
+        animate: false,
+    },
     ridge("3d-wedge-3e4-small-radius", 3, 30_000, 2000.0, false),
 ];
 /// The top view's law for the heads' spacing, in band thicknesses W
@@ -68,11 +80,13 @@ pub fn section(ctx: &mut Context) -> Result<String> {
          along it at once? Do the fingers follow the top view's law (count ~ L / W, spacing {:.1}-{:.1} W) with W \
          the layer's thickness, and does the frontal angle approach the follow-up's ~{FOLLOW_UP_ANGLE:.0} degrees?\n\n\
          **Runs.** Ridges across the slope (`initial.kind = \"wedge\"`: 40 a along the slope, 12 a high at their \
-         upslope side, volume fraction 0.26) and a layer (`initial.kind = \"layer\"`, the line's band extruded: 40 \
-         a along the slope and 6 a high, the 10^4 ridge's spheres and volume at half its height) of the paper's \
-         small spheres read as radii (a = 1 mm, k = 10 N/m, alpha = 7.7e-5; the 3333 and 10^4 ridges also as \
-         diameters, a = 0.5 mm and alpha = 1.93e-5, a quarter, since alpha = F_g / (k a) goes as a^2), resting \
-         on the slope (`plane = \"3d\"`, the slope a contact wall and, by `rpy-wall`, a no-slip wall of the fluid), the far field by the fast method to 1e-2, `implicit` at tolerance 0.1, 36 \
+         upslope side, volume fraction 0.26) and layers (`initial.kind = \"layer\"`, the line's band extruded) of \
+         the 10^4 ridge's spheres and volume, one 40 a along the slope and 6 a high (the ridge's length, half its \
+         height), one 20 a along it and 12 a high (its height, half its length), of the paper's small spheres \
+         read as radii (a = 1 mm, k = 10 N/m, alpha = 7.7e-5; the 3333 and 10^4 ridges also as diameters, a = \
+         0.5 mm and alpha = 1.93e-5, a quarter, since alpha = F_g / (k a) goes as a^2), resting on the slope \
+         (`plane = \"3d\"`, the slope a contact wall and, by `rpy-wall`, a no-slip wall of the fluid), the far \
+         field by the fast method to 1e-2, `implicit` at tolerance 0.1, 36 \
          flow times, a frame every flow time: ",
         TOP_VIEW_SPACING.0, TOP_VIEW_SPACING.1
     );
@@ -212,9 +226,9 @@ fn figures(ctx: &Context, e: &Ensemble, s: &Start) -> Result<String> {
     let (dir, label, tag) = (&e.dirs[0], s.label(), s.tag());
     let mut md = format!(
         "The {} of {} spheres{} (`{}`), sample 1, last frame: from above with the fingers outlined, the side \
-         projection with head and tail, the layer's height, the frontal angle across the slope, and the 3D state from above, \
-         from the side and from downslope 30 degrees above the slope, coloured by the along-slope velocity \
-         relative to the front's (blue ahead of it, red falling behind).\n\n",
+         projection with head and tail, the layer's height, the frontal angle across the slope, and the 3D state \
+         from above, from the side and from downslope 30 degrees above the slope, coloured by the along-slope \
+         velocity relative to the front's (blue ahead of it, red falling behind).\n\n",
         s.starter(),
         s.spheres,
         if s.diameter { " read as diameters" } else { "" },
@@ -266,11 +280,12 @@ mod tests {
                 "diameter-3333",
                 "10000",
                 "diameter-10000",
-                "layer-10000",
+                "layer-40-10000",
+                "layer-20-10000",
                 "30000"
             ]
         );
-        assert_eq!(ENSEMBLES[4].reading(), "rpy-wall, layer, N = 10000");
+        assert_eq!(ENSEMBLES[4].reading(), "rpy-wall, layer 40 a long, N = 10000");
         assert_eq!(ENSEMBLES[2].reading(), "rpy-wall, N = 10000");
         assert_eq!(ENSEMBLES.iter().filter(|e| e.animate).count(), 1);
     }

@@ -51,17 +51,18 @@ pub(super) fn answer(rows: &[Row]) -> String {
     let slowing = ENSEMBLES
         .iter()
         .all(|e| get("front speed / U0, last frame", e).0 < 0.8 * get("front speed / U0", e).0);
+    let pairs = heights(&get);
     let mut md = String::from("\n**Answer.** ");
     writeln!(
         md,
         "Fingers per 100 a across the slope: {}; those of the ridges read as radii are {}. Their spacing over \
-         the layer's mean height: {} ({} of {} ensembles within the top view's {:.1}-{:.1} W); over the starter's height: {} ({} within); \
-         over its length along the slope, the top view's W: {} ({} within).{} {}: the front's speed is {} U0 \
-         over the second half and {} in the last frame, and the fingers per 100 a {} and {}. Along the slope, \
-         the side projection holds a head and tail by the side view's criterion in {} of the second half's \
-         frames. The frontal angle of slices 4 a thick is {} degrees by the fit and {} by the chord, {} the \
-         follow-up's ~{FOLLOW_UP_ANGLE:.0} degrees, on heads {} a high in the slices over a layer {} a thick on \
-         average.{}",
+         the layer's mean height: {} ({} of {} ensembles within the top view's {:.1}-{:.1} W); over the \
+         starter's height: {} ({} within); over its length along the slope, the top view's W: {} ({} within).{} \
+         {}: the front's speed is {} U0 over the second half and {} in the last frame, and the fingers per 100 \
+         a {} and {}. Along the slope, the side projection holds a head and tail by the side view's criterion \
+         in {} of the second half's frames. The frontal angle of slices 4 a thick is {} degrees by the fit and \
+         {} by the chord, {} the follow-up's ~{FOLLOW_UP_ANGLE:.0} degrees, on heads {} a high in the slices \
+         over a layer {} a thick on average.{}",
         each(fingers),
         if same {
             "the same within their spreads at every width: the count grows in proportion to the ridge's width L, \
@@ -79,7 +80,7 @@ pub(super) fn answer(rows: &[Row]) -> String {
         within(high),
         each(long),
         within(long),
-        [heights(&get), readings(&get)].concat(),
+        [pairs.as_str(), &readings(&get)].concat(),
         if slowing {
             "The flow is not steady by 36 flow times"
         } else {
@@ -95,46 +96,54 @@ pub(super) fn answer(rows: &[Row]) -> String {
         if below { "all below" } else { "not all below" },
         each("slices: head height / a"),
         each("layer mean height / a"),
-        lengths(),
+        lengths(&pairs),
     )
     .unwrap();
     md
 }
 
-/// The layer against the ridge of its spheres and length: whether the
-/// starting height sets the fingers' spacing.
+/// Each layer against the ridge of its spheres and reading that shares one
+/// of its legs: whether the other leg (the starting height, or the length
+/// along the slope) sets the fingers' spacing.
 fn heights(get: &dyn Fn(&str, &Start) -> (f64, f64)) -> String {
     let mut md = String::new();
     for l in ENSEMBLES.iter().filter(|e| e.layer) {
         let Some(r) = ENSEMBLES
             .iter()
-            .find(|r| !r.layer && r.diameter == l.diameter && r.spheres == l.spheres && r.length == l.length)
+            .find(|r| !r.layer && r.diameter == l.diameter && r.spheres == l.spheres)
         else {
+            continue;
+        };
+        let (leg, ratio) = if l.length == r.length {
+            ("height", l.height / r.height)
+        } else if l.height == r.height {
+            ("length along the slope", l.length / r.length)
+        } else {
             continue;
         };
         let gap = "finger spacing / a";
         let ((gl, sl), (gr, sr)) = (get(gap, l), get(gap, r));
-        let lower = r.height / l.height;
         let verdict = if (gl - gr).abs() <= sl + sr {
             format!(
-                "the same within their spreads (ratio {}), where a spacing in proportion to the starting height \
-                 would be {:.2} times smaller: the starting height does not set it",
+                "the same within their spreads (ratio {}), where a spacing in proportion to the starting {leg} \
+                 would change {ratio:.2} times: the starting {leg} does not set it",
                 number(gl / gr),
-                lower
             )
         } else {
             format!(
-                "apart by more than their spreads: the spacing changes {} times for a {lower:.2} times lower start",
+                "apart by more than their spreads: the spacing changes {} times for a {ratio:.2} times starting \
+                 {leg}",
                 number(gl / gr)
             )
         };
         write!(
             md,
-            " The layer {:.0} a high against the ridge {:.0} a high, both {:.0} a long with {} spheres: finger \
-             spacing {} a against {} a, {verdict}; fingers per 100 a {} against {}.",
-            l.height,
-            r.height,
+            " The layer {:.0} a long and {:.0} a high against the ridge {:.0} a long and {:.0} a high, both of {} \
+             spheres: finger spacing {} a against {} a, {verdict}; fingers per 100 a {} against {}.",
             l.length,
+            l.height,
+            r.length,
+            r.height,
             l.spheres,
             number(gl),
             number(gr),
@@ -192,14 +201,23 @@ fn readings(get: &dyn Fn(&str, &Start) -> (f64, f64)) -> String {
     md
 }
 
-/// What the starters leave open: their one length along the slope.
-fn lengths() -> String {
+/// What the starters leave open: their one length along the slope, or,
+/// where layers halve each leg and the spacing stays within its spreads
+/// both times, that neither leg sets it.
+fn lengths(pairs: &str) -> String {
     let first = ENSEMBLES[0].length;
     if ENSEMBLES.iter().all(|e| e.length == first) {
         format!(
             " Every starter here is {first:.0} a long along the slope: starters of other lengths would tell \
              whether that length sets the fingers' spacing."
         )
+    } else if ["height", "length along the slope"]
+        .iter()
+        .all(|leg| pairs.contains(&format!("the starting {leg} does not set it")))
+    {
+        " Halving the starter's height and, apart, its length leaves the fingers' spacing within its spreads: \
+         neither leg of the starter sets it."
+            .into()
     } else {
         String::new()
     }
@@ -209,8 +227,9 @@ fn lengths() -> String {
 mod tests {
     use super::*;
 
-    /// The layer against its ridge: spacings within their spreads say the
-    /// height does not set it; apart, they say by how much it changes.
+    /// Each layer against its ridge (one as long, one as high): spacings
+    /// within their spreads say the leg they differ in does not set it;
+    /// apart, they say by how much it changes.
     #[test]
     fn the_layer_is_read_against_the_ridge_of_its_spheres() {
         let with = |layer: (f64, f64)| {
@@ -222,14 +241,27 @@ mod tests {
         };
         let same = with((33.0, 2.0));
         assert!(
-            same.contains("does not set it") && same.contains("6 a high against the ridge 12 a"),
+            same.contains("the starting height does not set it")
+                && same.contains("layer 40 a long and 6 a high against the ridge 40 a long and 12 a high")
+                && same.contains("the starting length along the slope does not set it")
+                && same.contains("layer 20 a long and 12 a high"),
             "{same}"
         );
         let apart = with((15.0, 1.0));
         assert!(
-            apart.contains("changes 0.5000 times for a 2.00 times lower start"),
+            apart.contains("changes 0.5000 times for a 0.50 times starting height")
+                && apart.contains("changes 0.5000 times for a 0.50 times starting length along the slope"),
             "{apart}"
         );
+    }
+
+    /// With both legs halved and the spacing kept, neither sets it; with one
+    /// apart, nothing is concluded.
+    #[test]
+    fn neither_leg_is_said_to_set_the_spacing_only_when_both_were_halved_in_vain() {
+        let both = "the starting height does not set it; the starting length along the slope does not set it";
+        assert!(lengths(both).contains("neither leg of the starter sets it"));
+        assert_eq!(lengths("the starting height does not set it"), "");
     }
 
     /// Read as diameters against radii: all five within their spreads say

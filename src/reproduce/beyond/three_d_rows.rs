@@ -30,11 +30,12 @@ pub struct Start {
 }
 
 impl Start {
-    /// How the text names it: by N alone for a ridge read as radii.
+    /// How the text names it: by N alone for a ridge read as radii, a
+    /// layer also by its length.
     pub fn label(&self) -> String {
         let n = self.spheres;
         match (self.layer, self.diameter) {
-            (true, _) => format!("layer, N = {n}"),
+            (true, _) => format!("layer {:.0} a long, N = {n}", self.length),
             (false, true) => format!("diameter, N = {n}"),
             (false, false) => format!("N = {n}"),
         }
@@ -47,7 +48,12 @@ impl Start {
 
     /// Its pictures' part of a file name.
     pub fn tag(&self) -> String {
-        self.label().replace(", N = ", "-").replace("N = ", "")
+        let n = self.spheres;
+        match (self.layer, self.diameter) {
+            (true, _) => format!("layer-{:.0}-{n}", self.length),
+            (false, true) => format!("diameter-{n}"),
+            (false, false) => format!("{n}"),
+        }
     }
 
     /// What the text calls its starter.
