@@ -133,26 +133,37 @@ pub fn separation(dims: usize, coords: &[f64], n: usize, i: usize, j: usize) -> 
 /// false no pair distance has changed by more than `2 limit`, however far
 /// the spheres travelled together, so a neighbour list stays valid through
 /// an avalanche's collective motion. NaN counts as moved.
-/// `d2` is scratch space.
-pub fn moved_apart(dims: usize, now: &[f64], then: &[f64], n: usize, limit: f64, d2: &mut Vec<f64>) -> bool {
+pub fn moved_apart(dims: usize, now: &[f64], then: &[f64], n: usize, limit: f64) -> bool {
     if now.len() != then.len() || now.len() != dims * n {
         return true;
     }
     if n == 0 {
         return false;
     }
-    d2.clear();
-    d2.resize(n, 0.0);
-    for d in 0..dims {
+    let mut mean = [0.0; 3];
+    for (d, m) in mean.iter_mut().enumerate().take(dims) {
         let (a, b) = (&now[d * n..(d + 1) * n], &then[d * n..(d + 1) * n]);
-        let mean = a.iter().zip(b).map(|(x, y)| x - y).sum::<f64>() / n as f64;
-        for ((s, x), y) in d2.iter_mut().zip(a).zip(b) {
-            let e = x - y - mean;
-            *s += e * e;
-        }
+        *m = a.iter().zip(b).map(|(x, y)| x - y).sum::<f64>() / n as f64;
     }
+    // One pass over the spheres, stopping at the first that moved: the
+    // check runs at every evaluation of a top-view run's inner steps.
     let limit2 = limit * limit;
-    d2.iter().any(|s| s.is_nan() || *s > limit2)
+    match dims {
+        2 => moved_beyond::<2>(now, then, n, &mean, limit2),
+        _ => moved_beyond::<3>(now, then, n, &mean, limit2),
+    }
+}
+
+fn moved_beyond<const D: usize>(now: &[f64], then: &[f64], n: usize, mean: &[f64; 3], limit2: f64) -> bool {
+    (0..n).any(|i| {
+        let mut s = 0.0;
+        for d in 0..D {
+            let e = now[d * n + i] - then[d * n + i] - mean[d];
+            s += e * e;
+        }
+        // NaN must count as moved.
+        s.is_nan() || s > limit2
+    })
 }
 
 #[cfg(test)]
@@ -165,13 +176,13 @@ mod tests {
     fn moving_together_is_not_moving_apart() {
         let then = vec![0.0, 1.0, 2.0, 0.0, 0.0, 0.0];
         let shifted: Vec<f64> = then.iter().map(|c| c + 5.0).collect();
-        assert!(!moved_apart(2, &shifted, &then, 3, 1e-9, &mut vec![]));
+        assert!(!moved_apart(2, &shifted, &then, 3, 1e-9));
         let mut one = shifted.clone();
         one[1] += 0.1;
-        assert!(moved_apart(2, &one, &then, 3, 0.05, &mut vec![]));
-        assert!(!moved_apart(2, &one, &then, 3, 0.1, &mut vec![]));
+        assert!(moved_apart(2, &one, &then, 3, 0.05));
+        assert!(!moved_apart(2, &one, &then, 3, 0.1));
         one[4] = f64::NAN;
-        assert!(moved_apart(2, &one, &then, 3, 1e9, &mut vec![]));
+        assert!(moved_apart(2, &one, &then, 3, 1e9));
     }
 
     /// The promise a neighbour list relies on: unless `moved_apart`, no pair
@@ -186,7 +197,7 @@ mod tests {
             let now: Vec<f64> = (0..dims * n)
                 .map(|k| then[k] + drift[k / n] + rng.random_range(-0.07..0.07))
                 .collect();
-            if moved_apart(dims, &now, &then, n, limit, &mut vec![]) {
+            if moved_apart(dims, &now, &then, n, limit) {
                 continue;
             }
             for i in 0..n {

@@ -143,8 +143,8 @@ pub trait Contacts {
     fn shape(&self) -> (usize, usize);
     /// The springs' compliance 1 / k (m/N); 0 for hard spheres.
     fn compliance(&self) -> f64;
-    /// The contact forces J^T l of an accepted step, packed (hard spheres
-    /// report them as the state's contact forces).
+    /// The contact forces J^T l of an accepted step, packed (the output
+    /// reports them as the state's contact forces).
     fn record(&mut self, contact_force: &[f64]);
     /// Fixes the configuration `y` for [`Contacts::mobility`] and
     /// [`Contacts::diagonal`] (their near pairs are found here).

@@ -28,7 +28,6 @@ pub struct Neighbours {
     candidates: Vec<Pair>,
     built_at: Vec<f64>,
     skin: f64,
-    scratch: Vec<f64>,
 }
 
 impl Neighbours {
@@ -42,7 +41,6 @@ impl Neighbours {
             candidates: Vec::new(),
             built_at: Vec::new(),
             skin: SKIN * radius.iter().cloned().fold(f64::INFINITY, f64::min),
-            scratch: Vec::new(),
         }
     }
 
@@ -58,7 +56,7 @@ impl Neighbours {
     fn find(&mut self, radius: &[f64], coords: &[f64]) {
         let n = radius.len();
         let dims = self.dims;
-        if moved_apart(dims, coords, &self.built_at, n, 0.5 * self.skin, &mut self.scratch) {
+        if moved_apart(dims, coords, &self.built_at, n, 0.5 * self.skin) {
             self.cells
                 .contacts(dims, coords, radius, self.skin, &mut self.candidates);
             // One order for a given set of pairs, whatever the positions the

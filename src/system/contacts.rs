@@ -42,13 +42,19 @@ impl System {
                 }
                 centres.push(centre);
             }
+            out.block(group.iter().map(|a| a.1));
             for (k, a) in group.iter().enumerate() {
                 for b in &group[k + 1..] {
                     let (i, j) = (a.1 as usize, b.1 as usize);
                     let (r, r2) = separation(dims, y, n, i, j);
-                    if let Some((pa, pb)) = self.mobility.kind.pair(self.radius[i], self.radius[j], r2) {
-                        out.push(a.1, b.1, &r, (pa * inv_mu, pb * inv_mu));
-                    }
+                    // A pair without a term (none of the kinds that keep a
+                    // near field has one) keeps its place, as zeros.
+                    let (pa, pb) = self
+                        .mobility
+                        .kind
+                        .pair(self.radius[i], self.radius[j], r2)
+                        .unwrap_or((0.0, 0.0));
+                    out.push(&r, (pa * inv_mu, pb * inv_mu));
                 }
             }
         }
@@ -72,10 +78,8 @@ impl Contacts for System {
     }
 
     fn record(&mut self, contact_force: &[f64]) {
-        if self.rigid {
-            self.contact_force.clear();
-            self.contact_force.extend_from_slice(contact_force);
-        }
+        self.contact_force.clear();
+        self.contact_force.extend_from_slice(contact_force);
     }
 
     fn prepare(&mut self, y: &[f64]) {

@@ -44,9 +44,10 @@ pub struct System {
     /// The prepared configuration's near field (its pairs closer than the
     /// programme's reach, with their tensors; see [`Contacts::near_field`]).
     step_near: [near::NearField; 2],
-    /// Hard spheres: no springs; the contact forces are those the last
-    /// contact-implicit step found, which the output then reports.
+    /// Hard spheres: no springs.
     rigid: bool,
+    /// The contact forces the last contact-implicit step found (empty
+    /// under any other integrator), which the output then reports.
     contact_force: Vec<f64>,
     /// Particle inertia, if the scene has it (see [`System::with_inertia`]).
     masses: Option<inertia::Masses>,
@@ -170,16 +171,20 @@ impl System {
     }
 
     /// Forces and velocities at `coords` (for output): does not count as
-    /// an integrator's evaluation. Hard spheres report the contact forces
-    /// of the last step (none before the first). With inertia `coords` is
-    /// a whole state and `v` the overdamped velocity M F of its forces.
+    /// an integrator's evaluation. Under a contact-implicit integrator the
+    /// contact forces are the last step's (none before the first), the
+    /// forces that moved the spheres: springs at the state's overlaps
+    /// would add the programme's residual gap times the stiffness, some
+    /// hundred U0 on a pressed pile at the paper's alpha. With inertia
+    /// `coords` is a whole state and `v` the overdamped velocity M F of
+    /// its forces.
     pub fn evaluate(&mut self, coords: &[f64], f: &mut [f64], v: &mut [f64]) -> ContactStats {
         if self.is_inertial() {
             return self.inertial_evaluate(coords, f, v);
         }
         let pairs = self.neighbours.touching(&self.radius, coords);
         let stats = self.forces.evaluate(&self.radius, coords, pairs, f);
-        if self.rigid {
+        if self.rigid || !self.contact_force.is_empty() {
             f.copy_from_slice(self.forces.gravity());
             for (f, c) in f.iter_mut().zip(&self.contact_force) {
                 *f += c;

@@ -12,13 +12,21 @@ use crate::mobility::kernels;
 /// of each other, docs/performance.md).
 pub(super) const COARSE_RADIUS: f64 = 0.7;
 
-/// Pairs (i, j) with M_ij = M_ji in upper-triangle order: xx, xy, yy in
-/// the plane; xx, xy, xz, yy, yz, zz in 3D.
+/// Blocks of spheres with every pair's M_ij = M_ji inside each, in
+/// upper-triangle order: xx, xy, yy in the plane; xx, xy, xz, yy, yz, zz in
+/// 3D. A block's forces are gathered into one short array and its
+/// velocities summed there, so the pair loop runs over contiguous memory.
 #[derive(Debug, Clone, Default)]
 pub(super) struct NearField {
     dims: usize,
-    pairs: Vec<[u32; 2]>,
+    /// The blocks' spheres, block after block; block b's are
+    /// `members[bounds[b]..bounds[b + 1]]`.
+    members: Vec<u32>,
+    bounds: Vec<usize>,
+    /// Each block's pairs (p, q), p < q in its order, row by row.
     tensors: Vec<f64>,
+    /// A block's forces and velocities, sphere by sphere.
+    local: (Vec<f64>, Vec<f64>),
     /// The spheres' own mobilities, 1 / (6 pi mu a_i).
     inverse_drag: Vec<f64>,
     coarse: Coarse,
@@ -52,7 +60,9 @@ impl NearField {
     /// in `dims` dimensions.
     pub(super) fn reset(&mut self, dims: usize, drag: &[f64]) {
         self.dims = dims;
-        self.pairs.clear();
+        self.members.clear();
+        self.bounds.clear();
+        self.bounds.push(0);
         self.tensors.clear();
         self.inverse_drag.clear();
         self.inverse_drag.extend(drag.iter().map(|d| 1.0 / d));
@@ -91,9 +101,15 @@ impl NearField {
         }
     }
 
-    /// Adds the pair (i, j) with M_ij = a I + b r r^T.
-    pub(super) fn push(&mut self, i: u32, j: u32, r: &[f64; 3], (a, b): (f64, f64)) {
-        self.pairs.push([i, j]);
+    /// Starts a block of spheres `members`: its m (m - 1) / 2 pairs are
+    /// pushed next, in upper-triangle order.
+    pub(super) fn block(&mut self, members: impl Iterator<Item = u32>) {
+        self.members.extend(members);
+        self.bounds.push(self.members.len());
+    }
+
+    /// Adds the block's next pair with M_ij = a I + b r r^T.
+    pub(super) fn push(&mut self, r: &[f64; 3], (a, b): (f64, f64)) {
         for k in 0..self.dims {
             for l in k..self.dims {
                 let delta = if k == l { a } else { 0.0 };
@@ -145,32 +161,44 @@ impl NearField {
         }
     }
 
-    fn apply_fixed<const D: usize>(&self, n: usize, f: &[f64], v: &mut [f64]) {
+    fn apply_fixed<const D: usize>(&mut self, n: usize, f: &[f64], v: &mut [f64]) {
         let s = entries(D);
-        for (&[i, j], t) in self.pairs.iter().zip(self.tensors.chunks_exact(s)) {
-            let (i, j) = (i as usize, j as usize);
-            let (mut fi, mut fj) = ([0.0; D], [0.0; D]);
-            for k in 0..D {
-                fi[k] = f[k * n + i];
-                fj[k] = f[k * n + j];
-            }
-            let mut e = 0;
-            let (mut vi, mut vj) = ([0.0; D], [0.0; D]);
-            for k in 0..D {
-                for l in k..D {
-                    let m = t[e];
-                    e += 1;
-                    vi[k] += m * fj[l];
-                    vj[k] += m * fi[l];
-                    if l != k {
-                        vi[l] += m * fj[k];
-                        vj[l] += m * fi[k];
+        let (fl, vl) = &mut self.local;
+        let mut tensors = self.tensors.chunks_exact(s);
+        for w in self.bounds.windows(2) {
+            let members = &self.members[w[0]..w[1]];
+            fl.clear();
+            fl.extend(members.iter().flat_map(|&i| (0..D).map(move |k| f[k * n + i as usize])));
+            vl.clear();
+            vl.resize(fl.len(), 0.0);
+            for p in 0..members.len() {
+                let (head, rest) = vl.split_at_mut((p + 1) * D);
+                let fi = &fl[p * D..(p + 1) * D];
+                let mut vi = [0.0; D];
+                let later = fl[(p + 1) * D..].chunks_exact(D).zip(rest.chunks_exact_mut(D));
+                for ((fj, vj), t) in later.zip(tensors.by_ref()) {
+                    let mut e = 0;
+                    for k in 0..D {
+                        for l in k..D {
+                            let m = t[e];
+                            e += 1;
+                            vi[k] += m * fj[l];
+                            vj[k] += m * fi[l];
+                            if l != k {
+                                vi[l] += m * fj[k];
+                                vj[l] += m * fi[k];
+                            }
+                        }
                     }
                 }
+                for (h, x) in head[p * D..].iter_mut().zip(vi) {
+                    *h += x;
+                }
             }
-            for k in 0..D {
-                v[k * n + i] += vi[k];
-                v[k * n + j] += vj[k];
+            for (&i, vi) in members.iter().zip(vl.chunks_exact(D)) {
+                for k in 0..D {
+                    v[k * n + i as usize] += vi[k];
+                }
             }
         }
     }
@@ -189,16 +217,20 @@ mod tests {
             let n = 4;
             let drag = [1.0, 0.5, 2.0, 1.0 / 3.0];
             let inverse_drag: Vec<f64> = drag.iter().map(|d| 1.0 / d).collect();
+            // One block of the four spheres, in the order 2, 0, 3, 1: its
+            // pairs in that order's upper triangle.
+            let order = [2u32, 0, 3, 1];
             let pairs = [
-                (0u32, 2u32, [0.3, -1.2, 0.7], (0.4, 0.25)),
-                (1, 3, [1.1, 0.2, -0.4], (0.2, -0.1)),
+                (2u32, 0u32, [0.3, -1.2, 0.7], (0.4, 0.25)),
                 (2, 3, [-0.6, 0.9, 0.5], (0.3, 0.05)),
-                (0, 1, [0.5, 0.5, -0.3], (0.1, 0.02)),
+                (2, 1, [0.7, -0.1, 0.9], (0.05, 0.04)),
                 (0, 3, [-0.2, 0.8, 0.1], (0.15, -0.03)),
-                (1, 2, [0.7, -0.1, 0.9], (0.05, 0.04)),
+                (0, 1, [0.5, 0.5, -0.3], (0.1, 0.02)),
+                (3, 1, [1.1, 0.2, -0.4], (0.2, -0.1)),
             ];
             let mut near = NearField::default();
             near.reset(dims, &drag);
+            near.block(order.into_iter());
             let mut dense = vec![0.0; n * dims * n * dims];
             for i in 0..n {
                 for k in 0..dims {
@@ -206,7 +238,7 @@ mod tests {
                 }
             }
             for &(i, j, r, (a, b)) in &pairs {
-                near.push(i, j, &r, (a, b));
+                near.push(&r, (a, b));
                 for k in 0..dims {
                     for l in 0..dims {
                         let m = if k == l { a } else { 0.0 } + b * r[k] * r[l];
@@ -262,7 +294,8 @@ mod tests {
         let block_of = || (0..n as u32).map(|i| i % blocks as u32).collect::<Vec<_>>();
         near.coarsen(block_of(), &centres, 1.0, 1.0);
         assert_eq!(near.coarse.dof, 0, "a coarse level bigger than its near field");
-        (0..n as u32 - 1).for_each(|i| near.push(i, i + 1, &[1.0, 0.0, 0.0], (0.0, 0.0)));
+        near.block(0..n as u32);
+        (0..n * (n - 1) / 2).for_each(|_| near.push(&[1.0, 0.0, 0.0], (0.0, 0.0)));
         near.coarsen(block_of(), &centres, 1.0, 1.0);
         assert_eq!(near.coarse.dof, blocks * dims);
         let mut v = vec![0.0; n * dims];

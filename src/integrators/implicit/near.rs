@@ -9,8 +9,11 @@ use crate::integrators::{Contact, Contacts};
 /// gradients resolve in a few more iterations. Applied as a symmetric
 /// Gauss-Seidel sweep, the programme's preconditioner.
 pub(super) struct Near {
-    /// Off-diagonal entries of each row, by column.
-    rows: Vec<Vec<(u32, f64)>>,
+    /// Off-diagonal entries of each row, by column, row a's at
+    /// `entries[starts[a]..starts[a + 1]]` (one array: the sweep runs
+    /// between most of the programme's products).
+    starts: Vec<usize>,
+    entries: Vec<(u32, f64)>,
     diag: Vec<f64>,
 }
 
@@ -44,7 +47,8 @@ impl Near {
                 }
             }
         }
-        for r in &mut rows {
+        let (mut starts, mut entries) = (vec![0], vec![]);
+        for mut r in rows {
             r.sort_unstable_by_key(|e| e.0);
             r.dedup_by(|later, first| {
                 if later.0 == first.0 {
@@ -54,8 +58,14 @@ impl Near {
                     false
                 }
             });
+            entries.extend(r);
+            starts.push(entries.len());
         }
-        Near { rows, diag }
+        Near { starts, entries, diag }
+    }
+
+    fn row(&self, a: usize) -> &[(u32, f64)] {
+        &self.entries[self.starts[a]..self.starts[a + 1]]
     }
 
     /// z = (D + L)^-1 ... the symmetric Gauss-Seidel sweep on the free rows:
@@ -68,7 +78,7 @@ impl Near {
                 continue;
             }
             let mut s = r[a];
-            for &(b, v) in &self.rows[a] {
+            for &(b, v) in self.row(a) {
                 let b = b as usize;
                 if b >= a {
                     break;
@@ -84,7 +94,7 @@ impl Near {
                 continue;
             }
             let mut s = 0.0;
-            for &(b, v) in self.rows[a].iter().rev() {
+            for &(b, v) in self.row(a).iter().rev() {
                 let b = b as usize;
                 if b <= a {
                     break;
