@@ -13,7 +13,8 @@ use std::time::Instant;
 const COLLAPSE_FLOW_TIMES: f64 = 10.0;
 
 /// One reduced-unit scene run at radius a and 2 a: the same seed, so the
-/// same starter in units of a; Euler at one contact time. Their
+/// same starter in units of a; `mts` as the top view's presets run it
+/// (its outer step in flow times, its inner steps' error in radii). Their
 /// stiffnesses, fronts in radii against time in flow times, and the
 /// largest difference of any sphere's position in radii at the end.
 pub struct Collapse {
@@ -25,12 +26,11 @@ pub struct Collapse {
 
 /// Runs the two scenes of [`Collapse`] for `flow_times` flow times.
 pub fn collapse(flow_times: f64) -> Result<Collapse> {
-    // The paper's spring at 1 mm, and one contact time in flow times.
+    // The paper's spring at 1 mm.
     let (paper, a) = (crate::physics::Physics::default(), 1e-3);
-    let tau = paper.contact_time(a) * paper.stokes_speed(crate::state::Plane::Top, a) / a;
     let text = |radius: f64| {
         format!(
-            "[units]\nreduced = true\n[contact]\nalpha = {:e}\n[initial]\ncount = 300\nradius = {radius:e}\ndisk_radius = 30.0\n[integrator]\nkind = \"euler\"\ndt = {tau:e}\n[run]\nt_end = {flow_times:e}\noutput_interval = {:e}\n",
+            "[units]\nreduced = true\n[contact]\nalpha = {:e}\n[initial]\ncount = 300\nradius = {radius:e}\ndisk_radius = 30.0\n[integrator]\nkind = \"mts\"\ndt = 0.08\ntolerance = 0.1\n[run]\nt_end = {flow_times:e}\noutput_interval = {:e}\n",
             paper.alpha(a),
             flow_times / 10.0
         )
@@ -95,7 +95,7 @@ pub fn section(ctx: &mut Context) -> Result<String> {
     Ok(format!(
         "## Dimensionless form\n\nThe model has one parameter, alpha = F_g / (k a). Two 300-sphere circular starters, \
          radius 1 mm with k = {:.0} N/m and radius 2 mm with k = {:.0} N/m (alphas {:.4e} and {:.4e}: the same), same \
-         seed, `euler` at one contact time, {flow_times:.0} flow times a/U0: the largest difference of any sphere's \
+         seed, `mts` as the top view's presets (outer step 0.08 flow times, tolerance 0.1 radii), {flow_times:.0} flow times a/U0: the largest difference of any sphere's \
          position, in radii, at the end is {:.2e} (the two runs took {wall:.1} s of wall time). With a factor of 2 every quantity changes by a power of two, \
          which is exact in floating point, so the agreement is to the bit; any length or time hard-wired into the \
          forces, the mobility, the contact search or the integrators would break it. Their fronts in radii against \

@@ -11,6 +11,7 @@ use crate::error::{Error, Result};
 use crate::plots::{self, Axis, Series};
 use crate::rundir::{read_record, RunOptions, CHECKPOINT, FINAL};
 use crate::scenes::{Scene, SceneConfig};
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -133,7 +134,8 @@ enum Sample {
     Made(PathBuf),
 }
 
-/// Runs `todo` (folder, scene, whether to resume), as many at once as
+/// Runs `todo` (folder, scene, whether to resume, the scene it was made
+/// from, for its source and base folder), as many at once as
 /// there are threads, each on one thread (`docs/performance.md`: two
 /// samples at once on one thread each beat one at a time on two), and
 /// returns each new run's wall time (none for a resumed one), in order,
@@ -142,8 +144,7 @@ enum Sample {
 /// A run's bits do not depend on its threads, so neither does the report.
 fn run_all(
     name: &str,
-    todo: &[(PathBuf, SceneConfig, bool)],
-    base: &Scene,
+    todo: &[(PathBuf, SceneConfig, bool, &Scene)],
     progress: &mut dyn FnMut(&str),
 ) -> Result<Vec<Option<f64>>> {
     let jobs = rayon::current_num_threads().max(1).min(todo.len());
@@ -157,7 +158,7 @@ fn run_all(
                 let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build();
                 loop {
                     let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some((dir, config, resume)) = todo.get(k) else {
+                    let Some((dir, config, resume, base)) = todo.get(k) else {
                         break;
                     };
                     let wall = match &pool {
@@ -234,6 +235,40 @@ impl<'a> Context<'a> {
         }
     }
 
+    /// Sample `k` of the ensemble `name` of `base`: its scene (seed k + 1,
+    /// t_end and output interval scaled by the plan's time factor) and
+    /// folder.
+    fn sample(&self, name: &str, base: &Scene, k: usize) -> (SceneConfig, PathBuf) {
+        let mut config = base.config.clone();
+        config.initial.random_mut().expect(PAPER_PRESETS_ARE_RANDOM).seed = 1 + k as u64;
+        config.run.t_end *= self.plan.time_factor;
+        config.run.output_interval = config.run.output_interval.map(|d| d * self.plan.time_factor);
+        (config, self.work.join(format!("{name}-{}", k + 1)))
+    }
+
+    /// Makes the runs the ensembles `planned` (name, scene, samples) lack,
+    /// all in one queue, before a section asks for them: a thread that
+    /// finishes one ensemble's last run takes the next ensemble's first
+    /// instead of waiting for the run beside it. A scene planned under two
+    /// names is run once.
+    pub fn prefetch(&mut self, planned: &[(String, Scene, usize)]) -> Result<()> {
+        let (mut todo, mut seen) = (vec![], vec![]);
+        for (name, base, samples) in planned {
+            for k in 0..*samples {
+                let (config, dir) = self.sample(name, base, k);
+                if seen.contains(&config) {
+                    continue;
+                }
+                match previous(&dir, &config) {
+                    Previous::Done(_) => {}
+                    p => todo.push((dir, config.clone(), matches!(p, Previous::Stopped), base)),
+                }
+                seen.push(config);
+            }
+        }
+        run_all("the paper's presets", &todo, &mut *self.progress).map(|_| ())
+    }
+
     /// `samples` runs of `base` (seeds 1, 2, ...), its t_end and output
     /// interval scaled by the plan's time factor, in `work/NAME-k`.
     pub fn ensemble(&mut self, name: &str, base: &Scene, samples: usize, what: &str) -> Result<Ensemble> {
@@ -254,23 +289,19 @@ impl<'a> Context<'a> {
         let mut todo = Vec::new();
         let mut samples_at = Vec::new();
         for k in 0..samples {
-            let mut config = base.config.clone();
-            config.initial.random_mut().expect(PAPER_PRESETS_ARE_RANDOM).seed = 1 + k as u64;
-            config.run.t_end *= self.plan.time_factor;
-            config.run.output_interval = config.run.output_interval.map(|d| d * self.plan.time_factor);
-            let dir = self.work.join(format!("{name}-{}", k + 1));
+            let (config, dir) = self.sample(name, base, k);
             let twin = self.finished.iter().find(|(c, _)| *c == config).map(|(_, d)| d.clone());
             let sample = match (previous(&dir, &config), twin) {
                 (Previous::Done(wall), _) => Sample::Reused(dir, wall),
                 (_, Some(twin)) => Sample::Twin(twin),
                 (previous, None) => {
-                    todo.push((dir.clone(), config.clone(), matches!(previous, Previous::Stopped)));
+                    todo.push((dir.clone(), config.clone(), matches!(previous, Previous::Stopped), base));
                     Sample::Made(dir)
                 }
             };
             samples_at.push((config, sample));
         }
-        let mut made = run_all(name, &todo, base, &mut *self.progress)?.into_iter();
+        let mut made = run_all(name, &todo, &mut *self.progress)?.into_iter();
         for (k, (config, sample)) in samples_at.into_iter().enumerate() {
             let (dir, wall, status) = match sample {
                 Sample::Reused(dir, wall) => {
@@ -299,10 +330,12 @@ impl<'a> Context<'a> {
                 e.timed += 1;
                 e.cpu.push(w * e.threads as f64);
             }
-            e.runs.push(analyze(&dir)?);
             e.dirs.push(dir);
             (self.progress)(&format!("{name} sample {}/{samples} ({status})", k + 1));
         }
+        // Each run's analysis is its own folder's: as many at once as there
+        // are threads, in the samples' order.
+        e.runs = e.dirs.par_iter().map(|d| analyze(d)).collect::<Result<_>>()?;
         // An ensemble asked for again (a section reading sample 1 of one
         // run before) is listed, and its cost counted, once: with the most
         // samples asked for.

@@ -22,7 +22,7 @@ mod side;
 mod top;
 
 use crate::error::{Error, Result};
-use crate::scenes::Reading;
+use crate::scenes::{Reading, Scene};
 pub use collapse::{collapse, Collapse};
 use context::Context;
 use std::path::Path;
@@ -85,6 +85,27 @@ pub fn preset_name(kind: &str, size: &str, reading: Reading) -> String {
     }
 }
 
+/// The ensembles of the paper's presets the report reads, the side
+/// view's (the longest runs) first: [`Context::prefetch`] runs them in
+/// one queue.
+fn planned(plan: &Plan) -> Result<Vec<(String, Scene, usize)>> {
+    let mut out = vec![];
+    for (kind, samples) in [
+        ("side", plan.side_samples),
+        ("circle", plan.samples),
+        ("line", plan.samples),
+    ] {
+        for reading in READINGS {
+            for (size, _) in plan.sizes() {
+                let name = preset_name(kind, size, reading);
+                let scene = Scene::preset(&name)?;
+                out.push((name, scene, samples));
+            }
+        }
+    }
+    Ok(out)
+}
+
 /// Runs the ensembles in `work` and writes the report, its figures and
 /// `results.csv` into `out`.
 pub fn reproduce(plan: &Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(&str)) -> Result<()> {
@@ -112,6 +133,7 @@ pub fn reproduce(plan: &Plan, work: &Path, out: &Path, progress: &mut dyn FnMut(
             message: "answers questions again in an existing document: use it with --beyond-only".into(),
         });
     }
+    ctx.prefetch(&planned(plan)?)?;
     let mut md = intro::intro(plan);
     md.push_str(&intro::readings());
     md.push_str(&top::circle(&mut ctx)?);
