@@ -232,9 +232,9 @@ fn reduced_units_convert_to_si() {
 /// an 80-sphere pile settling onto the slope and sliding (side view, RPY,
 /// every integrator that takes hard spheres, 2 flow times) with alpha = 1e-2, 1e-3, 1e-4 comes closer to
 /// the same pile with `contact.rigid` by a factor of at least 4 per decade
-/// (measured: `implicit` 0.074, 0.0084, 0.0014 radii, `implicit-x2`
+/// (measured: `implicit` 0.073, 0.0082, 0.0011 radii, `implicit-x2`
 /// 0.072, 0.0076, 0.00076), and the hard spheres never overlap beyond what the step
-/// allows: a first-order step's programme is solved to a tenth of the
+/// allows: a first-order step's programme is solved to 0.3 of the
 /// tolerance in gap, so no more than that; an extrapolated step's result
 /// 2 y_h/2 - y_h moves the half steps' by its error estimate, which the
 /// controller holds to the tolerance, so no more than the tolerance.
@@ -269,7 +269,7 @@ fn converges_to_hard_spheres(integrator: &str, order: u32) {
     };
     let (hard, overlap) = run("rigid = true");
     let tolerance = 1e-2;
-    let allowed = if order == 1 { 0.1 * tolerance } else { tolerance };
+    let allowed = if order == 1 { 0.3 * tolerance } else { tolerance };
     eprintln!("{integrator}: hard spheres overlap by {overlap:e} radii");
     assert!(
         overlap < allowed,

@@ -94,9 +94,13 @@ pub const X2_SPEC: Spec = Spec {
 const SKIN: f64 = 0.1;
 /// The programme is solved to this share of the step's error (the last
 /// step's estimate, or the tolerance if smaller; tighter for the
-/// extrapolated variant, see `QP_FINE`), in gap: it is solved more accurately than the
-/// step, whatever the tolerance.
-const QP_SHARE: f64 = 1e-1;
+/// extrapolated variant, see `QP_FINE`), in gap: it is solved more
+/// accurately than the step, whatever the tolerance. First order: 0.3,
+/// where 0.1 took 1.5 times as long on side-small (seed 1, 36 flow times)
+/// with no smaller error on two held-out piles (docs/performance.md,
+/// "The programme's share of the error"); extrapolated: 0.1, which its
+/// observed order needs.
+const QP_SHARE: [f64; 2] = [0.3, 0.1];
 /// The estimate, in radii, below which the extrapolated variant's
 /// programmes are solved to its square (over this).
 const QP_FINE: f64 = 1e-2;
@@ -246,7 +250,7 @@ impl Integrator for Implicit {
                 // asked for less never converges.
                 Method::Extrapolated => (e * (e / QP_FINE).min(1.0)).max(QP_FLOOR),
             };
-            let tol = QP_SHARE * share * a;
+            let tol = QP_SHARE[self.method as usize] * share * a;
             let taken = match self.method {
                 Method::Euler => self.euler(c, y, h, skin * a, tol),
                 Method::Extrapolated => self.extrapolated(c, y, h, skin * a, tol),

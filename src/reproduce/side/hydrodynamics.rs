@@ -21,8 +21,9 @@ pub fn hydrodynamics(ctx: &mut Context) -> Result<String> {
          The paper ignores the no-slip slope. `rpy-wall` adds its image terms (Swan & Brady, for unequal spheres, \
          `docs/hydrodynamics.md`); `stokes-drag` drops all hydrodynamic interaction. The side-small-radius triangle \
          scaled down to {WALL_COUNT} spheres in a right triangle of {WALL_TRIANGLE:.0} radii (its area fraction), \
-         its {} flow times, `implicit` at tolerance 0.1, {} samples each. Last frame:\n\n",
+         its {} flow times, `implicit` at tolerance {}, {} samples each. Last frame:\n\n",
         (base.t_end / base.flow_time() * ctx.plan.time_factor).round(),
+        base.config.integrator.tolerance,
         ctx.plan.side_samples
     );
     let (mut rows, mut fronts, mut pictures) = (vec![], vec![], vec![]);

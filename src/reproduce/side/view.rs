@@ -40,8 +40,9 @@ struct View {
     heights: Vec<Series>,
     /// The line-fit angle at three quarters of each run and at its end.
     trend: Vec<(f64, f64)>,
-    /// (preset, CPU seconds per flow time, alpha) of the ensembles timed.
-    costs: Vec<(String, f64, f64)>,
+    /// (preset, CPU seconds per flow time, alpha, `implicit`'s tolerance)
+    /// of the ensembles timed.
+    costs: Vec<(String, f64, f64, f64)>,
     /// The presets run, in order, for their pictures, each with the
     /// earlier preset that is the same scene, if one is (its pictures are
     /// that one's, written once).
@@ -106,8 +107,12 @@ fn ensemble(ctx: &mut Context, reading: Reading, size: &str, v: &mut View) -> Re
         &|s| 0.1 * s.pile.tail_length / a,
     ));
     if e.timed > 0 {
-        v.costs
-            .push((name.clone(), e.cost_per_flow_time(), e.scene.physics.alpha(a)));
+        v.costs.push((
+            name.clone(),
+            e.cost_per_flow_time(),
+            e.scene.physics.alpha(a),
+            e.scene.config.integrator.tolerance,
+        ));
     }
     let same = same_scene(&v.pictures, &name)?;
     if same.is_none() {
@@ -212,12 +217,12 @@ fn angle_text(rows: &[Row], trend: &[(f64, f64)]) -> String {
 }
 
 /// The cost per flow time of the ensembles timed, against alpha.
-fn costs_text(costs: &[(String, f64, f64)]) -> String {
+fn costs_text(costs: &[(String, f64, f64, f64)]) -> String {
     let mut md = String::new();
     if !costs.is_empty() {
-        md.push_str("Cost per flow time of one run (`implicit` at tolerance 0.1 radii; CPU seconds: wall time times threads, of the fastest run of each preset), against alpha:\n\n| preset | alpha | CPU s per flow time |\n|---|---|---|\n");
-        for (name, cost, alpha) in costs {
-            writeln!(md, "| {name} | {alpha:.2e} | {cost:.1} |").unwrap();
+        md.push_str("Cost per flow time of one run (`implicit` at the preset's tolerance; CPU seconds: wall time times threads, of the fastest run of each preset), against alpha:\n\n| preset | alpha | tolerance (radii) | CPU s per flow time |\n|---|---|---|---|\n");
+        for (name, cost, alpha, tolerance) in costs {
+            writeln!(md, "| {name} | {alpha:.2e} | {tolerance} | {cost:.1} |").unwrap();
         }
         md.push('\n');
     }
