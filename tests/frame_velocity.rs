@@ -23,7 +23,12 @@ fn an_implicit_frame_reports_its_step_velocity() {
     // Into the collapse: the pile pressed onto the slope, its contacts closed.
     sim.advance_to(0.5 * flow).unwrap();
     let mut checked = 0;
-    while checked < 5 {
+    // A step the controller lengthened past h would be cut in two: such
+    // intervals are skipped, a bounded number of times.
+    for _ in 0..50 {
+        if checked == 5 {
+            break;
+        }
         let (before, steps, h) = (sim.coords.clone(), sim.stats().steps, sim.last_dt);
         sim.advance_to(sim.time + h).unwrap();
         if sim.stats().steps != steps + 1 {
@@ -45,4 +50,5 @@ fn an_implicit_frame_reports_its_step_velocity() {
         );
         checked += 1;
     }
+    assert_eq!(checked, 5, "too few intervals of one step");
 }

@@ -11,6 +11,10 @@ use std::time::Instant;
 
 /// Length of the equal-alpha runs, in flow times a / U0.
 const COLLAPSE_FLOW_TIMES: f64 = 10.0;
+/// Their `mts` outer step (flow times) and tolerance (radii): the top
+/// view's presets'.
+const OUTER_STEP: f64 = 0.08;
+const TOLERANCE: f64 = 0.1;
 
 /// One reduced-unit scene run at radius a and 2 a: the same seed, so the
 /// same starter in units of a; `mts` as the top view's presets run it
@@ -30,7 +34,7 @@ pub fn collapse(flow_times: f64) -> Result<Collapse> {
     let (paper, a) = (crate::physics::Physics::default(), 1e-3);
     let text = |radius: f64| {
         format!(
-            "[units]\nreduced = true\n[contact]\nalpha = {:e}\n[initial]\ncount = 300\nradius = {radius:e}\ndisk_radius = 30.0\n[integrator]\nkind = \"mts\"\ndt = 0.08\ntolerance = 0.1\n[run]\nt_end = {flow_times:e}\noutput_interval = {:e}\n",
+            "[units]\nreduced = true\n[contact]\nalpha = {:e}\n[initial]\ncount = 300\nradius = {radius:e}\ndisk_radius = 30.0\n[integrator]\nkind = \"mts\"\ndt = {OUTER_STEP:e}\ntolerance = {TOLERANCE:e}\n[run]\nt_end = {flow_times:e}\noutput_interval = {:e}\n",
             paper.alpha(a),
             flow_times / 10.0
         )
@@ -95,7 +99,7 @@ pub fn section(ctx: &mut Context) -> Result<String> {
     Ok(format!(
         "## Dimensionless form\n\nThe model has one parameter, alpha = F_g / (k a). Two 300-sphere circular starters, \
          radius 1 mm with k = {:.0} N/m and radius 2 mm with k = {:.0} N/m (alphas {:.4e} and {:.4e}: the same), same \
-         seed, `mts` as the top view's presets (outer step 0.08 flow times, tolerance 0.1 radii), {flow_times:.0} flow times a/U0: the largest difference of any sphere's \
+         seed, `mts` as the top view's presets (outer step {OUTER_STEP} flow times, tolerance {TOLERANCE} radii), {flow_times:.0} flow times a/U0: the largest difference of any sphere's \
          position, in radii, at the end is {:.2e} (the two runs took {wall:.1} s of wall time). With a factor of 2 every quantity changes by a power of two, \
          which is exact in floating point, so the agreement is to the bit; any length or time hard-wired into the \
          forces, the mobility, the contact search or the integrators would break it. Their fronts in radii against \
