@@ -109,8 +109,8 @@ fn the_slope_angle_acts_through_the_along_slope_weight() {
     println!("along-slope alpha held: {same_driving:e} radii; alpha held: {same_alpha:e} radii");
 }
 
-/// `reproduce` on a short plan (the large spheres, one sample, 2 % of each
-/// run, the side view's cross-check): every figure the report links is
+/// `reproduce` on a short plan (the large spheres, one sample, three in the
+/// side view, 2 % of each run, the side view's cross-check): every figure the report links is
 /// written, every row of results.csv is a row of the report's tables, and a
 /// second call reuses the runs instead of running them again.
 #[test]
@@ -128,6 +128,8 @@ fn reproduce_writes_a_report_whose_tables_are_its_results() {
                 "side-large-radius",
                 "--samples",
                 "1",
+                "--side-samples",
+                "3",
                 "--time-factor",
                 "0.02",
                 "--work",
@@ -139,7 +141,18 @@ fn reproduce_writes_a_report_whose_tables_are_its_results() {
             .unwrap()
     };
     let done = reproduce();
-    assert!(done.status.success(), "{}", String::from_utf8_lossy(&done.stderr));
+    let log = String::from_utf8_lossy(&done.stderr);
+    assert!(done.status.success(), "{log}");
+    // Every run the sections read is made in the one queue before them
+    // (the cross-check's `adaptive` runs apart): a section whose ensembles
+    // are not in the plan would make its runs here, one ensemble at a time.
+    for line in log.lines().filter(|l| l.contains(" runs done")) {
+        assert!(
+            line.contains("the report's runs:") || line.contains("-adaptive:"),
+            "made outside the queue: {line}"
+        );
+    }
+    assert!(log.contains("the report's runs: 1 of "), "{log}");
     let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
     let mut figures = 0;
     for link in report.split("](").skip(1) {

@@ -2,21 +2,18 @@
 //! sections share: the plan, the folders, the rows compared and what every
 //! ensemble cost.
 
+use super::queue::{previous, run_all, Job, Previous};
 use super::results::Row;
 use super::Plan;
 use super::PAPER_PRESETS_ARE_RANDOM;
 use crate::analysis::run::{analyze, Findings};
-use crate::driver;
 use crate::error::{Error, Result};
 use crate::plots::{self, Axis, Series};
-use crate::rundir::{read_record, RunOptions, CHECKPOINT, FINAL};
+use crate::rundir::read_record;
 use crate::scenes::{Scene, SceneConfig};
 use rayon::prelude::*;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
-
-/// Where a run records its wall time (s), next to its output.
-const WALL: &str = "wall_s";
 
 /// One ensemble: its runs' findings and folders, and what they cost.
 pub(crate) struct Ensemble {
@@ -98,34 +95,6 @@ impl Cost {
 pub(crate) const COST_HEADER: &str =
     "| ensemble | samples | wall (s) | CPU (s) | runs timed | runs reused | what |\n|---|---|---|---|---|---|---|\n";
 
-/// What a run folder holds for a planned scene.
-enum Previous {
-    Done(Option<f64>),
-    Stopped,
-    Nothing,
-}
-
-fn previous(dir: &Path, config: &SceneConfig) -> Previous {
-    // A record missing or unreadable: nothing to reuse, run it again.
-    let Ok(record) = read_record(dir) else {
-        return Previous::Nothing;
-    };
-    if record.scene != *config {
-        return Previous::Nothing;
-    }
-    if dir.join(FINAL).is_file() {
-        let wall = std::fs::read_to_string(dir.join(WALL))
-            .ok()
-            .and_then(|s| s.trim().parse().ok());
-        return Previous::Done(wall);
-    }
-    if dir.join(CHECKPOINT).is_file() {
-        Previous::Stopped
-    } else {
-        Previous::Nothing
-    }
-}
-
 /// A sample of an ensemble: its folder's finished run (and the wall time
 /// recorded), a twin's folder, or a folder it runs in now.
 enum Sample {
@@ -134,77 +103,26 @@ enum Sample {
     Made(PathBuf),
 }
 
-/// Runs `todo` (folder, scene, whether to resume, the scene it was made
-/// from, for its source and base folder), as many at once as
-/// there are threads, each on one thread (`docs/performance.md`: two
-/// samples at once on one thread each beat one at a time on two), and
-/// returns each new run's wall time (none for a resumed one), in order,
-/// saying after each run how many are made. A thread that finishes takes
-/// the next run, so none waits for a longer run beside it.
-/// A run's bits do not depend on its threads, so neither does the report.
-fn run_all(
-    name: &str,
-    todo: &[(PathBuf, SceneConfig, bool, &Scene)],
-    progress: &mut dyn FnMut(&str),
-) -> Result<Vec<Option<f64>>> {
-    let jobs = rayon::current_num_threads().max(1).min(todo.len());
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let mut walls: Vec<Option<Result<Option<f64>>>> = (0..todo.len()).map(|_| None).collect();
-    std::thread::scope(|scope| {
-        let (sent, received) = std::sync::mpsc::channel();
-        for _ in 0..jobs {
-            let (sent, next) = (sent.clone(), &next);
-            scope.spawn(move || {
-                let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build();
-                loop {
-                    let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some((dir, config, resume, base)) = todo.get(k) else {
-                        break;
-                    };
-                    let wall = match &pool {
-                        Ok(pool) => pool.install(|| run_one(dir, config, *resume, base)),
-                        Err(e) => Err(Error::Runtime(e.to_string())),
-                    };
-                    let failed = wall.is_err();
-                    if sent.send((k, wall)).is_err() || failed {
-                        break;
-                    }
-                }
-            });
-        }
-        drop(sent);
-        let mut made = 0;
-        for (k, wall) in received {
-            made += 1;
-            walls[k] = Some(wall);
-            progress(&format!("{name}: {made} of {} runs made", todo.len()));
-        }
-    });
-    // A thread stops at its first error; the runs it left are not made.
-    walls
-        .into_iter()
-        .map(|w| {
-            w.unwrap_or_else(|| {
-                Err(Error::Runtime(format!(
-                    "{name}: a run was not made after another failed"
-                )))
-            })
-        })
-        .collect()
+/// An ensemble a section reads: `samples` runs of `scene` named `name`,
+/// and what it is, for the table of runs. Sections list theirs, so
+/// [`Context::prefetch`] can make every run in one queue.
+pub(crate) struct Planned {
+    pub name: String,
+    pub scene: Scene,
+    pub samples: usize,
+    pub what: String,
 }
 
-/// One run in `dir` (resumed, or made and its wall time recorded).
-fn run_one(dir: &Path, config: &SceneConfig, resume: bool, base: &Scene) -> Result<Option<f64>> {
-    if resume {
-        driver::resume(dir, ())?;
-        return Ok(None);
+impl Planned {
+    /// `samples` runs of the preset `name`.
+    pub fn preset(name: &str, samples: usize) -> Result<Planned> {
+        Ok(Planned {
+            name: name.into(),
+            scene: Scene::preset(name)?,
+            samples,
+            what: format!("`nadare run --preset {name}` (seed k)"),
+        })
     }
-    let started = Instant::now();
-    let scene = Scene::from_config(config.clone(), &base.source, &base.base)?;
-    driver::run(&scene, dir, RunOptions::default(), ())?;
-    let wall = started.elapsed().as_secs_f64();
-    std::fs::write(dir.join(WALL), format!("{wall}\n")).map_err(|err| Error::io(dir.join(WALL), err))?;
-    Ok(Some(wall))
 }
 
 /// Runs (or reuses) the ensembles and collects the report's parts.
@@ -220,6 +138,9 @@ pub(crate) struct Context<'a> {
     /// scene under another name (`side-large` and `side-medium-radius`)
     /// reads the other's runs instead of running them again.
     finished: Vec<(SceneConfig, PathBuf)>,
+    /// Every run analysed, by folder: a run is analysed once, by the
+    /// thread that made it where it was made now.
+    analysed: HashMap<PathBuf, Findings>,
 }
 
 impl<'a> Context<'a> {
@@ -232,6 +153,7 @@ impl<'a> Context<'a> {
             ran: vec![],
             rows: vec![],
             finished: vec![],
+            analysed: HashMap::new(),
         }
     }
 
@@ -251,22 +173,32 @@ impl<'a> Context<'a> {
     /// finishes one ensemble's last run takes the next ensemble's first
     /// instead of waiting for the run beside it. A scene planned under two
     /// names is run once.
-    pub fn prefetch(&mut self, planned: &[(String, Scene, usize)]) -> Result<()> {
-        let (mut todo, mut seen) = (vec![], vec![]);
-        for (name, base, samples) in planned {
-            for k in 0..*samples {
-                let (config, dir) = self.sample(name, base, k);
-                if seen.contains(&config) {
+    pub fn prefetch(&mut self, planned: &[Planned]) -> Result<()> {
+        let mut jobs = vec![];
+        for p in planned {
+            for k in 0..p.samples {
+                let (config, dir) = self.sample(&p.name, &p.scene, k);
+                if self.finished.iter().any(|(c, _)| *c == config) {
                     continue;
                 }
-                match previous(&dir, &config) {
-                    Previous::Done(_) => {}
-                    p => todo.push((dir, config.clone(), matches!(p, Previous::Stopped), base)),
-                }
-                seen.push(config);
+                let run = match previous(&dir, &config) {
+                    Previous::Done(_) => None,
+                    r => Some((config.clone(), matches!(r, Previous::Stopped), &p.scene)),
+                };
+                jobs.push(Job { dir: dir.clone(), run });
+                self.finished.push((config, dir));
             }
         }
-        run_all("the paper's presets", &todo, &mut *self.progress).map(|_| ())
+        let done = run_all("the report's runs", &jobs, &mut *self.progress)?;
+        for (job, (_, findings)) in jobs.into_iter().zip(done) {
+            self.analysed.insert(job.dir, findings);
+        }
+        Ok(())
+    }
+
+    /// [`Self::ensemble`] of a planned one.
+    pub fn planned(&mut self, p: &Planned) -> Result<Ensemble> {
+        self.ensemble(&p.name, &p.scene, p.samples, &p.what)
     }
 
     /// `samples` runs of `base` (seeds 1, 2, ...), its t_end and output
@@ -295,13 +227,15 @@ impl<'a> Context<'a> {
                 (Previous::Done(wall), _) => Sample::Reused(dir, wall),
                 (_, Some(twin)) => Sample::Twin(twin),
                 (previous, None) => {
-                    todo.push((dir.clone(), config.clone(), matches!(previous, Previous::Stopped), base));
+                    let run = Some((config.clone(), matches!(previous, Previous::Stopped), base));
+                    todo.push(Job { dir: dir.clone(), run });
                     Sample::Made(dir)
                 }
             };
             samples_at.push((config, sample));
         }
         let mut made = run_all(name, &todo, &mut *self.progress)?.into_iter();
+        let mut analysed = HashMap::new();
         for (k, (config, sample)) in samples_at.into_iter().enumerate() {
             let (dir, wall, status) = match sample {
                 Sample::Reused(dir, wall) => {
@@ -314,7 +248,8 @@ impl<'a> Context<'a> {
                     (dir, None, status)
                 }
                 Sample::Made(dir) => {
-                    let wall = made.next().expect("one result per run");
+                    let (wall, findings) = made.next().expect("one result per run");
+                    analysed.insert(dir.clone(), findings);
                     let status = wall.map_or("resumed".to_string(), |w| format!("{w:.1} s"));
                     (dir, wall, status)
                 }
@@ -333,9 +268,13 @@ impl<'a> Context<'a> {
             e.dirs.push(dir);
             (self.progress)(&format!("{name} sample {}/{samples} ({status})", k + 1));
         }
-        // Each run's analysis is its own folder's: as many at once as there
-        // are threads, in the samples' order.
-        e.runs = e.dirs.par_iter().map(|d| analyze(d)).collect::<Result<_>>()?;
+        self.analysed.extend(analysed);
+        // Each run's analysis is its own folder's: those not analysed yet,
+        // as many at once as there are threads.
+        let missing: Vec<&PathBuf> = e.dirs.iter().filter(|d| !self.analysed.contains_key(*d)).collect();
+        let found = missing.par_iter().map(|d| analyze(d)).collect::<Result<Vec<_>>>()?;
+        self.analysed.extend(missing.into_iter().cloned().zip(found));
+        e.runs = e.dirs.iter().map(|d| self.analysed[d].clone()).collect();
         // An ensemble asked for again (a section reading sample 1 of one
         // run before) is listed, and its cost counted, once: with the most
         // samples asked for.
@@ -360,13 +299,7 @@ impl<'a> Context<'a> {
 
     /// [`Self::ensemble`] of a preset.
     pub fn preset(&mut self, preset: &str, samples: usize) -> Result<Ensemble> {
-        let scene = Scene::preset(preset)?;
-        self.ensemble(
-            preset,
-            &scene,
-            samples,
-            &format!("`nadare run --preset {preset}` (seed k)"),
-        )
+        self.planned(&Planned::preset(preset, samples)?)
     }
 
     /// Copies a figure a run made into the report's folder.

@@ -18,13 +18,14 @@ mod collapse;
 mod context;
 mod costs;
 mod intro;
+mod queue;
 mod side;
 mod top;
 
 use crate::error::{Error, Result};
-use crate::scenes::{Reading, Scene};
+use crate::scenes::Reading;
 pub use collapse::{collapse, Collapse};
-use context::Context;
+use context::{Context, Planned};
 use std::path::Path;
 use std::time::Instant;
 
@@ -85,24 +86,27 @@ pub fn preset_name(kind: &str, size: &str, reading: Reading) -> String {
     }
 }
 
-/// The ensembles of the paper's presets the report reads, the side
-/// view's (the longest runs) first: [`Context::prefetch`] runs them in
-/// one queue.
-fn planned(plan: &Plan) -> Result<Vec<(String, Scene, usize)>> {
-    let mut out = vec![];
-    for (kind, samples) in [
-        ("side", plan.side_samples),
-        ("circle", plan.samples),
-        ("line", plan.samples),
-    ] {
+/// Every ensemble the report reads, longest runs first, the short ones
+/// last to fill the cores at the end: [`Context::prefetch`] runs them in
+/// one queue. The sections read their own lists, so what is run here is
+/// what they ask for; the cross-check's `adaptive` runs are made apart.
+fn planned(plan: &Plan) -> Result<Vec<Planned>> {
+    let presets = |kind: &str, samples: usize| -> Result<Vec<Planned>> {
+        let mut out = vec![];
         for reading in READINGS {
             for (size, _) in plan.sizes() {
-                let name = preset_name(kind, size, reading);
-                let scene = Scene::preset(&name)?;
-                out.push((name, scene, samples));
+                out.push(Planned::preset(&preset_name(kind, size, reading), samples)?);
             }
         }
-    }
+        Ok(out)
+    };
+    let mut out = presets("side", plan.side_samples)?;
+    out.extend(top::scaling_planned(plan)?.into_iter().map(|(_, p)| p));
+    out.extend(top::control_planned(plan)?);
+    out.extend(presets("circle", plan.samples)?);
+    out.extend(presets("line", plan.samples)?);
+    out.extend(side::hydrodynamics_planned(plan)?.into_iter().map(|(_, p)| p));
+    out.extend(side::alpha_planned(plan)?.into_iter().map(|(_, p)| p));
     Ok(out)
 }
 

@@ -37,6 +37,7 @@ use std::path::{Path, PathBuf};
 const FRONT_FRACTION: f64 = 0.01;
 
 /// What `analyze` found, frame by frame.
+#[derive(Clone)]
 pub struct Findings {
     pub frames: usize,
     /// Number of spheres.

@@ -2,11 +2,35 @@
 
 use super::{measures, small_pile, MEASURES, WALL_COUNT};
 use crate::error::Result;
-use crate::reproduce::context::Context;
-use crate::reproduce::preset_name;
+use crate::reproduce::context::{Context, Planned};
 use crate::reproduce::stats::mean_sd;
+use crate::reproduce::{preset_name, Plan};
 use crate::scenes::{Reading, Scene};
 use std::fmt::Write as _;
+
+/// The section's ensembles, each with its label: the hydrodynamics
+/// section's pile with the paper's spring at several alphas and with
+/// `contact.rigid`.
+pub(crate) fn planned(plan: &Plan) -> Result<Vec<(String, Planned)>> {
+    let base = Scene::preset(&preset_name("side", "small", Reading::Radius))?;
+    let alphas = [1e-2, 1e-3, base.physics.alpha(base.config.initial.radius), 1e-5];
+    let mut out = vec![];
+    for alpha in alphas.iter().map(|&x| Some(x)).chain([None]) {
+        let mut config = small_pile(&base.config);
+        config.contact.stiffness = None;
+        config.contact.alpha = alpha;
+        config.contact.rigid = alpha.is_none();
+        let label = alpha.map_or("hard spheres".to_string(), |x| format!("alpha = {x:.1e}"));
+        let p = Planned {
+            name: alpha.map_or("side-rigid".to_string(), |x| format!("side-alpha-{x:.0e}")),
+            scene: Scene::from_config(config, &base.source, &base.base)?,
+            samples: plan.side_samples,
+            what: format!("the {WALL_COUNT}-sphere pile, {label}"),
+        };
+        out.push((label, p));
+    }
+    Ok(out)
+}
 
 /// The side view as alpha = F_g / (k a) falls to the hard-sphere limit: the
 /// hydrodynamics section's pile with the paper's spring at several alphas
@@ -14,7 +38,6 @@ use std::fmt::Write as _;
 pub fn alpha(ctx: &mut Context) -> Result<String> {
     let base = Scene::preset(&preset_name("side", "small", Reading::Radius))?;
     let a = base.config.initial.radius;
-    let alphas = [1e-2, 1e-3, base.physics.alpha(a), 1e-5];
     let mut md = format!(
         "## The side view against alpha, down to hard spheres\n\n\
          The model's one parameter is alpha = F_g / (k a); the paper's runs have 1.9e-5 to 1.9e-3. The pile of the \
@@ -25,20 +48,8 @@ pub fn alpha(ctx: &mut Context) -> Result<String> {
     md.push_str(&MEASURES.join(" | "));
     md.push_str(" |\n|---|---|---|---|---|---|---|\n");
     let mut runs = vec![];
-    for alpha in alphas.iter().map(|&x| Some(x)).chain([None]) {
-        let mut config = small_pile(&base.config);
-        config.contact.stiffness = None;
-        config.contact.alpha = alpha;
-        config.contact.rigid = alpha.is_none();
-        let scene = Scene::from_config(config, &base.source, &base.base)?;
-        let label = alpha.map_or("hard spheres".to_string(), |x| format!("alpha = {x:.1e}"));
-        let name = alpha.map_or("side-rigid".to_string(), |x| format!("side-alpha-{x:.0e}"));
-        let e = ctx.ensemble(
-            &name,
-            &scene,
-            ctx.plan.side_samples,
-            &format!("the {WALL_COUNT}-sphere pile, {label}"),
-        )?;
+    for (label, p) in planned(ctx.plan)? {
+        let e = ctx.planned(&p)?;
         let m: Vec<[f64; 6]> = e.runs.iter().map(|r| measures(r, a)).collect();
         let mean: Vec<f64> = (0..6)
             .map(|k| mean_sd(&m.iter().map(|x| x[k]).collect::<Vec<_>>()).0)

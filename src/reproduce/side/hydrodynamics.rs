@@ -5,12 +5,32 @@ use crate::analysis::run::Findings;
 use crate::error::Result;
 use crate::mobility::MobilityKind;
 use crate::plots::Series;
-use crate::reproduce::context::Context;
-use crate::reproduce::preset_name;
+use crate::reproduce::context::{Context, Planned};
 use crate::reproduce::results::{table, Row};
 use crate::reproduce::stats::mean_sd;
+use crate::reproduce::{preset_name, Plan};
 use crate::scenes::{Reading, Scene};
 use std::fmt::Write as _;
+
+/// The section's ensembles: the side-view triangle (smaller, for the cost
+/// of `rpy-wall`) under each mobility.
+pub(crate) fn planned(plan: &Plan) -> Result<Vec<(MobilityKind, Planned)>> {
+    let base = Scene::preset(&preset_name("side", "small", Reading::Radius))?;
+    let mut out = vec![];
+    for kind in [MobilityKind::Rpy, MobilityKind::RpyWall, MobilityKind::StokesDrag] {
+        let mobility = kind.name();
+        let mut config = small_pile(&base.config);
+        config.hydrodynamics.mobility = kind;
+        let p = Planned {
+            name: format!("side-{mobility}"),
+            scene: Scene::from_config(config, &base.source, &base.base)?,
+            samples: plan.side_samples,
+            what: format!("side-small-radius, {WALL_COUNT} spheres in {WALL_TRIANGLE:.0} radii, mobility {mobility}"),
+        };
+        out.push((kind, p));
+    }
+    Ok(out)
+}
 
 /// The same side-view triangle (smaller, for the cost of `rpy-wall`) with
 /// the paper's hydrodynamics, the slope's images added, and none.
@@ -27,14 +47,10 @@ pub fn hydrodynamics(ctx: &mut Context) -> Result<String> {
         ctx.plan.side_samples
     );
     let (mut rows, mut fronts, mut pictures) = (vec![], vec![], vec![]);
-    for kind in [MobilityKind::Rpy, MobilityKind::RpyWall, MobilityKind::StokesDrag] {
+    for (kind, p) in planned(ctx.plan)? {
         let mobility = kind.name();
-        let mut config = small_pile(&base.config);
-        config.hydrodynamics.mobility = kind;
-        let scene = Scene::from_config(config, &base.source, &base.base)?;
-        let name = format!("side-{mobility}");
-        let what = format!("side-small-radius, {WALL_COUNT} spheres in {WALL_TRIANGLE:.0} radii, mobility {mobility}");
-        let e = ctx.ensemble(&name, &scene, ctx.plan.side_samples, &what)?;
+        let e = ctx.planned(&p)?;
+        let name = p.name;
         let (a, flow) = (e.radius(), e.flow_time());
         let u0 = e.runs[0].stokes_speed;
         let mut r = rows_of(&e, "side-hydrodynamics", "small", mobility);

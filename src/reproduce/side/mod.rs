@@ -10,8 +10,10 @@ mod hydrodynamics;
 mod view;
 
 pub use alpha::alpha;
+pub(crate) use alpha::planned as alpha_planned;
 pub use cross_check::cross_check;
 pub use hydrodynamics::hydrodynamics;
+pub(crate) use hydrodynamics::planned as hydrodynamics_planned;
 pub use view::side_view;
 
 use super::context::Ensemble;

@@ -3,10 +3,10 @@
 use super::{count_series, fit_line, last_count, late, per_run, row, split_time};
 use crate::error::Result;
 use crate::plots::Series;
-use crate::reproduce::context::{Context, Ensemble};
+use crate::reproduce::context::{Context, Ensemble, Planned};
 use crate::reproduce::results::{number, table, Row};
 use crate::reproduce::stats::{fit_by_run, mean_sd, Fit};
-use crate::reproduce::{preset_name, PAPER_PRESETS_ARE_RANDOM, READINGS};
+use crate::reproduce::{preset_name, Plan, PAPER_PRESETS_ARE_RANDOM, READINGS};
 use crate::scenes::{Reading, Scene};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -68,7 +68,7 @@ pub fn circle(ctx: &mut Context) -> Result<String> {
         fig4.push(fig4b(ctx, reading, &by_run, &mut c.rows)?);
     }
     let control = match sizes.first() {
-        Some(&(size, s)) => Some(control(ctx, size, s, &mut c)?),
+        Some(&(size, _)) => control(ctx, size, &mut c)?,
         None => None,
     };
     ctx.count_chart(
@@ -190,19 +190,36 @@ fn fig4b(
     Ok((r, name, f))
 }
 
-/// Control: the diameter reading's spheres in the radius reading's disk
-/// (in radii), so at its area fraction. Returns its name and area
+/// The control's ensemble: the diameter reading's spheres of the first of
+/// `plan`'s sizes in the radius reading's disk (in radii), so at its area
 /// fraction.
-fn control(ctx: &mut Context, size: &str, s: f64, c: &mut Circle) -> Result<(String, f64)> {
+pub(crate) fn control_planned(plan: &Plan) -> Result<Option<Planned>> {
+    let Some((size, s)) = plan.sizes().next() else {
+        return Ok(None);
+    };
     let base = Scene::preset(&preset_name("circle", size, Reading::Diameter))?;
     let dense = Scene::preset(&preset_name("circle", size, Reading::Radius))?;
     let mut config = base.config.clone();
-    let dense_disk = dense.config.initial.random().expect(PAPER_PRESETS_ARE_RANDOM).shape;
-    config.initial.random_mut().expect(PAPER_PRESETS_ARE_RANDOM).shape = dense_disk;
-    let scene = Scene::from_config(config, &base.source, &base.base)?;
-    let name = format!("circle-{size}-dense");
-    let what = format!("circle-{size} in circle-{size}-radius's disk (in radii), s = {s}");
-    let e = ctx.ensemble(&name, &scene, ctx.plan.samples, &what)?;
+    config.initial.random_mut().expect(PAPER_PRESETS_ARE_RANDOM).shape =
+        dense.config.initial.random().expect(PAPER_PRESETS_ARE_RANDOM).shape;
+    Ok(Some(Planned {
+        name: format!("circle-{size}-dense"),
+        scene: Scene::from_config(config, &base.source, &base.base)?,
+        samples: plan.samples,
+        what: format!("circle-{size} in circle-{size}-radius's disk (in radii), s = {s}"),
+    }))
+}
+
+/// Control: [`control_planned`]'s runs, which separate the dilution of the
+/// diameter reading's disk from its smaller alpha. Returns its name and
+/// area fraction.
+fn control(ctx: &mut Context, size: &str, c: &mut Circle) -> Result<Option<(String, f64)>> {
+    let Some(p) = control_planned(ctx.plan)? else {
+        return Ok(None);
+    };
+    let e = ctx.planned(&p)?;
+    let (name, scene) = (p.name, p.scene);
+    let dense_disk = scene.config.initial.random().expect(PAPER_PRESETS_ARE_RANDOM).shape;
     let r = format!("diameter, disk {:.0} a", dense_disk.sizes()[0].1);
     c.rows.push(row(
         "fig3",
@@ -216,7 +233,7 @@ fn control(ctx: &mut Context, size: &str, s: f64, c: &mut Circle) -> Result<(Str
     let phi = scene.starter().map_or(f64::NAN, |s| s.1);
     c.count(&e, phi);
     ctx.copy(&e.dirs[0].join("analysis/heads-last.png"), &format!("{name}-heads.png"))?;
-    Ok((name, phi))
+    Ok(Some((name, phi)))
 }
 
 /// The head count of every ensemble against the paper's one head, and what

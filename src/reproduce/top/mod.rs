@@ -8,7 +8,9 @@ mod line;
 mod scaling;
 
 pub use circle::circle;
+pub(crate) use circle::control_planned;
 pub use line::line;
+pub(crate) use scaling::planned as scaling_planned;
 pub use scaling::scaling;
 
 use super::context::Ensemble;

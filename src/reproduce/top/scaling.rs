@@ -3,10 +3,10 @@
 use super::{late_count, row};
 use crate::error::Result;
 use crate::plots::Series;
-use crate::reproduce::context::Context;
+use crate::reproduce::context::{Context, Planned};
 use crate::reproduce::results::{number, table, Row};
 use crate::reproduce::stats::{fit, mean_sd, Fit};
-use crate::reproduce::{preset_name, PAPER_PRESETS_ARE_RANDOM};
+use crate::reproduce::{preset_name, Plan, PAPER_PRESETS_ARE_RANDOM};
 use crate::scenes::{Reading, Scene, Shape};
 use std::fmt::Write as _;
 
@@ -41,7 +41,7 @@ pub fn scaling(ctx: &mut Context) -> Result<String> {
     };
     let base = Scene::preset(&preset_name("line", size, Reading::Diameter))?;
     let (l0, _, n0) = band(&base);
-    let points = runs(ctx, size, &base)?;
+    let points = runs(ctx, &base)?;
     let log_fit = |pick: &dyn Fn(&Point) -> Option<f64>| {
         let pts: Vec<(f64, f64)> = points
             .iter()
@@ -113,33 +113,57 @@ pub fn scaling(ctx: &mut Context) -> Result<String> {
     Ok(md)
 }
 
-/// The runs of the plan, [`SAMPLES`] at each point.
-fn runs(ctx: &mut Context, size: &str, base: &Scene) -> Result<Vec<Point>> {
-    let (l0, w0, n0) = band(base);
-    let mut points = vec![];
+/// The ensembles of the plan for the first of `plan`'s sizes, [`SAMPLES`]
+/// runs at each point, with the point (L / L0, N / N0).
+pub(crate) fn planned(plan: &Plan) -> Result<Vec<((f64, f64), Planned)>> {
+    let Some((size, _)) = plan.sizes().next() else {
+        return Ok(vec![]);
+    };
+    let preset = preset_name("line", size, Reading::Diameter);
+    let base = Scene::preset(&preset)?;
+    let (l0, w0, n0) = band(&base);
+    let mut out = vec![];
     for (fl, fnn) in PLAN {
+        // The preset itself is the middle of the plan: reuse its runs.
+        if (fl, fnn) == (1.0, 1.0) {
+            out.push(((fl, fnn), Planned::preset(&preset, SAMPLES)?));
+            continue;
+        }
         let mut config = base.config.clone();
+        let n = (n0 as f64 * fnn) as usize;
         config.initial.set_random(
-            (n0 as f64 * fnn) as usize,
+            n,
             Shape::Line {
                 band_length: l0 * fl,
                 band_thickness: w0 * fnn / fl,
             },
         );
         let scene = Scene::from_config(config, &base.source, &base.base)?;
-        let name = format!("line-{size}-L{:.0}-N{}", l0 * fl, (n0 as f64 * fnn) as usize);
         let what = format!(
-            "line-{size} with L = {:.0} a, N = {}, band {:.0} a thick",
+            "line-{size} with L = {:.0} a, N = {n}, band {:.0} a thick",
             l0 * fl,
-            (n0 as f64 * fnn) as usize,
             w0 * fnn / fl
         );
-        // The preset itself is the middle of the plan: reuse its runs.
-        let e = if (fl, fnn) == (1.0, 1.0) {
-            ctx.preset(&preset_name("line", size, Reading::Diameter), SAMPLES)?
-        } else {
-            ctx.ensemble(&name, &scene, SAMPLES, &what)?
-        };
+        let name = format!("line-{size}-L{:.0}-N{n}", l0 * fl);
+        out.push((
+            (fl, fnn),
+            Planned {
+                name,
+                scene,
+                samples: SAMPLES,
+                what,
+            },
+        ));
+    }
+    Ok(out)
+}
+
+/// The runs of the plan, [`SAMPLES`] at each point.
+fn runs(ctx: &mut Context, base: &Scene) -> Result<Vec<Point>> {
+    let (l0, _, n0) = band(base);
+    let mut points = vec![];
+    for ((fl, fnn), p) in planned(ctx.plan)? {
+        let e = ctx.planned(&p)?;
         for r in &e.runs {
             points.push((l0 * fl, (n0 as f64 * fnn), late_count(r)));
         }
