@@ -1,6 +1,7 @@
 //! The side view's integrator, checked against `adaptive`.
 
 use super::{measures, MEASURES};
+use crate::analysis::run::Findings;
 use crate::error::Result;
 use crate::reproduce::context::{Context, Ensemble};
 use crate::reproduce::results::number;
@@ -8,19 +9,28 @@ use crate::reproduce::stats::mean_sd;
 use crate::scenes::Scene;
 use std::fmt::Write as _;
 
+/// `adaptive` samples per preset. The flow is chaotic: one seed's two runs
+/// part as two seeds' do, so one pair's difference has sqrt(2) spreads of
+/// noise and "within two spreads" would fail one measure in six by chance
+/// alone. The means of three paired seeds differ by 0.82 spreads of noise,
+/// which two spreads hold at 2.4 standard deviations; an integrator that
+/// shifts a measure by more than two spreads still shows.
+const ADAPTIVE_SAMPLES: usize = 3;
+
 /// The side presets' `implicit` runs against `adaptive` at tolerance 1e-2
 /// (the integrator the side view used before `implicit`; its steps held
-/// near the contact time) with the direct sum: sample 1 of each, last
-/// frame.
+/// near the contact time) with the direct sum: the mean over samples 1 to
+/// [`ADAPTIVE_SAMPLES`] of each, last frame.
 pub fn cross_check(ctx: &mut Context) -> Result<String> {
     let presets = ctx.plan.cross_check.clone();
+    let k = ADAPTIVE_SAMPLES.min(ctx.plan.side_samples);
     if presets.is_empty() {
         return Ok(String::new());
     }
-    let mut md = String::from(
+    let mut md = format!(
         "## The side view's integrator, checked\n\n\
          The side presets run `implicit` (contact-implicit Euler, `docs/model.md`). The same scenes with `adaptive` at \
-         tolerance 1e-2 and every pair summed (the presets use the fast multipole method), sample 1, last frame (`implicit` / `adaptive`), and their cost (wall time of one run, its threads):\n\n\
+         tolerance 1e-2 and every pair summed (the presets use the fast multipole method), last frame, the mean over samples 1 to {k} of each (the same seeds; `implicit` / `adaptive`), and their cost (wall time of one run, its threads):\n\n\
          | preset | ",
     );
     md.push_str(&MEASURES.join(" | "));
@@ -36,7 +46,6 @@ pub fn cross_check(ctx: &mut Context) -> Result<String> {
             let v: Vec<f64> = per_sample.iter().map(|x| x[m]).collect();
             *spread = spread.max(mean_sd(&v).1);
         }
-        let fast = ctx.preset(name, 1)?;
         let base = Scene::preset(name)?;
         let mut config = base.config.clone();
         config.integrator.kind = "adaptive".into();
@@ -48,11 +57,14 @@ pub fn cross_check(ctx: &mut Context) -> Result<String> {
         let slow = ctx.ensemble(
             &format!("{name}-adaptive"),
             &scene,
-            1,
+            k,
             &format!("{name} with adaptive at 1e-2, every pair summed"),
         )?;
-        let a = fast.radius();
-        let (f, s) = (measures(&fast.runs[0], a), measures(&slow.runs[0], a));
+        let a = samples.radius();
+        let mean = |runs: &[Findings]| -> [f64; 6] {
+            std::array::from_fn(|m| mean_sd(&runs.iter().map(|r| measures(r, a)[m]).collect::<Vec<_>>()).0)
+        };
+        let (f, s) = (mean(&samples.runs[..k]), mean(&slow.runs));
         for (m, gap) in gaps.iter_mut().enumerate() {
             *gap = gap.max((f[m] - s[m]).abs());
         }
@@ -73,13 +85,13 @@ pub fn cross_check(ctx: &mut Context) -> Result<String> {
             md,
             "| {name} | {} | {} / {} |",
             cells.join(" | "),
-            wall(&fast),
+            wall(&samples),
             wall(&slow)
         )
         .unwrap();
     }
     md.push_str(&format!(
-        "\nThe largest difference between the two integrators over these presets, against the largest spread \
+        "\nThe largest difference of the two integrators' means, against the largest spread \
          (standard deviation) of the `implicit` runs over their {} samples, measure by measure:\n\n",
         ctx.plan.side_samples
     ));
