@@ -142,11 +142,11 @@ pub fn moved_apart(dims: usize, now: &[f64], then: &[f64], n: usize, limit: f64)
     }
     let mut mean = [0.0; 3];
     for (d, m) in mean.iter_mut().enumerate().take(dims) {
-        let (a, b) = (&now[d * n..(d + 1) * n], &then[d * n..(d + 1) * n]);
-        *m = a.iter().zip(b).map(|(x, y)| x - y).sum::<f64>() / n as f64;
+        *m = lane_sum(&now[d * n..(d + 1) * n], &then[d * n..(d + 1) * n]) / n as f64;
     }
-    // One pass over the spheres, stopping at the first that moved: the
-    // check runs at every evaluation of a top-view run's inner steps.
+    // Block by block, stopping after the first block where a sphere moved:
+    // the check runs at every evaluation of a top-view run's inner steps,
+    // and inside a block it has no branch, so it runs in vector lanes.
     let limit2 = limit * limit;
     match dims {
         2 => moved_beyond::<2>(now, then, n, &mean, limit2),
@@ -154,15 +154,37 @@ pub fn moved_apart(dims: usize, now: &[f64], then: &[f64], n: usize, limit: f64)
     }
 }
 
-fn moved_beyond<const D: usize>(now: &[f64], then: &[f64], n: usize, mean: &[f64; 3], limit2: f64) -> bool {
-    (0..n).any(|i| {
-        let mut s = 0.0;
-        for d in 0..D {
-            let e = now[d * n + i] - then[d * n + i] - mean[d];
-            s += e * e;
+/// The sum of a - b in four interleaved partial sums (not waiting on one
+/// running total; the order, and so the bits, fixed).
+fn lane_sum(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    for (x, y) in ca.clone().zip(cb.clone()) {
+        for l in 0..4 {
+            acc[l] += x[l] - y[l];
         }
-        // NaN must count as moved.
-        s.is_nan() || s > limit2
+    }
+    for (l, (x, y)) in ca.remainder().iter().zip(cb.remainder()).enumerate() {
+        acc[l] += x - y;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+fn moved_beyond<const D: usize>(now: &[f64], then: &[f64], n: usize, mean: &[f64; 3], limit2: f64) -> bool {
+    const BLOCK: usize = 256;
+    (0..n).step_by(BLOCK).any(|start| {
+        let end = (start + BLOCK).min(n);
+        let mut moved = false;
+        for i in start..end {
+            let mut s = 0.0;
+            for d in 0..D {
+                let e = now[d * n + i] - then[d * n + i] - mean[d];
+                s += e * e;
+            }
+            // NaN must count as moved.
+            moved |= (s > limit2) | s.is_nan();
+        }
+        moved
     })
 }
 

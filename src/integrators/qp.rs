@@ -73,6 +73,23 @@ fn trial_gradient(
     true
 }
 
+/// The sum of `term(k)` over k < m in four interleaved partial sums: a
+/// fixed order (so fixed bits) that does not wait on one running total.
+fn lane_sum(m: usize, term: impl Fn(usize) -> f64) -> f64 {
+    const LANES: usize = 4;
+    let mut acc = [0.0; LANES];
+    let whole = m / LANES * LANES;
+    for c in (0..whole).step_by(LANES) {
+        for (l, a) in acc.iter_mut().enumerate() {
+            *a += term(c + l);
+        }
+    }
+    for k in whole..m {
+        acc[k - whole] += term(k);
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
 /// Solves from the warm start `l` (made feasible), stopping when the
 /// residual is at most `tol` or after `max_iter` products. `apply(x, out)`
 /// writes A x; `sparse`, if given, the same for an x of few nonzero entries
@@ -96,24 +113,25 @@ pub fn solve(
 ) -> Outcome {
     let m = q.len();
     let s: Vec<f64> = d.iter().map(|d| d.sqrt()).collect();
+    let (inv, qs): (Vec<f64>, Vec<f64>) = s.iter().zip(q).map(|(s, q)| (1.0 / s, q / s)).unzip();
     // Scaled: x = s l, A~ = S^-1 A S^-1, q~ = q / s; gradient g = w / s.
     let mut x: Vec<f64> = l.iter().zip(&s).map(|(l, s)| l.max(0.0) * s).collect();
     let (mut ws, mut out) = (vec![0.0; m], vec![0.0; m]);
     let mut products = 0;
     let mut scaled = |v: &[f64], av: &mut [f64], products: &mut usize| {
         for k in 0..m {
-            ws[k] = v[k] / s[k];
+            ws[k] = v[k] * inv[k];
         }
         apply(&ws, &mut out);
         for k in 0..m {
-            av[k] = out[k] / s[k];
+            av[k] = out[k] * inv[k];
         }
         *products += 1;
     };
     let mut g = vec![0.0; m];
     scaled(&x, &mut g, &mut products);
     for k in 0..m {
-        g[k] += q[k] / s[k];
+        g[k] += qs[k];
     }
     let residual = |x: &[f64], g: &[f64]| {
         x.iter()
@@ -122,20 +140,13 @@ pub fn solve(
             .map(|((x, g), s)| (x * s).min(g * s).abs())
             .fold(0.0, f64::max)
     };
-    let objective = |x: &[f64], g: &[f64]| -> f64 {
-        x.iter()
-            .zip(g)
-            .zip(q)
-            .zip(&s)
-            .map(|(((x, g), q), s)| 0.5 * x * (g + q / s))
-            .sum()
-    };
+    let objective = |x: &[f64], g: &[f64]| -> f64 { lane_sum(m, |k| 0.5 * x[k] * (g[k] + qs[k])) };
     let free = |x: &[f64], g: &[f64], out: &mut [f64]| {
         for k in 0..m {
             out[k] = if x[k] > 0.0 { g[k] } else { 0.0 };
         }
     };
-    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
+    let dot = |a: &[f64], b: &[f64]| lane_sum(m, |k| a[k] * b[k]);
     // The expansion step length: at most 2 / |A~|; A~ has a unit diagonal,
     // so |A~| >= 1. Halved whenever an expansion would raise the objective.
     let mut alpha = 1.0;
@@ -174,10 +185,13 @@ pub fn solve(
         for k in 0..m {
             beta[k] = if x[k] > 0.0 { 0.0 } else { g[k].min(0.0) };
         }
-        let reduced: f64 = (0..m)
-            .filter(|&k| x[k] > 0.0)
-            .map(|k| (x[k] / alpha).min(g[k]) * g[k])
-            .sum();
+        let reduced = lane_sum(m, |k| {
+            if x[k] > 0.0 {
+                (x[k] / alpha).min(g[k]) * g[k]
+            } else {
+                0.0
+            }
+        });
         if dot(&beta, &beta) <= GAMMA * GAMMA * reduced {
             // Proportional: a conjugate gradient step on the free set.
             scaled(&p, &mut ap, &mut products);
@@ -215,7 +229,7 @@ pub fn solve(
                 if !cheap {
                     scaled(&trial, &mut gt, &mut products);
                     for k in 0..m {
-                        gt[k] += q[k] / s[k];
+                        gt[k] += qs[k];
                     }
                 }
                 if objective(&trial, &gt) <= before {
@@ -233,7 +247,7 @@ pub fn solve(
                     }
                     scaled(&trial, &mut ap, &mut products);
                     for k in 0..m {
-                        ap[k] += q[k] / s[k];
+                        ap[k] += qs[k];
                     }
                     if objective(&trial, &ap) <= before || alpha < 1e-12 || products >= max_iter {
                         break;

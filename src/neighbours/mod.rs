@@ -47,7 +47,7 @@ impl Neighbours {
     /// Every pair closer than a_i + a_j at `coords` (finite), in one order
     /// for a given set of pairs.
     pub fn touching(&mut self, radius: &[f64], coords: &[f64]) -> &[Pair] {
-        if self.pairs_at != coords {
+        if !same_bits(&self.pairs_at, coords) {
             self.find(radius, coords);
         }
         &self.pairs
@@ -65,19 +65,34 @@ impl Neighbours {
             self.built_at.clear();
             self.built_at.extend_from_slice(coords);
         }
-        // The same test, in the same arithmetic, as a fresh cell search.
+        // The same test, in the same arithmetic, as a fresh cell search;
+        // every candidate written and the touching ones kept, without a
+        // branch the test's outcome would mispredict.
         self.pairs.clear();
-        for p in &self.candidates {
+        self.pairs.extend_from_slice(&self.candidates);
+        let mut kept = 0;
+        for c in 0..self.candidates.len() {
+            let p = self.candidates[c];
             let (i, j) = (p.i as usize, p.j as usize);
             let (_, r2) = separation(dims, coords, n, i, j);
             let reach = radius[i] + radius[j];
-            if r2 < reach * reach {
-                self.pairs.push(*p);
-            }
+            self.pairs[kept] = p;
+            kept += (r2 < reach * reach) as usize;
         }
+        self.pairs.truncate(kept);
         self.pairs_at.clear();
         self.pairs_at.extend_from_slice(coords);
     }
+}
+
+/// Whether `a` and `b` hold the same bits: then a search of one is the
+/// other's. A loop over blocks without a branch inside, so it runs in
+/// vector lanes (the test runs at every evaluation).
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len()
+        && a.chunks(256)
+            .zip(b.chunks(256))
+            .all(|(x, y)| x.iter().zip(y).fold(0u64, |d, (x, y)| d | (x.to_bits() ^ y.to_bits())) == 0)
 }
 
 #[cfg(test)]

@@ -210,7 +210,7 @@ impl Problem for System {
         let stats = self.forces.evaluate(&self.radius, coords, pairs, &mut self.force_buf);
         self.mobility
             .apply_with_pairs(self.plane.dims(), &self.radius, coords, &self.force_buf, pairs, v);
-        if coords.iter().all(|c| c.is_finite()) {
+        if all_finite(coords) {
             stats.max_overlap_ratio
         } else {
             f64::INFINITY
@@ -251,7 +251,7 @@ impl Problem for System {
                 *vk = far + f / drag;
             }
         }
-        if coords.iter().all(|c| c.is_finite()) {
+        if all_finite(coords) {
             stats.max_overlap_ratio
         } else {
             f64::INFINITY
@@ -267,7 +267,7 @@ impl Problem for System {
     }
 
     fn fault(&mut self, coords: &[f64]) -> f64 {
-        if !coords.iter().all(|c| c.is_finite()) {
+        if !all_finite(coords) {
             return f64::INFINITY;
         }
         let coords = &coords[..self.plane.dims() * self.radius.len()];
@@ -359,4 +359,10 @@ impl System {
         }
         worst.sqrt()
     }
+}
+
+/// Whether every coordinate is finite: a fold without a branch, so it runs
+/// in vector lanes (it runs at every inner step of a top-view run).
+fn all_finite(coords: &[f64]) -> bool {
+    coords.iter().fold(true, |ok, c| ok & c.is_finite())
 }

@@ -5,17 +5,22 @@
 //! free-space plane, a coarse level over the same blocks that carries the
 //! far field's collective part.
 
+mod product;
+
 use crate::mobility::kernels;
+use product::{block_product, plane_product};
 
 /// The coarse level's spheres' radius, in block sides: tuned on
 /// side-small (seed 1, 4 flow times; 0.4 to 1.0 were within a few per cent
 /// of each other, docs/performance.md).
 pub(super) const COARSE_RADIUS: f64 = 0.7;
 
-/// Blocks of spheres with every pair's M_ij = M_ji inside each, in
-/// upper-triangle order: xx, xy, yy in the plane; xx, xy, xz, yy, yz, zz in
-/// 3D. A block's forces are gathered into one short array and its
-/// velocities summed there, so the pair loop runs over contiguous memory.
+/// Blocks of spheres with every pair's M_ij = M_ji inside each, the
+/// tensors' upper triangles xx, xy, yy in the plane (xx, xy, xz, yy, yz, zz
+/// in 3D). A block's forces are gathered into one short array per axis and
+/// its velocities summed there; each sphere p's row of pairs (p, q > p) is
+/// stored entry by entry (every q's xx, then every q's xy, ...), so the
+/// pair loop runs over contiguous memory in vector lanes.
 #[derive(Debug, Clone, Default)]
 pub(super) struct NearField {
     dims: usize,
@@ -25,7 +30,10 @@ pub(super) struct NearField {
     bounds: Vec<usize>,
     /// Each block's pairs (p, q), p < q in its order, row by row.
     tensors: Vec<f64>,
-    /// A block's forces and velocities, sphere by sphere.
+    /// Where the next pushed pair goes: the block's size, its row p, its
+    /// place in the row and where the row starts in `tensors`.
+    cursor: [usize; 4],
+    /// A block's forces and velocities, axis by axis.
     local: (Vec<f64>, Vec<f64>),
     /// The spheres' own mobilities, 1 / (6 pi mu a_i).
     inverse_drag: Vec<f64>,
@@ -104,18 +112,34 @@ impl NearField {
     /// Starts a block of spheres `members`: its m (m - 1) / 2 pairs are
     /// pushed next, in upper-triangle order.
     pub(super) fn block(&mut self, members: impl Iterator<Item = u32>) {
+        let start = self.members.len();
         self.members.extend(members);
         self.bounds.push(self.members.len());
+        let m = self.members.len() - start;
+        self.cursor = [m, 0, 0, self.tensors.len()];
+        self.tensors.resize(
+            self.tensors.len() + entries(self.dims) * m * m.saturating_sub(1) / 2,
+            0.0,
+        );
     }
 
     /// Adds the block's next pair with M_ij = a I + b r r^T.
     pub(super) fn push(&mut self, r: &[f64; 3], (a, b): (f64, f64)) {
+        let [m, p, q, start] = self.cursor;
+        let len = m - 1 - p;
+        let mut e = 0;
         for k in 0..self.dims {
             for l in k..self.dims {
                 let delta = if k == l { a } else { 0.0 };
-                self.tensors.push(delta + b * r[k] * r[l]);
+                self.tensors[start + e * len + q] = delta + b * r[k] * r[l];
+                e += 1;
             }
         }
+        self.cursor = if q + 1 == len {
+            [m, p + 1, 0, start + e * len]
+        } else {
+            [m, p, q + 1, start]
+        };
     }
 
     /// v = D^-1 f + the pair terms, both ways, + the coarse level's.
@@ -162,42 +186,25 @@ impl NearField {
     }
 
     fn apply_fixed<const D: usize>(&mut self, n: usize, f: &[f64], v: &mut [f64]) {
-        let s = entries(D);
         let (fl, vl) = &mut self.local;
-        let mut tensors = self.tensors.chunks_exact(s);
+        let mut start = 0;
         for w in self.bounds.windows(2) {
             let members = &self.members[w[0]..w[1]];
+            let m = members.len();
             fl.clear();
-            fl.extend(members.iter().flat_map(|&i| (0..D).map(move |k| f[k * n + i as usize])));
+            fl.extend((0..D).flat_map(|k| members.iter().map(move |&i| f[k * n + i as usize])));
             vl.clear();
             vl.resize(fl.len(), 0.0);
-            for p in 0..members.len() {
-                let (head, rest) = vl.split_at_mut((p + 1) * D);
-                let fi = &fl[p * D..(p + 1) * D];
-                let mut vi = [0.0; D];
-                let later = fl[(p + 1) * D..].chunks_exact(D).zip(rest.chunks_exact_mut(D));
-                for ((fj, vj), t) in later.zip(tensors.by_ref()) {
-                    let mut e = 0;
-                    for k in 0..D {
-                        for l in k..D {
-                            let m = t[e];
-                            e += 1;
-                            vi[k] += m * fj[l];
-                            vj[k] += m * fi[l];
-                            if l != k {
-                                vi[l] += m * fj[k];
-                                vj[l] += m * fi[k];
-                            }
-                        }
-                    }
-                }
-                for (h, x) in head[p * D..].iter_mut().zip(vi) {
-                    *h += x;
-                }
+            let size = entries(D) * m * m.saturating_sub(1) / 2;
+            if D == 2 {
+                plane_product(m, &self.tensors[start..start + size], fl, vl);
+            } else {
+                block_product::<D>(m, &self.tensors[start..start + size], fl, vl);
             }
-            for (&i, vi) in members.iter().zip(vl.chunks_exact(D)) {
-                for k in 0..D {
-                    v[k * n + i as usize] += vi[k];
+            start += size;
+            for k in 0..D {
+                for (&i, x) in members.iter().zip(&vl[k * m..(k + 1) * m]) {
+                    v[k * n + i as usize] += x;
                 }
             }
         }
@@ -207,6 +214,17 @@ impl NearField {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `near`'s product of `f` is `dense`'s (row-major, square) to `tol`.
+    fn assert_dense(near: &mut NearField, dense: &[f64], f: &[f64], tol: f64) {
+        let mut v = vec![0.0; f.len()];
+        near.apply(f, &mut v);
+        let m = f.len();
+        for (row, v) in v.iter().enumerate() {
+            let want: f64 = f.iter().enumerate().map(|(c, x)| dense[row * m + c] * x).sum();
+            assert!((v - want).abs() < tol, "row {row}: {v} against {want}");
+        }
+    }
 
     /// The stored product is the dense one of a I + b r r^T, both ways,
     /// with the self terms and the coarse level's blocks, in the plane and
@@ -267,12 +285,7 @@ mod tests {
                 }
             }
             let f: Vec<f64> = (0..n * dims).map(|k| (k as f64 * 0.7).sin()).collect();
-            let mut v = vec![0.0; n * dims];
-            near.apply(&f, &mut v);
-            for (row, v) in v.iter().enumerate() {
-                let want: f64 = (0..n * dims).map(|c| dense[row * n * dims + c] * f[c]).sum();
-                assert!((v - want).abs() < 1e-14, "dims {dims} row {row}: {v} against {want}");
-            }
+            assert_dense(&mut near, &dense, &f, 1e-14);
         }
     }
 
@@ -304,6 +317,49 @@ mod tests {
             near.apply(&f, &mut v);
             let energy: f64 = f.iter().zip(&v).map(|(a, b)| a * b).sum();
             assert!(energy > 0.0, "f . M f = {energy}");
+        }
+    }
+
+    /// Blocks longer than the pair loop's lanes (13 and 6 spheres, in a
+    /// shuffled order): the product is the dense one of their pairs, in the
+    /// plane and in 3D.
+    #[test]
+    fn long_blocks_are_the_dense_product() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for dims in [2, 3] {
+            let n = 19;
+            let drag: Vec<f64> = (0..n).map(|_| rng.random_range(0.5..2.0)).collect();
+            let mut order: Vec<u32> = (0..n as u32).collect();
+            order.sort_by_key(|i| (i * 7) % 19);
+            let mut near = NearField::default();
+            near.reset(dims, &drag);
+            let mut dense = vec![0.0; n * dims * n * dims];
+            for i in 0..n {
+                for k in 0..dims {
+                    dense[(k * n + i) * n * dims + k * n + i] = 1.0 / drag[i];
+                }
+            }
+            for members in [&order[..13], &order[13..]] {
+                near.block(members.iter().copied());
+                for (p, &i) in members.iter().enumerate() {
+                    for &j in &members[p + 1..] {
+                        let r: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+                        let (a, b) = (rng.random_range(0.0..0.3), rng.random_range(-0.1..0.1));
+                        near.push(&r, (a, b));
+                        let (i, j) = (i as usize, j as usize);
+                        for k in 0..dims {
+                            for l in 0..dims {
+                                let m = if k == l { a } else { 0.0 } + b * r[k] * r[l];
+                                dense[(k * n + i) * n * dims + l * n + j] += m;
+                                dense[(k * n + j) * n * dims + l * n + i] += m;
+                            }
+                        }
+                    }
+                }
+            }
+            let f: Vec<f64> = (0..n * dims).map(|k| (k as f64 * 0.37).cos()).collect();
+            assert_dense(&mut near, &dense, &f, 1e-13);
         }
     }
 }

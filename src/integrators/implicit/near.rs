@@ -13,6 +13,9 @@ pub(super) struct Near {
     /// `entries[starts[a]..starts[a + 1]]` (one array: the sweep runs
     /// between most of the programme's products).
     starts: Vec<usize>,
+    /// Where each row's columns pass its own: row a's entries before
+    /// `middles[a]` are below the diagonal, the rest above.
+    middles: Vec<usize>,
     entries: Vec<(u32, f64)>,
     diag: Vec<f64>,
 }
@@ -47,8 +50,8 @@ impl Near {
                 }
             }
         }
-        let (mut starts, mut entries) = (vec![0], vec![]);
-        for mut r in rows {
+        let (mut starts, mut middles, mut entries) = (vec![0], vec![], vec![]);
+        for (a, mut r) in rows.into_iter().enumerate() {
             r.sort_unstable_by_key(|e| e.0);
             r.dedup_by(|later, first| {
                 if later.0 == first.0 {
@@ -58,51 +61,39 @@ impl Near {
                     false
                 }
             });
+            middles.push(entries.len() + r.partition_point(|e| (e.0 as usize) < a));
             entries.extend(r);
             starts.push(entries.len());
         }
-        Near { starts, entries, diag }
-    }
-
-    fn row(&self, a: usize) -> &[(u32, f64)] {
-        &self.entries[self.starts[a]..self.starts[a + 1]]
+        Near {
+            starts,
+            middles,
+            entries,
+            diag,
+        }
     }
 
     /// z = (D + L)^-1 ... the symmetric Gauss-Seidel sweep on the free rows:
     /// forward (D + L) y = r, backward (D + U) z = D y.
     pub(super) fn sweep(&self, free: &[bool], r: &[f64], z: &mut [f64]) {
         let m = self.diag.len();
+        // A row held at zero is zero in z from the forward pass on, so its
+        // column adds nothing to the rows after it: no test per entry.
         for a in 0..m {
             if !free[a] {
                 z[a] = 0.0;
                 continue;
             }
-            let mut s = r[a];
-            for &(b, v) in self.row(a) {
-                let b = b as usize;
-                if b >= a {
-                    break;
-                }
-                if free[b] {
-                    s -= v * z[b];
-                }
-            }
+            let lower = &self.entries[self.starts[a]..self.middles[a]];
+            let s = lower.iter().fold(r[a], |s, &(b, v)| s - v * z[b as usize]);
             z[a] = s / self.diag[a];
         }
         for a in (0..m).rev() {
             if !free[a] {
                 continue;
             }
-            let mut s = 0.0;
-            for &(b, v) in self.row(a).iter().rev() {
-                let b = b as usize;
-                if b <= a {
-                    break;
-                }
-                if free[b] {
-                    s += v * z[b];
-                }
-            }
+            let upper = &self.entries[self.middles[a]..self.starts[a + 1]];
+            let s = upper.iter().rev().fold(0.0, |s, &(b, v)| s + v * z[b as usize]);
             z[a] -= s / self.diag[a];
         }
     }
