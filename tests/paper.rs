@@ -154,6 +154,11 @@ fn reproduce_writes_a_report_whose_tables_are_its_results() {
     }
     assert!(log.contains("the report's runs: 1 of "), "{log}");
     let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
+    // Runs the queue made are this reproduce's, not reused ones.
+    assert!(
+        report.contains(" runs and reused 0 ("),
+        "the runs made counted as reused"
+    );
     let mut figures = 0;
     for link in report.split("](").skip(1) {
         let name = &link[..link.find(')').unwrap()];

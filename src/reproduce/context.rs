@@ -141,6 +141,8 @@ pub(crate) struct Context<'a> {
     /// Every run analysed, by folder: a run is analysed once, by the
     /// thread that made it where it was made now.
     analysed: HashMap<PathBuf, Findings>,
+    /// The runs [`Self::prefetch`] made (or resumed): theirs, not reused.
+    made: Vec<PathBuf>,
 }
 
 impl<'a> Context<'a> {
@@ -154,6 +156,7 @@ impl<'a> Context<'a> {
             rows: vec![],
             finished: vec![],
             analysed: HashMap::new(),
+            made: vec![],
         }
     }
 
@@ -191,6 +194,9 @@ impl<'a> Context<'a> {
         }
         let done = run_all("the report's runs", &jobs, &mut *self.progress)?;
         for (job, (_, findings)) in jobs.into_iter().zip(done) {
+            if job.run.is_some() {
+                self.made.push(job.dir.clone());
+            }
             self.analysed.insert(job.dir, findings);
         }
         Ok(())
@@ -238,6 +244,7 @@ impl<'a> Context<'a> {
         let mut analysed = HashMap::new();
         for (k, (config, sample)) in samples_at.into_iter().enumerate() {
             let (dir, wall, status) = match sample {
+                Sample::Reused(dir, wall) if self.made.contains(&dir) => (dir, wall, "made in the queue".to_string()),
                 Sample::Reused(dir, wall) => {
                     e.reused += 1;
                     (dir, wall, "reused".to_string())

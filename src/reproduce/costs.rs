@@ -11,8 +11,11 @@ pub fn costs(ctx: &Context, total: f64) -> String {
     let adaptive = cpu(&|n| n.ends_with("-adaptive"));
     let side = cpu(&|n| n.starts_with("side") && !n.ends_with("-adaptive"));
     let top = cpu(&|n| n.starts_with("circle") || n.starts_with("line"));
+    let reused: usize = ctx.ran.iter().map(|r| r.reused).sum();
+    let made = ctx.ran.iter().map(|r| r.samples).sum::<usize>() - reused;
     let mut md = format!(
-        "## Ensembles run\n\nThis `reproduce` took {total:.0} s of wall time; runs reused from its work folder \
+        "## Ensembles run\n\nThis `reproduce` took {total:.0} s of wall time: it made {made} runs and reused {reused} \
+         (a scene under two names is run once and read twice). Runs reused from its work folder \
          (made earlier, by `reproduce` or by hand with the same scene) are counted with the wall time recorded \
          when they were made, where it was (a run made beside other jobs records a longer time than it needs). \
          The recorded runs took {:.0} CPU seconds (each run's wall time times its threads) for the top view, {:.0} \

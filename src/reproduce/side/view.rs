@@ -38,8 +38,10 @@ struct View {
     /// and spread over samples.
     angles: Vec<Series>,
     heights: Vec<Series>,
-    /// The line-fit angle at three quarters of each run and at its end.
+    /// The line-fit angle at three quarters of each run and at its end,
+    /// and the runs' folders (a scene under two names counted once).
     trend: Vec<(f64, f64)>,
+    trend_runs: Vec<std::path::PathBuf>,
     /// (preset, CPU seconds per flow time, alpha, `implicit`'s tolerance)
     /// of the ensembles timed.
     costs: Vec<(String, f64, f64, f64)>,
@@ -90,7 +92,11 @@ fn ensemble(ctx: &mut Context, reading: Reading, size: &str, v: &mut View) -> Re
     v.angles.extend(angle_series(&e, &name));
     // The line-fit angle at three quarters of each run and at its
     // end: is it still moving?
-    for run in &e.runs {
+    for (run, dir) in e.runs.iter().zip(&e.dirs) {
+        if v.trend_runs.contains(dir) {
+            continue;
+        }
+        v.trend_runs.push(dir.clone());
         if let (Some(q), Some(z)) = (run.side.get(3 * run.side.len() / 4), run.side.last()) {
             v.trend.push((q.pile.angle_fit_deg, z.pile.angle_fit_deg));
         }
@@ -201,7 +207,8 @@ fn angle_text(rows: &[Row], trend: &[(f64, f64)]) -> String {
     let rising = rise.iter().filter(|d| **d > 0.0).count();
     writeln!(
         md,
-        "\nNeither definition reaches the follow-up's ~60 degrees. Over all side runs the line-fit angle is \
+        "\nNeither definition reaches the follow-up's ~60 degrees. Over all side runs (a scene under two names \
+         counted once) the line-fit angle is \
          {qm:.1} +- {qs:.1} degrees at three quarters of the runs and {zm:.1} +- {zs:.1} at their end; run by run it \
          changes by {dm:+.1} +- {se:.1} degrees (mean and standard error; {rising} of {} runs rise): {}, and from \
          below, where the follow-up has it approach 60 degrees from above.\n",
