@@ -142,7 +142,8 @@ pub fn moved_apart(dims: usize, now: &[f64], then: &[f64], n: usize, limit: f64)
     }
     let mut mean = [0.0; 3];
     for (d, m) in mean.iter_mut().enumerate().take(dims) {
-        *m = lane_sum(&now[d * n..(d + 1) * n], &then[d * n..(d + 1) * n]) / n as f64;
+        let (a, b) = (&now[d * n..(d + 1) * n], &then[d * n..(d + 1) * n]);
+        *m = lane_sum(n, |i| a[i] - b[i]) / n as f64;
     }
     // Block by block, stopping after the first block where a sphere moved:
     // the check runs at every evaluation of a top-view run's inner steps,
@@ -154,18 +155,19 @@ pub fn moved_apart(dims: usize, now: &[f64], then: &[f64], n: usize, limit: f64)
     }
 }
 
-/// The sum of a - b in four interleaved partial sums (not waiting on one
-/// running total; the order, and so the bits, fixed).
-fn lane_sum(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    for (x, y) in ca.clone().zip(cb.clone()) {
-        for l in 0..4 {
-            acc[l] += x[l] - y[l];
+/// The sum of `term(k)` over k < m in four interleaved partial sums: a
+/// fixed order (so fixed bits) that does not wait on one running total.
+pub fn lane_sum(m: usize, term: impl Fn(usize) -> f64) -> f64 {
+    const LANES: usize = 4;
+    let mut acc = [0.0; LANES];
+    let whole = m / LANES * LANES;
+    for c in (0..whole).step_by(LANES) {
+        for (l, a) in acc.iter_mut().enumerate() {
+            *a += term(c + l);
         }
     }
-    for (l, (x, y)) in ca.remainder().iter().zip(cb.remainder()).enumerate() {
-        acc[l] += x - y;
+    for k in whole..m {
+        acc[k - whole] += term(k);
     }
     (acc[0] + acc[1]) + (acc[2] + acc[3])
 }

@@ -22,6 +22,8 @@
 //! preconditioned on the free set ("preconditioning in face", Dostal's
 //! book, Optimal Quadratic Programming Algorithms, 2009, 5.11).
 
+use crate::state::lane_sum;
+
 /// How a solve ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outcome {
@@ -71,23 +73,6 @@ fn trial_gradient(
         out[k] = g[k] - a * ap[k] + out[k] / s[k];
     }
     true
-}
-
-/// The sum of `term(k)` over k < m in four interleaved partial sums: a
-/// fixed order (so fixed bits) that does not wait on one running total.
-fn lane_sum(m: usize, term: impl Fn(usize) -> f64) -> f64 {
-    const LANES: usize = 4;
-    let mut acc = [0.0; LANES];
-    let whole = m / LANES * LANES;
-    for c in (0..whole).step_by(LANES) {
-        for (l, a) in acc.iter_mut().enumerate() {
-            *a += term(c + l);
-        }
-    }
-    for k in whole..m {
-        acc[k - whole] += term(k);
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
 /// Solves from the warm start `l` (made feasible), stopping when the

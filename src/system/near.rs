@@ -362,4 +362,19 @@ mod tests {
             assert_dense(&mut near, &dense, &f, 1e-13);
         }
     }
+
+    /// The plane's written-out product is the generic one's, bit for bit,
+    /// over rows both longer and shorter than the lanes.
+    #[test]
+    fn the_plane_product_is_the_generic_one_to_the_bit() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+        let m = 23;
+        let tensors: Vec<f64> = (0..3 * m * (m - 1) / 2).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let f: Vec<f64> = (0..2 * m).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let (mut plane, mut generic) = (vec![0.5; 2 * m], vec![0.5; 2 * m]);
+        plane_product(m, &tensors, &f, &mut plane);
+        block_product::<2>(m, &tensors, &f, &mut generic);
+        assert_eq!(plane, generic);
+    }
 }

@@ -1,9 +1,8 @@
 //! The side view against alpha, down to hard spheres.
 
-use super::{measures, small_pile, MEASURES, WALL_COUNT};
+use super::{mean_measures, small_pile, MEASURES, WALL_COUNT};
 use crate::error::Result;
 use crate::reproduce::context::{Context, Planned};
-use crate::reproduce::stats::mean_sd;
 use crate::reproduce::{preset_name, Plan};
 use crate::scenes::{Reading, Scene};
 use std::fmt::Write as _;
@@ -50,10 +49,7 @@ pub fn alpha(ctx: &mut Context) -> Result<String> {
     let mut runs = vec![];
     for (label, p) in planned(ctx.plan)? {
         let e = ctx.planned(&p)?;
-        let m: Vec<[f64; 6]> = e.runs.iter().map(|r| measures(r, a)).collect();
-        let mean: Vec<f64> = (0..6)
-            .map(|k| mean_sd(&m.iter().map(|x| x[k]).collect::<Vec<_>>()).0)
-            .collect();
+        let mean = mean_measures(&e.runs, a).to_vec();
         writeln!(
             md,
             "| {label} | {} |",

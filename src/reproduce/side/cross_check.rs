@@ -1,7 +1,6 @@
 //! The side view's integrator, checked against `adaptive`.
 
-use super::{measures, MEASURES};
-use crate::analysis::run::Findings;
+use super::{mean_measures, measures, MEASURES};
 use crate::error::Result;
 use crate::reproduce::context::{Context, Ensemble};
 use crate::reproduce::results::number;
@@ -61,10 +60,7 @@ pub fn cross_check(ctx: &mut Context) -> Result<String> {
             &format!("{name} with adaptive at 1e-2, every pair summed"),
         )?;
         let a = samples.radius();
-        let mean = |runs: &[Findings]| -> [f64; 6] {
-            std::array::from_fn(|m| mean_sd(&runs.iter().map(|r| measures(r, a)[m]).collect::<Vec<_>>()).0)
-        };
-        let (f, s) = (mean(&samples.runs[..k]), mean(&slow.runs));
+        let (f, s) = (mean_measures(&samples.runs[..k], a), mean_measures(&slow.runs, a));
         for (m, gap) in gaps.iter_mut().enumerate() {
             *gap = gap.max((f[m] - s[m]).abs());
         }

@@ -141,6 +141,12 @@ fn measures(r: &Findings, a: f64) -> [f64; 6] {
     ]
 }
 
+/// The mean of each of [`measures`] over `runs`.
+fn mean_measures(runs: &[Findings], a: f64) -> [f64; 6] {
+    let m: Vec<[f64; 6]> = runs.iter().map(|r| measures(r, a)).collect();
+    std::array::from_fn(|k| mean_sd(&m.iter().map(|x| x[k]).collect::<Vec<_>>()).0)
+}
+
 const MEASURES: [&str; 6] = [
     "front travel / a",
     "head height / a",
