@@ -10,8 +10,8 @@ use std::path::Path;
 /// The layers, bottom first; docs/design.md draws the same.
 const LAYERS: &[&[&str]] = &[
     &["error"],
-    &["state", "integrators", "ranks"],
-    &["physics", "neighbours"],
+    &["state", "ranks"],
+    &["integrators", "physics", "neighbours"],
     &["forces", "mobility"],
     &["system", "io"],
     &["scenes", "measures"],
