@@ -30,14 +30,23 @@ pub(super) struct NearField {
     bounds: Vec<usize>,
     /// Each block's pairs (p, q), p < q in its order, row by row.
     tensors: Vec<f64>,
-    /// Where the next pushed pair goes: the block's size, its row p, its
-    /// place in the row and where the row starts in `tensors`.
-    cursor: [usize; 4],
+    /// Where the next pushed pair goes.
+    cursor: Cursor,
     /// A block's forces and velocities, axis by axis.
     local: (Vec<f64>, Vec<f64>),
     /// The spheres' own mobilities, 1 / (6 pi mu a_i).
     inverse_drag: Vec<f64>,
     coarse: Coarse,
+}
+
+/// A block's next pair (p, q): the block's size, its row p, the place of q
+/// in that row and where the row starts in `tensors`.
+#[derive(Debug, Clone, Copy, Default)]
+struct Cursor {
+    size: usize,
+    row: usize,
+    place: usize,
+    row_start: usize,
 }
 
 /// Each block's total force moves every sphere of every block by the RPY
@@ -116,7 +125,12 @@ impl NearField {
         self.members.extend(members);
         self.bounds.push(self.members.len());
         let m = self.members.len() - start;
-        self.cursor = [m, 0, 0, self.tensors.len()];
+        self.cursor = Cursor {
+            size: m,
+            row: 0,
+            place: 0,
+            row_start: self.tensors.len(),
+        };
         self.tensors.resize(
             self.tensors.len() + entries(self.dims) * m * m.saturating_sub(1) / 2,
             0.0,
@@ -125,8 +139,13 @@ impl NearField {
 
     /// Adds the block's next pair with M_ij = a I + b r r^T.
     pub(super) fn push(&mut self, r: &[f64; 3], (a, b): (f64, f64)) {
-        let [m, p, q, start] = self.cursor;
-        let len = m - 1 - p;
+        let Cursor {
+            size,
+            row,
+            place: q,
+            row_start: start,
+        } = self.cursor;
+        let len = size - 1 - row;
         let mut e = 0;
         for k in 0..self.dims {
             for l in k..self.dims {
@@ -136,9 +155,17 @@ impl NearField {
             }
         }
         self.cursor = if q + 1 == len {
-            [m, p + 1, 0, start + e * len]
+            Cursor {
+                size,
+                row: row + 1,
+                place: 0,
+                row_start: start + e * len,
+            }
         } else {
-            [m, p, q + 1, start]
+            Cursor {
+                place: q + 1,
+                ..self.cursor
+            }
         };
     }
 
