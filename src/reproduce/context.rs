@@ -241,7 +241,6 @@ impl<'a> Context<'a> {
             samples_at.push((config, sample));
         }
         let mut made = run_all(name, &todo, &mut *self.progress)?.into_iter();
-        let mut analysed = HashMap::new();
         for (k, (config, sample)) in samples_at.into_iter().enumerate() {
             let (dir, wall, status) = match sample {
                 Sample::Reused(dir, wall) if self.made.contains(&dir) => (dir, wall, "made in the queue".to_string()),
@@ -256,7 +255,7 @@ impl<'a> Context<'a> {
                 }
                 Sample::Made(dir) => {
                     let (wall, findings) = made.next().expect("one result per run");
-                    analysed.insert(dir.clone(), findings);
+                    self.analysed.insert(dir.clone(), findings);
                     let status = wall.map_or("resumed".to_string(), |w| format!("{w:.1} s"));
                     (dir, wall, status)
                 }
@@ -275,7 +274,6 @@ impl<'a> Context<'a> {
             e.dirs.push(dir);
             (self.progress)(&format!("{name} sample {}/{samples} ({status})", k + 1));
         }
-        self.analysed.extend(analysed);
         // Each run's analysis is its own folder's: those not analysed yet,
         // as many at once as there are threads.
         let missing: Vec<&PathBuf> = e.dirs.iter().filter(|d| !self.analysed.contains_key(*d)).collect();

@@ -242,6 +242,34 @@ impl NearField {
 mod tests {
     use super::*;
 
+    /// A dense mobility of `inverse_drag.len()` spheres (axis-major rows
+    /// and columns) holding their own terms only.
+    fn dense_self(dims: usize, inverse_drag: &[f64]) -> Vec<f64> {
+        let n = inverse_drag.len();
+        let mut dense = vec![0.0; n * dims * n * dims];
+        for (i, m) in inverse_drag.iter().enumerate() {
+            for k in 0..dims {
+                dense[(k * n + i) * n * dims + k * n + i] = *m;
+            }
+        }
+        dense
+    }
+
+    /// Adds a I + b r r^T to `dense`'s block of spheres (i, j), of n.
+    fn add_tensor(
+        dense: &mut [f64],
+        (n, dims): (usize, usize),
+        (i, j): (usize, usize),
+        r: &[f64; 3],
+        (a, b): (f64, f64),
+    ) {
+        for k in 0..dims {
+            for l in 0..dims {
+                dense[(k * n + i) * n * dims + l * n + j] += if k == l { a } else { 0.0 } + b * r[k] * r[l];
+            }
+        }
+    }
+
     /// `near`'s product of `f` is `dense`'s (row-major, square) to `tol`.
     fn assert_dense(near: &mut NearField, dense: &[f64], f: &[f64], tol: f64) {
         let mut v = vec![0.0; f.len()];
@@ -276,22 +304,12 @@ mod tests {
             let mut near = NearField::default();
             near.reset(dims, &drag);
             near.block(order.into_iter());
-            let mut dense = vec![0.0; n * dims * n * dims];
-            for i in 0..n {
-                for k in 0..dims {
-                    dense[(k * n + i) * n * dims + k * n + i] = inverse_drag[i];
-                }
-            }
-            for &(i, j, r, (a, b)) in &pairs {
-                near.push(&r, (a, b));
-                for k in 0..dims {
-                    for l in 0..dims {
-                        let m = if k == l { a } else { 0.0 } + b * r[k] * r[l];
-                        let (i, j) = (i as usize, j as usize);
-                        dense[(k * n + i) * n * dims + l * n + j] += m;
-                        dense[(k * n + j) * n * dims + l * n + i] += m;
-                    }
-                }
+            let mut dense = dense_self(dims, &inverse_drag);
+            for &(i, j, r, ab) in &pairs {
+                near.push(&r, ab);
+                let (i, j) = (i as usize, j as usize);
+                add_tensor(&mut dense, (n, dims), (i, j), &r, ab);
+                add_tensor(&mut dense, (n, dims), (j, i), &r, ab);
             }
             // Spheres 0 and 2 in one block, 1 and 3 in another (all six pairs
             // pushed, so that the coarse tensor is not the larger).
@@ -302,13 +320,8 @@ mod tests {
                 for (j, e) in [0, 1, 0, 1].into_iter().enumerate() {
                     let mut r = [0.0; 3];
                     (0..dims).for_each(|d| r[d] = centres[b][d] - centres[e][d]);
-                    let (a, bb) = kernels::rpy(0.8, 0.8, r.iter().map(|x| x * x).sum());
-                    for k in 0..dims {
-                        for l in 0..dims {
-                            let m = if k == l { a } else { 0.0 } + bb * r[k] * r[l];
-                            dense[(k * n + i) * n * dims + l * n + j] += m;
-                        }
-                    }
+                    let ab = kernels::rpy(0.8, 0.8, r.iter().map(|x| x * x).sum());
+                    add_tensor(&mut dense, (n, dims), (i, j), &r, ab);
                 }
             }
             let f: Vec<f64> = (0..n * dims).map(|k| (k as f64 * 0.7).sin()).collect();
@@ -361,27 +374,18 @@ mod tests {
             order.sort_by_key(|i| (i * 7) % 19);
             let mut near = NearField::default();
             near.reset(dims, &drag);
-            let mut dense = vec![0.0; n * dims * n * dims];
-            for i in 0..n {
-                for k in 0..dims {
-                    dense[(k * n + i) * n * dims + k * n + i] = 1.0 / drag[i];
-                }
-            }
+            let inverse_drag: Vec<f64> = drag.iter().map(|d| 1.0 / d).collect();
+            let mut dense = dense_self(dims, &inverse_drag);
             for members in [&order[..13], &order[13..]] {
                 near.block(members.iter().copied());
                 for (p, &i) in members.iter().enumerate() {
                     for &j in &members[p + 1..] {
                         let r: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
-                        let (a, b) = (rng.random_range(0.0..0.3), rng.random_range(-0.1..0.1));
-                        near.push(&r, (a, b));
+                        let ab = (rng.random_range(0.0..0.3), rng.random_range(-0.1..0.1));
+                        near.push(&r, ab);
                         let (i, j) = (i as usize, j as usize);
-                        for k in 0..dims {
-                            for l in 0..dims {
-                                let m = if k == l { a } else { 0.0 } + b * r[k] * r[l];
-                                dense[(k * n + i) * n * dims + l * n + j] += m;
-                                dense[(k * n + j) * n * dims + l * n + i] += m;
-                            }
-                        }
+                        add_tensor(&mut dense, (n, dims), (i, j), &r, ab);
+                        add_tensor(&mut dense, (n, dims), (j, i), &r, ab);
                     }
                 }
             }
