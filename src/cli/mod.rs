@@ -246,8 +246,9 @@ enum Command {
         /// Samples per size and reading of the circular and linear starters.
         #[arg(long, default_value_t = 10)]
         samples: usize,
-        /// Samples per size and reading of the side view (slower: a few CPU
-        /// minutes per run, `implicit`; 10, as the committed report).
+        /// Samples per size and reading of the side view (slower: 15-20
+        /// CPU seconds per 2000-sphere run, `implicit`; 10, as the committed
+        /// report).
         #[arg(long, default_value_t = 10)]
         side_samples: usize,
         /// Fraction of each preset's t_end to run.
